@@ -1,0 +1,99 @@
+//! Forward kinematics of every link.
+//!
+//! `pose[i] = pose[parent] · origin_i · R(axis_i, q_i)`, links parents-first, so one pass over the
+//! links suffices. The workspace [`LinkPoses`] is preallocated by the caller; nothing allocates.
+
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion};
+
+use crate::model::{JointKind, Model};
+
+/// World poses of every link of a model of capacity `N` (only the first `n_links` are used).
+#[derive(Clone, Debug, PartialEq)]
+pub struct LinkPoses<const N: usize> {
+    /// The poses, indexed like the model's links.
+    pub poses: [Isometry3<f64>; N],
+}
+
+impl<const N: usize> Default for LinkPoses<N> {
+    fn default() -> Self {
+        LinkPoses {
+            poses: [Isometry3::identity(); N],
+        }
+    }
+}
+
+/// Why forward kinematics could not run.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FkError {
+    /// The joint vector is shorter than the model's movable joints.
+    WrongLength {
+        /// Number of movable joints.
+        expected: usize,
+        /// Length given.
+        got: usize,
+    },
+    /// A joint angle or the base pose is NaN or infinite.
+    NotFinite,
+}
+
+impl core::fmt::Display for FkError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            FkError::WrongLength { expected, got } => {
+                write!(
+                    f,
+                    "joint vector has {got} entries, the model needs {expected}"
+                )
+            }
+            FkError::NotFinite => write!(f, "a joint angle or the base pose is not finite"),
+        }
+    }
+}
+
+impl core::error::Error for FkError {}
+
+/// The transform of a joint at angle `q` (origin, then the joint's own motion).
+pub fn joint_transform(origin: &Isometry3<f64>, joint: &JointKind, q: f64) -> Isometry3<f64> {
+    match joint {
+        JointKind::Fixed => *origin,
+        JointKind::Revolute { axis, .. } => {
+            let r = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(*axis), q);
+            origin * Isometry3::from_parts(Translation3::identity(), r)
+        }
+    }
+}
+
+/// World poses of all links, given the root link's world pose `base` and the joint vector `q`
+/// (one angle per movable joint, in link order; see [`crate::model::Link::q_index`]).
+pub fn forward_kinematics<const N: usize>(
+    model: &Model<N>,
+    base: &Isometry3<f64>,
+    q: &[f64],
+    out: &mut LinkPoses<N>,
+) -> Result<(), FkError> {
+    if q.len() < model.n_q() {
+        return Err(FkError::WrongLength {
+            expected: model.n_q(),
+            got: q.len(),
+        });
+    }
+    if !q[..model.n_q()].iter().all(|v| v.is_finite())
+        || !base
+            .translation
+            .vector
+            .iter()
+            .chain(base.rotation.coords.iter())
+            .all(|v| v.is_finite())
+    {
+        return Err(FkError::NotFinite);
+    }
+    for (i, l) in model.links().enumerate() {
+        let angle = l.q_index.map_or(0.0, |k| q[k]);
+        let local = joint_transform(&l.origin, &l.joint, angle);
+        out.poses[i] = match l.parent {
+            None => *base,
+            Some(p) => out.poses[p] * local,
+        };
+    }
+    Ok(())
+}

@@ -1,0 +1,51 @@
+//! # gaitmix-core
+//!
+//! The allocation-free foundation of gaitmix, an implementation of Nishiwaki et al., "Online
+//! Mixture and Connection of Basic Motions for Humanoid Walking Control by Footprint
+//! Specification":
+//!
+//! - [`model`]: an immutable robot [`Model`] of fixed capacity (const generic), validated when it
+//!   is built, with the walking parameters of its `robot.toml` ([`RobotParams`]).
+//! - [`kinematics`]: forward kinematics of every link ([`forward_kinematics`]).
+//! - [`ik`]: analytic inverse kinematics of a 6-DOF leg whose hip axes and ankle axes intersect,
+//!   with a fixed-size numerical fallback for other legs ([`leg_ik`]).
+//! - [`zmp`]: the whole-body ZMP of Eq. (2) from link poses over time, and the cart-table ZMP of a
+//!   single mass.
+//! - [`support`]: the support polygon of one or both soles and the margin of a point to its edge.
+//! - `load` (feature `std`): the URDF + `robot.toml` loader.
+//!
+//! Conventions: SI units and radians; REP-103 axes (x forward, y left, z up); the ground is the
+//! plane z = 0 of the world frame; gravity is (0, 0, -[`GRAVITY`]).
+//!
+//! Invariants: nothing in this crate allocates or panics on input; every fallible operation
+//! returns a small `Copy` error enum. The crate is `#![no_std]` without `alloc` and builds for
+//! `thumbv7em-none-eabihf`.
+#![no_std]
+#![warn(missing_docs)]
+#![forbid(unsafe_code)]
+
+#[cfg(feature = "std")]
+extern crate std;
+
+pub mod hash;
+pub mod ik;
+pub mod kinematics;
+pub mod math;
+pub mod model;
+pub mod support;
+pub mod zmp;
+
+#[cfg(feature = "std")]
+pub mod load;
+
+pub use ik::{IkError, IkMethod, leg_ik};
+pub use kinematics::{FkError, LinkPoses, forward_kinematics};
+pub use model::{
+    DEFAULT_CAPACITY, JointKind, Leg, LegAnalytic, Link, MAX_SENSORS, Model, ModelError, Name,
+    RobotModel, RobotParams, Side, SoleRect,
+};
+pub use support::{SupportError, SupportPolygon};
+pub use zmp::{ZmpError, ZmpSum, cart_table_zmp, whole_body_zmp};
+
+/// Standard gravity used throughout gaitmix, m/s² (DESIGN.md: gravity (0, 0, -9.81)).
+pub const GRAVITY: f64 = 9.81;

@@ -1,0 +1,542 @@
+//! The std loader: a robot's URDF (read with `urdf-rs`) and its `robot.toml`, into a validated
+//! [`Model`]. Feature `std`.
+//!
+//! `robot.toml` (all lengths in mm, times in ms, angles in degrees, as named):
+//!
+//! ```toml
+//! name = "H6"
+//! urdf = "h6.urdf"              # relative to the robot.toml
+//! torso_link = "BODY"           # the floating base the controller moves
+//! dof_paper = 35                # optional: DOF as the robot's documentation counts them
+//!
+//! [legs.left]                   # and [legs.right]
+//! joints = ["LLEG_HIP_Y", "LLEG_HIP_R", "LLEG_HIP_P", "LLEG_KNEE_P", "LLEG_ANKLE_P", "LLEG_ANKLE_R"]
+//! toe_joint = "LLEG_TOE_P"      # optional
+//! sole_frame = "LLEG_SOLE"      # a frame fixed to the foot, at the sole centre on the sole plane
+//! sensor_frames = ["LLEG_FSENSOR0"]   # optional, frames fixed to the foot
+//!
+//! [sole]                        # rectangle about the sole frame
+//! front_mm = 110.0
+//! back_mm = 110.0
+//! inner_mm = 70.0
+//! outer_mm = 70.0
+//!
+//! [posture]
+//! torso_height_mm = 470.0
+//! torso_height_range_mm = [440.0, 500.0]
+//! stance_width_mm = 176.0
+//!
+//! [limits]
+//! forward_mm = 160.0
+//! backward_mm = 160.0
+//! sideward_mm = 140.0
+//! turn_deg = [10.0, 20.0]
+//!
+//! [walk]
+//! start_step_ms = 1200.0
+//! normal_step_ms = 1000.0
+//! stop_step_ms = 1200.0
+//! double_support_ms = 200.0
+//! swing_height_mm = 30.0
+//! sample_ms = 1.0
+//! ```
+//!
+//! Unknown keys are errors, so a typo never silently falls back to a default.
+
+use std::path::{Path, PathBuf};
+use std::string::{String, ToString};
+use std::vec::Vec;
+use std::{format, vec};
+
+use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use serde::Deserialize;
+
+use crate::model::{
+    self, JointKind, Leg, Link, MAX_SENSORS, Model, ModelError, RobotModel, RobotParams, Side,
+    SoleRect,
+};
+
+/// Why a robot could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum LoadError {
+    /// A file could not be read.
+    #[error("cannot read {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        source: std::io::Error,
+    },
+    /// The URDF is not well-formed or not a URDF.
+    #[error("malformed URDF {path}: {message}")]
+    Urdf {
+        /// The file.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// `robot.toml` is not valid TOML or does not match the schema.
+    #[error("invalid robot config {path}: {message}")]
+    Config {
+        /// The file.
+        path: PathBuf,
+        /// What the parser said.
+        message: String,
+    },
+    /// The URDF's links do not form one tree.
+    #[error("the URDF is not a single tree: {0}")]
+    NotATree(String),
+    /// A joint type gaitmix does not model.
+    #[error(
+        "joint `{joint}` is of type {kind}; gaitmix supports revolute, continuous and fixed joints"
+    )]
+    UnsupportedJoint {
+        /// Joint name.
+        joint: String,
+        /// Its URDF type.
+        kind: String,
+    },
+    /// A frame named in the config is not rigidly attached to its foot.
+    #[error("frame `{frame}` is not fixed to the foot link `{foot}`")]
+    NotOnFoot {
+        /// The frame.
+        frame: String,
+        /// The foot link.
+        foot: String,
+    },
+    /// The model fails validation.
+    #[error("invalid robot model: {0}")]
+    Model(#[from] ModelError),
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RobotToml {
+    name: String,
+    urdf: PathBuf,
+    torso_link: String,
+    #[serde(default)]
+    dof_paper: Option<u32>,
+    legs: LegsToml,
+    sole: SoleToml,
+    posture: PostureToml,
+    limits: LimitsToml,
+    walk: WalkToml,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LegsToml {
+    left: LegToml,
+    right: LegToml,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LegToml {
+    joints: Vec<String>,
+    #[serde(default)]
+    toe_joint: Option<String>,
+    sole_frame: String,
+    #[serde(default)]
+    sensor_frames: Vec<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SoleToml {
+    front_mm: f64,
+    back_mm: f64,
+    inner_mm: f64,
+    outer_mm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PostureToml {
+    torso_height_mm: f64,
+    torso_height_range_mm: [f64; 2],
+    stance_width_mm: f64,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitsToml {
+    forward_mm: f64,
+    backward_mm: f64,
+    sideward_mm: f64,
+    turn_deg: [f64; 2],
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WalkToml {
+    start_step_ms: f64,
+    normal_step_ms: f64,
+    stop_step_ms: f64,
+    double_support_ms: f64,
+    swing_height_mm: f64,
+    sample_ms: f64,
+}
+
+/// A loaded robot: the validated model and facts of its files the model does not carry.
+#[derive(Clone, Debug)]
+pub struct LoadedRobot {
+    /// The model.
+    pub model: RobotModel,
+    /// The URDF file that was read.
+    pub urdf_path: PathBuf,
+    /// The URDF text (for logs that embed the robot description).
+    pub urdf_text: String,
+    /// DOF as the robot's documentation counts them (`dof_paper`), if given.
+    pub dof_documented: Option<u32>,
+    /// URDF joint names of the joint vector `q`, in order.
+    pub joint_names: Vec<String>,
+    /// Collision geometry of every link, in its link frame.
+    pub geometry: Vec<Geometry>,
+}
+
+/// One collision shape of a link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Geometry {
+    /// Link index.
+    pub link: usize,
+    /// Pose of the shape in the link frame.
+    pub origin: Isometry3<f64>,
+    /// The shape.
+    pub shape: Shape,
+}
+
+/// A primitive collision shape (meshes are not modelled).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// Box with full side lengths, m.
+    Box([f64; 3]),
+    /// Cylinder along the local z axis, m.
+    Cylinder {
+        /// Radius, m.
+        radius: f64,
+        /// Length, m.
+        length: f64,
+    },
+    /// Sphere, m.
+    Sphere(f64),
+}
+
+impl Shape {
+    /// Half extents of the shape's local bounding box, m.
+    pub fn half_extents(&self) -> Vector3<f64> {
+        match *self {
+            Shape::Box([x, y, z]) => Vector3::new(x, y, z) / 2.0,
+            Shape::Cylinder { radius, length } => Vector3::new(radius, radius, length / 2.0),
+            Shape::Sphere(r) => Vector3::new(r, r, r),
+        }
+    }
+}
+
+impl LoadedRobot {
+    /// Lowest and highest world z of the collision geometry for the link poses `poses`, m.
+    pub fn z_extent(&self, poses: &[Isometry3<f64>]) -> (f64, f64) {
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for g in &self.geometry {
+            let pose = poses[g.link] * g.origin;
+            let h = g.shape.half_extents();
+            let r = pose.rotation.to_rotation_matrix().into_inner();
+            // Half height of the rotated box: Σ |R_zj| h_j.
+            let dz = r[(2, 0)].abs() * h.x + r[(2, 1)].abs() * h.y + r[(2, 2)].abs() * h.z;
+            lo = lo.min(pose.translation.vector.z - dz);
+            hi = hi.max(pose.translation.vector.z + dz);
+        }
+        (lo, hi)
+    }
+}
+
+fn read(path: &Path) -> Result<String, LoadError> {
+    std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn nm(s: &str) -> Result<model::Name, ModelError> {
+    model::name(s).ok_or(ModelError::NameTooLong)
+}
+
+fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
+    let [x, y, z] = p.xyz.0;
+    let [r, pi, ya] = p.rpy.0;
+    // URDF rpy: fixed-axis roll, pitch, yaw, i.e. R = Rz(yaw) Ry(pitch) Rx(roll).
+    Isometry3::from_parts(
+        Translation3::new(x, y, z),
+        UnitQuaternion::from_euler_angles(r, pi, ya),
+    )
+}
+
+/// Loads a robot from its `robot.toml` (which names the URDF).
+pub fn load_robot(config: &Path) -> Result<LoadedRobot, LoadError> {
+    let text = read(config)?;
+    let cfg: RobotToml = toml::from_str(&text).map_err(|e| LoadError::Config {
+        path: config.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let urdf_path = config.parent().unwrap_or(Path::new(".")).join(&cfg.urdf);
+    let urdf_text = read(&urdf_path)?;
+    let robot = urdf_rs::read_from_string(&urdf_text).map_err(|e| LoadError::Urdf {
+        path: urdf_path.clone(),
+        message: e.to_string(),
+    })?;
+    build(&cfg, &robot, urdf_path, urdf_text)
+}
+
+/// Loads a robot from a URDF text and a `robot.toml` text (for tests and embedding).
+pub fn load_robot_from_str(config_toml: &str, urdf: &str) -> Result<LoadedRobot, LoadError> {
+    let cfg: RobotToml = toml::from_str(config_toml).map_err(|e| LoadError::Config {
+        path: PathBuf::from("<string>"),
+        message: e.to_string(),
+    })?;
+    let robot = urdf_rs::read_from_string(urdf).map_err(|e| LoadError::Urdf {
+        path: PathBuf::from("<string>"),
+        message: e.to_string(),
+    })?;
+    build(&cfg, &robot, PathBuf::from("<string>"), urdf.to_string())
+}
+
+fn params(cfg: &RobotToml) -> RobotParams {
+    let mm = 1e-3;
+    let ms = 1e-3;
+    RobotParams {
+        sole: SoleRect {
+            front: cfg.sole.front_mm * mm,
+            back: cfg.sole.back_mm * mm,
+            inner: cfg.sole.inner_mm * mm,
+            outer: cfg.sole.outer_mm * mm,
+        },
+        torso_height: cfg.posture.torso_height_mm * mm,
+        torso_height_min: cfg.posture.torso_height_range_mm[0] * mm,
+        torso_height_max: cfg.posture.torso_height_range_mm[1] * mm,
+        stance_width: cfg.posture.stance_width_mm * mm,
+        forward_limit: cfg.limits.forward_mm * mm,
+        backward_limit: cfg.limits.backward_mm * mm,
+        sideward_limit: cfg.limits.sideward_mm * mm,
+        turn_angles: cfg.limits.turn_deg.map(f64::to_radians),
+        start_step: cfg.walk.start_step_ms * ms,
+        normal_step: cfg.walk.normal_step_ms * ms,
+        stop_step: cfg.walk.stop_step_ms * ms,
+        double_support: cfg.walk.double_support_ms * ms,
+        swing_height: cfg.walk.swing_height_mm * mm,
+        sample_period: cfg.walk.sample_ms * ms,
+    }
+}
+
+fn build(
+    cfg: &RobotToml,
+    robot: &urdf_rs::Robot,
+    urdf_path: PathBuf,
+    urdf_text: String,
+) -> Result<LoadedRobot, LoadError> {
+    let mut model: RobotModel = Model::new(nm(&cfg.name)?, params(cfg));
+    // The root: the one link that is no joint's child.
+    let is_child = |l: &str| robot.joints.iter().any(|j| j.child.link == l);
+    let roots: Vec<&urdf_rs::Link> = robot.links.iter().filter(|l| !is_child(&l.name)).collect();
+    let [root] = roots.as_slice() else {
+        return Err(LoadError::NotATree(format!("{} root links", roots.len())));
+    };
+    for l in &robot.links {
+        if robot
+            .joints
+            .iter()
+            .filter(|j| j.child.link == l.name)
+            .count()
+            > 1
+        {
+            return Err(LoadError::NotATree(format!(
+                "link `{}` has more than one parent",
+                l.name
+            )));
+        }
+    }
+    // Depth-first from the root, children in URDF joint order: parents come first.
+    let mut order: Vec<(&urdf_rs::Link, Option<&urdf_rs::Joint>, Option<usize>)> = Vec::new();
+    let mut stack: Vec<(&str, Option<&urdf_rs::Joint>, Option<usize>)> =
+        vec![(root.name.as_str(), None, None)];
+    let mut joint_names = Vec::new();
+    while let Some((name, joint, parent)) = stack.pop() {
+        let link = robot.links.iter().find(|l| l.name == name).ok_or_else(|| {
+            LoadError::Model(ModelError::MissingLink(
+                model::name(name).unwrap_or_default(),
+            ))
+        })?;
+        if order.iter().any(|(l, _, _)| l.name == name) {
+            return Err(LoadError::NotATree(format!(
+                "link `{name}` is reached twice"
+            )));
+        }
+        let index = order.len();
+        order.push((link, joint, parent));
+        for j in robot.joints.iter().rev().filter(|j| j.parent.link == name) {
+            stack.push((j.child.link.as_str(), Some(j), Some(index)));
+        }
+    }
+    if order.len() != robot.links.len() {
+        return Err(LoadError::NotATree(
+            "some links are not connected to the root".into(),
+        ));
+    }
+    for (link, joint, parent) in &order {
+        let (origin, kind, jname) = match joint {
+            None => (Isometry3::identity(), JointKind::Fixed, ""),
+            Some(j) => {
+                let kind = match j.joint_type {
+                    urdf_rs::JointType::Fixed => JointKind::Fixed,
+                    urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
+                        let a = Vector3::from(j.axis.xyz.0);
+                        let n = a.norm();
+                        if !(n.is_finite() && n > 0.0) {
+                            return Err(ModelError::BadAxis(nm(&j.name)?).into());
+                        }
+                        let (lower, upper) = if j.joint_type == urdf_rs::JointType::Continuous {
+                            (f64::NEG_INFINITY, f64::INFINITY)
+                        } else {
+                            (j.limit.lower, j.limit.upper)
+                        };
+                        JointKind::Revolute {
+                            axis: a / n,
+                            lower,
+                            upper,
+                        }
+                    }
+                    ref other => {
+                        return Err(LoadError::UnsupportedJoint {
+                            joint: j.name.clone(),
+                            kind: format!("{other:?}").to_lowercase(),
+                        });
+                    }
+                };
+                (pose(&j.origin), kind, j.name.as_str())
+            }
+        };
+        if kind.is_movable() {
+            joint_names.push(jname.to_string());
+        }
+        let inertial = &link.inertial;
+        let r = pose(&inertial.origin);
+        let i = &inertial.inertia;
+        let i_local = Matrix3::new(
+            i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
+        );
+        let rm = r.rotation.to_rotation_matrix().into_inner();
+        model.add_link(Link {
+            name: nm(&link.name)?,
+            joint_name: nm(jname)?,
+            parent: *parent,
+            origin,
+            joint: kind,
+            q_index: None,
+            mass: inertial.mass.value,
+            com: r.translation.vector,
+            inertia: rm * i_local * rm.transpose(),
+        })?;
+    }
+    let torso = model
+        .find_link(&cfg.torso_link)
+        .ok_or_else(|| ModelError::MissingLink(model::name(&cfg.torso_link).unwrap_or_default()))?;
+    model.set_torso(torso)?;
+    for (side, leg_cfg) in [(Side::Left, &cfg.legs.left), (Side::Right, &cfg.legs.right)] {
+        let leg = build_leg(&model, side, leg_cfg)?;
+        model.set_leg(side, leg);
+    }
+    model.finish()?;
+    let mut geometry = Vec::new();
+    for (i, (link, _, _)) in order.iter().enumerate() {
+        for c in &link.collision {
+            let shape = match &c.geometry {
+                urdf_rs::Geometry::Box { size } => Shape::Box(size.0),
+                urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                    radius: *radius,
+                    length: *length,
+                },
+                urdf_rs::Geometry::Sphere { radius } => Shape::Sphere(*radius),
+                _ => continue,
+            };
+            geometry.push(Geometry {
+                link: i,
+                origin: pose(&c.origin),
+                shape,
+            });
+        }
+    }
+    Ok(LoadedRobot {
+        model,
+        urdf_path,
+        urdf_text,
+        dof_documented: cfg.dof_paper,
+        joint_names,
+        geometry,
+    })
+}
+
+fn joint_link(model: &RobotModel, joint: &str) -> Result<usize, LoadError> {
+    model
+        .find_joint(joint)
+        .ok_or_else(|| ModelError::MissingJoint(model::name(joint).unwrap_or_default()).into())
+}
+
+/// Pose of frame link `frame` in the `foot` link, through fixed joints only.
+fn frame_on_foot(
+    model: &RobotModel,
+    foot: usize,
+    frame: &str,
+) -> Result<Isometry3<f64>, LoadError> {
+    let mut i = model
+        .find_link(frame)
+        .ok_or_else(|| ModelError::MissingLink(model::name(frame).unwrap_or_default()))?;
+    let not_on_foot = || LoadError::NotOnFoot {
+        frame: frame.to_string(),
+        foot: model.link(foot).name.to_string(),
+    };
+    let mut pose = Isometry3::identity();
+    while i != foot {
+        let l = model.link(i);
+        if l.joint.is_movable() {
+            return Err(not_on_foot());
+        }
+        pose = l.origin * pose;
+        i = l.parent.ok_or_else(not_on_foot)?;
+    }
+    Ok(pose)
+}
+
+fn build_leg(model: &RobotModel, side: Side, cfg: &LegToml) -> Result<Leg, LoadError> {
+    let [a, b, c, d, e, f] = cfg.joints.as_slice() else {
+        return Err(ModelError::LegNotSixDof {
+            side,
+            reason: "the config lists a number of joints other than six",
+        }
+        .into());
+    };
+    let mut links = [0; 6];
+    for (slot, j) in links.iter_mut().zip([a, b, c, d, e, f]) {
+        *slot = joint_link(model, j)?;
+    }
+    let foot = links[5];
+    let toe = match &cfg.toe_joint {
+        Some(t) => Some(joint_link(model, t)?),
+        None => None,
+    };
+    let sole = frame_on_foot(model, foot, &cfg.sole_frame)?;
+    if cfg.sensor_frames.len() > MAX_SENSORS {
+        return Err(ModelError::TooManySensors(side).into());
+    }
+    let mut sensors = [Vector3::zeros(); MAX_SENSORS];
+    for (s, name) in sensors.iter_mut().zip(&cfg.sensor_frames) {
+        *s = frame_on_foot(model, foot, name)?.translation.vector;
+    }
+    Ok(Leg {
+        links,
+        toe,
+        sole,
+        sensors,
+        n_sensors: cfg.sensor_frames.len(),
+        analytic: None,
+    })
+}

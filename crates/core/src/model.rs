@@ -1,0 +1,734 @@
+//! The immutable robot model: a tree of links of fixed capacity `N`, the two legs the walking
+//! controller drives, and the walking parameters of the robot's `robot.toml`.
+//!
+//! Invariants, established by [`Model::finish`] and never broken afterwards:
+//! - links are stored parents-first (`parent < index`), link 0 is the root;
+//! - every movable joint has `lower <= upper`, a unit axis, and a joint-vector index
+//!   ([`Link::q_index`]) in link order;
+//! - mass is finite and `>= 0` everywhere, `> 0` for the root and for every child of a movable joint;
+//! - each leg is six revolute joints in one chain that starts on the torso link.
+//!
+//! The model is built without allocation ([`Model::new`], [`Model::add_link`], [`Model::set_leg`],
+//! [`Model::finish`]); the std loader in `load` fills it from URDF + `robot.toml`.
+
+use core::fmt;
+
+use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
+
+use crate::hash::{FNV_OFFSET, fnv1a64};
+
+/// Number of links of the default model capacity ([`RobotModel`]). H6 has 59 links with frames.
+pub const DEFAULT_CAPACITY: usize = 96;
+
+/// Maximum number of sole force-sensor frames per foot.
+pub const MAX_SENSORS: usize = 16;
+
+/// A link or joint name of at most 48 bytes.
+pub type Name = heapless::String<48>;
+
+/// The model of the default capacity, as the std loader builds it.
+pub type RobotModel = Model<DEFAULT_CAPACITY>;
+
+/// Makes a [`Name`], or `None` when `s` is longer than its capacity.
+pub fn name(s: &str) -> Option<Name> {
+    let mut n = Name::new();
+    n.push_str(s).ok()?;
+    Some(n)
+}
+
+/// The joint that connects a link to its parent.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointKind {
+    /// No relative motion (also the root's "joint").
+    Fixed,
+    /// Rotation about `axis` (unit, in the child frame at zero angle) within `[lower, upper]` rad.
+    Revolute {
+        /// Unit rotation axis in the joint frame.
+        axis: Vector3<f64>,
+        /// Lower joint limit, rad.
+        lower: f64,
+        /// Upper joint limit, rad.
+        upper: f64,
+    },
+}
+
+impl JointKind {
+    /// True for a joint that moves.
+    pub fn is_movable(&self) -> bool {
+        !matches!(self, JointKind::Fixed)
+    }
+}
+
+/// One rigid link and the joint that attaches it to its parent.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Link {
+    /// Link name (URDF `<link name>`).
+    pub name: Name,
+    /// Name of the joint that attaches this link to its parent (empty for the root).
+    pub joint_name: Name,
+    /// Index of the parent link; `None` only for the root.
+    pub parent: Option<usize>,
+    /// Pose of the joint frame in the parent link frame (URDF `<origin>`).
+    pub origin: Isometry3<f64>,
+    /// The joint.
+    pub joint: JointKind,
+    /// Index into the joint vector `q` when the joint is movable.
+    pub q_index: Option<usize>,
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the link frame, m.
+    pub com: Vector3<f64>,
+    /// Inertia tensor about the centre of mass, in the link frame, kg·m².
+    pub inertia: Matrix3<f64>,
+}
+
+/// Left or right.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// The left leg (y > 0).
+    Left,
+    /// The right leg (y < 0).
+    Right,
+}
+
+impl Side {
+    /// Both sides, left first.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// Index 0 for left, 1 for right.
+    pub fn index(self) -> usize {
+        match self {
+            Side::Left => 0,
+            Side::Right => 1,
+        }
+    }
+
+    /// The other side.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// +1 for left, −1 for right: the sign of y that points outward.
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+}
+
+/// Geometry of a leg that the analytic IK can solve: hip yaw, roll, pitch about ±z, ±x, ±y with a
+/// common point, knee and ankle pitch about ±y, ankle roll about ±x through the ankle-pitch point,
+/// thigh and shank in the sagittal plane, all joint frames aligned with the torso at zero angles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegAnalytic {
+    /// Hip point (intersection of the hip axes) in the torso frame, m.
+    pub hip: Vector3<f64>,
+    /// Hip point to knee axis, (x, z) in the torso frame at zero angles, m.
+    pub thigh: [f64; 2],
+    /// Knee axis to ankle point, (x, z), m.
+    pub shank: [f64; 2],
+    /// Sign (+1 or −1) of each joint axis relative to z, x, y, y, y, x.
+    pub signs: [f64; 6],
+    /// Sole frame in the foot (ankle-roll) link frame, m; its rotation is the identity.
+    pub sole: Vector3<f64>,
+}
+
+/// One leg: six joints from the torso to the foot, and the sole frames.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Leg {
+    /// The links whose parent joints are hip yaw, hip roll, hip pitch, knee, ankle pitch,
+    /// ankle roll (in chain order). The last one is the foot link.
+    pub links: [usize; 6],
+    /// Toe link (its parent joint is the toe joint), if the robot has one.
+    pub toe: Option<usize>,
+    /// Sole frame (centre of the sole rectangle on the sole plane) in the foot link frame.
+    pub sole: Isometry3<f64>,
+    /// Sole force-sensor points in the foot link frame, m; the first `n_sensors` are valid.
+    pub sensors: [Vector3<f64>; MAX_SENSORS],
+    /// Number of valid sensor points.
+    pub n_sensors: usize,
+    /// Set by [`Model::finish`] when the analytic IK applies.
+    pub analytic: Option<LegAnalytic>,
+}
+
+impl Leg {
+    /// The foot (ankle-roll child) link index.
+    pub fn foot(&self) -> usize {
+        self.links[5]
+    }
+}
+
+/// The sole rectangle about the sole frame, m. `inner` is towards the other foot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoleRect {
+    /// Extent ahead of the sole centre, m.
+    pub front: f64,
+    /// Extent behind the sole centre, m.
+    pub back: f64,
+    /// Extent towards the other foot, m.
+    pub inner: f64,
+    /// Extent away from the other foot, m.
+    pub outer: f64,
+}
+
+/// Walking parameters of a robot (its `robot.toml`), SI units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotParams {
+    /// Sole rectangle.
+    pub sole: SoleRect,
+    /// Nominal torso (root frame) height above the ground while walking, m.
+    pub torso_height: f64,
+    /// Lowest torso height the posture allows, m.
+    pub torso_height_min: f64,
+    /// Highest torso height the posture allows, m.
+    pub torso_height_max: f64,
+    /// Lateral distance between the sole centres in the neutral stance, m.
+    pub stance_width: f64,
+    /// Step limit forward, between the feet (the paper: 160 mm for H6), m.
+    pub forward_limit: f64,
+    /// Step limit backward, between the feet, m.
+    pub backward_limit: f64,
+    /// Step limit sideward from neutral (the paper: 140 mm for H6), m.
+    pub sideward_limit: f64,
+    /// Turning angles per step the pattern library supports, rad.
+    pub turn_angles: [f64; 2],
+    /// Start-step duration, s.
+    pub start_step: f64,
+    /// Normal-step duration, s.
+    pub normal_step: f64,
+    /// Stop-step duration, s.
+    pub stop_step: f64,
+    /// Double-support share of each step, s.
+    pub double_support: f64,
+    /// Swing-foot lift, m.
+    pub swing_height: f64,
+    /// Pattern sample period, s.
+    pub sample_period: f64,
+}
+
+/// Why a model is invalid. Link and joint names are carried where they fit.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// More links than the capacity `N`.
+    TooManyLinks {
+        /// The capacity.
+        capacity: usize,
+    },
+    /// A name is longer than [`Name`]'s capacity.
+    NameTooLong,
+    /// Two links share a name.
+    DuplicateLink(Name),
+    /// A link or frame named in the configuration does not exist.
+    MissingLink(Name),
+    /// A joint named in the configuration does not exist.
+    MissingJoint(Name),
+    /// A parent index does not point to an earlier link.
+    BadParent(Name),
+    /// Mass is zero where a body must have mass, negative, or not finite.
+    BadMass {
+        /// Link name.
+        link: Name,
+        /// The mass, kg.
+        mass: f64,
+    },
+    /// Inertia is not finite, not symmetric, or not positive semidefinite on its diagonal.
+    BadInertia(Name),
+    /// A joint axis is zero or not finite.
+    BadAxis(Name),
+    /// Joint limits with `lower > upper` or not finite.
+    InvertedLimits {
+        /// Joint name.
+        joint: Name,
+        /// Lower limit, rad.
+        lower: f64,
+        /// Upper limit, rad.
+        upper: f64,
+    },
+    /// A leg that is not six revolute joints in one chain from the torso.
+    LegNotSixDof {
+        /// Which leg.
+        side: Side,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A leg has not been set.
+    MissingLeg(Side),
+    /// More sensor frames than [`MAX_SENSORS`].
+    TooManySensors(Side),
+    /// A walking parameter is out of its sensible range.
+    BadParam(&'static str),
+    /// Any other non-finite number.
+    NotFinite(&'static str),
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ModelError::TooManyLinks { capacity } => {
+                write!(f, "the model has more than {capacity} links (the capacity)")
+            }
+            ModelError::NameTooLong => write!(f, "a link or joint name is longer than 48 bytes"),
+            ModelError::DuplicateLink(n) => write!(f, "two links are named `{n}`"),
+            ModelError::MissingLink(n) => write!(f, "no link or frame named `{n}`"),
+            ModelError::MissingJoint(n) => write!(f, "no joint named `{n}`"),
+            ModelError::BadParent(n) => write!(f, "link `{n}` has no valid parent"),
+            ModelError::BadMass { link, mass } => write!(
+                f,
+                "link `{link}` has mass {mass} kg; bodies behind movable joints and the root need a finite mass > 0"
+            ),
+            ModelError::BadInertia(n) => write!(f, "link `{n}` has an invalid inertia tensor"),
+            ModelError::BadAxis(n) => write!(f, "joint `{n}` has a zero or non-finite axis"),
+            ModelError::InvertedLimits {
+                joint,
+                lower,
+                upper,
+            } => write!(
+                f,
+                "joint `{joint}` has limits lower {lower} > upper {upper} rad (or non-finite)"
+            ),
+            ModelError::LegNotSixDof { side, reason } => {
+                write!(
+                    f,
+                    "{side:?} leg is not a 6-DOF chain from the torso: {reason}"
+                )
+            }
+            ModelError::MissingLeg(s) => write!(f, "the {s:?} leg is not configured"),
+            ModelError::TooManySensors(s) => {
+                write!(
+                    f,
+                    "the {s:?} foot has more than {MAX_SENSORS} sensor frames"
+                )
+            }
+            ModelError::BadParam(p) => write!(f, "walking parameter `{p}` is out of range"),
+            ModelError::NotFinite(what) => write!(f, "{what} is not finite"),
+        }
+    }
+}
+
+impl core::error::Error for ModelError {}
+
+/// An immutable robot model of at most `N` links. See the module docs for its invariants.
+#[derive(Clone, Debug)]
+pub struct Model<const N: usize> {
+    /// Robot name.
+    pub name: Name,
+    links: [Option<Link>; N],
+    n_links: usize,
+    n_q: usize,
+    torso: usize,
+    legs: [Option<Leg>; 2],
+    /// Walking parameters.
+    pub params: RobotParams,
+    finished: bool,
+}
+
+impl<const N: usize> Model<N> {
+    /// An empty model with its walking parameters; add links, set both legs, then [`finish`].
+    ///
+    /// [`finish`]: Model::finish
+    pub fn new(name: Name, params: RobotParams) -> Self {
+        Model {
+            name,
+            links: [const { None }; N],
+            n_links: 0,
+            n_q: 0,
+            torso: 0,
+            legs: [None, None],
+            params,
+            finished: false,
+        }
+    }
+
+    /// Appends a link; its parent must already be in the model (`None` only for the first link).
+    /// Returns the new link's index. On error the model is unchanged.
+    pub fn add_link(&mut self, mut link: Link) -> Result<usize, ModelError> {
+        if self.n_links == N {
+            return Err(ModelError::TooManyLinks { capacity: N });
+        }
+        match link.parent {
+            None if self.n_links != 0 => return Err(ModelError::BadParent(link.name)),
+            Some(p) if p >= self.n_links => return Err(ModelError::BadParent(link.name)),
+            _ => {}
+        }
+        if self.find_link(&link.name).is_some() {
+            return Err(ModelError::DuplicateLink(link.name));
+        }
+        validate_link(&link)?;
+        link.q_index = if link.joint.is_movable() {
+            self.n_q += 1;
+            Some(self.n_q - 1)
+        } else {
+            None
+        };
+        self.links[self.n_links] = Some(link);
+        self.n_links += 1;
+        self.finished = false;
+        Ok(self.n_links - 1)
+    }
+
+    /// Sets the torso link (the floating base the walking controller moves).
+    pub fn set_torso(&mut self, index: usize) -> Result<(), ModelError> {
+        if index >= self.n_links {
+            return Err(ModelError::BadParent(Name::new()));
+        }
+        self.torso = index;
+        self.finished = false;
+        Ok(())
+    }
+
+    /// Sets a leg. Checked by [`Model::finish`].
+    pub fn set_leg(&mut self, side: Side, leg: Leg) {
+        self.legs[side.index()] = Some(leg);
+        self.finished = false;
+    }
+
+    /// Validates the whole model and derives the analytic leg geometry where it applies.
+    pub fn finish(&mut self) -> Result<(), ModelError> {
+        if self.n_links == 0 {
+            return Err(ModelError::MissingLink(name("root").unwrap_or_default()));
+        }
+        let root = self.link(0);
+        if !(root.mass > 0.0) {
+            return Err(ModelError::BadMass {
+                link: root.name.clone(),
+                mass: root.mass,
+            });
+        }
+        for i in 1..self.n_links {
+            let l = self.link(i);
+            if l.joint.is_movable() && !(l.mass > 0.0) {
+                return Err(ModelError::BadMass {
+                    link: l.name.clone(),
+                    mass: l.mass,
+                });
+            }
+        }
+        validate_params(&self.params)?;
+        for side in Side::BOTH {
+            let leg = self.legs[side.index()]
+                .clone()
+                .ok_or(ModelError::MissingLeg(side))?;
+            self.check_leg(side, &leg)?;
+            let analytic = self.analytic_geometry(&leg);
+            if let Some(l) = self.legs[side.index()].as_mut() {
+                l.analytic = analytic;
+            }
+        }
+        self.finished = true;
+        Ok(())
+    }
+
+    fn check_leg(&self, side: Side, leg: &Leg) -> Result<(), ModelError> {
+        let bad = |reason| ModelError::LegNotSixDof { side, reason };
+        for (k, &li) in leg.links.iter().enumerate() {
+            if li >= self.n_links {
+                return Err(bad("a leg link index is out of range"));
+            }
+            let l = self.link(li);
+            if !matches!(l.joint, JointKind::Revolute { .. }) {
+                return Err(bad("a leg joint is not revolute"));
+            }
+            let expected_parent = if k == 0 { self.torso } else { leg.links[k - 1] };
+            if l.parent != Some(expected_parent) {
+                return Err(bad(
+                    "the leg joints do not form one chain starting on the torso",
+                ));
+            }
+        }
+        if let Some(t) = leg.toe {
+            if t >= self.n_links || self.link(t).parent != Some(leg.foot()) {
+                return Err(bad("the toe link is not a child of the foot link"));
+            }
+        }
+        if leg.n_sensors > MAX_SENSORS {
+            return Err(ModelError::TooManySensors(side));
+        }
+        if !iso_finite(&leg.sole) {
+            return Err(ModelError::NotFinite("a sole frame"));
+        }
+        Ok(())
+    }
+
+    /// Analytic geometry of the leg when its structure allows it (see [`LegAnalytic`]).
+    fn analytic_geometry(&self, leg: &Leg) -> Option<LegAnalytic> {
+        const TOL: f64 = 1e-9;
+        let expected = [
+            Vector3::z(),
+            Vector3::x(),
+            Vector3::y(),
+            Vector3::y(),
+            Vector3::y(),
+            Vector3::x(),
+        ];
+        let mut signs = [1.0; 6];
+        for k in 0..6 {
+            let l = self.link(leg.links[k]);
+            if l.origin.rotation.angle() > TOL {
+                return None;
+            }
+            let JointKind::Revolute { axis, .. } = l.joint else {
+                return None;
+            };
+            let d = axis.dot(&expected[k]);
+            if (d.abs() - 1.0).abs() > TOL {
+                return None;
+            }
+            signs[k] = d.signum();
+        }
+        let t = |k: usize| self.link(leg.links[k]).origin.translation.vector;
+        // Hip roll and pitch on the yaw point; ankle roll on the ankle-pitch point.
+        if t(1).norm() > TOL || t(2).norm() > TOL || t(5).norm() > TOL {
+            return None;
+        }
+        let (thigh, shank) = (t(3), t(4));
+        if thigh.y.abs() > TOL || shank.y.abs() > TOL {
+            return None;
+        }
+        if leg.sole.rotation.angle() > TOL {
+            return None;
+        }
+        Some(LegAnalytic {
+            hip: t(0),
+            thigh: [thigh.x, thigh.z],
+            shank: [shank.x, shank.z],
+            signs,
+            sole: leg.sole.translation.vector,
+        })
+    }
+
+    /// True once [`Model::finish`] has validated the model.
+    pub fn is_finished(&self) -> bool {
+        self.finished
+    }
+
+    /// Number of links.
+    pub fn n_links(&self) -> usize {
+        self.n_links
+    }
+
+    /// Number of movable joints (the length of the joint vector `q`).
+    pub fn n_q(&self) -> usize {
+        self.n_q
+    }
+
+    /// The link at `index`. Panics only on an index `>= n_links()`, a caller bug.
+    pub fn link(&self, index: usize) -> &Link {
+        match &self.links[index] {
+            Some(l) => l,
+            None => unreachable_link(),
+        }
+    }
+
+    /// All links, parents first.
+    pub fn links(&self) -> impl Iterator<Item = &Link> + '_ {
+        self.links[..self.n_links].iter().flatten()
+    }
+
+    /// Index of the link called `name`.
+    pub fn find_link(&self, name: &str) -> Option<usize> {
+        self.links().position(|l| l.name.as_str() == name)
+    }
+
+    /// Index of the link whose parent joint is called `joint`.
+    pub fn find_joint(&self, joint: &str) -> Option<usize> {
+        self.links()
+            .position(|l| l.joint_name.as_str() == joint && l.parent.is_some())
+    }
+
+    /// The torso link index.
+    pub fn torso(&self) -> usize {
+        self.torso
+    }
+
+    /// A leg. Valid after [`Model::finish`]; before, a missing leg is reported by `finish`.
+    pub fn leg(&self, side: Side) -> &Leg {
+        match &self.legs[side.index()] {
+            Some(l) => l,
+            None => unreachable_leg(),
+        }
+    }
+
+    /// Total mass, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.links().map(|l| l.mass).sum()
+    }
+
+    /// Joint limits `(lower, upper)` of the joint vector entry `q_index`.
+    pub fn limits(&self, q_index: usize) -> Option<(f64, f64)> {
+        self.links()
+            .find(|l| l.q_index == Some(q_index))
+            .and_then(|l| match l.joint {
+                JointKind::Revolute { lower, upper, .. } => Some((lower, upper)),
+                JointKind::Fixed => None,
+            })
+    }
+
+    /// FNV-1a hash of every number and name in the model and its parameters: two models with the
+    /// same hash are, for the pattern library, the same robot.
+    pub fn hash(&self) -> u64 {
+        let mut h = fnv1a64(FNV_OFFSET, self.name.as_bytes());
+        let f = |h: u64, v: f64| fnv1a64(h, &v.to_le_bytes());
+        for l in self.links() {
+            h = fnv1a64(h, l.name.as_bytes());
+            h = fnv1a64(h, l.joint_name.as_bytes());
+            h = fnv1a64(h, &(l.parent.map_or(u64::MAX, |p| p as u64)).to_le_bytes());
+            for v in l
+                .origin
+                .translation
+                .vector
+                .iter()
+                .chain(l.origin.rotation.coords.iter())
+            {
+                h = f(h, *v);
+            }
+            if let JointKind::Revolute { axis, lower, upper } = l.joint {
+                for v in axis.iter().chain([lower, upper].iter()) {
+                    h = f(h, *v);
+                }
+            }
+            h = f(h, l.mass);
+            for v in l.com.iter().chain(l.inertia.iter()) {
+                h = f(h, *v);
+            }
+        }
+        for leg in self.legs.iter().flatten() {
+            for &i in &leg.links {
+                h = fnv1a64(h, &(i as u64).to_le_bytes());
+            }
+            for v in leg.sole.translation.vector.iter() {
+                h = f(h, *v);
+            }
+        }
+        let p = &self.params;
+        for v in [
+            p.sole.front,
+            p.sole.back,
+            p.sole.inner,
+            p.sole.outer,
+            p.torso_height,
+            p.torso_height_min,
+            p.torso_height_max,
+            p.stance_width,
+            p.forward_limit,
+            p.backward_limit,
+            p.sideward_limit,
+            p.turn_angles[0],
+            p.turn_angles[1],
+            p.start_step,
+            p.normal_step,
+            p.stop_step,
+            p.double_support,
+            p.swing_height,
+            p.sample_period,
+        ] {
+            h = f(h, v);
+        }
+        h
+    }
+
+    /// World position of the whole-body centre of mass for the given link poses, m.
+    pub fn com(&self, poses: &[Isometry3<f64>]) -> Point3<f64> {
+        let mut acc = Vector3::zeros();
+        let mut m = 0.0;
+        for (l, pose) in self.links().zip(poses) {
+            acc += l.mass * (pose * Point3::from(l.com)).coords;
+            m += l.mass;
+        }
+        Point3::from(acc / m)
+    }
+}
+
+#[cold]
+fn unreachable_link() -> ! {
+    panic!("link index out of range")
+}
+
+#[cold]
+fn unreachable_leg() -> ! {
+    panic!("leg queried on a model that was not finished")
+}
+
+fn iso_finite(iso: &Isometry3<f64>) -> bool {
+    iso.translation
+        .vector
+        .iter()
+        .chain(iso.rotation.coords.iter())
+        .all(|v| v.is_finite())
+}
+
+fn validate_link(l: &Link) -> Result<(), ModelError> {
+    if !iso_finite(&l.origin) {
+        return Err(ModelError::NotFinite("a joint origin"));
+    }
+    if !l.mass.is_finite() || l.mass < 0.0 {
+        return Err(ModelError::BadMass {
+            link: l.name.clone(),
+            mass: l.mass,
+        });
+    }
+    if !l.com.iter().all(|v| v.is_finite()) {
+        return Err(ModelError::NotFinite("a centre of mass"));
+    }
+    let i = &l.inertia;
+    let symmetric = (i - i.transpose()).amax() <= 1e-12 * (1.0 + i.amax());
+    if !i.iter().all(|v| v.is_finite())
+        || !symmetric
+        || i[(0, 0)] < 0.0
+        || i[(1, 1)] < 0.0
+        || i[(2, 2)] < 0.0
+    {
+        return Err(ModelError::BadInertia(l.name.clone()));
+    }
+    if let JointKind::Revolute { axis, lower, upper } = l.joint {
+        if !axis.iter().all(|v| v.is_finite()) || (axis.norm() - 1.0).abs() > 1e-9 {
+            return Err(ModelError::BadAxis(l.joint_name.clone()));
+        }
+        if !(lower <= upper) {
+            return Err(ModelError::InvertedLimits {
+                joint: l.joint_name.clone(),
+                lower,
+                upper,
+            });
+        }
+    }
+    Ok(())
+}
+
+fn validate_params(p: &RobotParams) -> Result<(), ModelError> {
+    let positive = [
+        (p.sole.front, "sole.front_mm"),
+        (p.sole.back, "sole.back_mm"),
+        (p.sole.inner, "sole.inner_mm"),
+        (p.sole.outer, "sole.outer_mm"),
+        (p.torso_height, "posture.torso_height_mm"),
+        (p.stance_width, "posture.stance_width_mm"),
+        (p.forward_limit, "limits.forward_mm"),
+        (p.backward_limit, "limits.backward_mm"),
+        (p.sideward_limit, "limits.sideward_mm"),
+        (p.start_step, "walk.start_step_ms"),
+        (p.normal_step, "walk.normal_step_ms"),
+        (p.stop_step, "walk.stop_step_ms"),
+        (p.double_support, "walk.double_support_ms"),
+        (p.swing_height, "walk.swing_height_mm"),
+        (p.sample_period, "walk.sample_ms"),
+    ];
+    for (v, what) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(ModelError::BadParam(what));
+        }
+    }
+    if !(p.torso_height_min <= p.torso_height && p.torso_height <= p.torso_height_max) {
+        return Err(ModelError::BadParam("posture.torso_height_range_mm"));
+    }
+    if !(2.0 * p.double_support < p.normal_step) {
+        return Err(ModelError::BadParam("walk.double_support_ms"));
+    }
+    if !p.turn_angles.iter().all(|a| a.is_finite() && *a > 0.0) {
+        return Err(ModelError::BadParam("limits.turn_deg"));
+    }
+    Ok(())
+}

@@ -1,0 +1,167 @@
+//! The zero moment point (ZMP): the whole-body ZMP of a multibody motion, Eq. (1)–(2) of the
+//! paper, and the cart-table ZMP of a single mass.
+//!
+//! Eq. (1) balances the moments about the ZMP `p = (x_p, y_p, 0)`:
+//! `Σ { m_i (r_i − p) × r̈_i + L̇_i } = Σ m_i (r_i − p) × G + T` with `T_x = T_y = 0`. Solved for
+//! `p`, with `L̇_i = I_i ω̇_i + ω_i × I_i ω_i` the rate of the body's angular momentum about its CoM
+//! (world frame, `I_i = R_i I_local R_iᵀ`):
+//!
+//! ```text
+//! x_p = (Σ m_i (z̈_i + g) x_i − Σ m_i z_i ẍ_i − Σ L̇_iy) / Σ m_i (z̈_i + g)
+//! y_p = (Σ m_i (z̈_i + g) y_i − Σ m_i z_i ÿ_i + Σ L̇_ix) / Σ m_i (z̈_i + g)
+//! ```
+//!
+//! **Note on Eq. (2) as printed**: it carries the `I·ω̇` terms with the opposite sign to Eq. (1)
+//! (`+ (0,1,0)ᵀ I ω̇` in the numerator of `x_p` over `−Σ m (z̈ + g)`, i.e. `+L̇_y`, and `−L̇_x` in
+//! `y_p`). We follow Eq. (1), which is the physics (the test `rigid_body_analytic` checks it against
+//! the moment balance of one rotating body). The paper also omits the gyroscopic term
+//! `ω × I ω`; we keep it, since it is the exact `L̇` of a rigid body.
+//!
+//! Derivatives come from central finite differences at the motion's sample period `dt`:
+//! `r̈ ≈ (r_{k+1} − 2 r_k + r_{k−1}) / dt²`, `ω_{k±½} = log(R_{k±1} R_kᵀ) / dt` (world frame),
+//! `ω_k ≈ (ω_{k+½} + ω_{k−½}) / 2`, `ω̇_k ≈ (ω_{k+½} − ω_{k−½}) / dt`.
+
+use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector2, Vector3};
+
+use crate::GRAVITY;
+use crate::kinematics::LinkPoses;
+use crate::model::Model;
+
+/// Why a ZMP cannot be computed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ZmpError {
+    /// The vertical load `Σ m (z̈ + g)` is not positive: the robot is in free fall or flying,
+    /// and no ZMP exists.
+    NoVerticalLoad {
+        /// `Σ m (z̈ + g)`, N.
+        load: f64,
+    },
+    /// The sample period is not a finite positive number.
+    BadPeriod,
+    /// An input or the result is NaN or infinite.
+    NotFinite,
+}
+
+impl core::fmt::Display for ZmpError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ZmpError::NoVerticalLoad { load } => {
+                write!(
+                    f,
+                    "no ZMP: the vertical load Σm(z̈+g) = {load:.3} N is not positive"
+                )
+            }
+            ZmpError::BadPeriod => write!(f, "the sample period must be finite and > 0"),
+            ZmpError::NotFinite => write!(f, "a ZMP input or result is not finite"),
+        }
+    }
+}
+
+impl core::error::Error for ZmpError {}
+
+/// Sums of Eq. (1) over bodies; [`ZmpSum::zmp`] solves for the ZMP.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ZmpSum {
+    /// `Σ m (z̈ + g) x − Σ m z ẍ − Σ L̇_y`.
+    pub num_x: f64,
+    /// `Σ m (z̈ + g) y − Σ m z ÿ + Σ L̇_x`.
+    pub num_y: f64,
+    /// `Σ m (z̈ + g)`.
+    pub den: f64,
+}
+
+impl ZmpSum {
+    /// Adds one body of mass `m` with CoM position `c`, CoM acceleration `a`, and rate of angular
+    /// momentum about its CoM `ldot` (all world frame).
+    pub fn add(&mut self, m: f64, c: &Vector3<f64>, a: &Vector3<f64>, ldot: &Vector3<f64>) {
+        let fz = m * (a.z + GRAVITY);
+        self.num_x += fz * c.x - m * c.z * a.x - ldot.y;
+        self.num_y += fz * c.y - m * c.z * a.y + ldot.x;
+        self.den += fz;
+    }
+
+    /// The ZMP on the ground plane z = 0.
+    pub fn zmp(&self) -> Result<Vector2<f64>, ZmpError> {
+        if !(self.num_x.is_finite() && self.num_y.is_finite() && self.den.is_finite()) {
+            return Err(ZmpError::NotFinite);
+        }
+        if self.den <= 0.0 {
+            return Err(ZmpError::NoVerticalLoad { load: self.den });
+        }
+        Ok(Vector2::new(self.num_x / self.den, self.num_y / self.den))
+    }
+}
+
+/// Rate of angular momentum `I ω̇ + ω × I ω` of a body from three consecutive orientations.
+pub fn angular_momentum_rate(
+    rot: [&UnitQuaternion<f64>; 3],
+    inertia_local: &Matrix3<f64>,
+    dt: f64,
+) -> Vector3<f64> {
+    let w0 = (rot[1] * rot[0].inverse()).scaled_axis() / dt;
+    let w1 = (rot[2] * rot[1].inverse()).scaled_axis() / dt;
+    let w = 0.5 * (w0 + w1);
+    let wdot = (w1 - w0) / dt;
+    let r: Matrix3<f64> = rot[1].to_rotation_matrix().into_inner();
+    let i_world = r * inertia_local * r.transpose();
+    i_world * wdot + w.cross(&(i_world * w))
+}
+
+/// Whole-body ZMP at sample `k` from the link poses at samples `k − 1`, `k`, `k + 1`, sampled
+/// every `dt` seconds.
+pub fn whole_body_zmp<const N: usize>(
+    model: &Model<N>,
+    prev: &LinkPoses<N>,
+    now: &LinkPoses<N>,
+    next: &LinkPoses<N>,
+    dt: f64,
+) -> Result<Vector2<f64>, ZmpError> {
+    zmp_of_poses(
+        model,
+        [&prev.poses[..], &now.poses[..], &next.poses[..]],
+        dt,
+    )
+}
+
+/// [`whole_body_zmp`] on plain pose slices (each at least `n_links` long).
+pub fn zmp_of_poses<const N: usize>(
+    model: &Model<N>,
+    poses: [&[Isometry3<f64>]; 3],
+    dt: f64,
+) -> Result<Vector2<f64>, ZmpError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(ZmpError::BadPeriod);
+    }
+    let n = model.n_links();
+    if poses.iter().any(|p| p.len() < n) {
+        return Err(ZmpError::NotFinite);
+    }
+    let mut sum = ZmpSum::default();
+    for (i, l) in model.links().enumerate() {
+        if l.mass == 0.0 {
+            continue;
+        }
+        let com = Point3::from(l.com);
+        let c = [0, 1, 2].map(|k| (poses[k][i] * com).coords);
+        let a = (c[2] - 2.0 * c[1] + c[0]) / (dt * dt);
+        let ldot = angular_momentum_rate(
+            [
+                &poses[0][i].rotation,
+                &poses[1][i].rotation,
+                &poses[2][i].rotation,
+            ],
+            &l.inertia,
+            dt,
+        );
+        sum.add(l.mass, &c[1], &a, &ldot);
+    }
+    sum.zmp()
+}
+
+/// ZMP of a single point mass on a table (the cart-table model of Kagami et al., ref. [7]):
+/// `p = c − z ĉ̈ / (z̈ + g)` for CoM `c`, CoM acceleration `a`.
+pub fn cart_table_zmp(c: &Vector3<f64>, a: &Vector3<f64>) -> Result<Vector2<f64>, ZmpError> {
+    let mut sum = ZmpSum::default();
+    sum.add(1.0, c, a, &Vector3::zeros());
+    sum.zmp()
+}

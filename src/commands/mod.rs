@@ -1,0 +1,3 @@
+//! Subcommands of the `gaitmix` CLI.
+
+pub mod model;
