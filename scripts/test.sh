@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# The whole gaitmix test suite, as CI runs it. Each step says what it guards.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+# Formatting: one style across the workspace.
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+# Lints: warnings are errors, for every target (tests, benches, examples).
+step "cargo clippy -D warnings"
+cargo clippy --workspace --all-targets --all-features --locked -- -D warnings
+
+# All tests (unit, integration, doc), in release mode: the pattern and ZMP checks run millions of
+# kinematics evaluations.
+step "cargo test"
+cargo test --workspace --release --locked
+
+# The allocation-free crates build for a bare-metal Cortex-M target without alloc.
+step "no_std build for thumbv7em-none-eabihf"
+if rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf; then
+    cargo build -p gaitmix-core --target thumbv7em-none-eabihf --release --locked
+    # No crate in the embedded build may enable an `alloc` feature or link the alloc crate.
+    if cargo tree -p gaitmix-core --target thumbv7em-none-eabihf -e normal,features --locked | grep -E 'feature "(alloc|std)"'; then
+        echo "error: gaitmix-core pulls in alloc or std on the embedded target" >&2
+        exit 1
+    fi
+    if grep -rn 'extern crate alloc' crates/core/src; then
+        echo "error: gaitmix-core uses the alloc crate" >&2
+        exit 1
+    fi
+else
+    echo "SKIPPED: rustup reports the thumbv7em-none-eabihf target unavailable on this machine"
+fi
+
+step "all checks passed"
