@@ -1,1 +1,87 @@
-fn main() {}
+//! Benchmarks of the control-path kernels on H6: forward kinematics of every link, the analytic
+//! IK of both legs, and one whole-body ZMP sample.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use gaitmix::posture::{nominal_q, nominal_torso};
+use gaitmix::robot::default_robot;
+use gaitmix_core::ik::leg_ik;
+use gaitmix_core::kinematics::{LinkPoses, forward_kinematics};
+use gaitmix_core::model::Side;
+use gaitmix_core::zmp::whole_body_zmp;
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+fn benches(c: &mut Criterion) {
+    let robot = default_robot().expect("H6 loads");
+    let m = &robot.model;
+    let q = nominal_q(m).expect("nominal posture");
+    let torso = nominal_torso(m);
+    let mut poses = Box::new(LinkPoses::default());
+
+    c.bench_function("fk_all_links", |b| {
+        b.iter(|| {
+            forward_kinematics(black_box(m), black_box(&torso), black_box(&q), &mut poses)
+                .expect("FK");
+            black_box(&poses.poses[m.n_links() - 1]);
+        })
+    });
+
+    // A typical walking target: torso swayed over the right foot, left foot mid-swing, forward
+    // and turned 10°.
+    let walk_torso = Isometry3::from_parts(
+        Translation3::new(0.04, -0.03, m.params.torso_height),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.05),
+    );
+    let half = m.params.stance_width / 2.0;
+    let soles = [
+        Isometry3::from_parts(
+            Translation3::new(0.10, half, 0.03),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 10f64.to_radians()),
+        ),
+        Isometry3::translation(-0.02, -half, 0.0),
+    ];
+    let seed = [0.0, 0.0, -0.4, 0.8, -0.4, 0.0];
+    for side in Side::BOTH {
+        leg_ik(m, side, &walk_torso, &soles[side.index()], &seed).expect("the target is reachable");
+    }
+    c.bench_function("ik_both_legs", |b| {
+        b.iter(|| {
+            for side in Side::BOTH {
+                let r = leg_ik(
+                    black_box(m),
+                    side,
+                    black_box(&walk_torso),
+                    black_box(&soles[side.index()]),
+                    &seed,
+                );
+                black_box(r.ok());
+            }
+        })
+    });
+
+    // Three samples of a torso moving forward and sideways.
+    let dt = m.params.sample_period;
+    let samples = [-1.0, 0.0, 1.0].map(|k: f64| {
+        let t = k * dt;
+        let base = Isometry3::translation(0.2 * t + 0.5 * t * t, 0.05 * t, 0.0) * torso;
+        let mut p = Box::new(LinkPoses::default());
+        forward_kinematics(m, &base, &q, &mut p).expect("FK");
+        p
+    });
+    whole_body_zmp(m, &samples[0], &samples[1], &samples[2], dt).expect("ZMP");
+    c.bench_function("whole_body_zmp_sample", |b| {
+        b.iter(|| {
+            black_box(whole_body_zmp(
+                black_box(m),
+                black_box(&samples[0]),
+                black_box(&samples[1]),
+                black_box(&samples[2]),
+                black_box(dt),
+            ))
+        })
+    });
+}
+
+criterion_group!(kinematics, benches);
+criterion_main!(kinematics);

@@ -239,7 +239,7 @@ pub fn leg_fk<const N: usize>(
     for k in 0..6 {
         let l = model.link(leg.links[k]);
         frames[k] = pose * l.origin;
-        pose = pose * joint_transform(&l.origin, &l.joint, q[k]);
+        pose *= joint_transform(&l.origin, &l.joint, q[k]);
     }
     (pose * leg.sole, frames)
 }

@@ -23,6 +23,8 @@
 #![no_std]
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
+// `!(x > 0.0)` is deliberate throughout: it is true for NaN, which must be rejected too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[cfg(feature = "std")]
 extern crate std;
@@ -30,8 +32,10 @@ extern crate std;
 pub mod hash;
 pub mod ik;
 pub mod kinematics;
+pub mod library;
 pub mod math;
 pub mod model;
+pub mod posture;
 pub mod support;
 pub mod zmp;
 

@@ -25,6 +25,7 @@
 //! torso_height_mm = 470.0
 //! torso_height_range_mm = [440.0, 500.0]
 //! stance_width_mm = 176.0
+//! joint_deg = { LARM_ELBOW_P = -20.0 }   # optional: angles of joints that legs' IK does not set
 //!
 //! [limits]
 //! forward_mm = 160.0
@@ -155,6 +156,8 @@ struct SoleToml {
 #[serde(deny_unknown_fields)]
 struct PostureToml {
     torso_height_mm: f64,
+    #[serde(default)]
+    joint_deg: std::collections::BTreeMap<String, f64>,
     torso_height_range_mm: [f64; 2],
     stance_width_mm: f64,
 }
@@ -435,7 +438,18 @@ fn build(
             mass: inertial.mass.value,
             com: r.translation.vector,
             inertia: rm * i_local * rm.transpose(),
+            nominal: cfg
+                .posture
+                .joint_deg
+                .get(jname)
+                .map_or(0.0, |d| d.to_radians()),
         })?;
+    }
+    for j in cfg.posture.joint_deg.keys() {
+        match model.find_joint(j) {
+            Some(i) if model.link(i).joint.is_movable() => {}
+            _ => return Err(ModelError::MissingJoint(model::name(j).unwrap_or_default()).into()),
+        }
     }
     let torso = model
         .find_link(&cfg.torso_link)

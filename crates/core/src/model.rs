@@ -80,6 +80,9 @@ pub struct Link {
     pub com: Vector3<f64>,
     /// Inertia tensor about the centre of mass, in the link frame, kg·m².
     pub inertia: Matrix3<f64>,
+    /// Joint angle of the nominal walking posture for joints the walking controller does not
+    /// drive (arms, head, toes), rad; leg joints come from IK.
+    pub nominal: f64,
 }
 
 /// Left or right.
@@ -248,6 +251,13 @@ pub enum ModelError {
         /// Upper limit, rad.
         upper: f64,
     },
+    /// A nominal posture angle outside the joint's limits.
+    NominalOutsideLimits {
+        /// Joint name.
+        joint: Name,
+        /// The angle, rad.
+        angle: f64,
+    },
     /// A leg that is not six revolute joints in one chain from the torso.
     LegNotSixDof {
         /// Which leg.
@@ -289,6 +299,11 @@ impl fmt::Display for ModelError {
             } => write!(
                 f,
                 "joint `{joint}` has limits lower {lower} > upper {upper} rad (or non-finite)"
+            ),
+            ModelError::NominalOutsideLimits { joint, angle } => write!(
+                f,
+                "nominal posture angle {:.2}° of joint `{joint}` is outside its limits",
+                angle.to_degrees()
             ),
             ModelError::LegNotSixDof { side, reason } => {
                 write!(
@@ -439,10 +454,10 @@ impl<const N: usize> Model<N> {
                 ));
             }
         }
-        if let Some(t) = leg.toe {
-            if t >= self.n_links || self.link(t).parent != Some(leg.foot()) {
-                return Err(bad("the toe link is not a child of the foot link"));
-            }
+        if let Some(t) = leg.toe
+            && (t >= self.n_links || self.link(t).parent != Some(leg.foot()))
+        {
+            return Err(bad("the toe link is not a child of the foot link"));
         }
         if leg.n_sensors > MAX_SENSORS {
             return Err(ModelError::TooManySensors(side));
@@ -591,6 +606,7 @@ impl<const N: usize> Model<N> {
                 }
             }
             h = f(h, l.mass);
+            h = f(h, l.nominal);
             for v in l.com.iter().chain(l.inertia.iter()) {
                 h = f(h, *v);
             }

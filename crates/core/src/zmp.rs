@@ -68,7 +68,13 @@ pub struct ZmpSum {
     pub num_y: f64,
     /// `Σ m (z̈ + g)`.
     pub den: f64,
+    /// `Σ m g`, the static weight, N: the scale for deciding that there is no vertical load.
+    pub weight: f64,
 }
+
+/// Below this fraction of the static weight the vertical load counts as zero (free fall): the
+/// sums carry rounding of order 1e-12 of the weight, and a ZMP from such a load is meaningless.
+pub const MIN_LOAD_FRACTION: f64 = 1e-6;
 
 impl ZmpSum {
     /// Adds one body of mass `m` with CoM position `c`, CoM acceleration `a`, and rate of angular
@@ -78,6 +84,7 @@ impl ZmpSum {
         self.num_x += fz * c.x - m * c.z * a.x - ldot.y;
         self.num_y += fz * c.y - m * c.z * a.y + ldot.x;
         self.den += fz;
+        self.weight += m * GRAVITY;
     }
 
     /// The ZMP on the ground plane z = 0.
@@ -85,7 +92,7 @@ impl ZmpSum {
         if !(self.num_x.is_finite() && self.num_y.is_finite() && self.den.is_finite()) {
             return Err(ZmpError::NotFinite);
         }
-        if self.den <= 0.0 {
+        if !(self.den > MIN_LOAD_FRACTION * self.weight) {
             return Err(ZmpError::NoVerticalLoad { load: self.den });
         }
         Ok(Vector2::new(self.num_x / self.den, self.num_y / self.den))

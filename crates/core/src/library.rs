@@ -1,0 +1,432 @@
+//! The pattern-library file: typical patterns of one robot, read from `&[u8]` without
+//! allocation and validated before use.
+//!
+//! Layout, little-endian throughout (version 1):
+//!
+//! | offset | size | field |
+//! |---|---|---|
+//! | 0 | 8 | magic `b"GAITMIX\x01"` |
+//! | 8 | 4 | format version (`u32`, = [`VERSION`]) |
+//! | 12 | 4 | number of patterns `P` (`u32`) |
+//! | 16 | 8 | model hash (`u64`, [`crate::model::Model::hash`]) |
+//! | 24 | 8 | sample period, s (`f64`) |
+//! | 32 | 40 | constants `x_T, K_x, K_y, V_y, z_c` (`f64` × 5, Eqs. (3)–(6)) |
+//! | 72 | 4 | channels per sample `C` (`u32`, = [`CHANNELS`]) |
+//! | 76 | 28 | pattern counts: start/normal/stop x-z, start/normal/stop y-z, turning (`u32` × 7) |
+//! | 104 | 24 | reserved, zero |
+//! | 128 | 64 × P | pattern table ([`PatternInfo`]) |
+//! | … | 8 × C × Σ n | samples, pattern after pattern, sample-major (`f64`) |
+//! | end − 8 | 8 | FNV-1a 64 checksum of every byte before it |
+//!
+//! Table entry (64 bytes): family `u8` (0 x-z, 1 y-z, 2 turning), group `u8` (0 start,
+//! 1 normal, 2 stop), turning phase `u8` (0 start, 1 regular, 2 end), flags `u8` (bit 0
+//! backward, bit 1 outer foot), samples `u32`, turn angle rad `f64`, start footprint `x, y, yaw`
+//! and end footprint `x, y, yaw` (`f64` × 6), data offset from the file start (`u64`).
+//!
+//! Channels, in the stance-sole frame of a left step: torso x, y, z, yaw; swing sole x, y, z,
+//! yaw; reference ZMP x, y.
+
+use crate::hash::{FNV_OFFSET, fnv1a64};
+
+/// File magic.
+pub const MAGIC: [u8; 8] = *b"GAITMIX\x01";
+/// Format version this code reads and writes.
+pub const VERSION: u32 = 1;
+/// Header size, bytes.
+pub const HEADER_LEN: usize = 128;
+/// Table entry size, bytes.
+pub const ENTRY_LEN: usize = 64;
+/// Channels per sample.
+pub const CHANNELS: usize = 10;
+
+/// Channel indices.
+pub mod channel {
+    /// Torso x, m.
+    pub const TORSO_X: usize = 0;
+    /// Torso y, m.
+    pub const TORSO_Y: usize = 1;
+    /// Torso z, m.
+    pub const TORSO_Z: usize = 2;
+    /// Torso yaw, rad.
+    pub const TORSO_YAW: usize = 3;
+    /// Swing sole x, m.
+    pub const SWING_X: usize = 4;
+    /// Swing sole y, m.
+    pub const SWING_Y: usize = 5;
+    /// Swing sole z, m.
+    pub const SWING_Z: usize = 6;
+    /// Swing sole yaw, rad.
+    pub const SWING_YAW: usize = 7;
+    /// Reference ZMP x, m.
+    pub const ZMP_X: usize = 8;
+    /// Reference ZMP y, m.
+    pub const ZMP_Y: usize = 9;
+}
+
+/// Why a library file is rejected.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LibraryError {
+    /// Shorter than its header, table or data say.
+    Truncated {
+        /// Bytes needed.
+        needed: usize,
+        /// Bytes present.
+        len: usize,
+    },
+    /// Not a gaitmix pattern library.
+    BadMagic,
+    /// Written by another format version.
+    UnsupportedVersion(u32),
+    /// The checksum does not match the content: the file is corrupted.
+    BadChecksum {
+        /// Stored checksum.
+        stored: u64,
+        /// Checksum of the content.
+        computed: u64,
+    },
+    /// Built for another robot model or configuration.
+    ModelMismatch {
+        /// Hash stored in the library.
+        library: u64,
+        /// Hash of the model given.
+        model: u64,
+    },
+    /// A header or table field is out of range.
+    BadField(&'static str),
+}
+
+impl core::fmt::Display for LibraryError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            LibraryError::Truncated { needed, len } => {
+                write!(
+                    f,
+                    "pattern library truncated: {len} bytes, at least {needed} needed"
+                )
+            }
+            LibraryError::BadMagic => write!(f, "not a gaitmix pattern library (bad magic)"),
+            LibraryError::UnsupportedVersion(v) => {
+                write!(
+                    f,
+                    "pattern library format version {v}, this build reads {VERSION}"
+                )
+            }
+            LibraryError::BadChecksum { stored, computed } => write!(
+                f,
+                "pattern library corrupted: checksum {computed:016x}, file says {stored:016x}"
+            ),
+            LibraryError::ModelMismatch { library, model } => write!(
+                f,
+                "pattern library built for another robot (model hash {library:016x}, this robot {model:016x}); rebuild it with `gaitmix build-patterns`"
+            ),
+            LibraryError::BadField(what) => write!(f, "pattern library field out of range: {what}"),
+        }
+    }
+}
+
+impl core::error::Error for LibraryError {}
+
+/// Pattern family.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Family {
+    /// x-z motion (forward and backward).
+    Sagittal,
+    /// y-z motion (sideward).
+    Lateral,
+    /// Turning segment.
+    Turn,
+}
+
+/// Pattern group.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Group {
+    /// From rest.
+    Start,
+    /// Continuous walking.
+    Normal,
+    /// To rest.
+    Stop,
+}
+
+/// The boundary constants of Eqs. (3)–(6) and the cart-table height the library was built with.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoundaryConstants {
+    /// Eq. (3) `x_T`, m.
+    pub x_t: f64,
+    /// Eq. (5) `K_x`, 1/s.
+    pub k_x: f64,
+    /// Eq. (6) `K_y`, 1/s.
+    pub k_y: f64,
+    /// Eq. (6) `V_y`, m/s.
+    pub v_y: f64,
+    /// Cart-table height, m.
+    pub z_c: f64,
+}
+
+/// A footprint of the swing sole relative to the stance sole.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Footprint {
+    /// Forward, m.
+    pub x: f64,
+    /// Left, from the stance sole centre, m.
+    pub y: f64,
+    /// Yaw, rad.
+    pub yaw: f64,
+}
+
+/// One table entry.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatternInfo {
+    /// Family.
+    pub family: Family,
+    /// Group.
+    pub group: Group,
+    /// Turning phase (0 start, 1 regular, 2 end); 0 for other families.
+    pub turn_phase: u8,
+    /// Backward turning walk.
+    pub backward: bool,
+    /// Swing foot is the outer foot of the turn.
+    pub outer: bool,
+    /// Number of samples.
+    pub samples: usize,
+    /// Turn per step, rad (0 for other families).
+    pub turn_angle: f64,
+    /// Swing sole at the start.
+    pub start: Footprint,
+    /// Swing sole at the end.
+    pub end: Footprint,
+    offset: usize,
+}
+
+/// A validated view of a library file.
+#[derive(Clone, Copy, Debug)]
+pub struct PatternLibrary<'a> {
+    bytes: &'a [u8],
+    n: usize,
+    /// Hash of the model the library was built for.
+    pub model_hash: u64,
+    /// Sample period, s.
+    pub sample_period: f64,
+    /// Boundary constants.
+    pub constants: BoundaryConstants,
+    /// Pattern counts: start/normal/stop x-z, start/normal/stop y-z, turning.
+    pub counts: [u32; 7],
+}
+
+fn u32_at(b: &[u8], o: usize) -> u32 {
+    let mut a = [0u8; 4];
+    a.copy_from_slice(&b[o..o + 4]);
+    u32::from_le_bytes(a)
+}
+
+fn u64_at(b: &[u8], o: usize) -> u64 {
+    let mut a = [0u8; 8];
+    a.copy_from_slice(&b[o..o + 8]);
+    u64::from_le_bytes(a)
+}
+
+fn f64_at(b: &[u8], o: usize) -> f64 {
+    f64::from_bits(u64_at(b, o))
+}
+
+/// FNV-1a 64 checksum of a library's content (everything before the checksum itself).
+pub fn checksum(content: &[u8]) -> u64 {
+    fnv1a64(FNV_OFFSET, content)
+}
+
+impl<'a> PatternLibrary<'a> {
+    /// Validates `bytes` as a library (structure and checksum) without checking the model.
+    pub fn parse(bytes: &'a [u8]) -> Result<Self, LibraryError> {
+        let len = bytes.len();
+        if len < HEADER_LEN + 8 {
+            return Err(LibraryError::Truncated {
+                needed: HEADER_LEN + 8,
+                len,
+            });
+        }
+        if bytes[0..8] != MAGIC {
+            return Err(LibraryError::BadMagic);
+        }
+        let version = u32_at(bytes, 8);
+        if version != VERSION {
+            return Err(LibraryError::UnsupportedVersion(version));
+        }
+        let n = u32_at(bytes, 12) as usize;
+        let table_end = n
+            .checked_mul(ENTRY_LEN)
+            .and_then(|t| t.checked_add(HEADER_LEN + 8))
+            .ok_or(LibraryError::BadField("pattern count"))?;
+        if len < table_end {
+            return Err(LibraryError::Truncated {
+                needed: table_end,
+                len,
+            });
+        }
+        let stored = u64_at(bytes, len - 8);
+        let computed = checksum(&bytes[..len - 8]);
+        if stored != computed {
+            return Err(LibraryError::BadChecksum { stored, computed });
+        }
+        if u32_at(bytes, 72) as usize != CHANNELS {
+            return Err(LibraryError::BadField("channel count"));
+        }
+        let sample_period = f64_at(bytes, 24);
+        if !(sample_period.is_finite() && sample_period > 0.0) {
+            return Err(LibraryError::BadField("sample period"));
+        }
+        let constants = BoundaryConstants {
+            x_t: f64_at(bytes, 32),
+            k_x: f64_at(bytes, 40),
+            k_y: f64_at(bytes, 48),
+            v_y: f64_at(bytes, 56),
+            z_c: f64_at(bytes, 64),
+        };
+        let mut counts = [0u32; 7];
+        for (k, c) in counts.iter_mut().enumerate() {
+            *c = u32_at(bytes, 76 + 4 * k);
+        }
+        if counts.iter().map(|&c| c as usize).sum::<usize>() != n {
+            return Err(LibraryError::BadField("pattern counts"));
+        }
+        let lib = PatternLibrary {
+            bytes,
+            n,
+            model_hash: u64_at(bytes, 16),
+            sample_period,
+            constants,
+            counts,
+        };
+        // Every entry must be well-formed and its samples inside the data area.
+        let data_end = len - 8;
+        for i in 0..n {
+            let info = lib.read_info(i)?;
+            let size = info
+                .samples
+                .checked_mul(8 * CHANNELS)
+                .ok_or(LibraryError::BadField("samples"))?;
+            let end = info
+                .offset
+                .checked_add(size)
+                .ok_or(LibraryError::BadField("data offset"))?;
+            if info.offset < table_end - 8 || end > data_end {
+                return Err(LibraryError::BadField("data offset"));
+            }
+            if info.samples < 5 {
+                return Err(LibraryError::BadField("samples"));
+            }
+            // A checksum only proves the bytes are as written; refuse non-finite samples too.
+            for k in 0..info.samples * CHANNELS {
+                if !f64_at(bytes, info.offset + 8 * k).is_finite() {
+                    return Err(LibraryError::BadField("non-finite sample"));
+                }
+            }
+        }
+        Ok(lib)
+    }
+
+    /// Validates `bytes` and checks that the library was built for the model with hash
+    /// `model_hash`.
+    pub fn parse_for(bytes: &'a [u8], model_hash: u64) -> Result<Self, LibraryError> {
+        let lib = Self::parse(bytes)?;
+        if lib.model_hash != model_hash {
+            return Err(LibraryError::ModelMismatch {
+                library: lib.model_hash,
+                model: model_hash,
+            });
+        }
+        Ok(lib)
+    }
+
+    /// Number of patterns.
+    pub fn len(&self) -> usize {
+        self.n
+    }
+
+    /// True when the library holds no pattern.
+    pub fn is_empty(&self) -> bool {
+        self.n == 0
+    }
+
+    fn read_info(&self, i: usize) -> Result<PatternInfo, LibraryError> {
+        let b = self.bytes;
+        let o = HEADER_LEN + i * ENTRY_LEN;
+        let family = match b[o] {
+            0 => Family::Sagittal,
+            1 => Family::Lateral,
+            2 => Family::Turn,
+            _ => return Err(LibraryError::BadField("family")),
+        };
+        let group = match b[o + 1] {
+            0 => Group::Start,
+            1 => Group::Normal,
+            2 => Group::Stop,
+            _ => return Err(LibraryError::BadField("group")),
+        };
+        let turn_phase = b[o + 2];
+        if turn_phase > 2 || b[o + 3] > 3 {
+            return Err(LibraryError::BadField("turning phase or flags"));
+        }
+        let fp = |k: usize| Footprint {
+            x: f64_at(b, o + 16 + 8 * k),
+            y: f64_at(b, o + 24 + 8 * k),
+            yaw: f64_at(b, o + 32 + 8 * k),
+        };
+        let info = PatternInfo {
+            family,
+            group,
+            turn_phase,
+            backward: b[o + 3] & 1 != 0,
+            outer: b[o + 3] & 2 != 0,
+            samples: u32_at(b, o + 4) as usize,
+            turn_angle: f64_at(b, o + 8),
+            start: fp(0),
+            end: fp(3),
+            offset: u64_at(b, o + 56) as usize,
+        };
+        let finite = [
+            info.turn_angle,
+            info.start.x,
+            info.start.y,
+            info.start.yaw,
+            info.end.x,
+            info.end.y,
+            info.end.yaw,
+        ];
+        if !finite.iter().all(|v| v.is_finite()) {
+            return Err(LibraryError::BadField("footprint"));
+        }
+        Ok(info)
+    }
+
+    /// Table entry `i` (`None` past the end).
+    pub fn info(&self, i: usize) -> Option<PatternInfo> {
+        if i >= self.n {
+            return None;
+        }
+        self.read_info(i).ok()
+    }
+
+    /// Value of `channel` at `sample` of pattern `info` (`None` out of range).
+    pub fn value(&self, info: &PatternInfo, sample: usize, channel: usize) -> Option<f64> {
+        if sample >= info.samples || channel >= CHANNELS {
+            return None;
+        }
+        Some(f64_at(
+            self.bytes,
+            info.offset + 8 * (sample * CHANNELS + channel),
+        ))
+    }
+
+    /// All channels of `sample` of pattern `info`.
+    pub fn sample(&self, info: &PatternInfo, sample: usize) -> Option<[f64; CHANNELS]> {
+        if sample >= info.samples {
+            return None;
+        }
+        let mut out = [0.0; CHANNELS];
+        let base = info.offset + 8 * sample * CHANNELS;
+        for (k, v) in out.iter_mut().enumerate() {
+            *v = f64_at(self.bytes, base + 8 * k);
+        }
+        Some(out)
+    }
+}

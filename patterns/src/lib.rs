@@ -1,0 +1,18 @@
+//! # gaitmix-patterns
+//!
+//! Offline construction of the typical stepping patterns that gaitmix mixes online (Sections 4.1,
+//! 4.2 and 6.2 of Nishiwaki et al.), for any robot with a `robot.toml`.
+//!
+//! - [`cart`]: fast ZMP-following generation on the cart-table model, extended to position and
+//!   velocity boundary conditions at both ends (equations in its docs);
+//! - [`design`]: footprints, timing, feet and designed ZMP of each pattern;
+//! - [`wholebody`]: the whole-body ZMP of a motion through the legs' IK;
+//! - [`build`]: the constants of Eqs. (3)–(6), the catalogue, and the correction loop.
+
+// `!(x > 0.0)` is deliberate: it is true for NaN, which must be rejected too.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod build;
+pub mod cart;
+pub mod design;
+pub mod wholebody;
