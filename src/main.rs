@@ -16,11 +16,18 @@ struct Cli {
 enum Command {
     /// Print a robot's summary: mass, height, DOF, CoM at the nominal walking posture.
     Model(commands::model::Args),
+    /// Build a robot's typical-pattern library (Sections 4.1, 4.2, 6.2 of the paper).
+    BuildPatterns(commands::build_patterns::Args),
+    /// Work with a built pattern library.
+    #[command(subcommand)]
+    Patterns(commands::patterns::Command),
 }
 
 fn main() -> anyhow::Result<()> {
     let cli = Cli::parse();
     match cli.command {
         Command::Model(args) => commands::model::run(&args),
+        Command::BuildPatterns(args) => commands::build_patterns::run(&args),
+        Command::Patterns(cmd) => commands::patterns::run(&cmd),
     }
 }

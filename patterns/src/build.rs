@@ -597,3 +597,59 @@ pub fn build_pattern(
         initial_avg_error: initial,
     })
 }
+
+/// A whole built library.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BuiltLibrary {
+    /// Boundary constants used.
+    pub constants: Constants,
+    /// The patterns, in catalogue order.
+    pub patterns: Vec<Built>,
+}
+
+/// Builds the whole catalogue on `threads` worker threads (at least one). `progress` is called
+/// once per finished pattern with (finished count, total, pattern name). The result does not
+/// depend on the thread count: each pattern is built independently and stored in catalogue order.
+pub fn build_library(
+    model: &RobotModel,
+    settings: &Settings,
+    threads: usize,
+    progress: &(dyn Fn(usize, usize, &str) + Sync),
+) -> Result<BuiltLibrary, BuildError> {
+    use std::sync::Mutex;
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let constants = derive_constants(model, &settings.grid)?;
+    let specs = catalogue(model, &settings.grid);
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let results: Mutex<Vec<Option<Result<Built, BuildError>>>> =
+        Mutex::new(vec![None; specs.len()]);
+    std::thread::scope(|scope| {
+        for _ in 0..threads.max(1) {
+            scope.spawn(|| {
+                loop {
+                    let i = next.fetch_add(1, Ordering::Relaxed);
+                    let Some(spec) = specs.get(i) else { break };
+                    let r = build_pattern(model, &constants, spec, settings);
+                    let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+                    progress(finished, specs.len(), &spec.name);
+                    if let Ok(mut all) = results.lock() {
+                        all[i] = Some(r);
+                    }
+                }
+            });
+        }
+    });
+    let results = results.into_inner().unwrap_or_default();
+    let mut patterns = Vec::with_capacity(specs.len());
+    for (spec, r) in specs.iter().zip(results) {
+        match r {
+            Some(r) => patterns.push(r?),
+            None => return Err(BuildError::Singular(spec.name.clone())),
+        }
+    }
+    Ok(BuiltLibrary {
+        constants,
+        patterns,
+    })
+}

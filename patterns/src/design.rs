@@ -216,10 +216,11 @@ pub fn design(spec: &Spec, dt: f64, z_t: f64, h: f64) -> Design {
         let t = i as f64 * dt;
         let s = (t - t_ss0) / tm.ss;
         let b = sigma(s);
-        d.swing[0][i] = s0.x + (s1.x - s0.x) * b;
-        d.swing[1][i] = s0.y + (s1.y - s0.y) * b;
+        // (1 − b) a + b c is exact at both ends, so the soles land exactly on their footprints.
+        d.swing[0][i] = (1.0 - b) * s0.x + b * s1.x;
+        d.swing[1][i] = (1.0 - b) * s0.y + b * s1.y;
         d.swing[2][i] = h * lift(s);
-        d.swing[3][i] = s0.yaw + (s1.yaw - s0.yaw) * b;
+        d.swing[3][i] = (1.0 - b) * s0.yaw + b * s1.yaw;
         d.torso_yaw[i] = hermite5(yaw0, yaw1, spec.yaw_rate[0], spec.yaw_rate[1], t_total, t);
         // ZMP: midpoint → stance centre (first DS), stance centre (SS), → end midpoint (last DS).
         let (w_in, w_out) = (1.0 - sigma(t / tm.ds0), sigma((t - t_ss1) / tm.ds1));

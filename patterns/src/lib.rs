@@ -15,4 +15,5 @@
 pub mod build;
 pub mod cart;
 pub mod design;
+pub mod library;
 pub mod wholebody;

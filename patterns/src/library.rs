@@ -64,12 +64,29 @@ pub fn encode(patterns: &[Built], model_hash: u64, dt: f64, k: &Constants) -> Ve
     for b in patterns {
         let s = &b.spec;
         let (angle, flags) = match s.family {
-            Family::Turn { angle, backward, outer } => (angle, u8::from(backward) | (u8::from(outer) << 1)),
+            Family::Turn {
+                angle,
+                backward,
+                outer,
+            } => (angle, u8::from(backward) | (u8::from(outer) << 1)),
             _ => (0.0, 0),
         };
-        out.extend_from_slice(&[family_code(&s.family), group_code(s.group), s.turn_phase, flags]);
+        out.extend_from_slice(&[
+            family_code(&s.family),
+            group_code(s.group),
+            s.turn_phase,
+            flags,
+        ]);
         out.extend_from_slice(&(b.motion.len() as u32).to_le_bytes());
-        for v in [angle, s.start.x, s.start.y, s.start.yaw, s.end.x, s.end.y, s.end.yaw] {
+        for v in [
+            angle,
+            s.start.x,
+            s.start.y,
+            s.start.yaw,
+            s.end.x,
+            s.end.y,
+            s.end.yaw,
+        ] {
             out.extend_from_slice(&v.to_le_bytes());
         }
         out.extend_from_slice(&(offset as u64).to_le_bytes());
@@ -152,7 +169,13 @@ fn r(v: f64, digits: i32) -> f64 {
 }
 
 /// The manifest of a built library.
-pub fn manifest(robot: &str, model_hash: u64, dt: f64, k: &Constants, patterns: &[Built]) -> Manifest {
+pub fn manifest(
+    robot: &str,
+    model_hash: u64,
+    dt: f64,
+    k: &Constants,
+    patterns: &[Built],
+) -> Manifest {
     let fp = |f: crate::design::Foot| [r(f.x * 1e3, 3), r(f.y * 1e3, 3), r(f.yaw.to_degrees(), 4)];
     Manifest {
         robot: robot.to_string(),
@@ -201,7 +224,10 @@ pub fn manifest(robot: &str, model_hash: u64, dt: f64, k: &Constants, patterns: 
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path.parent().unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir)?;
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
     {
         let mut f = std::fs::File::create(&tmp)?;

@@ -1,3 +1,5 @@
 //! Subcommands of the `gaitmix` CLI.
 
+pub mod build_patterns;
 pub mod model;
+pub mod patterns;

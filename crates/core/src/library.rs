@@ -14,11 +14,11 @@
 //! | 72 | 4 | channels per sample `C` (`u32`, = [`CHANNELS`]) |
 //! | 76 | 28 | pattern counts: start/normal/stop x-z, start/normal/stop y-z, turning (`u32` × 7) |
 //! | 104 | 24 | reserved, zero |
-//! | 128 | 64 × P | pattern table ([`PatternInfo`]) |
+//! | 128 | 72 × P | pattern table ([`PatternInfo`]) |
 //! | … | 8 × C × Σ n | samples, pattern after pattern, sample-major (`f64`) |
 //! | end − 8 | 8 | FNV-1a 64 checksum of every byte before it |
 //!
-//! Table entry (64 bytes): family `u8` (0 x-z, 1 y-z, 2 turning), group `u8` (0 start,
+//! Table entry (72 bytes): family `u8` (0 x-z, 1 y-z, 2 turning), group `u8` (0 start,
 //! 1 normal, 2 stop), turning phase `u8` (0 start, 1 regular, 2 end), flags `u8` (bit 0
 //! backward, bit 1 outer foot), samples `u32`, turn angle rad `f64`, start footprint `x, y, yaw`
 //! and end footprint `x, y, yaw` (`f64` × 6), data offset from the file start (`u64`).
@@ -35,7 +35,7 @@ pub const VERSION: u32 = 1;
 /// Header size, bytes.
 pub const HEADER_LEN: usize = 128;
 /// Table entry size, bytes.
-pub const ENTRY_LEN: usize = 64;
+pub const ENTRY_LEN: usize = 72;
 /// Channels per sample.
 pub const CHANNELS: usize = 10;
 
@@ -381,7 +381,7 @@ impl<'a> PatternLibrary<'a> {
             turn_angle: f64_at(b, o + 8),
             start: fp(0),
             end: fp(3),
-            offset: u64_at(b, o + 56) as usize,
+            offset: u64_at(b, o + 64) as usize,
         };
         let finite = [
             info.turn_angle,

@@ -1,0 +1,110 @@
+//! `gaitmix build-patterns`: builds a robot's typical-pattern library offline and writes it with
+//! its manifest.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::Context;
+use gaitmix_patterns::build::{Settings, build_library};
+use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, encode, manifest, write_atomic};
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// Arguments of `gaitmix build-patterns`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The robot's robot.toml; the built-in H6 when omitted.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// Output folder (library.gmp and manifest.toml are written into it).
+    #[arg(long, default_value = "patterns/h6")]
+    out: PathBuf,
+    /// Worker threads (default: the machine's cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+/// Builds and writes the library.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = gaitmix::robot::load(args.robot.as_deref()).context("loading the robot")?;
+    let model = &robot.model;
+    let settings = Settings::default();
+    let threads = args
+        .threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let total = gaitmix_patterns::build::catalogue(model, &settings.grid).len();
+    let bar = ProgressBar::new(total as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} building patterns [{bar:40}] {pos}/{len} {msg} ({elapsed})",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    let t0 = Instant::now();
+    let lib = build_library(model, &settings, threads, &|done, _, name| {
+        bar.set_position(done as u64);
+        bar.set_message(name.to_string());
+    })
+    .context("building the pattern library")?;
+    bar.finish_and_clear();
+    let elapsed = t0.elapsed();
+    let dt = model.params.sample_period;
+    let hash = model.hash();
+    let bytes = encode(&lib.patterns, hash, dt, &lib.constants);
+    let man = manifest(model.name.as_str(), hash, dt, &lib.constants, &lib.patterns);
+    let man_text = toml::to_string(&man).context("serialising the manifest")?;
+    write_atomic(&args.out.join(LIBRARY_FILE), &bytes)
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    write_atomic(&args.out.join(MANIFEST_FILE), man_text.as_bytes())
+        .with_context(|| format!("writing {}", args.out.display()))?;
+    let worst_avg = lib
+        .patterns
+        .iter()
+        .map(|b| b.eval.avg_error)
+        .fold(0.0, f64::max);
+    let worst_max = lib
+        .patterns
+        .iter()
+        .map(|b| b.eval.max_error)
+        .fold(0.0, f64::max);
+    let min_zmp = lib
+        .patterns
+        .iter()
+        .map(|b| b.eval.min_zmp_margin)
+        .fold(f64::INFINITY, f64::min);
+    let min_joint = lib
+        .patterns
+        .iter()
+        .map(|b| b.eval.min_joint_margin)
+        .fold(f64::INFINITY, f64::min);
+    let k = &lib.constants;
+    println!(
+        "built {} patterns for {} in {:.2} s on {threads} thread(s) -> {} ({:.1} MB)",
+        lib.patterns.len(),
+        model.name,
+        elapsed.as_secs_f64(),
+        args.out.join(LIBRARY_FILE).display(),
+        bytes.len() as f64 / 1e6
+    );
+    println!(
+        "constants: x_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s, z_c {:.1} mm",
+        k.x_t * 1e3,
+        k.k_x,
+        k.k_y,
+        k.v_y * 1e3,
+        k.z_c * 1e3
+    );
+    println!(
+        "whole-body ZMP error: worst average {:.5} mm, worst maximum {:.5} mm; min ZMP margin {:.1} mm; min joint margin {:.2} deg",
+        worst_avg * 1e3,
+        worst_max * 1e3,
+        min_zmp * 1e3,
+        min_joint.to_degrees()
+    );
+    if worst_avg > 1e-4 || worst_max > 1e-3 || min_zmp < 0.0 || min_joint < 2f64.to_radians() {
+        eprintln!(
+            "warning: some patterns miss the quality bounds (avg 0.1 mm, max 1 mm, ZMP inside, joints 2 deg); see the manifest"
+        );
+    }
+    Ok(())
+}

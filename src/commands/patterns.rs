@@ -1,0 +1,83 @@
+//! `gaitmix patterns inspect DIR`: a pattern library's manifest as a table, after validating the
+//! library file itself.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gaitmix::core::library::PatternLibrary;
+use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, Manifest};
+
+/// `gaitmix patterns ...`.
+#[derive(clap::Subcommand)]
+pub enum Command {
+    /// Print the manifest of a library folder as a table.
+    Inspect {
+        /// The library folder (holding library.gmp and manifest.toml).
+        dir: PathBuf,
+        /// Check the library against this robot (robot.toml); the built-in H6 by default.
+        #[arg(long)]
+        robot: Option<PathBuf>,
+    },
+}
+
+/// Runs the subcommand.
+pub fn run(cmd: &Command) -> anyhow::Result<()> {
+    match cmd {
+        Command::Inspect { dir, robot } => inspect(dir, robot.as_deref()),
+    }
+}
+
+fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Result<()> {
+    let lib_path = dir.join(LIBRARY_FILE);
+    let bytes =
+        std::fs::read(&lib_path).with_context(|| format!("reading {}", lib_path.display()))?;
+    let robot = gaitmix::robot::load(robot).context("loading the robot")?;
+    let lib = PatternLibrary::parse_for(&bytes, robot.model.hash())
+        .with_context(|| format!("validating {}", lib_path.display()))?;
+    let man_path = dir.join(MANIFEST_FILE);
+    let text = std::fs::read_to_string(&man_path)
+        .with_context(|| format!("reading {}", man_path.display()))?;
+    let man: Manifest =
+        toml::from_str(&text).with_context(|| format!("parsing {}", man_path.display()))?;
+    if man.pattern.len() != lib.len() {
+        anyhow::bail!(
+            "{} lists {} patterns, the library holds {}",
+            man_path.display(),
+            man.pattern.len(),
+            lib.len()
+        );
+    }
+    println!(
+        "{}: {} patterns for {} (model {}), format v{}, {:.1} ms samples, {:.1} MB",
+        lib_path.display(),
+        lib.len(),
+        man.robot,
+        man.model_hash,
+        man.format_version,
+        man.sample_ms,
+        bytes.len() as f64 / 1e6
+    );
+    println!(
+        "Eqs. (3)-(6): x_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s; cart height {:.1} mm",
+        man.x_t_mm, man.k_x, man.k_y, man.v_y_mm_s, man.z_c_mm
+    );
+    println!(
+        "{:>3}  {:<34} {:<12} {:>16} {:>4} {:>10} {:>10} {:>10} {:>10}",
+        "#", "name", "group", "corner mm", "it", "avg mm", "max mm", "ZMP mrg", "joint deg"
+    );
+    for p in &man.pattern {
+        println!(
+            "{:>3}  {:<34} {:<12} {:>16} {:>4} {:>10.5} {:>10.5} {:>10.1} {:>10.2}",
+            p.index,
+            p.name,
+            p.group,
+            format!("({:+.0}, {:+.0})", p.corner_mm[0], p.corner_mm[1]),
+            p.iterations,
+            p.avg_error_mm,
+            p.max_error_mm,
+            p.min_zmp_margin_mm,
+            p.min_joint_margin_deg
+        );
+    }
+    Ok(())
+}
