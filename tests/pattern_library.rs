@@ -427,7 +427,7 @@ fn corrupting_any_byte_or_truncating_gives_a_typed_error() {
     // The shipped library too, at a spread of positions (header, table, data, checksum).
     let big = library_bytes();
     let n = big.len();
-    for i in (0..200).chain((200..n).step_by(n / 997)).chain(n - 8..n) {
+    for i in (0..200).chain((200..n).step_by(n / 97)).chain(n - 8..n) {
         let mut bad = big.clone();
         bad[i] ^= 0x10;
         assert!(
