@@ -13,6 +13,10 @@
 //! ```
 
 pub use gaitmix_core as core;
+pub use gaitmix_mixer as mixer;
 
 pub mod posture;
 pub mod robot;
+pub mod verify;
+pub mod walk;
+pub mod wholebody;

@@ -18,6 +18,10 @@ enum Command {
     Model(commands::model::Args),
     /// Build a robot's typical-pattern library (Sections 4.1, 4.2, 6.2 of the paper).
     BuildPatterns(commands::build_patterns::Args),
+    /// Run a step sequence or joystick timeline through the walking pattern generator.
+    Run(commands::run::Args),
+    /// Reproduce the paper's mixture checks and sweep the footprint domain (whole-body ZMP).
+    Verify(commands::verify::Args),
     /// Work with a built pattern library.
     #[command(subcommand)]
     Patterns(commands::patterns::Command),
@@ -29,5 +33,7 @@ fn main() -> anyhow::Result<()> {
         Command::Model(args) => commands::model::run(&args),
         Command::BuildPatterns(args) => commands::build_patterns::run(&args),
         Command::Patterns(cmd) => commands::patterns::run(&cmd),
+        Command::Run(args) => commands::run::run(&args),
+        Command::Verify(args) => commands::verify::run(&args),
     }
 }

@@ -3,3 +3,5 @@
 pub mod build_patterns;
 pub mod model;
 pub mod patterns;
+pub mod run;
+pub mod verify;

@@ -1,0 +1,154 @@
+//! Footprints, poses on the ground, and the errors of a rejected footprint.
+
+use core::fmt;
+
+/// A commanded footprint: where the swing sole should land relative to the stance sole.
+///
+/// `forward` is along the stance sole's x axis; `sideward` is the outward offset from the
+/// neutral stance (positive away from the stance foot: to the left for a left step, to the right
+/// for a right step); `turn` is the turn of this step, positive counter-clockwise (to the left).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Footprint {
+    /// Forward offset between the soles, m.
+    pub forward: f64,
+    /// Outward offset from the neutral stance, m.
+    pub sideward: f64,
+    /// Turn of this step, rad (counter-clockwise positive).
+    pub turn: f64,
+}
+
+impl Footprint {
+    /// A footprint from the units of the paper and of scenario files: mm, mm, degrees.
+    pub fn from_mm_deg(forward_mm: f64, sideward_mm: f64, turn_deg: f64) -> Self {
+        Footprint {
+            forward: forward_mm * 1e-3,
+            sideward: sideward_mm * 1e-3,
+            turn: turn_deg.to_radians(),
+        }
+    }
+}
+
+/// A pose on the ground: x, y (m) and yaw (rad), world frame.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Pose2 {
+    /// x, m.
+    pub x: f64,
+    /// y, m.
+    pub y: f64,
+    /// Yaw, rad.
+    pub yaw: f64,
+}
+
+impl Pose2 {
+    /// `self ∘ (x, y, yaw)`: a local pose expressed in the world.
+    pub fn compose(&self, x: f64, y: f64, yaw: f64) -> Pose2 {
+        let (s, c) = (libm::sin(self.yaw), libm::cos(self.yaw));
+        Pose2 {
+            x: self.x + c * x - s * y,
+            y: self.y + s * x + c * y,
+            yaw: self.yaw + yaw,
+        }
+    }
+
+    /// A world point in this pose's frame.
+    pub fn to_local(&self, x: f64, y: f64) -> (f64, f64) {
+        let (s, c) = (libm::sin(self.yaw), libm::cos(self.yaw));
+        let (dx, dy) = (x - self.x, y - self.y);
+        (c * dx + s * dy, -s * dx + c * dy)
+    }
+}
+
+/// Which limit a footprint broke.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Axis {
+    /// Forward (or backward) between the soles.
+    Forward,
+    /// Sideward from the neutral stance.
+    Sideward,
+}
+
+/// Why a footprint was rejected. The generator's state is unchanged by a rejection.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum StepError {
+    /// NaN or infinity in the footprint.
+    NotFinite,
+    /// Beyond the step limits of robot.toml.
+    OutOfReach {
+        /// Which limit.
+        axis: Axis,
+        /// Requested, mm.
+        requested_mm: f64,
+        /// The limit, mm.
+        limit_mm: f64,
+    },
+    /// A sideward offset towards the stance foot: the feet would cross.
+    CrossingFeet {
+        /// Requested outward offset, mm (negative).
+        requested_mm: f64,
+    },
+    /// A turn the pattern library has no turning segment for.
+    UnsupportedTurn {
+        /// Requested turn, degrees.
+        requested_deg: f64,
+    },
+    /// A step that starts and ends on the same side of the stance foot beyond the triangle the
+    /// patterns cover (`|x₁| + |x₂| ≤ X`): first step back beside the stance foot.
+    Reversal {
+        /// Start offset of the swing sole, mm.
+        start_mm: f64,
+        /// Requested end offset, mm.
+        end_mm: f64,
+        /// The library's corner `X`, mm.
+        limit_mm: f64,
+    },
+    /// Turning in the other direction than the walk (e.g. a forward turn while the swing foot
+    /// starts ahead): walk one straight step first.
+    TurnDirection,
+    /// The step queue is full.
+    QueueFull,
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::NotFinite => write!(f, "footprint contains NaN or infinity"),
+            StepError::OutOfReach {
+                axis,
+                requested_mm,
+                limit_mm,
+            } => {
+                write!(
+                    f,
+                    "{axis:?} offset {requested_mm:.1} mm is beyond the limit {limit_mm:.1} mm"
+                )
+            }
+            StepError::CrossingFeet { requested_mm } => {
+                write!(
+                    f,
+                    "sideward offset {requested_mm:.1} mm would cross the feet (must be >= 0)"
+                )
+            }
+            StepError::UnsupportedTurn { requested_deg } => {
+                write!(
+                    f,
+                    "turn {requested_deg:.1} deg has no turning segment (supported: 0 and ± the library's angles)"
+                )
+            }
+            StepError::Reversal {
+                start_mm,
+                end_mm,
+                limit_mm,
+            } => write!(
+                f,
+                "step from {start_mm:.1} mm to {end_mm:.1} mm stays on one side by more than {limit_mm:.1} mm in total; step beside the stance foot first"
+            ),
+            StepError::TurnDirection => write!(
+                f,
+                "turning direction opposite to the walk; take a straight step first"
+            ),
+            StepError::QueueFull => write!(f, "the step queue is full"),
+        }
+    }
+}
+
+impl core::error::Error for StepError {}

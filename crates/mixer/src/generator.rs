@@ -1,0 +1,460 @@
+//! The walking pattern generator (Sections 5 and 6.3): from the next footprint to the next mixed
+//! step, connected to the current one by construction (Eqs. (3)–(6)), with a stopping step
+//! always ready.
+//!
+//! State machine: `Rest` → (start step) → `Walking` ⇄ (normal steps) … A turn command while
+//! walking gives a start-of-turning step and `Turning`; the same turn again gives regular turning
+//! steps; anything else gives an end-of-turning step back to `Walking`. A stop step leads to
+//! `Rest`. A turn commanded at rest starts with a straight start step; turning begins on the next
+//! step. Turning steps land on the turning segment's own footprint (Section 6.2: discrete
+//! turning walks), which the returned [`Step`] reports.
+//!
+//! Every function here is allocation-free and panic-free; a rejected footprint leaves the state
+//! untouched ([`Generator::plan`] is pure, [`Generator::next_step`] commits only on success).
+
+use gaitmix_core::model::{RobotParams, Side};
+
+use crate::footprint::{Axis, Footprint, Pose2, StepError};
+use crate::mix::{self, Mix, Patterns};
+use crate::step::{Step, StepKind};
+
+/// What the robot is doing between steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Mode {
+    /// Standing, feet side by side.
+    Rest,
+    /// Walking straight (any forward/sideward footprint).
+    Walking,
+    /// Inside a turning walk.
+    Turning {
+        /// Turning type: index of the angle in the library.
+        angle: usize,
+        /// Backward turning walk.
+        backward: bool,
+        /// Turning to the left (counter-clockwise).
+        left: bool,
+    },
+}
+
+/// The generator's state between steps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenState {
+    /// Mode.
+    pub mode: Mode,
+    /// The foot that swings next.
+    pub swing: Side,
+    /// World pose of the next stance sole.
+    pub stance: Pose2,
+    /// Start of the next swing relative to the stance sole, left-step frame (y outward).
+    pub start: Pose2,
+}
+
+/// Step limits, m and rad, capped to what the library's grid covers.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// Forward, between the soles.
+    pub forward: f64,
+    /// Backward, between the soles.
+    pub backward: f64,
+    /// Sideward from neutral.
+    pub sideward: f64,
+}
+
+/// How a footprint was clamped to the limits.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Clamp {
+    /// Forward offset before clamping, m (`None`: untouched).
+    pub forward_from: Option<f64>,
+    /// Sideward offset before clamping, m.
+    pub sideward_from: Option<f64>,
+    /// Turn before clamping (snapped to a supported angle), rad.
+    pub turn_from: Option<f64>,
+}
+
+impl Clamp {
+    /// True when nothing was changed.
+    pub fn is_none(&self) -> bool {
+        self.forward_from.is_none() && self.sideward_from.is_none() && self.turn_from.is_none()
+    }
+}
+
+/// The stopping steps that would follow the last planned step (one while walking, two while
+/// turning: end of turning, then stop; none at rest).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stopping {
+    /// The steps, in order.
+    pub steps: [Option<Step>; 2],
+    /// The state once they are played.
+    pub after: GenState,
+}
+
+/// The walking pattern generator.
+#[derive(Clone, Debug)]
+pub struct Generator<'a> {
+    /// The indexed pattern library.
+    pub patterns: Patterns<'a>,
+    /// Step limits.
+    pub limits: Limits,
+    state: GenState,
+}
+
+const TURN_TOL: f64 = 1e-6;
+
+/// The inverse of a relative footprint mirrored into the other foot's left-step frame: where the
+/// next swing foot starts, given where this one landed.
+pub fn next_start(end: Pose2) -> Pose2 {
+    let (s, c) = (libm::sin(end.yaw), libm::cos(end.yaw));
+    let ix = -(c * end.x + s * end.y);
+    let iy = -(-s * end.x + c * end.y);
+    Pose2 {
+        x: ix,
+        y: -iy,
+        yaw: end.yaw,
+    }
+}
+
+impl<'a> Generator<'a> {
+    /// A generator at rest with the midpoint of the feet at `at`, `first` foot to swing first.
+    pub fn new(patterns: Patterns<'a>, params: &RobotParams, first: Side, at: Pose2) -> Self {
+        let c = patterns.corners;
+        let limits = Limits {
+            forward: params.forward_limit.min(c.x),
+            backward: params.backward_limit.min(c.x),
+            sideward: params.sideward_limit.min(c.y),
+        };
+        let half = match first {
+            Side::Left => -c.w0 / 2.0,
+            Side::Right => c.w0 / 2.0,
+        };
+        let stance = at.compose(0.0, half, 0.0);
+        let state = GenState {
+            mode: Mode::Rest,
+            swing: first,
+            stance,
+            start: Pose2 {
+                x: 0.0,
+                y: c.w0,
+                yaw: 0.0,
+            },
+        };
+        Generator {
+            patterns,
+            limits,
+            state,
+        }
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &GenState {
+        &self.state
+    }
+
+    /// Replaces the state (used by the sequence manager when it plays the stopping steps).
+    pub fn set_state(&mut self, s: GenState) {
+        self.state = s;
+    }
+
+    fn turn_index(&self, turn: f64) -> Result<Option<usize>, StepError> {
+        if turn.abs() < TURN_TOL {
+            return Ok(None);
+        }
+        let a = &self.patterns.corners.angles;
+        (0..2)
+            .find(|&k| (turn.abs() - a[k]).abs() < TURN_TOL)
+            .map(Some)
+            .ok_or(StepError::UnsupportedTurn {
+                requested_deg: turn.to_degrees(),
+            })
+    }
+
+    /// Checks a footprint against the limits.
+    pub fn validate(&self, fp: &Footprint) -> Result<(), StepError> {
+        if !(fp.forward.is_finite() && fp.sideward.is_finite() && fp.turn.is_finite()) {
+            return Err(StepError::NotFinite);
+        }
+        let l = &self.limits;
+        if fp.forward > l.forward + 1e-12 {
+            return Err(StepError::OutOfReach {
+                axis: Axis::Forward,
+                requested_mm: fp.forward * 1e3,
+                limit_mm: l.forward * 1e3,
+            });
+        }
+        if fp.forward < -l.backward - 1e-12 {
+            return Err(StepError::OutOfReach {
+                axis: Axis::Forward,
+                requested_mm: fp.forward * 1e3,
+                limit_mm: -l.backward * 1e3,
+            });
+        }
+        if fp.sideward < 0.0 {
+            return Err(StepError::CrossingFeet {
+                requested_mm: fp.sideward * 1e3,
+            });
+        }
+        if fp.sideward > l.sideward + 1e-12 {
+            return Err(StepError::OutOfReach {
+                axis: Axis::Sideward,
+                requested_mm: fp.sideward * 1e3,
+                limit_mm: l.sideward * 1e3,
+            });
+        }
+        self.turn_index(fp.turn).map(|_| ())
+    }
+
+    /// Clamps a footprint into the limits (NaN becomes 0), snapping the turn to the nearest
+    /// supported angle, and reports what changed.
+    pub fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
+        let l = &self.limits;
+        let mut out = *fp;
+        let mut c = Clamp::default();
+        let fin = |v: f64| if v.is_finite() { v } else { 0.0 };
+        let f = fin(fp.forward).clamp(-l.backward, l.forward);
+        if f != fp.forward {
+            c.forward_from = Some(fp.forward);
+            out.forward = f;
+        }
+        let s = fin(fp.sideward).clamp(0.0, l.sideward);
+        if s != fp.sideward {
+            c.sideward_from = Some(fp.sideward);
+            out.sideward = s;
+        }
+        let a = self.patterns.corners.angles;
+        let t = fin(fp.turn);
+        let choices = [0.0, a[0], -a[0], a[1], -a[1]];
+        let mut best = 0.0;
+        for ch in choices {
+            if (t - ch).abs() < (t - best).abs() {
+                best = ch;
+            }
+        }
+        if (best - fp.turn).abs() >= TURN_TOL || !fp.turn.is_finite() {
+            c.turn_from = Some(fp.turn);
+            out.turn = best;
+        }
+        (out, c)
+    }
+
+    /// The step the generator would make for `fp` from state `s`, and the state after it.
+    pub fn plan_from(&self, s: &GenState, fp: &Footprint) -> Result<(Step, GenState), StepError> {
+        self.validate(fp)?;
+        let c = &self.patterns.corners;
+        let (x1, y1) = (s.start.x, s.start.y - c.w0);
+        let turn = self.turn_index(fp.turn)?;
+        let straight_end = Pose2 {
+            x: fp.forward,
+            y: c.w0 + fp.sideward,
+            yaw: 0.0,
+        };
+        let (kind, x_mix, y_mix, end, mode) = match (s.mode, turn) {
+            (Mode::Rest, _) => {
+                let xm = mix::lin3(c.start_x, fp.forward, c.x);
+                let ym = mix::lin2(c.start_y, fp.sideward, c.y);
+                (StepKind::Start, xm, ym, straight_end, Mode::Walking)
+            }
+            (Mode::Walking, None) => {
+                let xm = mix::normal_x(c, x1, fp.forward).ok_or(StepError::Reversal {
+                    start_mm: x1 * 1e3,
+                    end_mm: fp.forward * 1e3,
+                    limit_mm: c.x * 1e3,
+                })?;
+                let ym = mix::bilinear(c.normal_y, y1 / c.y, fp.sideward / c.y);
+                (StepKind::Normal, xm, ym, straight_end, Mode::Walking)
+            }
+            (Mode::Walking, Some(k)) => {
+                let backward = fp.forward < 0.0 || (fp.forward == 0.0 && x1 > 0.0);
+                if (backward && x1 < -1e-12) || (!backward && x1 > 1e-12) {
+                    return Err(StepError::TurnDirection);
+                }
+                let left = fp.turn > 0.0;
+                let set = self.turn_set(k, backward, left, s.swing);
+                let m = mix::bilinear(set.start, x1.abs() / c.x, y1 / c.y);
+                let end = self.pattern_end(set.start[0]);
+                (
+                    StepKind::StartTurn,
+                    m,
+                    m,
+                    end,
+                    Mode::Turning {
+                        angle: k,
+                        backward,
+                        left,
+                    },
+                )
+            }
+            (
+                Mode::Turning {
+                    angle,
+                    backward,
+                    left,
+                },
+                t,
+            ) => {
+                let same = t == Some(angle) && (fp.turn > 0.0) == left;
+                let set = self.turn_set(angle, backward, left, s.swing);
+                if same {
+                    let m = Mix::single(set.regular);
+                    let end = self.pattern_end(set.regular);
+                    (StepKind::RegularTurn, m, m, end, s.mode)
+                } else {
+                    // End of turning into the end area; a new turn starts on the next step.
+                    let (fx, fy) = if t.is_none() {
+                        (fp.forward, fp.sideward)
+                    } else {
+                        (0.0, 0.0)
+                    };
+                    let x2 = if backward {
+                        fx.clamp(-c.x, 0.0)
+                    } else {
+                        fx.clamp(0.0, c.x)
+                    };
+                    let m = mix::bilinear(set.end, x2.abs() / c.x, fy / c.y);
+                    let end = Pose2 {
+                        x: x2,
+                        y: c.w0 + fy,
+                        yaw: 0.0,
+                    };
+                    (StepKind::EndTurn, m, m, end, Mode::Walking)
+                }
+            }
+        };
+        let base = match kind {
+            StepKind::Start => Some(c.start_x[1]),
+            StepKind::Normal => Some(c.normal_x[0]),
+            _ => None,
+        };
+        let step = self.make(kind, s, x_mix, y_mix, base, end);
+        Ok((step, self.after(s, &step, mode)))
+    }
+
+    fn turn_set(&self, angle: usize, backward: bool, left: bool, swing: Side) -> mix::TurnSet {
+        // The swing foot is the inner foot when it is on the side the robot turns to.
+        let inner = (swing == Side::Left) == left;
+        self.patterns.corners.turn[angle][usize::from(backward)][usize::from(!inner)]
+    }
+
+    fn pattern_end(&self, i: u16) -> Pose2 {
+        self.patterns.info(i).map_or(Pose2::default(), |p| Pose2 {
+            x: p.end.x,
+            y: p.end.y,
+            yaw: p.end.yaw,
+        })
+    }
+
+    fn make(
+        &self,
+        kind: StepKind,
+        s: &GenState,
+        x_mix: Mix,
+        y_mix: Mix,
+        base: Option<u16>,
+        end: Pose2,
+    ) -> Step {
+        let w0 = self.patterns.corners.w0;
+        let turn = match s.swing {
+            Side::Left => end.yaw,
+            Side::Right => -end.yaw,
+        };
+        Step {
+            kind,
+            swing: s.swing,
+            stance: s.stance,
+            x_mix,
+            y_mix,
+            base,
+            samples: self.patterns.samples(&x_mix),
+            start: s.start,
+            end,
+            footprint: Footprint {
+                forward: end.x,
+                sideward: end.y - w0,
+                turn,
+            },
+        }
+    }
+
+    fn after(&self, s: &GenState, step: &Step, mode: Mode) -> GenState {
+        let mode = if step.kind == StepKind::Stop {
+            Mode::Rest
+        } else {
+            mode
+        };
+        GenState {
+            mode,
+            swing: s.swing.other(),
+            stance: step.landing(),
+            start: next_start(step.end),
+        }
+    }
+
+    /// The step for `fp` from the current state, and the state after it (state unchanged).
+    pub fn plan(&self, fp: &Footprint) -> Result<(Step, GenState), StepError> {
+        self.plan_from(&self.state, fp)
+    }
+
+    /// Makes the next step and commits the state. A rejected footprint changes nothing.
+    pub fn next_step(&mut self, fp: &Footprint) -> Result<Step, StepError> {
+        let (step, next) = self.plan(fp)?;
+        self.state = next;
+        Ok(step)
+    }
+
+    /// The stop step from state `s` (feet back side by side).
+    fn stop_from(&self, s: &GenState) -> (Step, GenState) {
+        let c = &self.patterns.corners;
+        let xm = mix::lin3(c.stop_x, s.start.x.clamp(-c.x, c.x), c.x);
+        let ym = mix::lin2(c.stop_y, (s.start.y - c.w0).clamp(0.0, c.y), c.y);
+        let step = self.make(
+            StepKind::Stop,
+            s,
+            xm,
+            ym,
+            Some(c.stop_x[1]),
+            Pose2 {
+                x: 0.0,
+                y: c.w0,
+                yaw: 0.0,
+            },
+        );
+        (step, self.after(s, &step, Mode::Rest))
+    }
+
+    /// The stopping steps from state `s`.
+    pub fn stopping_from(&self, s: &GenState) -> Stopping {
+        match s.mode {
+            Mode::Rest => Stopping {
+                steps: [None, None],
+                after: *s,
+            },
+            Mode::Walking => {
+                let (stop, after) = self.stop_from(s);
+                Stopping {
+                    steps: [Some(stop), None],
+                    after,
+                }
+            }
+            Mode::Turning { .. } => {
+                // End of turning with the feet side by side, then the stop step. A plan with a
+                // zero footprint cannot fail from a turning state.
+                match self.plan_from(s, &Footprint::default()) {
+                    Ok((end, mid)) => {
+                        let (stop, after) = self.stop_from(&mid);
+                        Stopping {
+                            steps: [Some(end), Some(stop)],
+                            after,
+                        }
+                    }
+                    Err(_) => Stopping {
+                        steps: [None, None],
+                        after: *s,
+                    },
+                }
+            }
+        }
+    }
+
+    /// The stopping steps from the current state: always ready (Section 6.3).
+    pub fn stopping(&self) -> Stopping {
+        self.stopping_from(&self.state)
+    }
+}

@@ -1,0 +1,386 @@
+//! The pattern set of a library, indexed by corner, and the mixture weights.
+//!
+//! - Sideward steps, Eq. (9) generalised to both boundaries: bilinear over the four corners
+//!   `(y₁, y₂) ∈ {0, Y}²`.
+//! - Forward steps, Eq. (11): bilinear over `(0,0), (X₁,0), (0,X₂), (X₁,X₂)` in the quadrant
+//!   that starts behind and ends ahead (`X₁ = −X`, `X₂ = X`) and in the mirror quadrant that starts
+//!   ahead and ends behind; in the two quadrants that start and end on the same side, linear over
+//!   the triangle `(0,0), (±X,0), (0,±X)`, valid for `|x₁| + |x₂| ≤ X`.
+//! - Start and stop steps: linear over `x₂ ∈ {−X, 0, X}` (start) or `x₁` (stop), and over
+//!   `{0, Y}` sideward.
+//! - Turning: bilinear over the start area `(x₁, y₁)` (start of turning) or the end area
+//!   `(x₂, y₂)` (end of turning); regular turning is one pattern.
+//!
+//! Weights always sum to one, so the mixed motion satisfies Eqs. (3)–(6) whenever its corners do.
+
+use gaitmix_core::library::{Family, Group, PatternInfo, PatternLibrary};
+
+/// Largest number of patterns a library may hold for the mixer.
+pub const MAX_PATTERNS: usize = 128;
+
+/// A linear combination of at most four patterns.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mix {
+    /// Number of terms used.
+    pub n: usize,
+    /// Pattern indices.
+    pub idx: [u16; 4],
+    /// Weights (sum 1).
+    pub w: [f64; 4],
+}
+
+impl Mix {
+    /// One pattern with weight 1.
+    pub fn single(i: u16) -> Mix {
+        Mix {
+            n: 1,
+            idx: [i, 0, 0, 0],
+            w: [1.0, 0.0, 0.0, 0.0],
+        }
+    }
+
+    fn from(terms: &[(u16, f64)]) -> Mix {
+        let mut m = Mix {
+            n: 0,
+            idx: [0; 4],
+            w: [0.0; 4],
+        };
+        for &(i, w) in terms {
+            // Drop zero terms: fewer reads per sample, same motion.
+            if w != 0.0 && m.n < 4 {
+                m.idx[m.n] = i;
+                m.w[m.n] = w;
+                m.n += 1;
+            }
+        }
+        if m.n == 0 {
+            // All weight on one corner that happened to be listed with 0: keep the first.
+            m = Mix::single(terms[0].0);
+        }
+        m
+    }
+}
+
+/// Why a library cannot serve the mixer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IndexError {
+    /// More patterns than [`MAX_PATTERNS`].
+    TooManyPatterns,
+    /// A corner pattern the mixer needs is missing (Table 1 or Section 6.2).
+    MissingPattern(&'static str),
+}
+
+impl core::fmt::Display for IndexError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            IndexError::TooManyPatterns => {
+                write!(f, "the library holds more than {MAX_PATTERNS} patterns")
+            }
+            IndexError::MissingPattern(p) => write!(f, "the library lacks the {p} pattern(s)"),
+        }
+    }
+}
+
+impl core::error::Error for IndexError {}
+
+/// The turning segments of one type and one foot role.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TurnSet {
+    /// Start of turning at the start-area corners `(0,0), (∓X,0), (0,Y), (∓X,Y)`.
+    pub start: [u16; 4],
+    /// Regular turning.
+    pub regular: u16,
+    /// End of turning at the end-area corners `(0,0), (±X,0), (0,Y), (±X,Y)`.
+    pub end: [u16; 4],
+}
+
+/// Corner indices of every pattern family.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Corners {
+    /// Forward corner `X`, m.
+    pub x: f64,
+    /// Sideward corner `Y`, m.
+    pub y: f64,
+    /// Neutral stance width `w₀`, m.
+    pub w0: f64,
+    /// Turn angles of the turning types, rad (index 0, 1).
+    pub angles: [f64; 2],
+    /// Start x-z at `x₂ = −X, 0, X`.
+    pub start_x: [u16; 3],
+    /// Normal x-z at `(0,0), (−X,0), (0,X), (−X,X), (X,0), (0,−X), (X,−X)`.
+    pub normal_x: [u16; 7],
+    /// Stop x-z at `x₁ = −X, 0, X`.
+    pub stop_x: [u16; 3],
+    /// Start y-z at `y₂ = 0, Y`.
+    pub start_y: [u16; 2],
+    /// Normal y-z at `(0,0), (Y,0), (0,Y), (Y,Y)`.
+    pub normal_y: [u16; 4],
+    /// Stop y-z at `y₁ = 0, Y`.
+    pub stop_y: [u16; 2],
+    /// Turning: `[angle index][backward][outer]`.
+    pub turn: [[[TurnSet; 2]; 2]; 2],
+}
+
+/// A library with its table read once and its corners indexed.
+#[derive(Clone, Debug)]
+pub struct Patterns<'a> {
+    /// The library.
+    pub lib: PatternLibrary<'a>,
+    infos: [Option<PatternInfo>; MAX_PATTERNS],
+    /// Corner indices.
+    pub corners: Corners,
+}
+
+const TOL: f64 = 1e-9;
+
+fn near(a: f64, b: f64) -> bool {
+    (a - b).abs() < TOL
+}
+
+impl<'a> Patterns<'a> {
+    /// Indexes a validated library.
+    pub fn new(lib: PatternLibrary<'a>) -> Result<Self, IndexError> {
+        if lib.len() > MAX_PATTERNS {
+            return Err(IndexError::TooManyPatterns);
+        }
+        let mut infos = [None; MAX_PATTERNS];
+        for (i, slot) in infos.iter_mut().enumerate().take(lib.len()) {
+            *slot = lib.info(i);
+        }
+        let all = || {
+            infos
+                .iter()
+                .enumerate()
+                .filter_map(|(i, p)| p.map(|p| (i as u16, p)))
+        };
+        // Grid sizes from the library itself.
+        let w0 = all()
+            .find(|(_, p)| p.family == Family::Sagittal)
+            .map(|(_, p)| p.start.y)
+            .ok_or(IndexError::MissingPattern("x-z"))?;
+        let x = all()
+            .filter(|(_, p)| p.family == Family::Sagittal)
+            .map(|(_, p)| p.end.x.abs())
+            .fold(0.0, f64::max);
+        let y = all()
+            .filter(|(_, p)| p.family == Family::Lateral)
+            .map(|(_, p)| p.end.y - w0)
+            .fold(0.0, f64::max);
+        if !(x > 0.0 && y > 0.0) {
+            return Err(IndexError::MissingPattern("corner"));
+        }
+        let find = |fam: Family,
+                    g: Group,
+                    x1: f64,
+                    x2: f64,
+                    what: &'static str|
+         -> Result<u16, IndexError> {
+            all()
+                .find(|(_, p)| {
+                    p.family == fam
+                        && p.group == g
+                        && match fam {
+                            Family::Sagittal => near(p.start.x, x1) && near(p.end.x, x2),
+                            _ => near(p.start.y - w0, x1) && near(p.end.y - w0, x2),
+                        }
+                })
+                .map(|(i, _)| i)
+                .ok_or(IndexError::MissingPattern(what))
+        };
+        use Family::{Lateral as L, Sagittal as S};
+        use Group::{Normal as N, Start as St, Stop as Sp};
+        let start_x = [
+            find(S, St, 0.0, -x, "start x-z")?,
+            find(S, St, 0.0, 0.0, "start x-z")?,
+            find(S, St, 0.0, x, "start x-z")?,
+        ];
+        let normal_x = [
+            find(S, N, 0.0, 0.0, "normal x-z")?,
+            find(S, N, -x, 0.0, "normal x-z")?,
+            find(S, N, 0.0, x, "normal x-z")?,
+            find(S, N, -x, x, "normal x-z")?,
+            find(S, N, x, 0.0, "normal x-z")?,
+            find(S, N, 0.0, -x, "normal x-z")?,
+            find(S, N, x, -x, "normal x-z")?,
+        ];
+        let stop_x = [
+            find(S, Sp, -x, 0.0, "stop x-z")?,
+            find(S, Sp, 0.0, 0.0, "stop x-z")?,
+            find(S, Sp, x, 0.0, "stop x-z")?,
+        ];
+        let start_y = [
+            find(L, St, 0.0, 0.0, "start y-z")?,
+            find(L, St, 0.0, y, "start y-z")?,
+        ];
+        let normal_y = [
+            find(L, N, 0.0, 0.0, "normal y-z")?,
+            find(L, N, y, 0.0, "normal y-z")?,
+            find(L, N, 0.0, y, "normal y-z")?,
+            find(L, N, y, y, "normal y-z")?,
+        ];
+        let stop_y = [
+            find(L, Sp, 0.0, 0.0, "stop y-z")?,
+            find(L, Sp, y, 0.0, "stop y-z")?,
+        ];
+        // Turning types: the two angles present.
+        let mut angles = [0.0f64; 2];
+        let mut n_angles = 0;
+        for (_, p) in all().filter(|(_, p)| p.family == Family::Turn) {
+            if !angles[..n_angles].iter().any(|a| near(*a, p.turn_angle)) {
+                if n_angles == 2 {
+                    return Err(IndexError::MissingPattern("at most two turning angles"));
+                }
+                angles[n_angles] = p.turn_angle;
+                n_angles += 1;
+            }
+        }
+        if n_angles != 2 {
+            return Err(IndexError::MissingPattern("turning"));
+        }
+        if angles[0] > angles[1] {
+            angles.swap(0, 1);
+        }
+        let empty = TurnSet {
+            start: [0; 4],
+            regular: 0,
+            end: [0; 4],
+        };
+        let mut turn = [[[empty; 2]; 2]; 2];
+        for (ai, &angle) in angles.iter().enumerate() {
+            for (bi, backward) in [false, true].into_iter().enumerate() {
+                for (oi, outer) in [false, true].into_iter().enumerate() {
+                    let of = |phase: u8| {
+                        all().filter(move |(_, p)| {
+                            p.family == Family::Turn
+                                && near(p.turn_angle, angle)
+                                && p.backward == backward
+                                && p.outer == outer
+                                && p.turn_phase == phase
+                        })
+                    };
+                    let d = if backward { -x } else { x };
+                    let corner = |phase: u8, cx: f64, cy: f64| -> Result<u16, IndexError> {
+                        of(phase)
+                            .find(|(_, p)| {
+                                let f = if phase == 0 { p.start } else { p.end };
+                                near(f.x, cx) && near(f.y - w0, cy)
+                            })
+                            .map(|(i, _)| i)
+                            .ok_or(IndexError::MissingPattern("turning corner"))
+                    };
+                    let regular = of(1)
+                        .map(|(i, _)| i)
+                        .next()
+                        .ok_or(IndexError::MissingPattern("regular turning"))?;
+                    turn[ai][bi][oi] = TurnSet {
+                        start: [
+                            corner(0, 0.0, 0.0)?,
+                            corner(0, -d, 0.0)?,
+                            corner(0, 0.0, y)?,
+                            corner(0, -d, y)?,
+                        ],
+                        regular,
+                        end: [
+                            corner(2, 0.0, 0.0)?,
+                            corner(2, d, 0.0)?,
+                            corner(2, 0.0, y)?,
+                            corner(2, d, y)?,
+                        ],
+                    };
+                }
+            }
+        }
+        Ok(Patterns {
+            lib,
+            infos,
+            corners: Corners {
+                x,
+                y,
+                w0,
+                angles,
+                start_x,
+                normal_x,
+                stop_x,
+                start_y,
+                normal_y,
+                stop_y,
+                turn,
+            },
+        })
+    }
+
+    /// Table entry of pattern `i`.
+    pub fn info(&self, i: u16) -> Option<&PatternInfo> {
+        self.infos.get(i as usize).and_then(|p| p.as_ref())
+    }
+
+    /// Mixed value of `channel` at `sample` (the last sample of shorter patterns is held).
+    pub fn mixed(&self, m: &Mix, sample: usize, channel: usize) -> f64 {
+        let mut v = 0.0;
+        for k in 0..m.n {
+            if let Some(info) = self.info(m.idx[k]) {
+                let s = sample.min(info.samples - 1);
+                v += m.w[k] * self.lib.value(info, s, channel).unwrap_or(0.0);
+            }
+        }
+        v
+    }
+
+    /// Samples of a mix (all terms of a mix share the group's step time).
+    pub fn samples(&self, m: &Mix) -> usize {
+        self.info(m.idx[0]).map_or(0, |p| p.samples)
+    }
+}
+
+/// Linear weights over `{−X, 0, X}` at `v ∈ [−X, X]`.
+pub fn lin3(idx: [u16; 3], v: f64, x: f64) -> Mix {
+    if v <= 0.0 {
+        let a = -v / x;
+        Mix::from(&[(idx[1], 1.0 - a), (idx[0], a)])
+    } else {
+        let a = v / x;
+        Mix::from(&[(idx[1], 1.0 - a), (idx[2], a)])
+    }
+}
+
+/// Linear weights over `{0, Y}` at `v ∈ [0, Y]`.
+pub fn lin2(idx: [u16; 2], v: f64, y: f64) -> Mix {
+    let a = v / y;
+    Mix::from(&[(idx[0], 1.0 - a), (idx[1], a)])
+}
+
+/// Bilinear weights over corners `(0,0), (1,0), (0,1), (1,1)` at `(a, b) ∈ [0,1]²`.
+pub fn bilinear(idx: [u16; 4], a: f64, b: f64) -> Mix {
+    Mix::from(&[
+        (idx[0], (1.0 - a) * (1.0 - b)),
+        (idx[1], a * (1.0 - b)),
+        (idx[2], (1.0 - a) * b),
+        (idx[3], a * b),
+    ])
+}
+
+/// Eq. (11) over the whole `(x₁, x₂)` domain (see the module docs). `None` outside the
+/// triangles of the same-sign quadrants.
+pub fn normal_x(c: &Corners, x1: f64, x2: f64) -> Option<Mix> {
+    let n = &c.normal_x;
+    let x = c.x;
+    let m = if x1 <= 0.0 && x2 >= 0.0 {
+        // Eq. (11): D4 (0,0), D3 (X₁,0), D5 (0,X₂), D6 (X₁,X₂).
+        bilinear([n[0], n[1], n[2], n[3]], -x1 / x, x2 / x)
+    } else if x1 >= 0.0 && x2 <= 0.0 {
+        bilinear([n[0], n[4], n[5], n[6]], x1 / x, -x2 / x)
+    } else if x1 < 0.0 && x2 < 0.0 {
+        let (a, b) = (-x1 / x, -x2 / x);
+        if a + b > 1.0 + 1e-12 {
+            return None;
+        }
+        Mix::from(&[(n[0], 1.0 - a - b), (n[1], a), (n[5], b)])
+    } else {
+        let (a, b) = (x1 / x, x2 / x);
+        if a + b > 1.0 + 1e-12 {
+            return None;
+        }
+        Mix::from(&[(n[0], 1.0 - a - b), (n[4], a), (n[2], b)])
+    };
+    Some(m)
+}

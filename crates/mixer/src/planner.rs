@@ -1,0 +1,92 @@
+//! The step planner (Section 6.3): from an input vector (direction and magnitude of motion in
+//! the horizontal plane, and a turn, each in [−1, 1], like a 3-DOF joystick) to the next
+//! footprint, always inside the generator's limits and domain.
+//!
+//! - forward `f` → `f · forward_limit` (or `· backward_limit` when negative);
+//! - sideward `s` (positive to the left) → the foot on that side steps out by `|s| · sideward_limit`,
+//!   the other foot steps back to neutral, so the robot moves sideways two steps at a time;
+//! - turn `r` → 0 for `|r| < 0.25`, the smaller library angle up to `0.75`, the larger beyond,
+//!   signed;
+//! - a step that would start and end on one side of the stance foot beyond the covered triangle
+//!   is shortened; a turn against the current walking direction starts with the turn type the
+//!   swing foot's position allows;
+//! - an input inside the dead zone (all `|·| < 0.05`, no turn) plans no step: the walker stops.
+
+use gaitmix_core::model::Side;
+
+use crate::footprint::Footprint;
+use crate::generator::{GenState, Generator, Mode};
+
+/// A joystick-like input vector, each component in [−1, 1] (clamped; NaN is 0).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct Input {
+    /// Forward (+) / backward (−).
+    pub forward: f64,
+    /// Left (+) / right (−).
+    pub sideward: f64,
+    /// Turn left (+) / right (−).
+    pub turn: f64,
+}
+
+/// Dead zone of the horizontal components.
+pub const DEAD_ZONE: f64 = 0.05;
+
+fn clean(v: f64) -> f64 {
+    if v.is_finite() {
+        v.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+/// The next footprint for `input` from generator state `s`, or `None` to stop.
+pub fn plan_step(g: &Generator, s: &GenState, input: &Input) -> Option<Footprint> {
+    let (f, sw, r) = (
+        clean(input.forward),
+        clean(input.sideward),
+        clean(input.turn),
+    );
+    let angles = g.patterns.corners.angles;
+    let turn = if r.abs() >= 0.75 {
+        angles[1].copysign(r)
+    } else if r.abs() >= 0.25 {
+        angles[0].copysign(r)
+    } else {
+        0.0
+    };
+    if f.abs() < DEAD_ZONE && sw.abs() < DEAD_ZONE && turn == 0.0 {
+        return None;
+    }
+    let l = &g.limits;
+    let mut forward = if f >= 0.0 {
+        f * l.forward
+    } else {
+        f * l.backward
+    };
+    let out = match s.swing {
+        Side::Left => sw > 0.0,
+        Side::Right => sw < 0.0,
+    };
+    let sideward = if out { sw.abs() * l.sideward } else { 0.0 };
+    let c = &g.patterns.corners;
+    let x1 = s.start.x;
+    let turning = matches!(s.mode, Mode::Turning { .. });
+    if turn != 0.0 && !turning && s.mode != Mode::Rest {
+        // The turn type follows the walk: forward turning needs the swing foot behind or beside.
+        if (x1 > 0.0 && forward >= 0.0) || (x1 < 0.0 && forward < 0.0) {
+            forward = 0.0;
+        }
+    }
+    if s.mode == Mode::Walking
+        && turn == 0.0
+        && x1 * forward > 0.0
+        && x1.abs() + forward.abs() > c.x
+    {
+        forward = (c.x - x1.abs()).max(0.0).copysign(forward);
+    }
+    Some(Footprint {
+        forward,
+        sideward,
+        turn,
+    })
+}

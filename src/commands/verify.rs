@@ -1,0 +1,133 @@
+//! `gaitmix verify`: the paper's mixture checks beside ours, and a sweep of the footprint domain.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gaitmix::verify::{paper_checks, sweeps};
+use gaitmix::walk::H6_LIBRARY;
+
+/// Arguments of `gaitmix verify`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The robot's robot.toml; the built-in H6 when omitted.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// A pattern-library folder; the built-in H6 library when omitted.
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// Grid points per axis of each sweep.
+    #[arg(long, default_value_t = 10)]
+    grid: usize,
+}
+
+/// Bounds of the acceptance: paper checks average <= 0.6 mm, max <= 1.5 mm; sweep cells average
+/// <= 1.0 mm, max <= 3.0 mm, ZMP inside the support polygon.
+pub const CHECK_AVG_MM: f64 = 0.6;
+/// See [`CHECK_AVG_MM`].
+pub const CHECK_MAX_MM: f64 = 1.5;
+/// See [`CHECK_AVG_MM`].
+pub const CELL_AVG_MM: f64 = 1.0;
+/// See [`CHECK_AVG_MM`].
+pub const CELL_MAX_MM: f64 = 3.0;
+
+/// Runs the checks; fails when a bound is missed.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = gaitmix::robot::load(args.robot.as_deref()).context("loading the robot")?;
+    let lib = match &args.library {
+        Some(d) => std::fs::read(d.join("library.gmp"))
+            .with_context(|| format!("reading {}", d.display()))?,
+        None => H6_LIBRARY.to_vec(),
+    };
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let [fwd, perp] = paper_checks(&robot, &lib)?;
+    let mut ok = true;
+    println!(
+        "{:<58} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "check", "paper mm", "avg mm", "avg x", "avg y", "max mm", "margin"
+    );
+    for (name, paper, e) in [
+        (
+            "forward mixture, 60 mm behind -> 90 mm ahead (X1=-180, X2=180)",
+            0.6,
+            &fwd,
+        ),
+        (
+            "perpendicular: the same with sideward 0 -> 100 mm",
+            0.4,
+            &perp,
+        ),
+    ] {
+        let pass = e.avg * 1e3 <= CHECK_AVG_MM && e.max * 1e3 <= CHECK_MAX_MM && e.min_margin > 0.0;
+        ok &= pass;
+        println!(
+            "{:<58} {:>9.2} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.1} {}",
+            name,
+            paper,
+            e.avg * 1e3,
+            e.avg_x * 1e3,
+            e.avg_y * 1e3,
+            e.max * 1e3,
+            e.min_margin * 1e3,
+            if pass { "ok" } else { "FAIL" }
+        );
+    }
+    println!("(the paper's figures are averages; it does not say how they were measured)\n");
+    let all = sweeps(&robot, &lib, args.grid, threads)?;
+    println!(
+        "{:<44} {:>6} {:>5} {:>9} {:>9} {:>9}  worst cell",
+        "sweep", "cells", "skip", "avg mm", "max mm", "margin"
+    );
+    let mut worst: Option<(f64, String)> = None;
+    for s in &all {
+        let avg = s.cells.iter().map(|c| c.eval.avg).sum::<f64>() / s.cells.len().max(1) as f64;
+        let max = s.cells.iter().map(|c| c.eval.max).fold(0.0, f64::max);
+        let margin = s
+            .cells
+            .iter()
+            .map(|c| c.eval.min_margin)
+            .fold(f64::INFINITY, f64::min);
+        let bad = s
+            .cells
+            .iter()
+            .filter(|c| {
+                c.eval.avg * 1e3 > CELL_AVG_MM
+                    || c.eval.max * 1e3 > CELL_MAX_MM
+                    || c.eval.min_margin <= 0.0
+            })
+            .count();
+        ok &= bad == 0 && !s.cells.is_empty();
+        let w = s.worst();
+        if let Some(c) = w
+            && worst.as_ref().is_none_or(|(v, _)| c.eval.avg > *v)
+        {
+            worst = Some((c.eval.avg, format!("{} {}", s.name, c.label)));
+        }
+        println!(
+            "{:<44} {:>6} {:>5} {:>9.4} {:>9.4} {:>9.1}  {} avg {:.4} max {:.4}{}",
+            s.name,
+            s.cells.len(),
+            s.skipped,
+            avg * 1e3,
+            max * 1e3,
+            margin * 1e3,
+            w.map_or("-".to_string(), |c| c.label.clone()),
+            w.map_or(0.0, |c| c.eval.avg * 1e3),
+            w.map_or(0.0, |c| c.eval.max * 1e3),
+            if bad > 0 {
+                format!(
+                    "  FAIL: {bad} cells beyond avg {CELL_AVG_MM} / max {CELL_MAX_MM} mm or outside"
+                )
+            } else {
+                String::new()
+            }
+        );
+    }
+    if let Some((v, name)) = worst {
+        println!("\nworst cell: {name}, average {:.4} mm", v * 1e3);
+    }
+    if !ok {
+        anyhow::bail!("some checks miss their bounds");
+    }
+    println!("all checks within bounds");
+    Ok(())
+}
