@@ -21,14 +21,16 @@ cargo test --workspace --release --locked
 # The allocation-free crates build for a bare-metal Cortex-M target without alloc.
 step "no_std build for thumbv7em-none-eabihf"
 if rustup target list --installed 2>/dev/null | grep -qx thumbv7em-none-eabihf; then
-    cargo build -p gaitmix-core --target thumbv7em-none-eabihf --release --locked
+    cargo build -p gaitmix-core -p gaitmix-mixer --target thumbv7em-none-eabihf --release --locked
     # No crate in the embedded build may enable an `alloc` feature or link the alloc crate.
-    if cargo tree -p gaitmix-core --target thumbv7em-none-eabihf -e normal,features --locked | grep -E 'feature "(alloc|std)"'; then
-        echo "error: gaitmix-core pulls in alloc or std on the embedded target" >&2
-        exit 1
-    fi
-    if grep -rn 'extern crate alloc' crates/core/src; then
-        echo "error: gaitmix-core uses the alloc crate" >&2
+    for crate in gaitmix-core gaitmix-mixer; do
+        if cargo tree -p "$crate" --target thumbv7em-none-eabihf -e normal,features --locked | grep -E 'feature "(alloc|std)"'; then
+            echo "error: $crate pulls in alloc or std on the embedded target" >&2
+            exit 1
+        fi
+    done
+    if grep -rn 'extern crate alloc' crates/core/src crates/mixer/src; then
+        echo "error: the no_std crates use the alloc crate" >&2
         exit 1
     fi
 else

@@ -8,6 +8,15 @@
 //! `0, 1, N−1, N` (so positions *and* velocities at both boundaries stay exact), add `Δx` to the
 //! torso and `α φ + β ψ` to the reference ZMP (the bumps stay inside double support), repeat
 //! until the mean error is below the target.
+//!
+//! **Boundary samples.** At a connecting boundary the whole-body ZMP depends on the step before
+//! (or after), which continues the torso with the same velocity. The feet stand still there, so
+//! the one free quantity is the torso's acceleration at the boundary: the loop evaluates the
+//! boundary sample with a ghost sample `x_{−1} = x_0 − Δt v + ½ Δt² a` and corrects `a` by
+//! `Δa = −(g / z_c) e` until the whole-body ZMP meets the reference there too. `a` depends only on
+//! the two feet (and, through Eqs. (5)–(6), the velocity), so the next step, whose boundary is
+//! the same configuration, has the same `a`: the motion is continuous in position and velocity
+//! and its ZMP has no spike at the junction. Rest boundaries keep `a = 0` (the robot stands).
 
 use gaitmix_core::kinematics::{LinkPoses, forward_kinematics};
 use gaitmix_core::model::RobotModel;
@@ -406,14 +415,37 @@ fn eval_err(spec: &Spec, error: EvalError) -> BuildError {
 
 /// The cart-table constants that need only the model: `z_c` and `x_T`.
 pub fn posture_constants(model: &RobotModel) -> Result<(f64, f64), BuildError> {
+    use gaitmix_core::ik::leg_ik;
+    use gaitmix_core::model::Side;
+    use gaitmix_core::posture::{KNEE_BENT_SEED, neutral_sole, set_leg};
     let mut q = vec![0.0; model.n_q()];
     nominal_q(model, &mut q).map_err(BuildError::Posture)?;
-    let torso = nominal_torso(model);
+    let mut torso = nominal_torso(model);
     let mut lp: Box<LinkPoses<{ gaitmix_core::DEFAULT_CAPACITY }>> = Box::default();
-    forward_kinematics(model, &torso, &q, &mut lp)
-        .map_err(|_| BuildError::Posture(gaitmix_core::ik::IkError::NotFinite))?;
-    let com = model.com(&lp.poses);
-    Ok((com.z, torso.translation.vector.x - com.x))
+    let not_finite = || BuildError::Posture(gaitmix_core::ik::IkError::NotFinite);
+    // Fixed point: moving the torso over the feet moves the legs too, so iterate until the CoM
+    // is over the feet's midpoint (the map contracts by the legs' share of the mass).
+    let mut com = nalgebra::Point3::origin();
+    for _ in 0..50 {
+        for side in Side::BOTH {
+            let (lq, _) = leg_ik(
+                model,
+                side,
+                &torso,
+                &neutral_sole(model, side),
+                &KNEE_BENT_SEED,
+            )
+            .map_err(BuildError::Posture)?;
+            set_leg(model, side, &lq, &mut q);
+        }
+        forward_kinematics(model, &torso, &q, &mut lp).map_err(|_| not_finite())?;
+        com = model.com(&lp.poses);
+        if com.x.abs() < 1e-13 {
+            break;
+        }
+        torso.translation.vector.x -= com.x;
+    }
+    Ok((com.z, torso.translation.vector.x))
 }
 
 /// Derives the constants of Eqs. (3)–(6) for a robot: `x_T` puts the nominal posture's CoM over
@@ -548,6 +580,8 @@ pub fn build_pattern(
             v0: v0[axis] - off_rate(0, axis),
             xn: pn[axis] - off(n, axis),
             vn: vn[axis] - off_rate(n, axis),
+            a0: 0.0,
+            an: 0.0,
         };
         let sol = cart::solve(&d.zmp[axis], &d.phi, &d.psi, bc, dt, c)
             .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
@@ -563,30 +597,45 @@ pub fn build_pattern(
         swing: d.swing.clone(),
         zmp: zmp_ref,
     };
-    let mut eval = evaluate(model, &motion).map_err(|e| eval_err(spec, e))?;
+    let rest = [spec.starts_at_rest(), spec.ends_at_rest()];
+    // Extra boundary accelerations [start, end][axis] (see the module docs).
+    let mut acc = [[0.0; 2]; 2];
+    let mut eval = evaluate(model, &motion, &acc, rest).map_err(|e| eval_err(spec, e))?;
     let initial = eval.avg_error;
-    let zero = Boundary {
-        x0: 0.0,
-        v0: 0.0,
-        xn: 0.0,
-        vn: 0.0,
-    };
     let mut iterations = 0;
+    let g_over_z = gaitmix_core::GRAVITY / k.z_c;
     while eval.avg_error > settings.target_avg_error && iterations < settings.max_iterations {
         for axis in 0..2 {
             let mut e: Vec<f64> = (0..=n)
                 .map(|i| motion.zmp[axis][i] - eval.zmp[axis][i])
                 .collect();
+            // At a connecting boundary the torso's acceleration is the free quantity: the
+            // whole-body ZMP moves by −(z_c/g) Δa. At rest it stays zero.
+            let mut da = [0.0; 2];
+            for (b, &i) in [0, n].iter().enumerate() {
+                if !rest[b] {
+                    da[b] = -g_over_z * e[i];
+                    acc[b][axis] += da[b];
+                }
+            }
             e[0] = 0.0;
             e[n] = 0.0;
-            let sol = cart::solve(&e, &d.phi, &d.psi, zero, dt, c)
+            let bc = Boundary {
+                x0: 0.0,
+                v0: 0.0,
+                xn: 0.0,
+                vn: 0.0,
+                a0: da[0],
+                an: da[1],
+            };
+            let sol = cart::solve(&e, &d.phi, &d.psi, bc, dt, c)
                 .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
             for i in 0..=n {
                 motion.torso[axis][i] += sol.x[i];
                 motion.zmp[axis][i] += sol.alpha * d.phi[i] + sol.beta * d.psi[i];
             }
         }
-        eval = evaluate(model, &motion).map_err(|e| eval_err(spec, e))?;
+        eval = evaluate(model, &motion, &acc, rest).map_err(|e| eval_err(spec, e))?;
         iterations += 1;
     }
     Ok(Built {

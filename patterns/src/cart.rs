@@ -18,7 +18,8 @@
 //! ```
 //!
 //! so two connected steps that agree on `x`, `v` and `p` at their boundary follow the cart-table
-//! *across* the boundary too. With `x_0, x_1, x_{N−1}, x_N` fixed, equations `i = 2 .. N−2` are a
+//! *across* the boundary too. An extra boundary acceleration `a` adds `½ Δt² a` to `x_1` (and to
+//! `x_{N−1}`); two steps that agree on it still meet with the central-difference velocity `v`. With `x_0, x_1, x_{N−1}, x_N` fixed, equations `i = 2 .. N−2` are a
 //! tridiagonal system in `x_2 .. x_{N−2}`, and the equations at `i = 1` and `i = N−1` are two
 //! more conditions. They are met with two free parameters of the designed ZMP: the amplitudes
 //! `α, β` of two bumps `φ, ψ` placed inside the first and the last double-support phase (where the
@@ -67,6 +68,11 @@ pub struct Boundary {
     pub xn: f64,
     /// Velocity at the end, m/s.
     pub vn: f64,
+    /// Acceleration at the start boundary beyond the cart-table's own, m/s² (see
+    /// [`crate::build`]: it makes the *whole-body* ZMP meet the reference at the boundary).
+    pub a0: f64,
+    /// Acceleration at the end boundary beyond the cart-table's own, m/s².
+    pub an: f64,
 }
 
 /// The cart-table constant `c = z_c / (g Δt²)`.
@@ -89,8 +95,8 @@ pub fn solve(
     if n < 4 || phi.len() != p.len() || psi.len() != p.len() {
         return None;
     }
-    let x1 = bc.x0 + dt * bc.v0 + (bc.x0 - p[0]) / (2.0 * c);
-    let xm = bc.xn - dt * bc.vn + (bc.xn - p[n]) / (2.0 * c);
+    let x1 = bc.x0 + dt * bc.v0 + (bc.x0 - p[0]) / (2.0 * c) + 0.5 * dt * dt * bc.a0;
+    let xm = bc.xn - dt * bc.vn + (bc.xn - p[n]) / (2.0 * c) + 0.5 * dt * dt * bc.an;
     // Interior unknowns x_2 .. x_{N−2}: −c x_{i−1} + (1 + 2c) x_i − c x_{i+1} = p_i.
     let interior = |rhs: &dyn Fn(usize) -> f64, left: f64, right: f64| -> Vec<f64> {
         let mut d: Vec<f64> = (2..=n - 2).map(rhs).collect();

@@ -107,8 +107,7 @@ pub enum EvalError {
 /// Whole-body figures of a motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Evaluation {
-    /// Whole-body ZMP x, y at each sample (the two boundary samples copy the reference: the
-    /// whole-body ZMP there needs the neighbouring step).
+    /// Whole-body ZMP x, y at each sample.
     pub zmp: [Vec<f64>; 2],
     /// Mean Euclidean ZMP error over the interior samples, m.
     pub avg_error: f64,
@@ -172,8 +171,69 @@ pub fn link_poses(
     Ok((poses, qs))
 }
 
-/// Evaluates a motion on the whole-body model.
-pub fn evaluate(model: &RobotModel, m: &Motion) -> Result<Evaluation, EvalError> {
+/// The motion extended by one ghost sample at each end: the continuation of a connecting
+/// boundary with the boundary velocity and the extra accelerations `acc[start|end][axis]`
+/// (`x_{−1} = 2 x_0 − x_1 + Δt² a`), or standing still at a rest boundary.
+pub fn with_ghosts(m: &Motion, acc: &[[f64; 2]; 2], rest: [bool; 2]) -> Motion {
+    let n = m.len();
+    let dt2 = m.dt * m.dt;
+    let ext = |c: &Vec<f64>, axis: Option<usize>| -> Vec<f64> {
+        let a = |b: usize| axis.map_or(0.0, |k| acc[b][k]);
+        let first = if rest[0] {
+            c[0]
+        } else {
+            2.0 * c[0] - c[1] + dt2 * a(0)
+        };
+        let last = if rest[1] {
+            c[n - 1]
+        } else {
+            2.0 * c[n - 1] - c[n - 2] + dt2 * a(1)
+        };
+        let mut v = Vec::with_capacity(n + 2);
+        v.push(first);
+        v.extend_from_slice(c);
+        v.push(last);
+        v
+    };
+    Motion {
+        dt: m.dt,
+        torso: [
+            ext(&m.torso[0], Some(0)),
+            ext(&m.torso[1], Some(1)),
+            ext(&m.torso[2], None),
+            ext(&m.torso[3], None),
+        ],
+        swing: [
+            ext(&m.swing[0], None),
+            ext(&m.swing[1], None),
+            ext(&m.swing[2], None),
+            ext(&m.swing[3], None),
+        ],
+        zmp: [ext(&m.zmp[0], None), ext(&m.zmp[1], None)],
+    }
+}
+
+/// Evaluates a motion on the whole-body model at every sample, the two boundary samples
+/// included (through [`with_ghosts`]).
+pub fn evaluate(
+    model: &RobotModel,
+    motion: &Motion,
+    acc: &[[f64; 2]; 2],
+    rest: [bool; 2],
+) -> Result<Evaluation, EvalError> {
+    let g = with_ghosts(motion, acc, rest);
+    let mut e = evaluate_interior(model, &g)?;
+    for z in e.zmp.iter_mut() {
+        z.remove(0);
+        z.pop();
+    }
+    e.q.remove(0);
+    e.q.pop();
+    Ok(e)
+}
+
+/// Evaluates the interior samples of a motion (the ends copy the reference).
+pub fn evaluate_interior(model: &RobotModel, m: &Motion) -> Result<Evaluation, EvalError> {
     let n = m.len();
     let (poses, q) = link_poses(model, m)?;
     let mut zmp = [m.zmp[0].clone(), m.zmp[1].clone()];

@@ -85,7 +85,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             kind,
             s.footprint.forward * 1e3,
             s.footprint.sideward * 1e3,
-            s.footprint.turn.to_degrees(),
+            s.footprint.turn.to_degrees() + 0.0,
             weights(&s.x_mix),
             ym,
             avg * 1e3,

@@ -50,6 +50,21 @@ impl Pose2 {
         }
     }
 
+    /// [`Pose2::compose`] with this pose's yaw given as its sine and cosine (no trigonometry).
+    pub fn compose_sc(&self, sin_cos: [f64; 2], x: f64, y: f64, yaw: f64) -> Pose2 {
+        let [s, c] = sin_cos;
+        Pose2 {
+            x: self.x + c * x - s * y,
+            y: self.y + s * x + c * y,
+            yaw: self.yaw + yaw,
+        }
+    }
+
+    /// Sine and cosine of the yaw.
+    pub fn sin_cos(&self) -> [f64; 2] {
+        [libm::sin(self.yaw), libm::cos(self.yaw)]
+    }
+
     /// A world point in this pose's frame.
     pub fn to_local(&self, x: f64, y: f64) -> (f64, f64) {
         let (s, c) = (libm::sin(self.yaw), libm::cos(self.yaw));

@@ -359,6 +359,7 @@ impl<'a> Generator<'a> {
             kind,
             swing: s.swing,
             stance: s.stance,
+            stance_sc: s.stance.sin_cos(),
             x_mix,
             y_mix,
             base,

@@ -326,6 +326,27 @@ impl<'a> Patterns<'a> {
         v
     }
 
+    /// Adds `scale ×` the mixed channels of `sample` to `out` (one read of each pattern's
+    /// sample; the last sample of shorter patterns is held).
+    pub fn accumulate(
+        &self,
+        m: &Mix,
+        sample: usize,
+        scale: f64,
+        out: &mut [f64; gaitmix_core::library::CHANNELS],
+    ) {
+        for k in 0..m.n {
+            if let Some(info) = self.info(m.idx[k])
+                && let Some(v) = self.lib.sample(info, sample.min(info.samples - 1))
+            {
+                let w = scale * m.w[k];
+                for (o, x) in out.iter_mut().zip(v) {
+                    *o += w * x;
+                }
+            }
+        }
+    }
+
     /// Samples of a mix (all terms of a mix share the group's step time).
     pub fn samples(&self, m: &Mix) -> usize {
         self.info(m.idx[0]).map_or(0, |p| p.samples)

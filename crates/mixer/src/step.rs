@@ -62,6 +62,8 @@ pub struct Step {
     pub swing: Side,
     /// World pose of the stance sole.
     pub stance: Pose2,
+    /// Sine and cosine of the stance sole's yaw (computed once per step).
+    pub stance_sc: [f64; 2],
     /// Mixture for the x channels (torso x, swing x, ZMP x) and the shared vertical and
     /// rotational channels.
     pub x_mix: Mix,
@@ -110,8 +112,9 @@ impl Step {
             Side::Right => -1.0,
         };
         let s = &self.stance;
+        let sc = self.stance_sc;
         let place = |x: f64, y: f64, z: f64, yaw: f64| {
-            let w = s.compose(x, m * y, m * yaw);
+            let w = s.compose_sc(sc, x, m * y, m * yaw);
             Pose {
                 x: w.x,
                 y: w.y,
@@ -137,7 +140,7 @@ impl Step {
             z: 0.0,
             yaw: s.yaw,
         };
-        let z = s.compose(v[channel::ZMP_X], m * v[channel::ZMP_Y], 0.0);
+        let z = s.compose_sc(sc, v[channel::ZMP_X], m * v[channel::ZMP_Y], 0.0);
         let (left, right) = match self.swing {
             Side::Left => (swing, stance),
             Side::Right => (stance, swing),

@@ -1,0 +1,62 @@
+//! The acceptance of `gaitmix verify`: the paper's two mixture checks and the sweep of the whole
+//! footprint domain, whole-body ZMP at 1 ms through IK, within the bounds of the issue.
+
+use gaitmix::verify::{paper_checks, sweeps};
+use gaitmix::walk::H6_LIBRARY;
+
+#[test]
+fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
+    let robot = gaitmix::robot::default_robot().expect("H6");
+    let [fwd, perp] = paper_checks(&robot, H6_LIBRARY).expect("checks run");
+    // Forward mixture (paper: 0.6 mm) and perpendicular mixture (paper: 0.4 mm): average
+    // <= 0.6 mm, max <= 1.5 mm, ZMP inside the support polygon.
+    for (name, e) in [("forward", &fwd), ("perpendicular", &perp)] {
+        println!(
+            "{name}: avg {:.4} mm (x {:.4}, y {:.4}), max {:.4} mm",
+            e.avg * 1e3,
+            e.avg_x * 1e3,
+            e.avg_y * 1e3,
+            e.max * 1e3
+        );
+        assert!(e.avg <= 0.6e-3, "{name} average {:.4} mm", e.avg * 1e3);
+        assert!(e.max <= 1.5e-3, "{name} max {:.4} mm", e.max * 1e3);
+        assert!(e.min_margin > 0.0, "{name} leaves the support polygon");
+    }
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let all = sweeps(&robot, H6_LIBRARY, 10, threads).expect("sweeps run");
+    // Forward, sideward, combined, start, stop, and each turning type x foot x phase.
+    assert_eq!(all.len(), 5 + 4 * 2 * 3);
+    for s in &all {
+        assert!(!s.cells.is_empty(), "{}: no cell", s.name);
+        if s.name.ends_with("regular") {
+            assert_eq!(s.cells.len(), 1);
+        } else if s.name.starts_with("forward") {
+            // The same-sign corners beyond the covered triangles are outside the domain.
+            assert!(s.cells.len() >= 80, "{}: {} cells", s.name, s.cells.len());
+        } else {
+            assert_eq!(s.cells.len(), 100, "{}: 10 x 10 cells", s.name);
+        }
+        for c in &s.cells {
+            assert!(
+                c.eval.avg <= 1.0e-3,
+                "{} {}: average {:.4} mm",
+                s.name,
+                c.label,
+                c.eval.avg * 1e3
+            );
+            assert!(
+                c.eval.max <= 3.0e-3,
+                "{} {}: max {:.4} mm",
+                s.name,
+                c.label,
+                c.eval.max * 1e3
+            );
+            assert!(
+                c.eval.min_margin > 0.0,
+                "{} {}: ZMP outside the support polygon",
+                s.name,
+                c.label
+            );
+        }
+    }
+}
