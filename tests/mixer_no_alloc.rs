@@ -80,6 +80,17 @@ fn input_at(t: f64) -> Input {
 
 #[test]
 fn sixty_second_walk_does_not_allocate() {
+    // The counter works: an allocation inside an enabled region is seen.
+    ALLOCS.store(0, Ordering::SeqCst);
+    ENABLED.store(true, Ordering::SeqCst);
+    let v = std::hint::black_box(Vec::<u64>::with_capacity(16));
+    ENABLED.store(false, Ordering::SeqCst);
+    drop(v);
+    assert!(
+        ALLOCS.load(Ordering::SeqCst) >= 1,
+        "the counting allocator is not in use"
+    );
+
     // Setup: allocation allowed.
     let robot = default_robot().expect("H6 loads");
     let mut w = walker(&robot, H6_LIBRARY, Side::Left).expect("walker");
@@ -157,6 +168,10 @@ fn sixty_second_walk_does_not_allocate() {
     assert!(all_finite);
     assert!(steps >= 40, "only {steps} steps");
     assert!(path > 1.0, "torso travelled only {path:.3} m");
+    assert!(
+        disp > 0.5,
+        "torso ended only {disp:.3} m from where it started"
+    );
     assert!(rest_ticks > 500, "the zero input should stop the walk");
     assert!(stopping_ticks > 0, "automatic stopping steps played");
     assert!(turning_ticks > 0, "turned");

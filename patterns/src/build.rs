@@ -532,6 +532,8 @@ pub fn derive_constants(model: &RobotModel, grid: &Grid) -> Result<Constants, Bu
 
 /// Builds one pattern: design, cart-table solution with the four boundary conditions, whole-body
 /// correction loop.
+// `axis` indexes several parallel per-axis arrays (torso, ZMP, accelerations) at once.
+#[allow(clippy::needless_range_loop)]
 pub fn build_pattern(
     model: &RobotModel,
     k: &Constants,
