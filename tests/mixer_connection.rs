@@ -240,7 +240,7 @@ struct Worst {
 
 fn bump(w: &mut (f64, usize), v: f64, at: usize) {
     // NaN must count as worst.
-    if !(v <= w.0) {
+    if v.is_nan() || v > w.0 {
         w.0 = v;
         w.1 = at;
     }

@@ -203,12 +203,15 @@ mod tests {
             v0: 0.2,
             xn: -0.02,
             vn: 0.15,
+            a0: 0.3,
+            an: -0.2,
         };
         let s = solve(&p, &phi, &psi, bc, dt, c).expect("solvable");
         let (v0, vn) = boundary_velocities(&s.x, p[0], p[n], dt, c);
         assert!((s.x[0] - bc.x0).abs() < 1e-15 && (s.x[n] - bc.xn).abs() < 1e-15);
-        assert!((v0 - bc.v0).abs() < 1e-9, "v0 {v0}");
-        assert!((vn - bc.vn).abs() < 1e-9, "vn {vn}");
+        // One-sided differences carry half a sample of the extra boundary acceleration.
+        assert!((v0 - (bc.v0 + 0.5 * dt * bc.a0)).abs() < 1e-9, "v0 {v0}");
+        assert!((vn - (bc.vn - 0.5 * dt * bc.an)).abs() < 1e-9, "vn {vn}");
         // Every interior sample follows the designed ZMP plus the bumps.
         let zmp = zmp_of(&s.x, c);
         for i in 1..n {
