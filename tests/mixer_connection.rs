@@ -54,6 +54,8 @@ struct Record {
     rejected: Vec<StepError>,
     turning_commands: usize,
     stops: usize,
+    /// The generator's mode when commanding stopped.
+    stop_modes: Vec<Mode>,
 }
 
 /// Accepted-footprint counts at which commanding stops until the robot is at rest; the second
@@ -124,6 +126,7 @@ fn run_walk(seed: u64) -> (Walker<'static>, Record) {
         rejected: Vec::new(),
         turning_commands: 0,
         stops: 0,
+        stop_modes: Vec::new(),
     };
     let mut phase = Phase::Walk;
     let mut run: Option<TurnRun> = None;
@@ -148,6 +151,7 @@ fn run_walk(seed: u64) -> (Walker<'static>, Record) {
                 if stop_idx < STOP_AT.len() && rec.accepted == STOP_AT[stop_idx] {
                     stop_idx += 1;
                     rec.stops += 1;
+                    rec.stop_modes.push(w.state().mode);
                     run = None;
                     phase = Phase::Stopping { rest: 0 };
                     continue;
@@ -248,7 +252,13 @@ fn bump(w: &mut (f64, usize), v: f64, at: usize) {
 
 #[test]
 fn random_walk_connects_every_step() {
-    let (w, rec) = run_walk(0x5EED_6A17_0001);
+    // Another seed can be tried with MIXER_CONNECTION_SEED=<u64>.
+    let seed = std::env::var("MIXER_CONNECTION_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0x5EED_6A17_0001);
+    println!("seed {seed}");
+    let (w, rec) = run_walk(seed);
     let p = &w.generator.patterns;
     let dt = p.lib.sample_period;
     let kinds = |k: StepKind| rec.played.iter().filter(|s| s.step.kind == k).count();
@@ -284,6 +294,12 @@ fn random_walk_connects_every_step() {
         rec.accepted
     );
     assert_eq!(rec.stops, 2);
+    println!("modes at the stops: {:?}", rec.stop_modes);
+    assert!(
+        matches!(rec.stop_modes[1], Mode::Turning { .. }),
+        "the second stop must come from a turning walk: {:?}",
+        rec.stop_modes
+    );
     assert!(kinds(StepKind::Start) >= 3, "a start after each stop");
     assert!(kinds(StepKind::Stop) >= 3, "a stop step for each stop");
     assert!(kinds(StepKind::StartTurn) >= 1 && kinds(StepKind::RegularTurn) >= 1);
@@ -301,6 +317,19 @@ fn random_walk_connects_every_step() {
         assert_eq!(rec.ticks[pl.first_tick].index, 0);
     }
 
+    // The rest pose the walker holds before its first step is the first step's sample 0.
+    {
+        let rest = &rec.ticks[0];
+        assert_eq!(rest.kind, None);
+        let first = rec.played[0].step.sample(p, 0);
+        let d = max_axis(&rest.sample.torso, &first.torso)
+            .max(max_axis(&rest.sample.left, &first.left))
+            .max(max_axis(&rest.sample.right, &first.right))
+            .max((rest.sample.torso.yaw - first.torso.yaw).abs())
+            .max(zmp_jump(&rest.sample, &first));
+        println!("initial rest pose vs first step sample 0: {d:.3e}");
+        assert!(d <= 1e-6, "rest {:?}\nfirst {first:?}", rest.sample);
+    }
     let mut worst = Worst::default();
     // Step boundaries.
     for (i, pair) in rec.played.windows(2).enumerate() {
@@ -462,7 +491,7 @@ fn zmp_jump(a: &StepSample, b: &StepSample) -> f64 {
 /// When nothing comes from a turning walk the walker plays two automatic steps (end of turning,
 /// then stop); both are the generator's stopping steps and must be reported as such.
 #[test]
-#[ignore = "bug: Walker::tick (crates/mixer/src/sequence.rs lines 164-180) queues the second automatic stopping step and pops it as an ordinary step (`Some(s) => Some((s, false))`), so its ticks report stopping == false"]
+
 fn automatic_stop_from_turning_reports_both_steps() {
     let robot = default_robot().expect("H6 loads");
     let mut w = walker(&robot, H6_LIBRARY, Side::Left).expect("walker");

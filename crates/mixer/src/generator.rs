@@ -84,6 +84,8 @@ impl Clamp {
 pub struct Stopping {
     /// The steps, in order.
     pub steps: [Option<Step>; 2],
+    /// The state once the first step is played.
+    pub after_first: GenState,
     /// The state once they are played.
     pub after: GenState,
 }
@@ -425,12 +427,14 @@ impl<'a> Generator<'a> {
         match s.mode {
             Mode::Rest => Stopping {
                 steps: [None, None],
+                after_first: *s,
                 after: *s,
             },
             Mode::Walking => {
                 let (stop, after) = self.stop_from(s);
                 Stopping {
                     steps: [Some(stop), None],
+                    after_first: after,
                     after,
                 }
             }
@@ -442,11 +446,13 @@ impl<'a> Generator<'a> {
                         let (stop, after) = self.stop_from(&mid);
                         Stopping {
                             steps: [Some(end), Some(stop)],
+                            after_first: mid,
                             after,
                         }
                     }
                     Err(_) => Stopping {
                         steps: [None, None],
+                        after_first: *s,
                         after: *s,
                     },
                 }

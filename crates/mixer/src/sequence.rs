@@ -163,18 +163,13 @@ impl<'a> Walker<'a> {
             let next = match self.pop() {
                 Some(s) => Some((s, false)),
                 None => {
-                    // Nothing came in time: play the stopping steps (Section 6.3).
-                    let mut first = None;
-                    for s in self.fallback.steps.iter().flatten() {
-                        if first.is_none() {
-                            first = Some(*s);
-                        } else if self.len < QUEUE {
-                            self.queue[(self.head + self.len) % QUEUE] = Some(*s);
-                            self.len += 1;
-                        }
-                    }
+                    // Nothing came in time: play the first stopping step (Section 6.3). The
+                    // generator continues from after it, so a footprint that comes now is
+                    // still taken; if none does, the next stopping step (stop after an end of
+                    // turning) follows the same way.
+                    let first = self.fallback.steps[0];
                     if first.is_some() {
-                        self.generator.set_state(self.fallback.after);
+                        self.generator.set_state(self.fallback.after_first);
                         self.fallback = self.generator.stopping();
                     }
                     first.map(|s| (s, true))
