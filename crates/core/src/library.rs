@@ -424,8 +424,12 @@ impl<'a> PatternLibrary<'a> {
         }
         let mut out = [0.0; CHANNELS];
         let base = info.offset + 8 * sample * CHANNELS;
-        for (k, v) in out.iter_mut().enumerate() {
-            *v = f64_at(self.bytes, base + 8 * k);
+        // One bounds check for the whole sample (validated at parse), then plain reads.
+        let bytes = self.bytes.get(base..base + 8 * CHANNELS)?;
+        for (v, b) in out.iter_mut().zip(bytes.chunks_exact(8)) {
+            let mut a = [0u8; 8];
+            a.copy_from_slice(b);
+            *v = f64::from_le_bytes(a);
         }
         Some(out)
     }

@@ -91,14 +91,10 @@ impl Step {
     /// The mixed channels of sample `i` in the step's own frame (stance sole, left-step frame).
     pub fn local(&self, p: &Patterns, i: usize) -> [f64; CHANNELS] {
         let mut v = [0.0; CHANNELS];
-        for (c, out) in v.iter_mut().enumerate() {
-            *out = match self.base {
-                Some(b) => {
-                    p.mixed(&self.x_mix, i, c) + p.mixed(&self.y_mix, i, c)
-                        - p.mixed(&Mix::single(b), i, c)
-                }
-                None => p.mixed(&self.x_mix, i, c),
-            };
+        p.accumulate(&self.x_mix, i, 1.0, &mut v);
+        if let Some(b) = self.base {
+            p.accumulate(&self.y_mix, i, 1.0, &mut v);
+            p.accumulate(&Mix::single(b), i, -1.0, &mut v);
         }
         v
     }
