@@ -29,6 +29,7 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod balancer;
 pub mod hash;
 pub mod ik;
 pub mod kinematics;

@@ -195,6 +195,8 @@ pub struct LoadedRobot {
     pub dof_documented: Option<u32>,
     /// URDF joint names of the joint vector `q`, in order.
     pub joint_names: Vec<String>,
+    /// Effort limit of each joint of `q` (URDF `<limit effort>`), N·m.
+    pub effort: Vec<f64>,
     /// Collision geometry of every link, in its link frame.
     pub geometry: Vec<Geometry>,
 }
@@ -363,6 +365,7 @@ fn build(
     let mut stack: Vec<(&str, Option<&urdf_rs::Joint>, Option<usize>)> =
         vec![(root.name.as_str(), None, None)];
     let mut joint_names = Vec::new();
+    let mut effort = Vec::new();
     while let Some((name, joint, parent)) = stack.pop() {
         let link = robot.links.iter().find(|l| l.name == name).ok_or_else(|| {
             LoadError::Model(ModelError::MissingLink(
@@ -420,6 +423,7 @@ fn build(
         };
         if kind.is_movable() {
             joint_names.push(jname.to_string());
+            effort.push(joint.map_or(0.0, |j| j.limit.effort));
         }
         let inertial = &link.inertial;
         let r = pose(&inertial.origin);
@@ -485,6 +489,7 @@ fn build(
         urdf_text,
         dof_documented: cfg.dof_paper,
         joint_names,
+        effort,
         geometry,
     })
 }

@@ -5,4 +5,6 @@
 //!
 //! - [`log`]: the MCAP log with Foxglove schemas.
 
+pub mod closed_loop;
 pub mod log;
+pub mod world;

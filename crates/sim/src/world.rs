@@ -1,0 +1,545 @@
+//! The robot as a rapier3d multibody on a ground plane: 1 ms fixed step, gravity (0, 0, −9.81),
+//! one rigid body per link with mass (fixed children merged into their parent), box colliders
+//! from the URDF, revolute multibody joints driven by the motor servo (PD position control with
+//! the torque limits of the URDF), contacts only between the robot and the ground.
+//!
+//! The simulation runs in rapier's f32; everything it reports is converted to f64.
+
+use gaitmix_core::kinematics::joint_transform;
+use gaitmix_core::load::{LoadedRobot, Shape};
+use gaitmix_core::model::{JointKind, RobotModel, Side};
+use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+
+/// Gains of the motor servo (Section 6.3: PD position control at 1 ms).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoGains {
+    /// Leg joints: stiffness N·m/rad.
+    pub kp_leg: f64,
+    /// Leg joints: damping N·m·s/rad.
+    pub kd_leg: f64,
+    /// Other joints: stiffness N·m/rad.
+    pub kp_other: f64,
+    /// Other joints: damping N·m·s/rad.
+    pub kd_other: f64,
+}
+
+impl Default for ServoGains {
+    fn default() -> Self {
+        ServoGains {
+            kp_leg: 100000.0,
+            kd_leg: 1000.0,
+            kp_other: 5000.0,
+            kd_other: 50.0,
+        }
+    }
+}
+
+/// Simulation settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimConfig {
+    /// Time step, s (1 ms).
+    pub dt: f64,
+    /// Sole-ground friction coefficient.
+    pub friction: f64,
+    /// Servo gains.
+    pub gains: ServoGains,
+    /// Solver iterations per step.
+    pub solver_iterations: usize,
+    /// Natural frequency of the sole-ground contact constraint, Hz.
+    pub contact_hz: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            dt: 1e-3,
+            friction: 1.0,
+            gains: ServoGains::default(),
+            solver_iterations: 4,
+            contact_hz: 300.0,
+        }
+    }
+}
+
+/// Why the simulation cannot be built.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A joint could not be added to the multibody.
+    #[error("joint `{0}` cannot be added to the multibody")]
+    Joint(String),
+    /// The initial joint vector has the wrong length.
+    #[error("initial joint vector has {got} entries, the model {expected}")]
+    JointVector {
+        /// Model.
+        expected: usize,
+        /// Given.
+        got: usize,
+    },
+}
+
+/// The force under one sole, read at its sensor points.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct SoleReading {
+    /// Normal force at each sensor point, N (the contact forces, each given to its nearest sensor).
+    pub forces: Vec<f64>,
+    /// World position of each sensor point, m.
+    pub points: Vec<[f64; 3]>,
+    /// Total normal force, N.
+    pub total: f64,
+}
+
+/// What the sensors read after a step.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Sensors {
+    /// Left and right soles.
+    pub soles: [SoleReading; 2],
+    /// ZMP measured from the sole sensors (the centre of pressure), `None` without ground contact.
+    pub zmp: Option<[f64; 2]>,
+    /// Torso orientation (like an IMU).
+    pub torso_rotation: UnitQuaternion<f64>,
+    /// Torso angular velocity, world frame, rad/s.
+    pub torso_rate: Vector3<f64>,
+    /// Joint angles, rad (joint-vector order).
+    pub q: Vec<f64>,
+}
+
+fn v3(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+fn quat(q: &UnitQuaternion<f64>) -> Rotation {
+    let c = q.coords;
+    Rotation::from_xyzw(c.x as f32, c.y as f32, c.z as f32, c.w as f32).normalize()
+}
+
+fn pose(iso: &Isometry3<f64>) -> Pose {
+    Pose::from_parts(v3(&iso.translation.vector), quat(&iso.rotation))
+}
+
+fn iso(p: &Pose) -> Isometry3<f64> {
+    let t = p.translation;
+    let r = p.rotation;
+    Isometry3::from_parts(
+        Translation3::new(t.x as f64, t.y as f64, t.z as f64),
+        UnitQuaternion::new_normalize(Quaternion::new(
+            r.w as f64, r.x as f64, r.y as f64, r.z as f64,
+        )),
+    )
+}
+
+/// The simulated robot.
+pub struct Sim {
+    world: PhysicsWorld,
+    /// Rigid body of each model link's body, and the link's pose in that body's frame.
+    link_body: Vec<(RigidBodyHandle, Isometry3<f64>)>,
+    /// Multibody joint per leg joint: handle, gains, joint-vector index.
+    joints: Vec<(MultibodyJointHandle, f64, f64, usize)>,
+    /// Impulse joint per other joint (arms, head): handle, gains, joint-vector index.
+    other_joints: Vec<(ImpulseJointHandle, f64, f64, usize)>,
+    feet: [Vec<ColliderHandle>; 2],
+    ground: ColliderHandle,
+    torso: RigidBodyHandle,
+    n_q: usize,
+    dt: f64,
+    sensors_local: [Vec<Vector3<f64>>; 2],
+    foot_link: [usize; 2],
+    targets: Vec<f64>,
+}
+
+impl Sim {
+    /// The robot standing with its torso at `base` and joint angles `q0`.
+    pub fn new(
+        robot: &LoadedRobot,
+        cfg: &SimConfig,
+        base: &Isometry3<f64>,
+        q0: &[f64],
+    ) -> Result<Sim, SimError> {
+        let m: &RobotModel = &robot.model;
+        if q0.len() != m.n_q() {
+            return Err(SimError::JointVector {
+                expected: m.n_q(),
+                got: q0.len(),
+            });
+        }
+        let mut world = PhysicsWorld::new();
+        world.gravity = Vector::new(0.0, 0.0, -gaitmix_core::GRAVITY as f32);
+        world.integration_parameters.dt = cfg.dt as f32;
+        world.integration_parameters.num_solver_iterations = cfg.solver_iterations;
+        // Stiff sole contacts: rapier's defaults are tuned for piles of objects (soft, creeping);
+        // a sole on a floor must not slide or sink.
+        let f = cfg.contact_hz as f32;
+        world.integration_parameters.contact_softness = SpringCoefficients::new(f, 1.0);
+        world.integration_parameters.static_contact_softness = SpringCoefficients::new(f, 1.0);
+        // Poses of every link at q0.
+        let mut poses = vec![Isometry3::identity(); m.n_links()];
+        for (i, l) in m.links().enumerate() {
+            let a = l.q_index.map_or(0.0, |k| q0[k]);
+            poses[i] = match l.parent {
+                None => *base,
+                Some(p) => poses[p] * joint_transform(&l.origin, &l.joint, a),
+            };
+        }
+        // Which body carries each link: movable-joint children and the root get their own body;
+        // fixed children ride on their parent's.
+        let mut owner = vec![0usize; m.n_links()];
+        for (i, l) in m.links().enumerate() {
+            owner[i] = match l.parent {
+                Some(p) if !l.joint.is_movable() => owner[p],
+                _ => i,
+            };
+        }
+        let mut bodies: Vec<Option<RigidBodyHandle>> = vec![None; m.n_links()];
+        let mut link_body = Vec::with_capacity(m.n_links());
+        for (i, _) in m.links().enumerate() {
+            if owner[i] != i {
+                continue;
+            }
+            // Mass properties of this body: its link and every fixed child riding on it.
+            let mut mp = MassProperties::default();
+            for (j, lj) in m.links().enumerate() {
+                if owner[j] == i && lj.mass > 0.0 {
+                    let rel = poses[i].inverse() * poses[j];
+                    let com = rel * Point3::from(lj.com);
+                    let r = rel.rotation.to_rotation_matrix().into_inner();
+                    let inertia = r * lj.inertia * r.transpose();
+                    let mat = Matrix::from_cols(
+                        Vector::new(
+                            inertia[(0, 0)] as f32,
+                            inertia[(1, 0)] as f32,
+                            inertia[(2, 0)] as f32,
+                        ),
+                        Vector::new(
+                            inertia[(0, 1)] as f32,
+                            inertia[(1, 1)] as f32,
+                            inertia[(2, 1)] as f32,
+                        ),
+                        Vector::new(
+                            inertia[(0, 2)] as f32,
+                            inertia[(1, 2)] as f32,
+                            inertia[(2, 2)] as f32,
+                        ),
+                    );
+                    mp += MassProperties::with_inertia_matrix(v3(&com.coords), lj.mass as f32, mat);
+                }
+            }
+            let rb = RigidBodyBuilder::dynamic()
+                .pose(pose(&poses[i]))
+                .additional_mass_properties(mp)
+                .can_sleep(false)
+                .build();
+            bodies[i] = Some(world.bodies.insert(rb));
+        }
+        for (i, _) in m.links().enumerate() {
+            let o = owner[i];
+            let h = bodies[o].unwrap_or_else(RigidBodyHandle::invalid);
+            link_body.push((h, poses[o].inverse() * poses[i]));
+        }
+        // Colliders: robot in group 1, ground in group 2; the robot touches only the ground.
+        let robot_groups =
+            InteractionGroups::new(Group::GROUP_1, Group::GROUP_2, InteractionTestMode::And);
+        let ground_groups =
+            InteractionGroups::new(Group::GROUP_2, Group::GROUP_1, InteractionTestMode::And);
+        let mut feet: [Vec<ColliderHandle>; 2] = [Vec::new(), Vec::new()];
+        let foot_link = [m.leg(Side::Left).foot(), m.leg(Side::Right).foot()];
+        let toes = [m.leg(Side::Left).toe, m.leg(Side::Right).toe];
+        for g in &robot.geometry {
+            let (h, rel) = &link_body[g.link];
+            let shape = match g.shape {
+                Shape::Box([x, y, z]) => {
+                    ColliderBuilder::cuboid(x as f32 / 2.0, y as f32 / 2.0, z as f32 / 2.0)
+                }
+                Shape::Cylinder { radius, length } => {
+                    ColliderBuilder::cylinder(length as f32 / 2.0, radius as f32)
+                }
+                Shape::Sphere(r) => ColliderBuilder::ball(r as f32),
+            };
+            let c = shape
+                .position(pose(&(rel * g.origin)))
+                .density(0.0)
+                .friction(cfg.friction as f32)
+                .collision_groups(robot_groups)
+                .build();
+            let ch = world.colliders.insert_with_parent(c, *h, &mut world.bodies);
+            for side in 0..2 {
+                if g.link == foot_link[side] || Some(g.link) == toes[side] {
+                    feet[side].push(ch);
+                }
+            }
+        }
+        let ground = world.colliders.insert(
+            ColliderBuilder::cuboid(50.0, 50.0, 0.5)
+                .translation(Vector::new(0.0, 0.0, -0.5))
+                .friction(cfg.friction as f32)
+                .collision_groups(ground_groups)
+                .build(),
+        );
+        // Revolute joints, parents first, motors on the joint's own axis (local x of the frames).
+        let mut joints = Vec::new();
+        let mut other = Vec::new();
+        for (i, l) in m.links().enumerate() {
+            let (Some(p), JointKind::Revolute { axis, lower, upper }) = (l.parent, l.joint) else {
+                continue;
+            };
+            let Some(k) = l.q_index else { continue };
+            let (pb, prel) = &link_body[p];
+            let (cb, crel) = &link_body[i];
+            let basis =
+                UnitQuaternion::rotation_between(&Vector3::x(), &axis).unwrap_or_else(|| {
+                    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), core::f64::consts::PI)
+                });
+            let f1 = prel * l.origin * Isometry3::from_parts(Translation3::identity(), basis);
+            let f2 = crel * Isometry3::from_parts(Translation3::identity(), basis);
+            let leg = Side::BOTH.iter().any(|s| m.leg(*s).links.contains(&i));
+            let (kp, kd) = if leg {
+                (cfg.gains.kp_leg, cfg.gains.kd_leg)
+            } else {
+                (cfg.gains.kp_other, cfg.gains.kd_other)
+            };
+            let effort = robot.effort.get(k).copied().unwrap_or(100.0);
+            let mut joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
+                .local_frame1(pose(&f1))
+                .local_frame2(pose(&f2))
+                .motor_model(JointAxis::AngX, MotorModel::ForceBased)
+                .motor_position(JointAxis::AngX, q0[k] as f32, kp as f32, kd as f32)
+                .motor_max_force(JointAxis::AngX, effort as f32)
+                .build();
+            if lower.is_finite() && upper.is_finite() {
+                joint.set_limits(JointAxis::AngX, [lower as f32, upper as f32]);
+            }
+            // Legs (and toes) form the multibody with the torso: exact reduced coordinates where
+            // the walk happens. Arms and head hang on impulse joints: still servoed, far cheaper
+            // (the multibody's cost grows with the square of its degrees of freedom).
+            let in_leg = leg || Side::BOTH.iter().any(|s| m.leg(*s).toe == Some(i));
+            if in_leg {
+                let h = world
+                    .multibody_joints
+                    .insert(*pb, *cb, joint, true)
+                    .ok_or_else(|| SimError::Joint(l.joint_name.to_string()))?;
+                joints.push((h, kp, kd, k));
+            } else {
+                let h = world.impulse_joints.insert(*pb, *cb, joint, true);
+                other.push((h, kp, kd, k));
+            }
+        }
+        // The multibody starts at zero joint coordinates: move every joint to q0.
+        for &(h, _, _, k) in &joints {
+            if let Some((mb, id)) = world.multibody_joints.get_mut(h)
+                && let Some(link) = mb.link_mut(id)
+            {
+                link.joint.apply_displacement(&[q0[k] as f32]);
+            }
+        }
+        if let Some(&(h0, ..)) = joints.first()
+            && let Some((mb, _)) = world.multibody_joints.get_mut(h0)
+        {
+            mb.forward_kinematics(&world.bodies, true);
+            mb.update_rigid_bodies(&mut world.bodies, true);
+        }
+        let sensors_local = [Side::Left, Side::Right].map(|s| {
+            let leg = m.leg(s);
+            leg.sensors[..leg.n_sensors].to_vec()
+        });
+        let torso = link_body[m.torso()].0;
+        let mut sim = Sim {
+            world,
+            link_body,
+            joints,
+            other_joints: other,
+            feet,
+            ground,
+            torso,
+            n_q: m.n_q(),
+            dt: cfg.dt,
+            sensors_local,
+            foot_link,
+            targets: q0.to_vec(),
+        };
+        sim.set_targets(q0);
+        Ok(sim)
+    }
+
+    /// Sets the servo's target joint angles (joint-vector order). The PD servo tracks the
+    /// target's rate too (the difference from the previous target over one step), so a moving
+    /// target is followed without the lag `kd/kp · q̇` of a pure position target.
+    pub fn set_targets(&mut self, q: &[f64]) {
+        let dt = self.dt;
+        for &(h, kp, kd, k) in &self.joints {
+            let Some(&t) = q.get(k) else { continue };
+            let rate = (t - self.targets[k]) / dt;
+            self.targets[k] = t;
+            if let Some((mb, id)) = self.world.multibody_joints.get_mut(h)
+                && let Some(link) = mb.link_mut(id)
+            {
+                link.joint.data.set_motor(
+                    JointAxis::AngX,
+                    t as f32,
+                    rate as f32,
+                    kp as f32,
+                    kd as f32,
+                );
+            }
+        }
+        for &(h, kp, kd, k) in &self.other_joints {
+            let Some(&t) = q.get(k) else { continue };
+            let rate = (t - self.targets[k]) / dt;
+            self.targets[k] = t;
+            if let Some(j) = self.world.impulse_joints.get_mut(h, true) {
+                j.data
+                    .set_motor(JointAxis::AngX, t as f32, rate as f32, kp as f32, kd as f32);
+            }
+        }
+    }
+
+    /// The servo targets last set.
+    pub fn targets(&self) -> &[f64] {
+        &self.targets
+    }
+
+    /// Applies a force at the torso's centre of mass for the next step, N (world frame).
+    pub fn push_torso(&mut self, force: &Vector3<f64>) {
+        if let Some(rb) = self.world.bodies.get_mut(self.torso) {
+            rb.add_force(v3(force), true);
+        }
+    }
+
+    /// One step of the simulation (the servo acts inside it).
+    pub fn step(&mut self) {
+        self.world.step();
+        if let Some(rb) = self.world.bodies.get_mut(self.torso) {
+            rb.reset_forces(false);
+        }
+    }
+
+    /// Time step, s.
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    /// World pose of every model link.
+    pub fn link_poses(&self) -> Vec<Isometry3<f64>> {
+        self.link_body
+            .iter()
+            .map(|(h, rel)| {
+                self.world
+                    .bodies
+                    .get(*h)
+                    .map_or(Isometry3::identity(), |rb| iso(rb.position()) * rel)
+            })
+            .collect()
+    }
+
+    /// Joint angles from the bodies' relative orientations (joint-vector order).
+    pub fn joint_angles(&self, robot: &LoadedRobot) -> Vec<f64> {
+        let m = &robot.model;
+        let poses = self.link_poses();
+        let mut q = vec![0.0; self.n_q];
+        for (i, l) in m.links().enumerate() {
+            let (Some(p), Some(k), JointKind::Revolute { axis, .. }) =
+                (l.parent, l.q_index, l.joint)
+            else {
+                continue;
+            };
+            let rel = (poses[p] * l.origin).rotation.inverse() * poses[i].rotation;
+            let v = rel.quaternion().vector();
+            let w = rel.quaternion().scalar();
+            q[k] = 2.0 * v.dot(&axis).atan2(w);
+            q[k] = gaitmix_core::math::wrap_angle(q[k]);
+        }
+        q
+    }
+
+    /// Reads the sensors: sole forces at the sensor points, measured ZMP, torso IMU, joints.
+    pub fn sensors(&self, robot: &LoadedRobot) -> Sensors {
+        let poses = self.link_poses();
+        let dt = self.dt;
+        let mut soles: [SoleReading; 2] = Default::default();
+        // The centre of pressure from the contact points themselves (exact); the sensor readout
+        // gives each contact force to its nearest sensor point.
+        let (mut cx, mut cy, mut ct) = (0.0, 0.0, 0.0);
+        for side in 0..2 {
+            let foot = poses[self.foot_link[side]];
+            let pts: Vec<Vector3<f64>> = self.sensors_local[side]
+                .iter()
+                .map(|p| (foot * Point3::from(*p)).coords)
+                .collect();
+            let mut forces = vec![0.0; pts.len()];
+            for &c in &self.feet[side] {
+                let Some(pair) = self.world.narrow_phase.contact_pair(c, self.ground) else {
+                    continue;
+                };
+                let Some(col) = self.world.colliders.get(c) else {
+                    continue;
+                };
+                let flip = pair.collider1 != c;
+                for mf in pair.solver_manifolds() {
+                    for pt in &mf.points {
+                        let f = pt.data.impulse as f64 / dt;
+                        if f <= 0.0 {
+                            continue;
+                        }
+                        let local = if flip { pt.local_p2 } else { pt.local_p1 };
+                        let wp = if flip {
+                            // Point on the ground collider: it is world-fixed up to its pose.
+                            let g = self
+                                .world
+                                .colliders
+                                .get(self.ground)
+                                .map(|g| *g.position())
+                                .unwrap_or(Pose::IDENTITY);
+                            g * local
+                        } else {
+                            *col.position() * local
+                        };
+                        let wp = Vector3::new(wp.x as f64, wp.y as f64, wp.z as f64);
+                        cx += f * wp.x;
+                        cy += f * wp.y;
+                        ct += f;
+                        if pts.is_empty() {
+                            continue;
+                        }
+                        // Give the force to the nearest sensor point (ground plane distance).
+                        let mut best = 0;
+                        let mut bd = f64::INFINITY;
+                        for (k, p) in pts.iter().enumerate() {
+                            let d = (p.x - wp.x).powi(2) + (p.y - wp.y).powi(2);
+                            if d < bd {
+                                bd = d;
+                                best = k;
+                            }
+                        }
+                        forces[best] += f;
+                    }
+                }
+            }
+            let total = forces.iter().sum();
+            soles[side] = SoleReading {
+                forces,
+                points: pts.iter().map(|p| [p.x, p.y, p.z]).collect(),
+                total,
+            };
+        }
+        let zmp = if ct > 1.0 {
+            Some([cx / ct, cy / ct])
+        } else {
+            None
+        };
+        let (rot, rate) = match self.world.bodies.get(self.torso) {
+            Some(rb) => {
+                let w = rb.angvel();
+                (
+                    iso(rb.position()).rotation,
+                    Vector3::new(w.x as f64, w.y as f64, w.z as f64),
+                )
+            }
+            None => (UnitQuaternion::identity(), Vector3::zeros()),
+        };
+        Sensors {
+            soles,
+            zmp,
+            torso_rotation: rot,
+            torso_rate: rate,
+            q: self.joint_angles(robot),
+        }
+    }
+}
