@@ -22,6 +22,10 @@ enum Command {
     Run(commands::run::Args),
     /// Reproduce the paper's mixture checks and sweep the footprint domain (whole-body ZMP).
     Verify(commands::verify::Args),
+    /// The demo: a Figure 9-like joystick walk on the simulated robot, logged to demo.mcap.
+    Demo(commands::sim::DemoArgs),
+    /// Run a scenario (the `run` format) on the simulated robot.
+    Sim(commands::sim::ScenarioArgs),
     /// Work with a built pattern library.
     #[command(subcommand)]
     Patterns(commands::patterns::Command),
@@ -34,6 +38,8 @@ fn main() -> anyhow::Result<()> {
         Command::BuildPatterns(args) => commands::build_patterns::run(&args),
         Command::Patterns(cmd) => commands::patterns::run(&cmd),
         Command::Run(args) => commands::run::run(&args),
+        Command::Demo(args) => commands::sim::demo(&args),
+        Command::Sim(args) => commands::sim::sim(&args),
         Command::Verify(args) => commands::verify::run(&args),
     }
 }

@@ -4,4 +4,5 @@ pub mod build_patterns;
 pub mod model;
 pub mod patterns;
 pub mod run;
+pub mod sim;
 pub mod verify;

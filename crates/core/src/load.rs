@@ -42,6 +42,23 @@
 //! sample_ms = 1.0
 //! ```
 //!
+//! Optional sections for the simulator and the balancer (not part of the model hash: they do not
+//! change the patterns):
+//!
+//! ```toml
+//! [servo]                       # PD motor servo of every joint
+//! kp_leg = 100000.0             # N·m/rad
+//! kd_leg = 1000.0               # N·m·s/rad
+//! kp_other = 5000.0
+//! kd_other = 50.0
+//! torque_scale = 1.0            # torque limits = URDF efforts × this
+//!
+//! [balancer]                    # online balancer (gaitmix_core::balancer)
+//! gain = 2.0                    # 1/s
+//! max_offset_mm = 30.0
+//! leak_s = 0.5
+//! ```
+//!
 //! Unknown keys are errors, so a typo never silently falls back to a default.
 
 use std::path::{Path, PathBuf};
@@ -123,8 +140,55 @@ struct RobotToml {
     posture: PostureToml,
     limits: LimitsToml,
     walk: WalkToml,
+    #[serde(default)]
+    servo: Option<ServoToml>,
+    #[serde(default)]
+    balancer: Option<BalancerToml>,
 }
 
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ServoToml {
+    kp_leg: f64,
+    kd_leg: f64,
+    kp_other: f64,
+    kd_other: f64,
+    #[serde(default = "one")]
+    torque_scale: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BalancerToml {
+    gain: f64,
+    max_offset_mm: f64,
+    leak_s: f64,
+    #[serde(default = "yes")]
+    enabled: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// Motor-servo gains of a robot (robot.toml `[servo]`): PD position control of every joint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ServoConfig {
+    /// Leg joints: stiffness, N·m/rad.
+    pub kp_leg: f64,
+    /// Leg joints: damping, N·m·s/rad.
+    pub kd_leg: f64,
+    /// Other joints: stiffness, N·m/rad.
+    pub kp_other: f64,
+    /// Other joints: damping, N·m·s/rad.
+    pub kd_other: f64,
+    /// Torque limits are the URDF efforts times this.
+    pub torque_scale: f64,
+}
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LegsToml {
@@ -197,6 +261,10 @@ pub struct LoadedRobot {
     pub joint_names: Vec<String>,
     /// Effort limit of each joint of `q` (URDF `<limit effort>`), N·m.
     pub effort: Vec<f64>,
+    /// Servo gains (`[servo]`), if the config gives them.
+    pub servo: Option<ServoConfig>,
+    /// Balancer gains and limits (`[balancer]`), if the config gives them.
+    pub balancer: Option<crate::balancer::BalancerParams>,
     /// Collision geometry of every link, in its link frame.
     pub geometry: Vec<Geometry>,
 }
@@ -488,6 +556,22 @@ fn build(
         urdf_path,
         urdf_text,
         dof_documented: cfg.dof_paper,
+        servo: cfg.servo.as_ref().map(|s| ServoConfig {
+            kp_leg: s.kp_leg,
+            kd_leg: s.kd_leg,
+            kp_other: s.kp_other,
+            kd_other: s.kd_other,
+            torque_scale: s.torque_scale,
+        }),
+        balancer: cfg
+            .balancer
+            .as_ref()
+            .map(|b| crate::balancer::BalancerParams {
+                gain: b.gain,
+                max_offset: b.max_offset_mm * 1e-3,
+                leak: b.leak_s,
+                enabled: b.enabled,
+            }),
         joint_names,
         effort,
         geometry,

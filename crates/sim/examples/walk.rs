@@ -18,9 +18,13 @@ fn main() {
     let fps: Vec<Footprint> = (0..8)
         .map(|_| Footprint::from_mm_deg(fwd, 0.0, 0.0))
         .collect();
-    let mut cfg = LoopConfig::default();
+    let mut cfg = LoopConfig::for_robot(&robot);
     cfg.balancer.enabled = bal;
     cfg.sim.solver_iterations = it;
+    cfg.sim.pgs_iterations = args.get(4).map_or(1, |s| s.parse().unwrap());
+    if let Some(hz) = args.get(5) {
+        cfg.sim.contact_hz = hz.parse().unwrap();
+    }
     let r = run(
         &robot,
         &lib,

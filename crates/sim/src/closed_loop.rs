@@ -64,13 +64,24 @@ pub struct LoopConfig {
     pub zmp_filter_s: f64,
 }
 
+impl LoopConfig {
+    /// The defaults with the robot's own `[servo]` and `[balancer]` sections.
+    pub fn for_robot(robot: &LoadedRobot) -> Self {
+        LoopConfig {
+            sim: SimConfig::for_robot(robot),
+            balancer: robot.balancer.unwrap_or_default(),
+            ..LoopConfig::default()
+        }
+    }
+}
+
 impl Default for LoopConfig {
     fn default() -> Self {
         LoopConfig {
             sim: SimConfig::default(),
             balancer: BalancerParams::default(),
             pushes: Vec::new(),
-            log_every: 10,
+            log_every: 20,
             max_s: 300.0,
             first: Side::Left,
             zmp_filter_s: 0.02,
@@ -106,16 +117,45 @@ pub struct FootprintRecord {
     pub commanded: Pose2,
     /// Achieved landing (the simulated sole when the step ended).
     pub achieved: Pose2,
+    /// Planned stance sole of the step (world).
+    pub stance_commanded: Pose2,
+    /// Simulated stance sole when the step ended (world).
+    pub stance_achieved: Pose2,
+}
+
+fn relative(stance: &Pose2, p: &Pose2) -> Pose2 {
+    let (x, y) = stance.to_local(p.x, p.y);
+    Pose2 {
+        x,
+        y,
+        yaw: gaitmix_core::math::wrap_angle(p.yaw - stance.yaw),
+    }
 }
 
 impl FootprintRecord {
-    /// Position error, m.
+    /// Footprint error, m: the landed swing sole relative to the stance sole, against the
+    /// commanded footprint relative to the planned stance sole (the footprint as the walking
+    /// pattern generator takes it).
     pub fn position_error(&self) -> f64 {
+        let c = relative(&self.stance_commanded, &self.commanded);
+        let a = relative(&self.stance_achieved, &self.achieved);
+        (c.x - a.x).hypot(c.y - a.y)
+    }
+
+    /// Footprint yaw error, rad (relative to the stance sole, as [`Self::position_error`]).
+    pub fn yaw_error(&self) -> f64 {
+        let c = relative(&self.stance_commanded, &self.commanded);
+        let a = relative(&self.stance_achieved, &self.achieved);
+        gaitmix_core::math::wrap_angle(c.yaw - a.yaw).abs()
+    }
+
+    /// Drift of the landing in the world, m (accumulated slip of all steps so far).
+    pub fn world_error(&self) -> f64 {
         (self.commanded.x - self.achieved.x).hypot(self.commanded.y - self.achieved.y)
     }
 
-    /// Yaw error, rad.
-    pub fn yaw_error(&self) -> f64 {
+    /// Yaw drift of the landing in the world, rad.
+    pub fn world_yaw_error(&self) -> f64 {
         gaitmix_core::math::wrap_angle(self.commanded.yaw - self.achieved.yaw).abs()
     }
 }
@@ -125,8 +165,10 @@ impl FootprintRecord {
 pub struct Report {
     /// Steps played.
     pub steps: usize,
-    /// Kinds of the steps played, in order.
+    /// Kinds of the steps played, in order (`*` marks an automatic stopping step).
     pub kinds: Vec<String>,
+    /// The footprint of every step played (relative to its stance sole, as commanded).
+    pub commanded: Vec<Footprint>,
     /// True when the torso fell below 80 % of its nominal height or tilted beyond 15°.
     pub fell: bool,
     /// When it fell, s.
@@ -155,6 +197,22 @@ impl Report {
         self.footprints
             .iter()
             .map(|f| f.position_error())
+            .fold(0.0, f64::max)
+    }
+
+    /// Largest drift of a landing in the world, m.
+    pub fn max_world_drift(&self) -> f64 {
+        self.footprints
+            .iter()
+            .map(|f| f.world_error())
+            .fold(0.0, f64::max)
+    }
+
+    /// Largest yaw drift of a landing in the world, rad.
+    pub fn max_world_yaw_drift(&self) -> f64 {
+        self.footprints
+            .iter()
+            .map(|f| f.world_yaw_error())
             .fold(0.0, f64::max)
     }
 
@@ -289,11 +347,14 @@ pub fn run(
             if let Some((idx, step)) = current.take() {
                 let side = step.swing;
                 let sole = poses[m.leg(side).foot()] * m.leg(side).sole;
+                let stance = poses[m.leg(side.other()).foot()] * m.leg(side.other()).sole;
                 let rec = FootprintRecord {
                     index: idx,
                     foot: side,
                     commanded: step.landing(),
                     achieved: sole_pose2(&sole),
+                    stance_commanded: step.stance,
+                    stance_achieved: sole_pose2(&stance),
                 };
                 if let Some(lg) = logger.as_mut() {
                     let c = rec.commanded;
@@ -318,6 +379,7 @@ pub fn run(
                     step.kind,
                     if tick.stopping { "*" } else { "" }
                 ));
+                report.commanded.push(step.footprint);
                 if let Some(lg) = logger.as_mut() {
                     let c = step.landing();
                     lg.step_event(&StepEvent {

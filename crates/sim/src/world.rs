@@ -48,6 +48,16 @@ pub struct SimConfig {
     pub solver_iterations: usize,
     /// Natural frequency of the sole-ground contact constraint, Hz.
     pub contact_hz: f64,
+    /// Velocity-solver (PGS) iterations inside each solver iteration.
+    pub pgs_iterations: usize,
+    /// Torque limits are the URDF efforts times this.
+    pub torque_scale: f64,
+    /// Optional sensor noise: Gaussian on every sole sensor force, seeded (deterministic).
+    pub noise: Option<SensorNoise>,
+    /// Weld the joints outside the six-DOF legs (toes, arms, head) at their initial angles, as an
+    /// ideally stiff servo would hold them, instead of servoing each on its own joint. Walking
+    /// never moves them (the patterns keep the soles flat); welding halves the cost of a step.
+    pub weld_upper_body: bool,
 }
 
 impl Default for SimConfig {
@@ -56,9 +66,39 @@ impl Default for SimConfig {
             dt: 1e-3,
             friction: 1.0,
             gains: ServoGains::default(),
-            solver_iterations: 4,
-            contact_hz: 300.0,
+            solver_iterations: 1,
+            contact_hz: 200.0,
+            pgs_iterations: 16,
+            torque_scale: 1.0,
+            noise: None,
+            weld_upper_body: true,
         }
+    }
+}
+
+/// Seeded noise on the sole sensors.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SensorNoise {
+    /// Seed of the generator.
+    pub seed: u64,
+    /// Standard deviation of the noise on each sensor force, N.
+    pub force_std: f64,
+}
+
+impl SimConfig {
+    /// The defaults with the robot's own `[servo]` section, if its robot.toml has one.
+    pub fn for_robot(robot: &LoadedRobot) -> Self {
+        let mut c = SimConfig::default();
+        if let Some(s) = robot.servo {
+            c.gains = ServoGains {
+                kp_leg: s.kp_leg,
+                kd_leg: s.kd_leg,
+                kp_other: s.kp_other,
+                kd_other: s.kd_other,
+            };
+            c.torque_scale = s.torque_scale;
+        }
+        c
     }
 }
 
@@ -145,6 +185,7 @@ pub struct Sim {
     sensors_local: [Vec<Vector3<f64>>; 2],
     foot_link: [usize; 2],
     targets: Vec<f64>,
+    noise: Option<(SensorNoise, std::cell::Cell<u64>)>,
 }
 
 impl Sim {
@@ -166,6 +207,7 @@ impl Sim {
         world.gravity = Vector::new(0.0, 0.0, -gaitmix_core::GRAVITY as f32);
         world.integration_parameters.dt = cfg.dt as f32;
         world.integration_parameters.num_solver_iterations = cfg.solver_iterations;
+        world.integration_parameters.num_internal_pgs_iterations = cfg.pgs_iterations;
         // Stiff sole contacts: rapier's defaults are tuned for piles of objects (soft, creeping);
         // a sole on a floor must not slide or sink.
         let f = cfg.contact_hz as f32;
@@ -182,10 +224,12 @@ impl Sim {
         }
         // Which body carries each link: movable-joint children and the root get their own body;
         // fixed children ride on their parent's.
+        let in_legs = |i: usize| Side::BOTH.iter().any(|s| m.leg(*s).links.contains(&i));
         let mut owner = vec![0usize; m.n_links()];
         for (i, l) in m.links().enumerate() {
             owner[i] = match l.parent {
                 Some(p) if !l.joint.is_movable() => owner[p],
+                Some(p) if cfg.weld_upper_body && !in_legs(i) => owner[p],
                 _ => i,
             };
         }
@@ -282,6 +326,9 @@ impl Sim {
                 continue;
             };
             let Some(k) = l.q_index else { continue };
+            if owner[i] != i {
+                continue; // welded to its parent's body
+            }
             let (pb, prel) = &link_body[p];
             let (cb, crel) = &link_body[i];
             let basis =
@@ -296,7 +343,7 @@ impl Sim {
             } else {
                 (cfg.gains.kp_other, cfg.gains.kd_other)
             };
-            let effort = robot.effort.get(k).copied().unwrap_or(100.0);
+            let effort = robot.effort.get(k).copied().unwrap_or(100.0) * cfg.torque_scale;
             let mut joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                 .local_frame1(pose(&f1))
                 .local_frame2(pose(&f2))
@@ -354,6 +401,7 @@ impl Sim {
             sensors_local,
             foot_link,
             targets: q0.to_vec(),
+            noise: cfg.noise.map(|n| (n, std::cell::Cell::new(n.seed | 1))),
         };
         sim.set_targets(q0);
         Ok(sim)
@@ -510,6 +558,22 @@ impl Sim {
                         }
                         forces[best] += f;
                     }
+                }
+            }
+            if let Some((n, state)) = &self.noise {
+                for f in forces.iter_mut() {
+                    // Sum of four uniforms (Irwin–Hall), scaled to the standard deviation; forces
+                    // stay >= 0 like a real load cell's reading.
+                    let mut u = 0.0;
+                    for _ in 0..4 {
+                        let mut x = state.get();
+                        x ^= x << 13;
+                        x ^= x >> 7;
+                        x ^= x << 17;
+                        state.set(x);
+                        u += (x >> 11) as f64 / (1u64 << 53) as f64;
+                    }
+                    *f = (*f + n.force_std * (u - 2.0) * 3f64.sqrt()).max(0.0);
                 }
             }
             let total = forces.iter().sum();

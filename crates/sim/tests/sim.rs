@@ -24,7 +24,8 @@ fn h6_stands_on_its_soles() {
     let m = &robot.model;
     let mut q = vec![0.0; m.n_q()];
     nominal_q(m, &mut q).expect("posture");
-    let mut sim = Sim::new(&robot, &SimConfig::default(), &nominal_torso(m), &q).expect("sim");
+    let mut sim =
+        Sim::new(&robot, &SimConfig::for_robot(&robot), &nominal_torso(m), &q).expect("sim");
     for _ in 0..1000 {
         sim.set_targets(&q);
         sim.step();
@@ -68,7 +69,7 @@ fn h6_walks_six_steps_in_the_closed_loop() {
         &robot,
         &lib,
         &Commands::Footprints(fps),
-        &LoopConfig::default(),
+        &LoopConfig::for_robot(&robot),
         None,
         &mut |_| {},
     )
@@ -98,6 +99,12 @@ fn same_inputs_give_identical_logs() {
     let dir = std::env::temp_dir().join(format!("gaitmix-sim-det-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let fps = vec![Footprint::from_mm_deg(60.0, 0.0, 0.0); 2];
+    // With seeded sensor noise: the same seed must give the same run, bit for bit.
+    let mut cfg = LoopConfig::for_robot(&robot);
+    cfg.sim.noise = Some(gaitmix_sim::world::SensorNoise {
+        seed: 3,
+        force_std: 2.0,
+    });
     let mut runs = Vec::new();
     for k in 0..2 {
         let p = dir.join(format!("run{k}.mcap"));
@@ -105,7 +112,7 @@ fn same_inputs_give_identical_logs() {
             &robot,
             &lib,
             &Commands::Footprints(fps.clone()),
-            &LoopConfig::default(),
+            &cfg,
             Some(&p),
             &mut |_| {},
         )

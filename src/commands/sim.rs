@@ -1,0 +1,295 @@
+//! `gaitmix demo` and `gaitmix sim SCENARIO.toml`: the closed loop of Figure 8 on the simulated
+//! robot, logged to MCAP.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use gaitmix::core::load::LoadedRobot;
+use gaitmix::mixer::footprint::Footprint;
+use gaitmix::mixer::planner::Input;
+use gaitmix::walk::{FirstFoot, H6_LIBRARY, Scenario};
+use gaitmix_core::model::Side;
+use gaitmix_sim::closed_loop::{Commands, LoopConfig, Push, Report, run};
+use indicatif::{ProgressBar, ProgressStyle};
+
+/// The demo walk (examples/demo.toml), built in.
+pub const DEMO: &str = include_str!("../../examples/demo.toml");
+
+/// Arguments shared by `demo` and `sim`.
+#[derive(clap::Args)]
+pub struct SimArgs {
+    /// The robot's robot.toml; the built-in H6 when omitted.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// A pattern-library folder; the built-in H6 library when omitted.
+    #[arg(long)]
+    library: Option<PathBuf>,
+    /// MCAP log to write.
+    #[arg(long)]
+    log: Option<PathBuf>,
+    /// Switch the online balancer off.
+    #[arg(long)]
+    no_balancer: bool,
+    /// Seed of the push times (demo comparison runs) and of the sensor noise.
+    #[arg(long, default_value_t = 7)]
+    seed: u64,
+    /// Servo every joint on its own PD motor (arms, head and toes too) instead of holding the
+    /// joints outside the legs at their targets as an ideally stiff servo; about half as fast.
+    #[arg(long)]
+    servo_all: bool,
+    /// Standard deviation of the noise on each sole sensor force, N (0: none).
+    #[arg(long, default_value_t = 0.0)]
+    noise_n: f64,
+}
+
+/// Arguments of `gaitmix demo`.
+#[derive(clap::Args)]
+pub struct DemoArgs {
+    #[command(flatten)]
+    common: SimArgs,
+    /// Only the main run (skip the balancer-off and push comparisons).
+    #[arg(long)]
+    quick: bool,
+}
+
+/// Arguments of `gaitmix sim`.
+#[derive(clap::Args)]
+pub struct ScenarioArgs {
+    /// The scenario (the `gaitmix run` format).
+    scenario: PathBuf,
+    #[command(flatten)]
+    common: SimArgs,
+}
+
+fn commands(sc: &Scenario) -> Commands {
+    if sc.step.is_empty() {
+        Commands::Inputs(
+            sc.input
+                .iter()
+                .map(|i| {
+                    (
+                        i.t_s,
+                        Input {
+                            forward: i.forward,
+                            sideward: i.sideward,
+                            turn: i.turn,
+                        },
+                    )
+                })
+                .collect(),
+        )
+    } else {
+        Commands::Footprints(
+            sc.step
+                .iter()
+                .map(|s| Footprint::from_mm_deg(s.forward_mm, s.sideward_mm, s.turn_deg))
+                .collect(),
+        )
+    }
+}
+
+fn library(args: &SimArgs) -> anyhow::Result<Vec<u8>> {
+    Ok(match &args.library {
+        Some(d) => std::fs::read(d.join("library.gmp"))
+            .with_context(|| format!("reading {}", d.display()))?,
+        None => H6_LIBRARY.to_vec(),
+    })
+}
+
+fn simulate(
+    robot: &LoadedRobot,
+    lib: &[u8],
+    sc: &Scenario,
+    cfg: &LoopConfig,
+    log: Option<&Path>,
+    label: &str,
+) -> anyhow::Result<Report> {
+    let end = match &commands(sc) {
+        Commands::Inputs(v) => v.iter().map(|(t, _)| *t).fold(0.0, f64::max) + 4.0,
+        Commands::Footprints(v) => v.len() as f64 * 1.1 + 4.0,
+    };
+    let bar = ProgressBar::new((end * 10.0) as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} x0.1 s ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
+    bar.set_message(label.to_string());
+    let r = run(robot, lib, &commands(sc), cfg, log, &mut |t| {
+        bar.set_position((t * 10.0) as u64)
+    })?;
+    bar.finish_and_clear();
+    Ok(r)
+}
+
+fn config(robot: &LoadedRobot, sc: &Scenario, args: &SimArgs) -> LoopConfig {
+    let mut cfg = LoopConfig {
+        first: if sc.first == FirstFoot::Left {
+            Side::Left
+        } else {
+            Side::Right
+        },
+        ..LoopConfig::for_robot(robot)
+    };
+    cfg.balancer.enabled = !args.no_balancer;
+    cfg.sim.weld_upper_body = !args.servo_all;
+    if args.noise_n > 0.0 {
+        cfg.sim.noise = Some(gaitmix_sim::world::SensorNoise {
+            seed: args.seed,
+            force_std: args.noise_n,
+        });
+    }
+    cfg
+}
+
+fn print_table(rows: &[(&str, &Report)]) {
+    println!(
+        "{:<26} {:>6} {:>5} {:>9} {:>9} {:>12} {:>8} {:>8} {:>9} {:>8} {:>7}",
+        "run",
+        "steps",
+        "fell",
+        "fp max mm",
+        "fp max deg",
+        "drift mm/deg",
+        "ZMP in %",
+        "ZMP err",
+        "min h mm",
+        "tilt deg",
+        "RTF"
+    );
+    for (name, r) in rows {
+        println!(
+            "{:<26} {:>6} {:>5} {:>9.1} {:>9.2} {:>12} {:>8.2} {:>8.1} {:>9.0} {:>8.2} {:>7.2}",
+            name,
+            r.steps,
+            if r.fell { "YES" } else { "no" },
+            r.max_footprint_error() * 1e3,
+            r.max_footprint_yaw_error().to_degrees(),
+            format!(
+                "{:.1}/{:.2}",
+                r.max_world_drift() * 1e3,
+                r.max_world_yaw_drift().to_degrees()
+            ),
+            r.zmp_inside * 100.0,
+            r.zmp_error_avg * 1e3,
+            r.min_torso_height * 1e3,
+            r.max_tilt.to_degrees(),
+            r.real_time_factor()
+        );
+    }
+}
+
+/// Three push times, seeded, spread over the walk.
+fn pushes(seed: u64, end: f64) -> Vec<Push> {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..3)
+        .map(|k| {
+            let t = end * (k as f64 + 0.2 + 0.6 * next()) / 3.0;
+            let a = next() * std::f64::consts::TAU;
+            Push {
+                t,
+                duration: 0.1,
+                force: [30.0 * a.cos(), 30.0 * a.sin(), 0.0],
+            }
+        })
+        .collect()
+}
+
+/// `gaitmix demo`.
+pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
+    let robot = gaitmix::robot::load(args.common.robot.as_deref()).context("loading the robot")?;
+    let lib = library(&args.common)?;
+    let sc = Scenario::parse(DEMO)?;
+    let log = args
+        .common
+        .log
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("demo.mcap"));
+    let cfg = config(&robot, &sc, &args.common);
+    let main = simulate(&robot, &lib, &sc, &cfg, Some(&log), "demo walk")?;
+    let mut rows: Vec<(String, Report)> = vec![(
+        if cfg.balancer.enabled {
+            "demo, balancer on"
+        } else {
+            "demo, balancer off"
+        }
+        .into(),
+        main.clone(),
+    )];
+    if !args.quick {
+        let off = LoopConfig {
+            balancer: gaitmix_core::balancer::BalancerParams {
+                enabled: !cfg.balancer.enabled,
+                ..cfg.balancer
+            },
+            ..cfg.clone()
+        };
+        let r = simulate(&robot, &lib, &sc, &off, None, "comparison")?;
+        rows.push((
+            if off.balancer.enabled {
+                "balancer on"
+            } else {
+                "balancer off"
+            }
+            .into(),
+            r,
+        ));
+        let pushed = LoopConfig {
+            pushes: pushes(args.common.seed, main.sim_s),
+            ..cfg.clone()
+        };
+        let r = simulate(&robot, &lib, &sc, &pushed, None, "pushes")?;
+        rows.push((format!("3 x 30 N pushes (seed {})", args.common.seed), r));
+    }
+    let view: Vec<(&str, &Report)> = rows.iter().map(|(n, r)| (n.as_str(), r)).collect();
+    print_table(&view);
+    println!("steps: {}", main.kinds.join(" "));
+    println!(
+        "log: {} ({} messages); open it in Foxglove",
+        log.display(),
+        main.log_messages
+    );
+    Ok(())
+}
+
+/// `gaitmix sim SCENARIO.toml`.
+pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
+    let robot = gaitmix::robot::load(args.common.robot.as_deref()).context("loading the robot")?;
+    let lib = library(&args.common)?;
+    let sc = Scenario::read(&args.scenario)?;
+    let cfg = config(&robot, &sc, &args.common);
+    let r = simulate(
+        &robot,
+        &lib,
+        &sc,
+        &cfg,
+        args.common.log.as_deref(),
+        "simulating",
+    )?;
+    print_table(&[("scenario", &r)]);
+    for f in &r.footprints {
+        println!(
+            "  step {:>3} {:<5} commanded ({:+.3}, {:+.3}, {:+6.1} deg) achieved ({:+.3}, {:+.3}, {:+6.1} deg)  error {:.1} mm {:.2} deg",
+            f.index,
+            format!("{:?}", f.foot),
+            f.commanded.x,
+            f.commanded.y,
+            f.commanded.yaw.to_degrees(),
+            f.achieved.x,
+            f.achieved.y,
+            f.achieved.yaw.to_degrees(),
+            f.position_error() * 1e3,
+            f.yaw_error().to_degrees()
+        );
+    }
+    if let Some(l) = &args.common.log {
+        println!("log: {} ({} messages)", l.display(), r.log_messages);
+    }
+    Ok(())
+}
