@@ -140,6 +140,37 @@ impl Scenario {
     }
 }
 
+impl Scenario {
+    /// What the scenario commands, for the closed loop of `gaitmix-sim`.
+    pub fn commands(&self) -> gaitmix_sim::closed_loop::Commands {
+        use gaitmix_sim::closed_loop::Commands;
+        if self.step.is_empty() {
+            Commands::Inputs(
+                self.input
+                    .iter()
+                    .map(|i| {
+                        (
+                            i.t_s,
+                            Input {
+                                forward: i.forward,
+                                sideward: i.sideward,
+                                turn: i.turn,
+                            },
+                        )
+                    })
+                    .collect(),
+            )
+        } else {
+            Commands::Footprints(
+                self.step
+                    .iter()
+                    .map(|s| Footprint::from_mm_deg(s.forward_mm, s.sideward_mm, s.turn_deg))
+                    .collect(),
+            )
+        }
+    }
+}
+
 /// A step that was played, with the tick range it covers.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Played {

@@ -4,28 +4,14 @@
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-use gaitmix::mixer::planner::Input;
 use gaitmix::walk::{H6_LIBRARY, Scenario};
 use gaitmix_sim::closed_loop::{Commands, LoopConfig, Push, run};
 use gaitmix_sim::log::{CHANNELS, read_messages_tolerant};
 
 fn demo_commands() -> Commands {
-    let sc = Scenario::parse(include_str!("../examples/demo.toml")).expect("demo scenario");
-    Commands::Inputs(
-        sc.input
-            .iter()
-            .map(|i| {
-                (
-                    i.t_s,
-                    Input {
-                        forward: i.forward,
-                        sideward: i.sideward,
-                        turn: i.turn,
-                    },
-                )
-            })
-            .collect(),
-    )
+    Scenario::parse(include_str!("../examples/demo.toml"))
+        .expect("demo scenario")
+        .commands()
 }
 
 #[test]

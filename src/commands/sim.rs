@@ -5,8 +5,6 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 use gaitmix::core::load::LoadedRobot;
-use gaitmix::mixer::footprint::Footprint;
-use gaitmix::mixer::planner::Input;
 use gaitmix::walk::{FirstFoot, H6_LIBRARY, Scenario};
 use gaitmix_core::model::Side;
 use gaitmix_sim::closed_loop::{Commands, LoopConfig, Push, Report, run};
@@ -61,33 +59,6 @@ pub struct ScenarioArgs {
     common: SimArgs,
 }
 
-fn commands(sc: &Scenario) -> Commands {
-    if sc.step.is_empty() {
-        Commands::Inputs(
-            sc.input
-                .iter()
-                .map(|i| {
-                    (
-                        i.t_s,
-                        Input {
-                            forward: i.forward,
-                            sideward: i.sideward,
-                            turn: i.turn,
-                        },
-                    )
-                })
-                .collect(),
-        )
-    } else {
-        Commands::Footprints(
-            sc.step
-                .iter()
-                .map(|s| Footprint::from_mm_deg(s.forward_mm, s.sideward_mm, s.turn_deg))
-                .collect(),
-        )
-    }
-}
-
 fn library(args: &SimArgs) -> anyhow::Result<Vec<u8>> {
     Ok(match &args.library {
         Some(d) => std::fs::read(d.join("library.gmp"))
@@ -104,7 +75,7 @@ fn simulate(
     log: Option<&Path>,
     label: &str,
 ) -> anyhow::Result<Report> {
-    let end = match &commands(sc) {
+    let end = match &sc.commands() {
         Commands::Inputs(v) => v.iter().map(|(t, _)| *t).fold(0.0, f64::max) + 4.0,
         Commands::Footprints(v) => v.len() as f64 * 1.1 + 4.0,
     };
@@ -115,7 +86,7 @@ fn simulate(
             .progress_chars("=> "),
     );
     bar.set_message(label.to_string());
-    let r = run(robot, lib, &commands(sc), cfg, log, &mut |t| {
+    let r = run(robot, lib, &sc.commands(), cfg, log, &mut |t| {
         bar.set_position((t * 10.0) as u64)
     })?;
     bar.finish_and_clear();
