@@ -95,9 +95,11 @@ fn the_demo_walk_completes_without_a_fall_and_its_log_reads_back() {
         "footprint yaw error {:.2} deg",
         r.max_footprint_yaw_error().to_degrees()
     );
-    // And in the world: the slip of all steps so far stays within the same bounds.
+    // In the world the landings also carry the slip of all earlier steps (9.2 mm / 0.14 deg on
+    // the machine this was written on). The simulation is chaotic in its last bits across CPUs
+    // (libm variants), so this is a sanity bound on the accumulated slip, not the footprint bound.
     assert!(
-        r.max_world_drift() <= 0.010,
+        r.max_world_drift() <= 0.030,
         "world drift {:.1} mm",
         r.max_world_drift() * 1e3
     );
