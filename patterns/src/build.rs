@@ -26,20 +26,9 @@ use crate::cart::{self, Boundary};
 use crate::design::{self, Family, Foot, Group, Spec, Timing};
 use crate::wholebody::{EvalError, Evaluation, Motion, evaluate};
 
-/// The boundary constants of Eqs. (3)–(6) and the cart-table height, derived per robot.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Constants {
-    /// Eq. (3): torso ahead of the feet's midpoint, m.
-    pub x_t: f64,
-    /// Eq. (5): torso forward speed per metre of forward separation of the feet, 1/s.
-    pub k_x: f64,
-    /// Eq. (6): torso lateral speed per metre of lateral separation of the feet, 1/s.
-    pub k_y: f64,
-    /// Eq. (6): lateral speed offset, m/s.
-    pub v_y: f64,
-    /// Cart-table height: the CoM height of the nominal posture, m.
-    pub z_c: f64,
-}
+/// The boundary constants of Eqs. (3)–(6) and the cart-table height, derived per robot: the same
+/// record the library file stores.
+pub use gaitmix_core::library::BoundaryConstants as Constants;
 
 /// Grid of the pattern catalogue, m and rad.
 #[derive(Clone, Copy, Debug, PartialEq)]
