@@ -7,8 +7,9 @@ use gaitmix_core::kinematics::{LinkPoses, forward_kinematics};
 use gaitmix_core::model::{RobotModel, Side};
 use gaitmix_core::posture::{KNEE_BENT_SEED, fill_nominal, set_leg};
 use gaitmix_core::support::SupportPolygon;
-use gaitmix_core::zmp::{ZmpError, zmp_of_poses};
+use gaitmix_core::zmp::zmp_of_poses;
 use gaitmix_mixer::step::{Pose, StepSample};
+pub use gaitmix_patterns::wholebody::EvalError;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector2};
 
 /// Isometry of a level pose.
@@ -19,31 +20,11 @@ pub fn iso(p: &Pose) -> Isometry3<f64> {
     )
 }
 
-/// Why a motion cannot be evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
-pub enum WbError {
-    /// A sample has no leg solution.
-    #[error("sample {sample}: {side:?} leg: {error}")]
-    Ik {
-        /// Sample.
-        sample: usize,
-        /// Leg.
-        side: Side,
-        /// Why.
-        error: IkError,
-    },
-    /// No ZMP at a sample.
-    #[error("sample {sample}: {error}")]
-    Zmp {
-        /// Sample.
-        sample: usize,
-        /// Why.
-        error: ZmpError,
-    },
-}
-
 /// Joint vectors of every sample (legs by IK, other joints nominal).
-pub fn joint_vectors(model: &RobotModel, samples: &[StepSample]) -> Result<Vec<Vec<f64>>, WbError> {
+pub fn joint_vectors(
+    model: &RobotModel,
+    samples: &[StepSample],
+) -> Result<Vec<Vec<f64>>, EvalError> {
     let mut q = vec![0.0; model.n_q()];
     fill_nominal(model, &mut q);
     let mut out = Vec::with_capacity(samples.len());
@@ -52,7 +33,7 @@ pub fn joint_vectors(model: &RobotModel, samples: &[StepSample]) -> Result<Vec<V
         for (side, sole) in [(Side::Left, &s.left), (Side::Right, &s.right)] {
             let (lq, _) =
                 leg_ik(model, side, &torso, &iso(sole), &KNEE_BENT_SEED).map_err(|error| {
-                    WbError::Ik {
+                    EvalError::Ik {
                         sample: i,
                         side,
                         error,
@@ -85,13 +66,13 @@ pub struct WbEval {
 }
 
 /// Evaluates samples taken every `dt` seconds.
-pub fn evaluate(model: &RobotModel, samples: &[StepSample], dt: f64) -> Result<WbEval, WbError> {
+pub fn evaluate(model: &RobotModel, samples: &[StepSample], dt: f64) -> Result<WbEval, EvalError> {
     let qs = joint_vectors(model, samples)?;
     let mut poses: Vec<LinkPoses<{ gaitmix_core::DEFAULT_CAPACITY }>> =
         Vec::with_capacity(samples.len());
     for (i, (s, q)) in samples.iter().zip(&qs).enumerate() {
         let mut lp = LinkPoses::default();
-        forward_kinematics(model, &iso(&s.torso), q, &mut lp).map_err(|_| WbError::Ik {
+        forward_kinematics(model, &iso(&s.torso), q, &mut lp).map_err(|_| EvalError::Ik {
             sample: i,
             side: Side::Left,
             error: IkError::NotFinite,
@@ -107,7 +88,7 @@ pub fn evaluate_poses(
     samples: &[StepSample],
     poses: &[LinkPoses<{ gaitmix_core::DEFAULT_CAPACITY }>],
     dt: f64,
-) -> Result<WbEval, WbError> {
+) -> Result<WbEval, EvalError> {
     let n = samples.len();
     let mut zmp: Vec<[f64; 2]> = samples.iter().map(|s| s.zmp).collect();
     let mut error = vec![0.0; n];
@@ -123,7 +104,7 @@ pub fn evaluate_poses(
             ],
             dt,
         )
-        .map_err(|error| WbError::Zmp { sample: i, error })?;
+        .map_err(|error| EvalError::Zmp { sample: i, error })?;
         zmp[i] = [p.x, p.y];
         let (ex, ey) = (p.x - samples[i].zmp[0], p.y - samples[i].zmp[1]);
         let e = (ex * ex + ey * ey).sqrt();
