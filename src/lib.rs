@@ -15,6 +15,7 @@
 pub use gaitmix_core as core;
 pub use gaitmix_mixer as mixer;
 
+pub mod plot;
 pub mod posture;
 pub mod robot;
 pub mod verify;

@@ -26,6 +26,8 @@ enum Command {
     Demo(commands::sim::DemoArgs),
     /// Run a scenario (the `run` format) on the simulated robot.
     Sim(commands::sim::ScenarioArgs),
+    /// Draw a simulated walk from its MCAP log as SVG (footprints, torso, ZMP).
+    Plot(commands::plot::Args),
     /// Work with a built pattern library.
     #[command(subcommand)]
     Patterns(commands::patterns::Command),
@@ -41,5 +43,6 @@ fn main() -> anyhow::Result<()> {
         Command::Demo(args) => commands::sim::demo(&args),
         Command::Sim(args) => commands::sim::sim(&args),
         Command::Verify(args) => commands::verify::run(&args),
+        Command::Plot(args) => commands::plot::run(&args),
     }
 }

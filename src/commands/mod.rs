@@ -3,6 +3,7 @@
 pub mod build_patterns;
 pub mod model;
 pub mod patterns;
+pub mod plot;
 pub mod run;
 pub mod sim;
 pub mod verify;

@@ -226,6 +226,14 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
         log.display(),
         main.log_messages
     );
+    let picture = log.with_extension("svg");
+    let title = format!(
+        "{}: the demo walk on the simulated robot ({} steps)",
+        robot.model.name, main.steps
+    );
+    gaitmix::plot::plot_log(&log, &picture, super::plot::sole_size(&robot), &title)
+        .with_context(|| format!("drawing {}", picture.display()))?;
+    println!("picture: {}", picture.display());
     Ok(())
 }
 

@@ -1,0 +1,39 @@
+//! `gaitmix plot LOG.mcap`: a picture of a simulated walk from its MCAP log.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use gaitmix::core::load::LoadedRobot;
+
+/// Arguments of `gaitmix plot`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// An MCAP log written by `gaitmix demo` or `gaitmix sim --log`.
+    log: PathBuf,
+    /// The SVG to write; the log's name with `.svg` when omitted.
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+    /// The robot's robot.toml (for the sole size); the built-in H6 when omitted.
+    #[arg(long)]
+    robot: Option<PathBuf>,
+}
+
+/// Length and width of the robot's sole rectangle, m.
+pub fn sole_size(robot: &LoadedRobot) -> [f64; 2] {
+    let s = &robot.model.params.sole;
+    [s.front + s.back, s.inner + s.outer]
+}
+
+/// `gaitmix plot`.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    let robot = gaitmix::robot::load(args.robot.as_deref()).context("loading the robot")?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| args.log.with_extension("svg"));
+    let title = format!("{}: {}", robot.model.name, args.log.display());
+    let steps = gaitmix::plot::plot_log(&args.log, &out, sole_size(&robot), &title)
+        .with_context(|| format!("plotting {}", args.log.display()))?;
+    println!("picture: {} ({steps} footprints)", out.display());
+    Ok(())
+}

@@ -1,0 +1,333 @@
+//! A picture of a simulated walk, drawn from its MCAP log: the top view (commanded and achieved
+//! footprints, torso path, reference and measured ZMP) above the lateral ZMP over time.
+//!
+//! It reads only the log (`/step_events`, `/torso_pose`, `/zmp`), so it draws any run, a killed
+//! one too (up to its last flushed step): `gaitmix plot demo.mcap` writes `demo.svg`.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use gaitmix_sim::log::{
+    LogError, TOPIC_STEP_EVENTS, TOPIC_TORSO_POSE, TOPIC_ZMP, read_messages_tolerant,
+};
+use plotters::prelude::*;
+use serde::Deserialize;
+
+/// Why a log cannot be drawn.
+#[derive(Debug, thiserror::Error)]
+pub enum PlotError {
+    /// The file is not a readable MCAP log.
+    #[error("reading the log: {0}")]
+    Log(#[from] LogError),
+    /// A message of a known topic does not have its schema's fields.
+    #[error("message {index} on {topic}: {error}")]
+    Message {
+        /// Topic.
+        topic: &'static str,
+        /// Index among the messages of that topic.
+        index: usize,
+        /// What is wrong.
+        error: serde_json::Error,
+    },
+    /// The log holds no ZMP or torso samples.
+    #[error("the log holds no walk to draw (no {0} messages)")]
+    Empty(&'static str),
+    /// Drawing or writing the picture failed.
+    #[error("drawing: {0}")]
+    Draw(String),
+}
+
+#[derive(Deserialize)]
+struct Xy {
+    x: f64,
+    y: f64,
+}
+
+#[derive(Deserialize)]
+struct ZmpMsg {
+    reference: Xy,
+    measured: Option<Xy>,
+}
+
+#[derive(Deserialize)]
+struct PoseMsg {
+    position: Xy,
+}
+
+#[derive(Deserialize)]
+struct PoseInFrameMsg {
+    pose: PoseMsg,
+}
+
+#[derive(Clone, Copy, Deserialize)]
+struct Footprint {
+    x: f64,
+    y: f64,
+    yaw: f64,
+}
+
+#[derive(Deserialize)]
+struct StepEventMsg {
+    index: usize,
+    commanded: Footprint,
+    achieved: Option<Footprint>,
+}
+
+/// What a log holds for the picture.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct WalkTrace {
+    /// Time (s), reference ZMP (x, y) and measured ZMP, per logged frame.
+    pub zmp: Vec<(f64, [f64; 2], Option<[f64; 2]>)>,
+    /// Torso position (x, y) per logged frame.
+    pub torso: Vec<[f64; 2]>,
+    /// Per step (by index): commanded landing and, once landed, the achieved one (x, y, yaw).
+    pub steps: Vec<([f64; 3], Option<[f64; 3]>)>,
+}
+
+fn parse<T: for<'de> Deserialize<'de>>(
+    topic: &'static str,
+    index: usize,
+    data: &[u8],
+) -> Result<T, PlotError> {
+    serde_json::from_slice(data).map_err(|error| PlotError::Message {
+        topic,
+        index,
+        error,
+    })
+}
+
+impl WalkTrace {
+    /// Reads the walk out of an MCAP log written by `gaitmix_sim::log::McapLog`.
+    pub fn from_mcap(bytes: &[u8]) -> Result<Self, PlotError> {
+        let mut t = WalkTrace::default();
+        let mut steps: BTreeMap<usize, ([f64; 3], Option<[f64; 3]>)> = BTreeMap::new();
+        let (mut nz, mut nt, mut ns) = (0, 0, 0);
+        for (topic, time_ns, data) in read_messages_tolerant(bytes)? {
+            match topic.as_str() {
+                TOPIC_ZMP => {
+                    let m: ZmpMsg = parse(TOPIC_ZMP, nz, &data)?;
+                    nz += 1;
+                    t.zmp.push((
+                        time_ns as f64 * 1e-9,
+                        [m.reference.x, m.reference.y],
+                        m.measured.map(|p| [p.x, p.y]),
+                    ));
+                }
+                TOPIC_TORSO_POSE => {
+                    let m: PoseInFrameMsg = parse(TOPIC_TORSO_POSE, nt, &data)?;
+                    nt += 1;
+                    t.torso.push([m.pose.position.x, m.pose.position.y]);
+                }
+                TOPIC_STEP_EVENTS => {
+                    let m: StepEventMsg = parse(TOPIC_STEP_EVENTS, ns, &data)?;
+                    ns += 1;
+                    let c = m.commanded;
+                    let e = steps.entry(m.index).or_insert(([c.x, c.y, c.yaw], None));
+                    e.0 = [c.x, c.y, c.yaw];
+                    if let Some(a) = m.achieved {
+                        e.1 = Some([a.x, a.y, a.yaw]);
+                    }
+                }
+                _ => {}
+            }
+        }
+        if t.zmp.is_empty() {
+            return Err(PlotError::Empty(TOPIC_ZMP));
+        }
+        if t.torso.is_empty() {
+            return Err(PlotError::Empty(TOPIC_TORSO_POSE));
+        }
+        t.steps = steps.into_values().collect();
+        Ok(t)
+    }
+}
+
+/// Corners of a sole rectangle (length, width) at a landing (x, y, yaw), closed.
+fn sole_outline(p: &[f64; 3], sole: [f64; 2]) -> Vec<(f64, f64)> {
+    let (s, c) = p[2].sin_cos();
+    let (hl, hw) = (sole[0] / 2.0, sole[1] / 2.0);
+    [(hl, hw), (-hl, hw), (-hl, -hw), (hl, -hw), (hl, hw)]
+        .iter()
+        .map(|(u, v)| (p[0] + c * u - s * v, p[1] + s * u + c * v))
+        .collect()
+}
+
+fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
+    PlotError::Draw(e.to_string())
+}
+
+/// Width of the picture, px.
+const WIDTH: u32 = 1200;
+
+/// Draws `trace` as SVG text. `sole` is the sole rectangle (length, width, m); `title` heads it.
+pub fn svg(trace: &WalkTrace, sole: [f64; 2], title: &str) -> Result<String, PlotError> {
+    // Extent of the top view, equal scale on both axes.
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    let mut grow = |x: f64, y: f64| {
+        if x.is_finite() && y.is_finite() {
+            lo = [lo[0].min(x), lo[1].min(y)];
+            hi = [hi[0].max(x), hi[1].max(y)];
+        }
+    };
+    for p in &trace.torso {
+        grow(p[0], p[1]);
+    }
+    for (c, a) in &trace.steps {
+        for q in sole_outline(c, sole)
+            .into_iter()
+            .chain(a.iter().flat_map(|a| sole_outline(a, sole)))
+        {
+            grow(q.0, q.1);
+        }
+    }
+    if lo[0] > hi[0] {
+        (lo, hi) = ([-1.0; 2], [1.0; 2]);
+    }
+    let pad = 0.15;
+    let (x0, x1) = (lo[0] - pad, hi[0] + pad);
+    let (y0, y1) = (lo[1] - pad, hi[1] + pad);
+    let plot_w = f64::from(WIDTH) - 80.0;
+    let top_h = ((y1 - y0) / (x1 - x0) * plot_w).clamp(200.0, 900.0) as u32 + 90;
+    let time_h = 460u32;
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (WIDTH, top_h + time_h)).into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let (top, bottom) = root.split_vertically(top_h);
+
+        let mut chart = ChartBuilder::on(&top)
+            .caption(title, ("sans-serif", 20))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(50)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(draw_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("world x, m")
+            .y_desc("world y, m")
+            .light_line_style(WHITE)
+            .draw()
+            .map_err(draw_err)?;
+        let blue = RGBColor(40, 90, 200);
+        let green = RGBColor(20, 150, 60);
+        chart
+            .draw_series(
+                trace
+                    .steps
+                    .iter()
+                    .map(|(c, _)| Polygon::new(sole_outline(c, sole), blue.mix(0.12).filled())),
+            )
+            .map_err(draw_err)?
+            .label("commanded footprint")
+            .legend(move |(x, y)| {
+                Rectangle::new([(x, y - 4), (x + 20, y + 4)], blue.mix(0.3).filled())
+            });
+        chart
+            .draw_series(trace.steps.iter().filter_map(|(_, a)| {
+                a.map(|a| PathElement::new(sole_outline(&a, sole), green.stroke_width(1)))
+            }))
+            .map_err(draw_err)?
+            .label("achieved (simulated sole)")
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green));
+        chart
+            .draw_series(LineSeries::new(
+                trace.zmp.iter().map(|z| (z.1[0], z.1[1])),
+                RED.stroke_width(1),
+            ))
+            .map_err(draw_err)?
+            .label("reference ZMP")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        chart
+            .draw_series(LineSeries::new(
+                trace.torso.iter().map(|p| (p[0], p[1])),
+                BLACK.stroke_width(1),
+            ))
+            .map_err(draw_err)?
+            .label("torso")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(draw_err)?;
+
+        // The ZMP over time, reference and measured, one panel per world axis.
+        let (px, py) = bottom.split_vertically(time_h / 2);
+        time_panel(&px, trace, 0, "ZMP world x, m")?;
+        time_panel(&py, trace, 1, "ZMP world y, m")?;
+        root.present().map_err(draw_err)?;
+    }
+    Ok(out)
+}
+
+/// One time panel: the reference and measured ZMP along world axis `axis`.
+fn time_panel(
+    area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+    trace: &WalkTrace,
+    axis: usize,
+    label: &str,
+) -> Result<(), PlotError> {
+    let t_end = trace.zmp.last().map_or(1.0, |z| z.0).max(1e-3);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for z in &trace.zmp {
+        for v in std::iter::once(z.1[axis]).chain(z.2.map(|m| m[axis])) {
+            if v.is_finite() {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+        }
+    }
+    if lo > hi {
+        (lo, hi) = (-1.0, 1.0);
+    }
+    let mut chart = ChartBuilder::on(area)
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(50)
+        .build_cartesian_2d(0.0..t_end, (lo - 0.02)..(hi + 0.02))
+        .map_err(draw_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("time, s")
+        .y_desc(label)
+        .light_line_style(WHITE)
+        .draw()
+        .map_err(draw_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            trace.zmp.iter().filter_map(|z| z.2.map(|m| (z.0, m[axis]))),
+            RGBColor(240, 150, 0).stroke_width(1),
+        ))
+        .map_err(draw_err)?
+        .label("measured (sole sensors)")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(240, 150, 0)));
+    chart
+        .draw_series(LineSeries::new(
+            trace.zmp.iter().map(|z| (z.0, z.1[axis])),
+            RED.stroke_width(1),
+        ))
+        .map_err(draw_err)?
+        .label("reference")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperLeft)
+        .draw()
+        .map_err(draw_err)?;
+    Ok(())
+}
+
+/// Reads the MCAP log at `log` and writes its picture to `out` (atomically).
+pub fn plot_log(log: &Path, out: &Path, sole: [f64; 2], title: &str) -> Result<usize, PlotError> {
+    let bytes = std::fs::read(log).map_err(|e| PlotError::Log(LogError::Io(e)))?;
+    let trace = WalkTrace::from_mcap(&bytes)?;
+    let text = svg(&trace, sole, title)?;
+    gaitmix_patterns::library::write_atomic(out, text.as_bytes()).map_err(draw_err)?;
+    Ok(trace.steps.len())
+}
