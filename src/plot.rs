@@ -17,7 +17,7 @@ use serde::Deserialize;
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
     /// The file is not a readable MCAP log.
-    #[error("reading the log: {0}")]
+    #[error(transparent)]
     Log(#[from] LogError),
     /// A message of a known topic does not have its schema's fields.
     #[error("message {index} on {topic}: {error}")]

@@ -26,7 +26,8 @@ use std::path::Path;
 use gaitmix_core::library::PatternLibrary;
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
-use gaitmix_mixer::footprint::{Footprint, Pose2, StepError};
+pub use gaitmix_mixer::footprint::Rejected;
+use gaitmix_mixer::footprint::{Footprint, Pose2};
 use gaitmix_mixer::generator::Generator;
 use gaitmix_mixer::mix::Patterns;
 use gaitmix_mixer::planner::{Input, plan_step};
@@ -184,17 +185,6 @@ pub struct Played {
     pub automatic: bool,
 }
 
-/// A footprint the generator refused.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Rejected {
-    /// Index in the scenario (footprint mode) or tick (input mode).
-    pub at: usize,
-    /// The footprint.
-    pub footprint: Footprint,
-    /// Why.
-    pub error: StepError,
-}
-
 /// A finished walk.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Walk {
@@ -282,7 +272,8 @@ pub fn run(
                         }),
                     }
                 }
-                if next_fp >= sc.step.len() && tick.kind.is_none() && !walk.played.is_empty() {
+                // Done: every footprint given (or refused) and the walker at rest.
+                if next_fp >= sc.step.len() && tick.kind.is_none() && w.queued() == 0 {
                     break;
                 }
             } else {

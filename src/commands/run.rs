@@ -94,14 +94,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     for r in &walk.rejected {
-        println!(
-            "rejected footprint {} ({:.1} mm, {:.1} mm, {:.1} deg): {}",
-            r.at + 1,
-            r.footprint.forward * 1e3,
-            r.footprint.sideward * 1e3,
-            r.footprint.turn.to_degrees(),
-            r.error
-        );
+        println!("rejected footprint {} {r}", r.at + 1);
     }
     for (i, from, to) in &walk.clamped {
         println!(
@@ -116,6 +109,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     println!("(* automatic stopping step)");
+    if walk.played.is_empty() {
+        println!("walk: no step played: the generator refused every footprint (above)");
+        return Ok(());
+    }
     println!(
         "walk: {} steps, {:.3} s; whole-body ZMP error over {} samples: average {:.6} mm (x {:.6}, y {:.6}), max {:.6} mm; min ZMP margin {:.1} mm",
         walk.played.len(),

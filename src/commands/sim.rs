@@ -150,6 +150,13 @@ fn print_table(rows: &[(&str, &Report)]) {
     }
 }
 
+/// The footprints the generator refused: by scenario index (footprints) or tick (joystick).
+fn print_rejected(r: &Report) {
+    for x in &r.rejected {
+        println!("rejected footprint {} {x}", x.at + 1);
+    }
+}
+
 /// Three push times, seeded, spread over the walk.
 fn pushes(seed: u64, end: f64) -> Vec<Push> {
     let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
@@ -220,6 +227,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
     }
     let view: Vec<(&str, &Report)> = rows.iter().map(|(n, r)| (n.as_str(), r)).collect();
     print_table(&view);
+    print_rejected(&main);
     println!("steps: {}", main.kinds.join(" "));
     println!(
         "log: {} ({} messages); open it in Foxglove",
@@ -252,6 +260,7 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
         "simulating",
     )?;
     print_table(&[("scenario", &r)]);
+    print_rejected(&r);
     for f in &r.footprints {
         println!(
             "  step {:>3} {:<5} commanded ({:+.3}, {:+.3}, {:+6.1} deg) achieved ({:+.3}, {:+.3}, {:+6.1} deg)  error {:.1} mm {:.2} deg",

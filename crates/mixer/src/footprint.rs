@@ -82,6 +82,18 @@ pub enum Axis {
     Sideward,
 }
 
+/// A footprint the generator refused, and where it came from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rejected {
+    /// Index of the footprint in its scenario (footprint mode) or the tick it was planned at
+    /// (joystick-input mode).
+    pub at: usize,
+    /// The footprint.
+    pub footprint: Footprint,
+    /// Why.
+    pub error: StepError,
+}
+
 /// Why a footprint was rejected. The generator's state is unchanged by a rejection.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum StepError {
@@ -123,6 +135,20 @@ pub enum StepError {
     QueueFull,
 }
 
+impl fmt::Display for Rejected {
+    /// The footprint in mm and degrees, then why it was refused (the caller says where from).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "({:.1} mm, {:.1} mm, {:.1} deg): {}",
+            self.footprint.forward * 1e3,
+            self.footprint.sideward * 1e3,
+            self.footprint.turn.to_degrees(),
+            self.error
+        )
+    }
+}
+
 impl fmt::Display for StepError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
@@ -132,9 +158,13 @@ impl fmt::Display for StepError {
                 requested_mm,
                 limit_mm,
             } => {
+                let axis = match axis {
+                    Axis::Forward => "forward",
+                    Axis::Sideward => "sideward",
+                };
                 write!(
                     f,
-                    "{axis:?} offset {requested_mm:.1} mm is beyond the limit {limit_mm:.1} mm"
+                    "{axis} offset {requested_mm:.1} mm is beyond the limit {limit_mm:.1} mm"
                 )
             }
             StepError::CrossingFeet { requested_mm } => {

@@ -14,7 +14,7 @@ use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
 use gaitmix_core::posture::{KNEE_BENT_SEED, fill_nominal, set_leg};
 use gaitmix_core::support::SupportPolygon;
-use gaitmix_mixer::footprint::{Footprint, Pose2};
+use gaitmix_mixer::footprint::{Footprint, Pose2, Rejected};
 use gaitmix_mixer::generator::Generator;
 use gaitmix_mixer::mix::Patterns;
 use gaitmix_mixer::planner::{Input, plan_step};
@@ -169,6 +169,8 @@ pub struct Report {
     pub kinds: Vec<String>,
     /// The footprint of every step played (relative to its stance sole, as commanded).
     pub commanded: Vec<Footprint>,
+    /// Footprints the walking pattern generator refused (the walk went on without them).
+    pub rejected: Vec<Rejected>,
     /// True when the torso fell below 80 % of its nominal height or tilted beyond 15°.
     pub fell: bool,
     /// When it fell, s.
@@ -322,9 +324,15 @@ pub fn run(
             match commands {
                 Commands::Footprints(list) => {
                     while next_fp < list.len() {
+                        let footprint = list[next_fp];
                         next_fp += 1;
-                        if walker.command(&list[next_fp - 1]).is_ok() {
-                            break;
+                        match walker.command(&footprint) {
+                            Ok(_) => break,
+                            Err(error) => report.rejected.push(Rejected {
+                                at: next_fp - 1,
+                                footprint,
+                                error,
+                            }),
                         }
                     }
                 }
@@ -335,8 +343,14 @@ pub fn run(
                         .find(|(ti, _)| *ti <= t)
                         .map_or(Input::default(), |(_, i)| *i);
                     let state = *walker.state();
-                    if let Some(fp) = plan_step(&walker.generator, &state, &input) {
-                        let _ = walker.command(&fp);
+                    if let Some(fp) = plan_step(&walker.generator, &state, &input)
+                        && let Err(error) = walker.command(&fp)
+                    {
+                        report.rejected.push(Rejected {
+                            at: k,
+                            footprint: fp,
+                            error,
+                        });
                     }
                 }
             }
@@ -491,7 +505,7 @@ pub fn run(
             Commands::Footprints(list) => next_fp >= list.len(),
             Commands::Inputs(_) => t > last_input_t,
         };
-        if done && tick.kind.is_none() && report.steps > 0 && current.is_none() {
+        if done && tick.kind.is_none() && walker.queued() == 0 && current.is_none() {
             break;
         }
     }
