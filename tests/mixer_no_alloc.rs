@@ -1,6 +1,7 @@
 //! The 1 ms path allocates nothing: a 60 s joystick walk (forward, sideward, turning, backward,
-//! a stop and a restart) through `Walker::tick`, `plan_step` and `Walker::command` under a
-//! counting global allocator.
+//! a stop and a restart) through `Walker::tick`, `plan_step`, `Walker::command` and the online
+//! balancer with its leg IK (`Balancer::step`, fed a synthetic measured ZMP) under a counting
+//! global allocator.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -8,7 +9,10 @@ use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use gaitmix::mixer::planner::{Input, plan_step};
 use gaitmix::robot::default_robot;
 use gaitmix::walk::{H6_LIBRARY, walker};
+use gaitmix::wholebody::iso;
+use gaitmix_core::balancer::Balancer;
 use gaitmix_core::model::Side;
+use gaitmix_core::posture::fill_nominal;
 
 /// Counts `alloc`, `alloc_zeroed` and `realloc` calls while enabled.
 struct Counting;
@@ -96,6 +100,13 @@ fn sixty_second_walk_does_not_allocate() {
     let mut w = walker(&robot, H6_LIBRARY, Side::Left).expect("walker");
     let dt = w.generator.patterns.lib.sample_period;
     assert!((dt - 1e-3).abs() < 1e-12, "1 ms library");
+    let model = &robot.model;
+    let mut q = vec![0.0; model.n_q()];
+    fill_nominal(model, &mut q);
+    let mut balancer = Balancer::default();
+    let params = robot.balancer.unwrap_or_default();
+    let mut ik_failures = 0usize;
+    let mut max_offset = 0.0f64;
 
     // Running statistics only: nothing in this region may allocate.
     let mut steps = 0usize;
@@ -140,6 +151,23 @@ fn sixty_second_walk_does_not_allocate() {
         .sqrt();
         max_yaw = max_yaw.max(s.torso.yaw);
         min_yaw = min_yaw.min(s.torso.yaw);
+        // The balancer, as the closed loop runs it: a measured ZMP off the reference by a
+        // few mm, the torso corrected, both legs solved into the joint vector.
+        let wobble = 0.004 * (tick.t * 7.0).sin();
+        let measured = [s.zmp[0] + wobble, s.zmp[1] - wobble];
+        match balancer.step(
+            model,
+            &params,
+            &iso(&s.torso),
+            [&iso(&s.left), &iso(&s.right)],
+            s.zmp,
+            Some(measured),
+            dt,
+            &mut q,
+        ) {
+            Ok(o) => max_offset = max_offset.max(o[0].hypot(o[1])),
+            Err(_) => ik_failures += 1,
+        }
         if tick.request_next && w.queued() == 0 {
             let state = *w.state();
             if let Some(fp) = plan_step(&w.generator, &state, &input_at(tick.t)) {
@@ -160,12 +188,19 @@ fn sixty_second_walk_does_not_allocate() {
         "60 s walk: {steps} steps started, {commanded} commanded, {rejected} rejected, \
          torso path {path:.3} m (displacement {disp:.3} m), yaw range [{:.1}, {:.1}] deg, \
          {rest_ticks} ticks at rest, {stopping_ticks} ticks of automatic stopping, \
-         {turning_ticks} ticks turning; {allocs} allocations",
+         {turning_ticks} ticks turning, balancer offset up to {:.2} mm; {allocs} allocations",
         min_yaw.to_degrees(),
-        max_yaw.to_degrees()
+        max_yaw.to_degrees(),
+        max_offset * 1e3
     );
     assert_eq!(allocs, 0, "the 1 ms path allocated {allocs} times");
     assert!(all_finite);
+    assert_eq!(ik_failures, 0, "the balancer's leg IK failed");
+    assert!(
+        max_offset > 0.0 && max_offset <= params.max_offset + 1e-12,
+        "balancer offset {max_offset} m, limit {} m",
+        params.max_offset
+    );
     assert!(steps >= 40, "only {steps} steps");
     assert!(path > 1.0, "torso travelled only {path:.3} m");
     assert!(
