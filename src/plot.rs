@@ -331,3 +331,135 @@ pub fn plot_log(log: &Path, out: &Path, sole: [f64; 2], title: &str) -> Result<u
     gaitmix_patterns::library::write_atomic(out, text.as_bytes()).map_err(draw_err)?;
     Ok(trace.steps.len())
 }
+
+/// Colour of `v` in [0, 1] on a blue (low) to red (high) scale.
+fn heat(v: f64) -> HSLColor {
+    HSLColor(0.66 * (1.0 - v.clamp(0.0, 1.0)), 0.85, 0.5)
+}
+
+/// Panels of the sweep picture per row.
+const SWEEP_COLS: usize = 6;
+
+/// Draws the footprint-domain sweeps of `gaitmix verify` as heat maps of each cell's mean
+/// whole-body ZMP error, one panel per sweep on one colour scale (the single-case sweeps, such as
+/// regular turning, are named in the title instead). Skipped grid points are grey.
+pub fn sweep_svg(sweeps: &[crate::verify::Sweep], title: &str) -> Result<String, PlotError> {
+    let grids: Vec<&crate::verify::Sweep> = sweeps.iter().filter(|s| s.grid.len() > 1).collect();
+    let singles: Vec<&crate::verify::Sweep> = sweeps.iter().filter(|s| s.grid.len() <= 1).collect();
+    if grids.is_empty() {
+        return Err(PlotError::Empty("sweep"));
+    }
+    let top = grids
+        .iter()
+        .flat_map(|s| s.cells.iter().map(|c| c.eval.avg))
+        .fold(0.0, f64::max)
+        .max(1e-6);
+    let single_max = singles
+        .iter()
+        .flat_map(|s| s.cells.iter().map(|c| c.eval.avg))
+        .fold(0.0, f64::max);
+    let panels = grids.len() + 1; // + the colour bar
+    let rows = panels.div_ceil(SWEEP_COLS);
+    let (pw, ph) = (260u32, 230u32);
+    let mut out = String::new();
+    {
+        let root =
+            SVGBackend::with_string(&mut out, (pw * SWEEP_COLS as u32, ph * rows as u32 + 60))
+                .into_drawing_area();
+        root.fill(&WHITE).map_err(draw_err)?;
+        let caption = if singles.is_empty() {
+            title.to_string()
+        } else {
+            format!(
+                "{title}; the {} single-case sweeps (regular turning): mean <= {:.3} mm",
+                singles.len(),
+                single_max * 1e3
+            )
+        };
+        let root = root
+            .titled(&caption, ("sans-serif", 16))
+            .map_err(draw_err)?;
+        let areas = root.split_evenly((rows, SWEEP_COLS));
+        for (s, area) in grids.iter().zip(&areas) {
+            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+            for p in &s.grid {
+                for k in 0..2 {
+                    lo[k] = lo[k].min(p[k] * 1e3);
+                    hi[k] = hi[k].max(p[k] * 1e3);
+                }
+            }
+            // Cell size from the grid spacing along each axis.
+            let n = (s.grid.len() as f64).sqrt().round().max(2.0);
+            let half = [0, 1].map(|k| ((hi[k] - lo[k]) / (n - 1.0)).max(1.0) / 2.0);
+            let mut chart = ChartBuilder::on(area)
+                .caption(&s.name, ("sans-serif", 12))
+                .margin(6)
+                .x_label_area_size(22)
+                .y_label_area_size(34)
+                .build_cartesian_2d(
+                    (lo[0] - half[0])..(hi[0] + half[0]),
+                    (lo[1] - half[1])..(hi[1] + half[1]),
+                )
+                .map_err(draw_err)?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .x_labels(4)
+                .y_labels(4)
+                .x_label_formatter(&|v| format!("{v:.0}"))
+                .y_label_formatter(&|v| format!("{v:.0}"))
+                .label_style(("sans-serif", 10))
+                .draw()
+                .map_err(draw_err)?;
+            let value = |p: &[f64; 2]| {
+                s.cells
+                    .iter()
+                    .find(|c| c.at == *p)
+                    .map(|c| c.eval.avg / top)
+            };
+            chart
+                .draw_series(s.grid.iter().map(|p| {
+                    let (x, y) = (p[0] * 1e3, p[1] * 1e3);
+                    let corners = [(x - half[0], y - half[1]), (x + half[0], y + half[1])];
+                    match value(p) {
+                        Some(v) => Rectangle::new(corners, heat(v).filled()),
+                        None => Rectangle::new(corners, RGBColor(225, 225, 225).filled()),
+                    }
+                }))
+                .map_err(draw_err)?;
+        }
+        // The colour bar in the next free panel.
+        if let Some(area) = areas.get(grids.len()) {
+            let mut chart = ChartBuilder::on(area)
+                .caption(
+                    "mean ZMP error per cell, mm (grey: skipped)",
+                    ("sans-serif", 12),
+                )
+                .margin(6)
+                .x_label_area_size(22)
+                .y_label_area_size(34)
+                .build_cartesian_2d(0.0..1.0, 0.0..top * 1e3)
+                .map_err(draw_err)?;
+            chart
+                .configure_mesh()
+                .disable_mesh()
+                .disable_x_axis()
+                .y_labels(6)
+                .label_style(("sans-serif", 10))
+                .draw()
+                .map_err(draw_err)?;
+            let steps = 50;
+            chart
+                .draw_series((0..steps).map(|i| {
+                    let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);
+                    Rectangle::new(
+                        [(0.3, a * top * 1e3), (0.7, b * top * 1e3)],
+                        heat((a + b) / 2.0).filled(),
+                    )
+                }))
+                .map_err(draw_err)?;
+        }
+        root.present().map_err(draw_err)?;
+    }
+    Ok(out)
+}

@@ -18,6 +18,8 @@ pub struct Cell {
     pub sweep: String,
     /// Cell label (coordinates in mm).
     pub label: String,
+    /// The cell's two grid coordinates, m (the sweep's name says which; 0, 0 for a single case).
+    pub at: [f64; 2],
     /// Figures.
     pub eval: WbEval,
 }
@@ -31,6 +33,8 @@ pub struct Sweep {
     pub cells: Vec<Cell>,
     /// Grid points outside the domain the patterns cover (skipped).
     pub skipped: usize,
+    /// Every grid point of the sweep, evaluated or skipped, m.
+    pub grid: Vec<[f64; 2]>,
 }
 
 impl Sweep {
@@ -42,8 +46,9 @@ impl Sweep {
     }
 }
 
-/// A sweep before evaluation: its name and its labelled cases (`None`: outside the domain).
-type SweepDef = (String, Vec<(String, Option<Case>)>);
+/// A sweep before evaluation: its name and its labelled cases at their grid coordinates
+/// (`None`: outside the domain).
+type SweepDef = (String, Vec<(String, [f64; 2], Option<Case>)>);
 
 /// What a cell asks for: the state before the step and the footprint.
 #[derive(Clone, Copy, Debug)]
@@ -149,7 +154,7 @@ pub fn sweeps(
         let mut cells = Vec::new();
         for &a in xs {
             for &b in ys {
-                cells.push((lbl(a, b), f(a, b)));
+                cells.push((lbl(a, b), [a, b], f(a, b)));
             }
         }
         (name.to_string(), cells)
@@ -239,6 +244,7 @@ pub fn sweeps(
                     format!("{name}: regular"),
                     vec![(
                         "regular".to_string(),
+                        [0.0, 0.0],
                         reg.and_then(|s| case(s, fp(0.0, 0.0, t))),
                     )],
                 ));
@@ -252,13 +258,13 @@ pub fn sweeps(
         }
     }
     // Evaluate every case on `threads` threads.
-    let jobs: Vec<(usize, String, Case)> = defs
+    let jobs: Vec<(usize, String, [f64; 2], Case)> = defs
         .iter()
         .enumerate()
         .flat_map(|(si, (_, cells))| {
             cells
                 .iter()
-                .filter_map(move |(l, c)| c.map(|c| (si, l.clone(), c)))
+                .filter_map(move |(l, at, c)| c.map(|c| (si, l.clone(), *at, c)))
         })
         .collect();
     let next = std::sync::atomic::AtomicUsize::new(0);
@@ -269,7 +275,7 @@ pub fn sweeps(
             scope.spawn(|| {
                 loop {
                     let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-                    let Some((_, _, case)) = jobs.get(i) else {
+                    let Some((_, _, _, case)) = jobs.get(i) else {
                         break;
                     };
                     let r = if case.fp.forward.is_nan() {
@@ -297,14 +303,20 @@ pub fn sweeps(
         .map(|(name, cells)| Sweep {
             name: name.clone(),
             cells: Vec::new(),
-            skipped: cells.iter().filter(|(_, c)| c.is_none()).count(),
+            skipped: cells.iter().filter(|(_, _, c)| c.is_none()).count(),
+            grid: cells.iter().map(|(_, at, _)| *at).collect(),
         })
         .collect();
-    for ((si, label, _), r) in jobs.into_iter().zip(results) {
+    for ((si, label, at, _), r) in jobs.into_iter().zip(results) {
         match r {
             Some(eval) => {
                 let sweep = out[si].name.clone();
-                out[si].cells.push(Cell { sweep, label, eval });
+                out[si].cells.push(Cell {
+                    sweep,
+                    label,
+                    at,
+                    eval,
+                });
             }
             None => out[si].skipped += 1,
         }

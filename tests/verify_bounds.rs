@@ -59,4 +59,17 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
             );
         }
     }
+    // The heat-map picture of the sweeps: one rectangle per grid point of every multi-cell sweep
+    // (evaluated or skipped), 50 for the colour bar, 1 for the background.
+    let text = gaitmix::plot::sweep_svg(&all, "sweeps").expect("draws");
+    let grid_points: usize = all
+        .iter()
+        .filter(|s| s.grid.len() > 1)
+        .map(|s| s.grid.len())
+        .sum();
+    assert_eq!(grid_points, (5 + 4 * 2 * 2) * 100);
+    assert_eq!(text.matches("<rect").count(), grid_points + 50 + 1);
+    for s in &all {
+        assert_eq!(s.grid.len(), s.cells.len() + s.skipped, "{}", s.name);
+    }
 }

@@ -18,6 +18,9 @@ pub struct Args {
     /// Grid points per axis of each sweep.
     #[arg(long, default_value_t = 10)]
     grid: usize,
+    /// Also draw the sweeps as heat maps of each cell's mean error to this SVG.
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 /// Bounds of the acceptance: paper checks average <= 0.6 mm, max <= 1.5 mm; sweep cells average
@@ -124,6 +127,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     if let Some((v, name)) = worst {
         println!("\nworst cell: {name}, average {:.4} mm", v * 1e3);
+    }
+    if let Some(path) = &args.svg {
+        let title = format!(
+            "{}: whole-body ZMP error of mixed steps over the footprint domain (gaitmix verify, {} x {} grid, mm)",
+            robot.model.name, args.grid, args.grid
+        );
+        let text = gaitmix::plot::sweep_svg(&all, &title)?;
+        gaitmix_patterns::library::write_atomic(path, text.as_bytes())
+            .with_context(|| format!("writing {}", path.display()))?;
+        println!("picture: {}", path.display());
     }
     if !ok {
         anyhow::bail!("some checks miss their bounds");
