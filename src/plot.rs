@@ -1,8 +1,10 @@
-//! A picture of a simulated walk, drawn from its MCAP log: the top view (commanded and achieved
-//! footprints, torso path, reference and measured ZMP) above the lateral ZMP over time.
+//! Pictures, as SVG.
 //!
-//! It reads only the log (`/step_events`, `/torso_pose`, `/zmp`), so it draws any run, a killed
-//! one too (up to its last flushed step): `gaitmix plot demo.mcap` writes `demo.svg`.
+//! - A simulated walk, drawn from its MCAP log ([`svg`]): the top view (commanded and achieved
+//!   footprints, torso path, reference ZMP) above the reference and measured ZMP over time. It
+//!   reads only the log (`/step_events`, `/torso_pose`, `/zmp`), so it draws any run, a killed
+//!   one too (up to its last flushed step): `gaitmix plot demo.mcap` writes `demo.svg`.
+//! - The footprint-domain sweeps of `gaitmix verify` as heat maps ([`sweep_svg`]).
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -32,6 +34,9 @@ pub enum PlotError {
     /// The log holds no ZMP or torso samples.
     #[error("the log holds no walk to draw (no {0} messages)")]
     Empty(&'static str),
+    /// No sweep has more than one cell.
+    #[error("no sweep with a grid of cells to draw")]
+    NoSweep,
     /// Drawing or writing the picture failed.
     #[error("drawing: {0}")]
     Draw(String),
@@ -347,7 +352,7 @@ pub fn sweep_svg(sweeps: &[crate::verify::Sweep], title: &str) -> Result<String,
     let grids: Vec<&crate::verify::Sweep> = sweeps.iter().filter(|s| s.grid.len() > 1).collect();
     let singles: Vec<&crate::verify::Sweep> = sweeps.iter().filter(|s| s.grid.len() <= 1).collect();
     if grids.is_empty() {
-        return Err(PlotError::Empty("sweep"));
+        return Err(PlotError::NoSweep);
     }
     let top = grids
         .iter()

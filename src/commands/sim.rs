@@ -150,11 +150,24 @@ fn print_table(rows: &[(&str, &Report)]) {
     }
 }
 
-/// The footprints the generator refused: by scenario index (footprints) or tick (joystick).
-fn print_rejected(r: &Report) {
+/// The footprints the generator refused: by scenario index (footprints) or time (joystick).
+fn print_rejected(r: &Report, sc: &Scenario, dt: f64) {
     for x in &r.rejected {
-        println!("rejected footprint {} {x}", x.at + 1);
+        if sc.step.is_empty() {
+            println!("rejected footprint at t = {:.3} s {x}", x.at as f64 * dt);
+        } else {
+            println!("rejected footprint {} {x}", x.at + 1);
+        }
     }
+}
+
+/// Draws the log's picture beside it (`walk.mcap` -> `walk.svg`).
+fn picture(robot: &LoadedRobot, log: &Path, title: &str) -> anyhow::Result<()> {
+    let out = log.with_extension("svg");
+    gaitmix::plot::plot_log(log, &out, super::plot::sole_size(robot), title)
+        .with_context(|| format!("drawing {}", out.display()))?;
+    println!("picture: {}", out.display());
+    Ok(())
 }
 
 /// Three push times, seeded, spread over the walk.
@@ -227,22 +240,18 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
     }
     let view: Vec<(&str, &Report)> = rows.iter().map(|(n, r)| (n.as_str(), r)).collect();
     print_table(&view);
-    print_rejected(&main);
+    print_rejected(&main, &sc, cfg.sim.dt);
     println!("steps: {}", main.kinds.join(" "));
     println!(
         "log: {} ({} messages); open it in Foxglove",
         log.display(),
         main.log_messages
     );
-    let picture = log.with_extension("svg");
     let title = format!(
         "{}: the demo walk on the simulated robot ({} steps)",
         robot.model.name, main.steps
     );
-    gaitmix::plot::plot_log(&log, &picture, super::plot::sole_size(&robot), &title)
-        .with_context(|| format!("drawing {}", picture.display()))?;
-    println!("picture: {}", picture.display());
-    Ok(())
+    picture(&robot, &log, &title)
 }
 
 /// `gaitmix sim SCENARIO.toml`.
@@ -260,7 +269,7 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
         "simulating",
     )?;
     print_table(&[("scenario", &r)]);
-    print_rejected(&r);
+    print_rejected(&r, &sc, cfg.sim.dt);
     for f in &r.footprints {
         println!(
             "  step {:>3} {:<5} commanded ({:+.3}, {:+.3}, {:+6.1} deg) achieved ({:+.3}, {:+.3}, {:+6.1} deg)  error {:.1} mm {:.2} deg",
@@ -278,6 +287,8 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
     }
     if let Some(l) = &args.common.log {
         println!("log: {} ({} messages)", l.display(), r.log_messages);
+        let title = format!("{}: {}", robot.model.name, args.scenario.display());
+        picture(&robot, l, &title)?;
     }
     Ok(())
 }
