@@ -281,6 +281,17 @@ impl<'a> PatternLibrary<'a> {
             v_y: f64_at(bytes, 56),
             z_c: f64_at(bytes, 64),
         };
+        // The constants place the torso at every boundary: a NaN here would walk as NaN.
+        let c = [
+            constants.x_t,
+            constants.k_x,
+            constants.k_y,
+            constants.v_y,
+            constants.z_c,
+        ];
+        if !(c.iter().all(|v| v.is_finite()) && constants.z_c > 0.0) {
+            return Err(LibraryError::BadField("boundary constants"));
+        }
         let mut counts = [0u32; 7];
         for (k, c) in counts.iter_mut().enumerate() {
             *c = u32_at(bytes, 76 + 4 * k);
