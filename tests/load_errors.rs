@@ -240,3 +240,30 @@ fn sole_frame_behind_a_revolute_joint_is_not_on_foot() {
         other => panic!("expected NotOnFoot, got {other:?}"),
     }
 }
+
+#[test]
+fn non_finite_or_negative_servo_and_balancer_numbers_are_bad_params() {
+    for (from, to, param) in [
+        ("kp_leg = 100000.0", "kp_leg = nan", "servo.kp_leg"),
+        ("kd_leg = 1000.0", "kd_leg = -1.0", "servo.kd_leg"),
+        ("kp_other = 5000.0", "kp_other = inf", "servo.kp_other"),
+        ("kd_other = 50.0", "kd_other = nan", "servo.kd_other"),
+        (
+            "torque_scale = 1.0",
+            "torque_scale = 0.0",
+            "servo.torque_scale",
+        ),
+        ("gain = 2.0", "gain = nan", "balancer.gain"),
+        (
+            "max_offset_mm = 30.0",
+            "max_offset_mm = -30.0",
+            "balancer.max_offset_mm",
+        ),
+        ("leak_s = 0.5", "leak_s = 0.0", "balancer.leak_s"),
+    ] {
+        match load(&edit(H6_ROBOT_TOML, from, to), H6_URDF) {
+            Err(LoadError::Model(ModelError::BadParam(p))) => assert_eq!(p, param),
+            other => panic!("{to}: expected BadParam({param}), got {other:?}"),
+        }
+    }
+}

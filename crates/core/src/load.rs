@@ -551,6 +551,7 @@ fn build(
             });
         }
     }
+    check_gains(cfg)?;
     Ok(LoadedRobot {
         model,
         urdf_path,
@@ -576,6 +577,40 @@ fn build(
         effort,
         geometry,
     })
+}
+
+/// The `[servo]` and `[balancer]` numbers: finite, gains and limits not negative, scales and time
+/// constants positive.
+fn check_gains(cfg: &RobotToml) -> Result<(), LoadError> {
+    let at_least_zero = |v: f64| v.is_finite() && v >= 0.0;
+    let positive = |v: f64| v.is_finite() && v > 0.0;
+    if let Some(s) = &cfg.servo {
+        for (v, name) in [
+            (s.kp_leg, "servo.kp_leg"),
+            (s.kd_leg, "servo.kd_leg"),
+            (s.kp_other, "servo.kp_other"),
+            (s.kd_other, "servo.kd_other"),
+        ] {
+            if !at_least_zero(v) {
+                return Err(ModelError::BadParam(name).into());
+            }
+        }
+        if !positive(s.torque_scale) {
+            return Err(ModelError::BadParam("servo.torque_scale").into());
+        }
+    }
+    if let Some(b) = &cfg.balancer {
+        if !at_least_zero(b.gain) {
+            return Err(ModelError::BadParam("balancer.gain").into());
+        }
+        if !at_least_zero(b.max_offset_mm) {
+            return Err(ModelError::BadParam("balancer.max_offset_mm").into());
+        }
+        if !positive(b.leak_s) {
+            return Err(ModelError::BadParam("balancer.leak_s").into());
+        }
+    }
+    Ok(())
 }
 
 fn joint_link(model: &RobotModel, joint: &str) -> Result<usize, LoadError> {

@@ -269,7 +269,7 @@ pub enum ModelError {
     MissingLeg(Side),
     /// More sensor frames than [`MAX_SENSORS`].
     TooManySensors(Side),
-    /// A walking parameter is out of its sensible range.
+    /// A robot.toml parameter (walking, servo or balancer) is out of its sensible range.
     BadParam(&'static str),
     /// Any other non-finite number.
     NotFinite(&'static str),
@@ -318,7 +318,7 @@ impl fmt::Display for ModelError {
                     "the {s:?} foot has more than {MAX_SENSORS} sensor frames"
                 )
             }
-            ModelError::BadParam(p) => write!(f, "walking parameter `{p}` is out of range"),
+            ModelError::BadParam(p) => write!(f, "robot.toml parameter `{p}` is out of range"),
             ModelError::NotFinite(what) => write!(f, "{what} is not finite"),
         }
     }
