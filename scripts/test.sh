@@ -37,4 +37,12 @@ else
     echo "SKIPPED: rustup reports the thumbv7em-none-eabihf target unavailable on this machine"
 fi
 
+# The Python bindings: build the wheel with maturin, install it in the test venv, run pytest.
+step "Python bindings (maturin + pytest)"
+venv=$(bash scripts/py-env.sh)
+rm -rf target/wheels
+"$venv/bin/maturin" build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl
+"$venv/bin/python" -m pytest -q crates/py/tests
+
 step "all checks passed"

@@ -1,0 +1,130 @@
+"""gaitmix: online humanoid walking control by footprint specification (Nishiwaki et al.).
+
+Type stubs of the compiled module (crates/py/src/lib.rs). Units: m, rad and s in poses and
+times; mm and degrees in footprints, as in robot.toml and the scenario files.
+"""
+
+from os import PathLike
+from typing import Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+#: Columns of `Walker.ticks`, in order.
+TICK_COLUMNS: list[str]
+
+Pose4 = tuple[float, float, float, float]
+"""(x, y, z, yaw): m and rad, world frame."""
+
+class StepError(ValueError):
+    """The walking pattern generator refused a footprint; the walker is unchanged."""
+
+class LibraryError(ValueError):
+    """A pattern library is unreadable, corrupted, or built for another robot."""
+
+class RobotError(ValueError):
+    """A robot (URDF + robot.toml) does not load."""
+
+class IkError(ValueError):
+    """A leg cannot reach the pose asked for."""
+
+class Robot:
+    """A robot: its URDF model and robot.toml configuration."""
+
+    def __init__(self, path: Optional[Union[str, PathLike[str]]] = None) -> None:
+        """The robot of the robot.toml at `path`, or the built-in H6 when None."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def mass(self) -> float:
+        """Total mass, kg."""
+    @property
+    def joint_names(self) -> list[str]:
+        """The URDF's movable joints, in joint-vector order."""
+    @property
+    def torso_height(self) -> float:
+        """Nominal torso height of the walking posture, m."""
+    @property
+    def limits(self) -> tuple[float, float, float, list[float]]:
+        """Forward, backward and sideward step limits (mm) and the supported turns (degrees)."""
+    def legs_ik(self, torso: Pose4, left: Pose4, right: Pose4) -> npt.NDArray[np.float64]:
+        """The joint vector (rad, `joint_names` order) putting the soles at `left` and `right`
+        under `torso`; the other joints at the nominal posture. Raises IkError."""
+
+class Step:
+    """One mixed step, as the generator planned it."""
+
+    kind: str
+    """"Start", "Normal", "Stop", "StartTurn", "RegularTurn" or "EndTurn"."""
+    foot: str
+    """The swing foot, "left" or "right"."""
+    footprint: tuple[float, float, float]
+    """Forward mm, sideward mm (outward from the neutral stance), turn degrees."""
+    landing: tuple[float, float, float]
+    """Where the swing sole lands: world x m, y m, yaw rad."""
+    samples: int
+    """1 ms samples, both boundaries included."""
+    duration: float
+    """Seconds."""
+
+class Tick:
+    """One 1 ms output of the sequence manager."""
+
+    t: float
+    torso: Pose4
+    left: Pose4
+    right: Pose4
+    zmp: tuple[float, float]
+    """Reference ZMP (x, y), m."""
+    kind: Optional[str]
+    """Kind of the step playing; None at rest."""
+    index: int
+    step_started: bool
+    request_next: bool
+    """True when the walker wants the next footprint (100 ms before a step ends, or at rest)."""
+    stopping: bool
+    """True while an automatic stopping step plays."""
+
+class Walker:
+    """The walking pattern generator and the sequence manager of one robot."""
+
+    def __init__(
+        self,
+        robot: Optional[Robot] = None,
+        library: Optional[Union[str, PathLike[str]]] = None,
+        first: str = "left",
+    ) -> None:
+        """A walker at rest: `robot` (built-in H6 when None), `library` a pattern-library folder
+        or file (built-in H6 library when None), `first` the foot that swings first."""
+    def command(
+        self,
+        forward_mm: float,
+        sideward_mm: float = 0.0,
+        turn_deg: float = 0.0,
+        clamp: bool = False,
+    ) -> Step:
+        """Queues the step to this footprint of the swing sole relative to the stance sole.
+        Raises StepError (walker unchanged); with `clamp`, brings it inside the limits first."""
+    def plan(self, forward: float, sideward: float = 0.0, turn: float = 0.0) -> Optional[tuple[float, float, float]]:
+        """The step planner: the footprint for a joystick input (components in [-1, 1])."""
+    def tick(self) -> Tick:
+        """The next 1 ms output."""
+    def ticks(self, n: int) -> npt.NDArray[np.float64]:
+        """The next `n` outputs as an (n, len(TICK_COLUMNS)) array, flags as 0.0 or 1.0."""
+    @property
+    def queued(self) -> int:
+        """Steps queued after the one playing."""
+    @property
+    def current(self) -> Optional[Step]:
+        """The step playing; None at rest."""
+    @property
+    def stopping(self) -> list[Step]:
+        """The stopping steps that play if no footprint comes (empty at rest)."""
+    @property
+    def mode(self) -> str:
+        """"rest", "walking" or "turning", after the last queued step."""
+    @property
+    def dt(self) -> float:
+        """Sample period, s."""

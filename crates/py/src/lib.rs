@@ -1,0 +1,502 @@
+//! # gaitmix for Python
+//!
+//! PyO3 bindings of the online part of gaitmix: load a robot (the built-in H6 or any
+//! `robot.toml`), give the walking pattern generator one footprint at a time, and read the
+//! sequence manager's 1 ms output (torso, both soles, reference ZMP) as objects or as one NumPy
+//! array. Built with maturin (`crates/py/pyproject.toml`); typed by `gaitmix.pyi`.
+//!
+//! ```python
+//! import gaitmix
+//! w = gaitmix.Walker()                      # H6 and its shipped pattern library
+//! w.command(90.0)                           # start step: 90 mm forward
+//! ticks = w.ticks(1500)                     # (1500, len(gaitmix.TICK_COLUMNS)) float64
+//! ```
+//!
+//! Errors are Python exceptions, all subclasses of `ValueError`: `StepError` for a refused
+//! footprint (the walker is unchanged), `LibraryError` for a library that is corrupted or built
+//! for another robot, `RobotError` for a robot that does not load, `IkError` for a pose the legs
+//! cannot reach.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, OnceLock};
+
+use gaitmix_core::ik::leg_ik;
+use gaitmix_core::library::checksum;
+use gaitmix_core::model::Side;
+use gaitmix_core::posture::{KNEE_BENT_SEED, fill_nominal, set_leg};
+use gm::core::load::LoadedRobot;
+use gm::mixer::footprint::Footprint;
+use gm::mixer::planner::{Input, plan_step};
+use gm::mixer::sequence::{Tick as RsTick, Walker as RsWalker};
+use gm::mixer::step::{Pose, Step as RsStep};
+use gm::walk::{H6_LIBRARY, walker};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use numpy::{PyArray1, PyArray2};
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+create_exception!(
+    gaitmix,
+    StepError,
+    PyValueError,
+    "The walking pattern generator refused a footprint; the walker is unchanged."
+);
+create_exception!(
+    gaitmix,
+    LibraryError,
+    PyValueError,
+    "A pattern library is unreadable, corrupted, or built for another robot."
+);
+create_exception!(
+    gaitmix,
+    RobotError,
+    PyValueError,
+    "A robot (URDF + robot.toml) does not load."
+);
+create_exception!(
+    gaitmix,
+    IkError,
+    PyValueError,
+    "A leg cannot reach the pose asked for."
+);
+
+/// Columns of [`Walker::ticks`], in order.
+const TICK_COLUMNS: [&str; 18] = [
+    "t",
+    "torso_x",
+    "torso_y",
+    "torso_z",
+    "torso_yaw",
+    "left_x",
+    "left_y",
+    "left_z",
+    "left_yaw",
+    "right_x",
+    "right_y",
+    "right_z",
+    "right_yaw",
+    "zmp_x",
+    "zmp_y",
+    "step_started",
+    "request_next",
+    "stopping",
+];
+
+type Pose4 = (f64, f64, f64, f64);
+
+fn pose4(p: &Pose) -> Pose4 {
+    (p.x, p.y, p.z, p.yaw)
+}
+
+fn iso(p: Pose4) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(p.0, p.1, p.2),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, p.3),
+    )
+}
+
+fn side_name(s: Side) -> &'static str {
+    match s {
+        Side::Left => "left",
+        Side::Right => "right",
+    }
+}
+
+/// Library bytes for the life of the process: the built-in H6 library, or a file read once per
+/// distinct content (a walker borrows its library; Python objects cannot carry the borrow).
+fn library_bytes(path: Option<&Path>) -> PyResult<&'static [u8]> {
+    let Some(path) = path else {
+        return Ok(H6_LIBRARY);
+    };
+    let file = if path.is_dir() {
+        path.join("library.gmp")
+    } else {
+        path.to_path_buf()
+    };
+    let bytes = std::fs::read(&file)
+        .map_err(|e| LibraryError::new_err(format!("cannot read {}: {e}", file.display())))?;
+    /// Leaked library contents by (length, checksum).
+    type Cache = Mutex<HashMap<(usize, u64), &'static [u8]>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
+    let key = (bytes.len(), checksum(&bytes));
+    let mut cache = CACHE
+        .get_or_init(|| Mutex::new(HashMap::new()))
+        .lock()
+        .map_err(|_| LibraryError::new_err("library cache poisoned"))?;
+    Ok(cache
+        .entry(key)
+        .or_insert_with(|| Box::leak(bytes.into_boxed_slice())))
+}
+
+/// A robot: its URDF model and `robot.toml` configuration.
+#[pyclass(module = "gaitmix", frozen)]
+struct Robot {
+    inner: Arc<LoadedRobot>,
+}
+
+#[pymethods]
+impl Robot {
+    /// The robot of `robot.toml` at `path`, or the built-in H6 when `path` is None.
+    #[new]
+    #[pyo3(signature = (path=None))]
+    fn new(path: Option<PathBuf>) -> PyResult<Self> {
+        let r = gm::robot::load(path.as_deref()).map_err(|e| RobotError::new_err(e.to_string()))?;
+        Ok(Robot { inner: Arc::new(r) })
+    }
+
+    /// Name from robot.toml.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.model.name.to_string()
+    }
+
+    /// Total mass, kg.
+    #[getter]
+    fn mass(&self) -> f64 {
+        self.inner.model.total_mass()
+    }
+
+    /// Names of the URDF's movable joints, in joint-vector order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.joint_names.clone()
+    }
+
+    /// Nominal torso height of the walking posture, m.
+    #[getter]
+    fn torso_height(&self) -> f64 {
+        self.inner.model.params.torso_height
+    }
+
+    /// Step limits of robot.toml: forward, backward and sideward in mm, supported turns in degrees.
+    #[getter]
+    fn limits(&self) -> (f64, f64, f64, Vec<f64>) {
+        let p = &self.inner.model.params;
+        (
+            p.forward_limit * 1e3,
+            p.backward_limit * 1e3,
+            p.sideward_limit * 1e3,
+            p.turn_angles.iter().map(|t| t.to_degrees()).collect(),
+        )
+    }
+
+    /// The joint vector (rad, in `joint_names` order) that puts the soles at `left` and `right`
+    /// under the torso at `torso`, each `(x, y, z, yaw)` in m and rad; the joints outside the legs
+    /// at the nominal posture. Raises `IkError` when a leg cannot reach.
+    fn legs_ik<'py>(
+        &self,
+        py: Python<'py>,
+        torso: Pose4,
+        left: Pose4,
+        right: Pose4,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let m = &self.inner.model;
+        let mut q = vec![0.0; m.n_q()];
+        fill_nominal(m, &mut q);
+        let t = iso(torso);
+        for (side, sole) in [(Side::Left, left), (Side::Right, right)] {
+            let (lq, _) = leg_ik(m, side, &t, &iso(sole), &KNEE_BENT_SEED)
+                .map_err(|e| IkError::new_err(format!("{} leg: {e}", side_name(side))))?;
+            set_leg(m, side, &lq, &mut q);
+        }
+        Ok(PyArray1::from_vec(py, q))
+    }
+
+    fn __repr__(&self) -> String {
+        let m = &self.inner.model;
+        format!(
+            "Robot(name={:?}, mass={:.3} kg, joints={})",
+            m.name.as_str(),
+            m.total_mass(),
+            m.n_q()
+        )
+    }
+}
+
+/// One mixed step, as the generator planned it.
+#[pyclass(module = "gaitmix", frozen, get_all)]
+#[derive(Clone)]
+struct Step {
+    /// "Start", "Normal", "Stop", "StartTurn", "RegularTurn" or "EndTurn".
+    kind: String,
+    /// The swing foot, "left" or "right".
+    foot: String,
+    /// The footprint it realises: forward mm, sideward mm (outward from the neutral stance), turn
+    /// degrees.
+    footprint: (f64, f64, f64),
+    /// Where the swing sole lands in the world: x m, y m, yaw rad.
+    landing: (f64, f64, f64),
+    /// 1 ms samples, both boundaries included.
+    samples: usize,
+    /// Duration, s.
+    duration: f64,
+}
+
+impl Step {
+    fn from_rs(s: &RsStep, dt: f64) -> Self {
+        let l = s.landing();
+        Step {
+            kind: format!("{:?}", s.kind),
+            foot: side_name(s.swing).to_string(),
+            footprint: (
+                s.footprint.forward * 1e3,
+                s.footprint.sideward * 1e3,
+                s.footprint.turn.to_degrees(),
+            ),
+            landing: (l.x, l.y, l.yaw),
+            samples: s.samples,
+            duration: s.duration(dt),
+        }
+    }
+}
+
+#[pymethods]
+impl Step {
+    fn __repr__(&self) -> String {
+        format!(
+            "Step(kind={:?}, foot={:?}, footprint=({:.1} mm, {:.1} mm, {:.1} deg), duration={:.3} s)",
+            self.kind,
+            self.foot,
+            self.footprint.0,
+            self.footprint.1,
+            self.footprint.2,
+            self.duration
+        )
+    }
+}
+
+/// One output of the sequence manager.
+#[pyclass(module = "gaitmix", frozen, get_all)]
+struct Tick {
+    /// Time since the walker was created, s.
+    t: f64,
+    /// Torso (x, y, z, yaw), m and rad, world frame.
+    torso: Pose4,
+    /// Left sole (x, y, z, yaw).
+    left: Pose4,
+    /// Right sole (x, y, z, yaw).
+    right: Pose4,
+    /// Reference ZMP (x, y), m.
+    zmp: (f64, f64),
+    /// Kind of the step playing, None at rest.
+    kind: Option<String>,
+    /// Sample index inside the step.
+    index: usize,
+    /// True on a step's first sample.
+    step_started: bool,
+    /// True when the walker wants the next footprint (100 ms before the end, or at rest).
+    request_next: bool,
+    /// True while an automatic stopping step plays.
+    stopping: bool,
+}
+
+impl Tick {
+    fn from_rs(t: &RsTick) -> Self {
+        let s = &t.sample;
+        Tick {
+            t: t.t,
+            torso: pose4(&s.torso),
+            left: pose4(&s.left),
+            right: pose4(&s.right),
+            zmp: (s.zmp[0], s.zmp[1]),
+            kind: t.kind.map(|k| format!("{k:?}")),
+            index: t.index,
+            step_started: t.step_started,
+            request_next: t.request_next,
+            stopping: t.stopping,
+        }
+    }
+}
+
+#[pymethods]
+impl Tick {
+    fn __repr__(&self) -> String {
+        format!(
+            "Tick(t={:.3}, kind={:?}, torso=({:.4}, {:.4}, {:.4}, {:.4}), zmp=({:.4}, {:.4}))",
+            self.t,
+            self.kind,
+            self.torso.0,
+            self.torso.1,
+            self.torso.2,
+            self.torso.3,
+            self.zmp.0,
+            self.zmp.1
+        )
+    }
+}
+
+/// The walking pattern generator and the sequence manager of one robot.
+#[pyclass(module = "gaitmix")]
+struct Walker {
+    walker: RsWalker<'static>,
+    dt: f64,
+}
+
+#[pymethods]
+impl Walker {
+    /// A walker at rest. `robot`: a `Robot` (the built-in H6 when None); `library`: a pattern
+    /// library folder or file (the built-in H6 library when None); `first`: the foot that swings
+    /// first, "left" or "right".
+    #[new]
+    #[pyo3(signature = (robot=None, library=None, first="left"))]
+    fn new(robot: Option<&Robot>, library: Option<PathBuf>, first: &str) -> PyResult<Self> {
+        let side = match first {
+            "left" => Side::Left,
+            "right" => Side::Right,
+            other => {
+                return Err(PyValueError::new_err(format!(
+                    "first must be \"left\" or \"right\", not {other:?}"
+                )));
+            }
+        };
+        let default;
+        let robot = match robot {
+            Some(r) => &r.inner,
+            None => {
+                default = Arc::new(
+                    gm::robot::default_robot().map_err(|e| RobotError::new_err(e.to_string()))?,
+                );
+                &default
+            }
+        };
+        let lib = library_bytes(library.as_deref())?;
+        let w = walker(robot, lib, side).map_err(|e| LibraryError::new_err(e.to_string()))?;
+        let dt = w.generator.patterns.lib.sample_period;
+        Ok(Walker { walker: w, dt })
+    }
+
+    /// Queues the step to the footprint of the swing sole relative to the stance sole: forward
+    /// mm, sideward mm outward from the neutral stance, turn degrees (+ left). With `clamp`, an
+    /// out-of-range footprint is brought inside the limits first. Raises `StepError` when the
+    /// generator refuses it; the walker is then unchanged.
+    #[pyo3(signature = (forward_mm, sideward_mm=0.0, turn_deg=0.0, clamp=false))]
+    fn command(
+        &mut self,
+        forward_mm: f64,
+        sideward_mm: f64,
+        turn_deg: f64,
+        clamp: bool,
+    ) -> PyResult<Step> {
+        let mut fp = Footprint::from_mm_deg(forward_mm, sideward_mm, turn_deg);
+        if clamp {
+            fp = self.walker.generator.clamp(&fp).0;
+        }
+        let s = self
+            .walker
+            .command(&fp)
+            .map_err(|e| StepError::new_err(e.to_string()))?;
+        Ok(Step::from_rs(&s, self.dt))
+    }
+
+    /// The step planner: the footprint (forward mm, sideward mm, turn degrees) for a joystick
+    /// input (each component in [-1, 1]) after the last queued step, or None for no step.
+    #[pyo3(signature = (forward, sideward=0.0, turn=0.0))]
+    fn plan(&self, forward: f64, sideward: f64, turn: f64) -> Option<(f64, f64, f64)> {
+        let state = *self.walker.state();
+        let input = Input {
+            forward,
+            sideward,
+            turn,
+        };
+        plan_step(&self.walker.generator, &state, &input)
+            .map(|f| (f.forward * 1e3, f.sideward * 1e3, f.turn.to_degrees()))
+    }
+
+    /// The next 1 ms output.
+    fn tick(&mut self) -> Tick {
+        Tick::from_rs(&self.walker.tick())
+    }
+
+    /// The next `n` outputs as an `(n, len(TICK_COLUMNS))` float64 array (flags as 0 or 1).
+    fn ticks<'py>(&mut self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let mut rows = Vec::with_capacity(n);
+        for _ in 0..n {
+            let t = self.walker.tick();
+            let s = &t.sample;
+            let b = |v: bool| if v { 1.0 } else { 0.0 };
+            rows.push(vec![
+                t.t,
+                s.torso.x,
+                s.torso.y,
+                s.torso.z,
+                s.torso.yaw,
+                s.left.x,
+                s.left.y,
+                s.left.z,
+                s.left.yaw,
+                s.right.x,
+                s.right.y,
+                s.right.z,
+                s.right.yaw,
+                s.zmp[0],
+                s.zmp[1],
+                b(t.step_started),
+                b(t.request_next),
+                b(t.stopping),
+            ]);
+        }
+        if n == 0 {
+            return Ok(PyArray2::zeros(py, [0, TICK_COLUMNS.len()], false));
+        }
+        PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+    }
+
+    /// Steps queued after the one playing.
+    #[getter]
+    fn queued(&self) -> usize {
+        self.walker.queued()
+    }
+
+    /// The step playing, None at rest.
+    #[getter]
+    fn current(&self) -> Option<Step> {
+        self.walker.current().map(|s| Step::from_rs(&s, self.dt))
+    }
+
+    /// The stopping steps ready to play if no footprint comes (empty at rest).
+    #[getter]
+    fn stopping(&self) -> Vec<Step> {
+        self.walker
+            .stopping()
+            .steps
+            .iter()
+            .flatten()
+            .map(|s| Step::from_rs(s, self.dt))
+            .collect()
+    }
+
+    /// The generator's mode after the last queued step: "rest", "walking" or "turning".
+    #[getter]
+    fn mode(&self) -> &'static str {
+        match self.walker.state().mode {
+            gm::mixer::generator::Mode::Rest => "rest",
+            gm::mixer::generator::Mode::Walking => "walking",
+            gm::mixer::generator::Mode::Turning { .. } => "turning",
+        }
+    }
+
+    /// Sample period, s.
+    #[getter]
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+}
+
+/// gaitmix: online humanoid walking control by footprint specification.
+#[pymodule(name = "gaitmix")]
+fn gaitmix_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<Robot>()?;
+    m.add_class::<Walker>()?;
+    m.add_class::<Step>()?;
+    m.add_class::<Tick>()?;
+    m.add("StepError", py.get_type::<StepError>())?;
+    m.add("LibraryError", py.get_type::<LibraryError>())?;
+    m.add("RobotError", py.get_type::<RobotError>())?;
+    m.add("IkError", py.get_type::<IkError>())?;
+    m.add("TICK_COLUMNS", TICK_COLUMNS.to_vec())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

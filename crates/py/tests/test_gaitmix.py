@@ -1,0 +1,158 @@
+"""The Python bindings: the robot, the walker, their errors, and agreement with the Rust runner.
+
+Run by scripts/test.sh after the wheel is built and installed (maturin); `pytest crates/py/tests`.
+"""
+
+import csv
+import math
+import pathlib
+import random
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+import gaitmix
+
+REPO = pathlib.Path(__file__).resolve().parents[3]
+COL = {name: i for i, name in enumerate(gaitmix.TICK_COLUMNS)}
+
+
+def walk(walker, footprints, max_ticks=60_000):
+    """Feeds `footprints` as the Rust runner does (the next one when the walker asks and nothing
+    is queued) until all are given and the walker is at rest; returns the ticks as one array."""
+    rows, nxt = [], 0
+    for _ in range(max_ticks):
+        row = walker.ticks(1)[0]
+        rows.append(row)
+        if row[COL["request_next"]] and walker.queued == 0:
+            if nxt < len(footprints):
+                walker.command(*footprints[nxt])
+                nxt += 1
+            elif walker.current is None:
+                break
+    assert nxt == len(footprints), "every footprint was taken"
+    return np.array(rows)
+
+
+def test_the_built_in_robot_is_h6():
+    r = gaitmix.Robot()
+    assert r.name == "H6"
+    assert abs(r.mass - 55.0) <= 0.1
+    assert len(r.joint_names) == 32
+    assert r.limits == (160.0, 160.0, 140.0, [10.0, 20.0])
+    assert r.torso_height == pytest.approx(0.49, abs=1e-12)
+
+
+def test_a_walk_matches_the_rust_runner_exactly(tmp_path):
+    """examples/forward.toml walked here and by `gaitmix run --export`: the same torso and
+    reference ZMP at every tick, to the last bit (the CSV holds shortest round-trip decimals)."""
+    exe = REPO / "target" / "release" / "gaitmix"
+    if not exe.exists():
+        subprocess.run(["cargo", "build", "--release", "--locked", "-q"], cwd=REPO, check=True)
+    out = tmp_path / "walk.csv"
+    subprocess.run(
+        [str(exe), "run", "examples/forward.toml", "--export", str(out)],
+        cwd=REPO,
+        check=True,
+        capture_output=True,
+    )
+    with out.open() as f:
+        rows = list(csv.DictReader(f))
+    ticks = walk(gaitmix.Walker(first="left"), [(60,), (90,), (120,), (160,), (90,)])
+    assert len(rows) == len(ticks)
+    for row, tick in zip(rows, ticks):
+        assert float(row["t"]) == tick[COL["t"]]
+        for csv_col, col in [
+            ("base_x", "torso_x"),
+            ("base_y", "torso_y"),
+            ("base_z", "torso_z"),
+            ("zmp_ref_x", "zmp_x"),
+            ("zmp_ref_y", "zmp_y"),
+        ]:
+            assert float(row[csv_col]) == tick[COL[col]], (csv_col, row["t"])
+
+
+def test_a_refused_footprint_changes_nothing():
+    w, twin = gaitmix.Walker(), gaitmix.Walker()
+    for x in (w, twin):
+        x.command(90.0)
+        x.ticks(700)
+        x.command(120.0, 40.0)
+    before = (w.queued, w.mode, [repr(s) for s in w.stopping])
+    for bad in [(math.nan,), (900.0,), (100.0, -50.0), (100.0, 0.0, 7.0), (math.inf, 0.0)]:
+        with pytest.raises(gaitmix.StepError):
+            w.command(*bad)
+        assert (w.queued, w.mode, [repr(s) for s in w.stopping]) == before
+    assert isinstance(gaitmix.StepError("x"), ValueError)
+    # Clamping brings an out-of-range footprint inside the limits instead.
+    s = w.command(900.0, clamp=True)
+    assert s.footprint[0] == pytest.approx(160.0)
+    twin.command(160.0)
+    np.testing.assert_array_equal(w.ticks(4000), twin.ticks(4000))
+
+
+def test_a_random_joystick_walk_is_continuous():
+    """40 planned steps from a seeded random joystick: torso, soles and reference ZMP move
+    continuously, and the walk ends with the automatic stop. Per 1 ms tick the torso and soles
+    move less than 2 mm (2 m/s); the reference ZMP moves fast in double support, so its jumps are
+    read from second differences (a jump J shows there as J): below 1 mm, the connection bound of
+    the mixer issue."""
+    rng = random.Random(7)
+    w = gaitmix.Walker(first="right")
+    rows, steps = [], 0
+    while steps < 40:
+        a = w.ticks(1)
+        rows.append(a[0])
+        if a[0, COL["request_next"]] and w.queued == 0:
+            fp = w.plan(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.choice([0.0, 0.0, 0.6, -1.0]))
+            if fp is not None:
+                w.command(*fp)
+                steps += 1
+    rows.extend(w.ticks(5000))
+    a = np.array(rows)
+    d = np.diff(a, axis=0)
+    for body in ("torso", "left", "right"):
+        step = np.hypot(d[:, COL[body + "_x"]], d[:, COL[body + "_y"]])
+        assert step.max() < 2e-3, (body, step.max())
+    d2 = np.diff(a, n=2, axis=0)
+    zmp = np.hypot(d2[:, COL["zmp_x"]], d2[:, COL["zmp_y"]])
+    assert zmp.max() < 1e-3, zmp.max()
+    assert np.isfinite(a).all()
+    assert a[:, COL["stopping"]].any(), "the automatic stop played"
+    assert w.mode == "rest" and w.current is None
+
+
+def test_library_and_robot_errors(tmp_path):
+    lib = REPO / "patterns" / "h6" / "library.gmp"
+    bad = tmp_path / "library.gmp"
+    data = bytearray(lib.read_bytes())
+    data[len(data) // 2] ^= 0x40
+    bad.write_bytes(bytes(data))
+    with pytest.raises(gaitmix.LibraryError, match="checksum"):
+        gaitmix.Walker(library=str(tmp_path))
+    with pytest.raises(gaitmix.LibraryError, match="cannot read"):
+        gaitmix.Walker(library=str(tmp_path / "nowhere"))
+    with pytest.raises(gaitmix.RobotError):
+        gaitmix.Robot(str(tmp_path / "robot.toml"))
+    with pytest.raises(ValueError):
+        gaitmix.Walker(first="middle")
+    # The shipped library by path walks exactly like the built-in one.
+    shutil.copy(lib, tmp_path / "library.gmp")
+    a, b = gaitmix.Walker(library=str(tmp_path)), gaitmix.Walker()
+    a.command(90.0)
+    b.command(90.0)
+    np.testing.assert_array_equal(a.ticks(1500), b.ticks(1500))
+
+
+def test_legs_ik_of_the_nominal_posture_and_beyond_reach():
+    r = gaitmix.Robot()
+    names = r.joint_names
+    w = 0.088
+    q = r.legs_ik((0.0, 0.0, r.torso_height, 0.0), (0.0, w, 0.0, 0.0), (0.0, -w, 0.0, 0.0))
+    assert q.shape == (32,)
+    knee_l, knee_r = q[names.index("LLEG_KNEE_P")], q[names.index("RLEG_KNEE_P")]
+    assert knee_l > 0.5 and knee_l == pytest.approx(knee_r, abs=1e-12)
+    with pytest.raises(gaitmix.IkError):
+        r.legs_ik((0.0, 0.0, 2.0, 0.0), (0.0, w, 0.0, 0.0), (0.0, -w, 0.0, 0.0))
