@@ -14,6 +14,8 @@ __version__: str
 
 #: Columns of `Walker.ticks`, in order.
 TICK_COLUMNS: list[str]
+#: Most ticks `Walker.ticks` takes at once (one hour at 1 ms).
+MAX_TICKS: int
 
 Pose4 = tuple[float, float, float, float]
 """(x, y, z, yaw): m and rad, world frame."""
@@ -112,7 +114,8 @@ class Walker:
     def tick(self) -> Tick:
         """The next 1 ms output."""
     def ticks(self, n: int) -> npt.NDArray[np.float64]:
-        """The next `n` outputs as an (n, len(TICK_COLUMNS)) array, flags as 0.0 or 1.0."""
+        """The next `n` outputs as an (n, len(TICK_COLUMNS)) array, flags as 0.0 or 1.0; `n` at
+        most MAX_TICKS (ValueError beyond)."""
     @property
     def queued(self) -> int:
         """Steps queued after the one playing."""

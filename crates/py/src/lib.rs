@@ -32,7 +32,8 @@ use gm::mixer::sequence::{Tick as RsTick, Walker as RsWalker};
 use gm::mixer::step::{Pose, Step as RsStep};
 use gm::walk::{H6_LIBRARY, walker};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-use numpy::{PyArray1, PyArray2};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -83,6 +84,9 @@ const TICK_COLUMNS: [&str; 18] = [
     "request_next",
     "stopping",
 ];
+
+/// Most ticks [`Walker::ticks`] takes at once: one hour at 1 ms.
+const MAX_TICKS: usize = 3_600_000;
 
 type Pose4 = (f64, f64, f64, f64);
 
@@ -409,14 +413,20 @@ impl Walker {
         Tick::from_rs(&self.walker.tick())
     }
 
-    /// The next `n` outputs as an `(n, len(TICK_COLUMNS))` float64 array (flags as 0 or 1).
+    /// The next `n` outputs as an `(n, len(TICK_COLUMNS))` float64 array (flags as 0 or 1);
+    /// `n` at most `MAX_TICKS` (one hour at 1 ms).
     fn ticks<'py>(&mut self, py: Python<'py>, n: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let mut rows = Vec::with_capacity(n);
-        for _ in 0..n {
+        if n > MAX_TICKS {
+            return Err(PyValueError::new_err(format!(
+                "ticks: n = {n} is more than MAX_TICKS = {MAX_TICKS}; take them in parts"
+            )));
+        }
+        let mut a = Array2::<f64>::zeros((n, TICK_COLUMNS.len()));
+        let b = |v: bool| if v { 1.0 } else { 0.0 };
+        for mut row in a.rows_mut() {
             let t = self.walker.tick();
             let s = &t.sample;
-            let b = |v: bool| if v { 1.0 } else { 0.0 };
-            rows.push(vec![
+            let values = [
                 t.t,
                 s.torso.x,
                 s.torso.y,
@@ -435,12 +445,12 @@ impl Walker {
                 b(t.step_started),
                 b(t.request_next),
                 b(t.stopping),
-            ]);
+            ];
+            for (cell, v) in row.iter_mut().zip(values) {
+                *cell = v;
+            }
         }
-        if n == 0 {
-            return Ok(PyArray2::zeros(py, [0, TICK_COLUMNS.len()], false));
-        }
-        PyArray2::from_vec2(py, &rows).map_err(|e| PyValueError::new_err(e.to_string()))
+        Ok(a.into_pyarray(py))
     }
 
     /// Steps queued after the one playing.
@@ -497,6 +507,7 @@ fn gaitmix_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RobotError", py.get_type::<RobotError>())?;
     m.add("IkError", py.get_type::<IkError>())?;
     m.add("TICK_COLUMNS", TICK_COLUMNS.to_vec())?;
+    m.add("MAX_TICKS", MAX_TICKS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

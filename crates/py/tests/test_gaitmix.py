@@ -138,6 +138,9 @@ def test_library_and_robot_errors(tmp_path):
         gaitmix.Robot(str(tmp_path / "robot.toml"))
     with pytest.raises(ValueError):
         gaitmix.Walker(first="middle")
+    with pytest.raises(ValueError, match="MAX_TICKS"):
+        gaitmix.Walker().ticks(gaitmix.MAX_TICKS + 1)
+    assert gaitmix.Walker().ticks(0).shape == (0, len(gaitmix.TICK_COLUMNS))
     # The shipped library by path walks exactly like the built-in one.
     shutil.copy(lib, tmp_path / "library.gmp")
     a, b = gaitmix.Walker(library=str(tmp_path)), gaitmix.Walker()
