@@ -1,5 +1,6 @@
 //! The online path: mixing one step (the paper's 3.8 µs anchor), materialising its 1 kHz poses,
-//! one sequence-manager tick, and the step planner.
+//! one sequence-manager tick, and the step planner; the last two also on the compact library
+//! (stride 5, poses from splines).
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitmix::mixer::footprint::{Footprint, Pose2};
@@ -42,6 +43,22 @@ fn benches(c: &mut Criterion) {
             black_box(&out);
         })
     });
+    // The same on the compact library (every 5th sample, the rest from splines).
+    let compact = gaitmix_patterns::library::compact(H6_LIBRARY, 5).expect("compacts");
+    let wc = {
+        let mut wc = walker(&robot, &compact, Side::Left).expect("library");
+        wc.generator.set_state(state);
+        wc
+    };
+    let (step_c, _) = wc.generator.plan(&fp).expect("valid footprint");
+    c.bench_function("materialize_step_compact", |b| {
+        b.iter(|| {
+            for (i, o) in out.iter_mut().enumerate() {
+                *o = step_c.sample(&wc.generator.patterns, i);
+            }
+            black_box(&out);
+        })
+    });
     let input = Input {
         forward: 0.6,
         sideward: 0.3,
@@ -51,7 +68,6 @@ fn benches(c: &mut Criterion) {
         b.iter(|| plan_step(&w.generator, black_box(&state), black_box(&input)))
     });
     // A continuous walk: commands whenever the sequence manager asks.
-    let mut walk = walker(&robot, H6_LIBRARY, Side::Left).expect("library");
     let inputs = [
         Input {
             forward: 0.8,
@@ -68,20 +84,25 @@ fn benches(c: &mut Criterion) {
             ..Input::default()
         },
     ];
-    let mut k = 0usize;
-    c.bench_function("tick_1ms", |b| {
-        b.iter(|| {
-            let t = walk.tick();
-            if t.request_next && walk.queued() == 0 {
-                k += 1;
-                let st = *walk.state();
-                if let Some(fp) = plan_step(&walk.generator, &st, &inputs[(k / 8) % inputs.len()]) {
-                    let _ = walk.command(&fp);
+    for (name, lib) in [("tick_1ms", H6_LIBRARY), ("tick_1ms_compact", &compact[..])] {
+        let mut walk = walker(&robot, lib, Side::Left).expect("library");
+        let mut k = 0usize;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                let t = walk.tick();
+                if t.request_next && walk.queued() == 0 {
+                    k += 1;
+                    let st = *walk.state();
+                    if let Some(fp) =
+                        plan_step(&walk.generator, &st, &inputs[(k / 8) % inputs.len()])
+                    {
+                        let _ = walk.command(&fp);
+                    }
                 }
-            }
-            black_box(t)
-        })
-    });
+                black_box(t)
+            })
+        });
+    }
 }
 
 criterion_group!(mixer, benches);

@@ -3,8 +3,9 @@
 //! walking pattern generator and the sequence manager must turn it into a typed error or a walk;
 //! never a panic, never a non-finite pose from a library they accepted.
 //!
-//! Each case mutates 1-4 bytes of the header and pattern table of the shipped H6 library (the
-//! part the checksum used to protect), recomputes the checksum, and then walks the result.
+//! Each case mutates 1-4 bytes of the header and pattern table of the shipped H6 library, or of
+//! its compact copy (the part the checksum used to protect), recomputes the checksum, and then
+//! walks the result.
 
 use std::cell::{Cell, RefCell};
 
@@ -91,11 +92,23 @@ fn walk(robot: &gaitmix::core::load::LoadedRobot, lib: &[u8]) -> Result<usize, S
 
 #[test]
 fn a_resealed_lying_library_is_refused_or_walked_never_panics() {
+    fuzz(H6_LIBRARY, 400);
+}
+
+/// The same for the compact format (version 2, splines), whose stride field (byte 104) and
+/// knot sizes are more to lie about.
+#[test]
+fn a_resealed_lying_compact_library_is_refused_or_walked_never_panics() {
+    let compact = gaitmix_patterns::library::compact(H6_LIBRARY, 5).expect("compacts");
+    fuzz(&compact, 300);
+}
+
+fn fuzz(original: &[u8], cases: u32) {
     let robot = gaitmix::robot::default_robot().expect("H6");
     let end = table_end();
-    let content_len = H6_LIBRARY.len() - 8;
+    let content_len = original.len() - 8;
     // Unmodified, it walks: the harness itself is sound.
-    assert!(walk(&robot, H6_LIBRARY).expect("the shipped library walks") >= 5);
+    assert!(walk(&robot, original).expect("the library walks") >= 5);
     let reseal = |bytes: &mut Vec<u8>| {
         let sum = checksum(&bytes[..content_len]);
         bytes[content_len..].copy_from_slice(&sum.to_le_bytes());
@@ -109,7 +122,7 @@ fn a_resealed_lying_library_is_refused_or_walked_never_panics() {
         .chain((16..72).step_by(8).map(|k| HEADER_LEN + k))
     {
         for v in specials {
-            let mut bytes = H6_LIBRARY.to_vec();
+            let mut bytes = original.to_vec();
             bytes[at..at + 8].copy_from_slice(&v.to_le_bytes());
             reseal(&mut bytes);
             if let Err(e) = walk(&robot, &bytes) {
@@ -120,17 +133,17 @@ fn a_resealed_lying_library_is_refused_or_walked_never_panics() {
     }
     assert_eq!(targeted, (6 + 7) * specials.len());
     let mut runner = TestRunner::new(Config {
-        cases: 400,
+        cases,
         failure_persistence: None,
         ..Config::default()
     });
     let refused = Cell::new(0usize);
     let walked = Cell::new(0usize);
-    let bytes = RefCell::new(H6_LIBRARY.to_vec());
+    let bytes = RefCell::new(original.to_vec());
     runner
         .run(&prop::collection::vec(mutation(end), 1..=4), |muts| {
             let mut bytes = bytes.borrow_mut();
-            bytes.copy_from_slice(H6_LIBRARY);
+            bytes.copy_from_slice(original);
             for m in &muts {
                 match *m {
                     Mutation::Byte(at, v) => bytes[at] = v,

@@ -144,10 +144,42 @@ fn evaluate(model: &RobotModel, s: &[[f64; CHANNELS]], dt: f64) -> Figures {
 
 #[test]
 fn every_pattern_follows_its_zmp_on_the_whole_body_inside_the_support_and_the_joint_limits() {
+    check_every_pattern(&library_bytes());
+}
+
+/// The compact copy (every 5th sample + spline, `gaitmix patterns compact`) is held to the same
+/// bounds, at a third of the size, and keeps every knot to the bit.
+#[test]
+fn the_compact_library_meets_the_same_bounds() {
+    let full = library_bytes();
+    let compact = gaitmix_patterns::library::compact(&full, 5).expect("compacts");
+    let (a, b) = (
+        PatternLibrary::parse(&full).expect("valid"),
+        PatternLibrary::parse(&compact).expect("valid"),
+    );
+    assert_eq!((a.stride, b.stride), (1, 5));
+    assert!(
+        compact.len() * 3 < full.len(),
+        "{} bytes against {}",
+        compact.len(),
+        full.len()
+    );
+    for i in 0..a.len() {
+        let (ia, ib) = (a.info(i).expect("entry"), b.info(i).expect("entry"));
+        assert_eq!(ia.samples, ib.samples);
+        for k in (0..ia.samples).step_by(5) {
+            assert_eq!(a.sample(&ia, k), b.sample(&ib, k), "pattern {i} knot {k}");
+        }
+    }
+    println!("compact: {} bytes ({} full)", compact.len(), full.len());
+    check_every_pattern(&compact);
+    check_boundaries(&compact);
+}
+
+fn check_every_pattern(bytes: &[u8]) {
     let robot = default_robot().expect("H6 loads");
     let m = &robot.model;
-    let bytes = library_bytes();
-    let lib = PatternLibrary::parse_for(&bytes, m.hash()).expect("valid");
+    let lib = PatternLibrary::parse_for(bytes, m.hash()).expect("valid");
     let mut worst = (0.0f64, 0.0f64, f64::INFINITY, f64::INFINITY);
     for i in 0..lib.len() {
         let info = lib.info(i).expect("entry");
@@ -209,8 +241,11 @@ fn expected_boundary(lib: &PatternLibrary, f: [f64; 3], at_end: bool) -> ([f64; 
 
 #[test]
 fn eqs_3_to_6_hold_at_both_boundaries_of_every_pattern() {
-    let bytes = library_bytes();
-    let lib = PatternLibrary::parse(&bytes).expect("valid");
+    check_boundaries(&library_bytes());
+}
+
+fn check_boundaries(bytes: &[u8]) {
+    let lib = PatternLibrary::parse(bytes).expect("valid");
     let dt = lib.sample_period;
     let (mut worst_p, mut worst_v) = (0.0f64, 0.0f64);
     for i in 0..lib.len() {

@@ -6,8 +6,33 @@ use gaitmix::walk::H6_LIBRARY;
 
 #[test]
 fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
+    let all = check(H6_LIBRARY);
+    // The heat-map picture of the sweeps: one rectangle per grid point of every multi-cell sweep
+    // (evaluated or skipped), 50 for the colour bar, 1 for the background.
+    let text = gaitmix::plot::sweep_svg(&all, "sweeps").expect("draws");
+    let grid_points: usize = all
+        .iter()
+        .filter(|s| s.grid.len() > 1)
+        .map(|s| s.grid.len())
+        .sum();
+    assert_eq!(grid_points, (5 + 4 * 2 * 2) * 100);
+    assert_eq!(text.matches("<rect").count(), grid_points + 50 + 1);
+    for s in &all {
+        assert_eq!(s.grid.len(), s.cells.len() + s.skipped, "{}", s.name);
+    }
+}
+
+/// The compact library (`gaitmix patterns compact`, stride 5) meets the same bounds.
+#[test]
+fn the_compact_library_passes_the_same_checks() {
+    let compact = gaitmix_patterns::library::compact(H6_LIBRARY, 5).expect("compacts");
+    check(&compact);
+}
+
+/// The paper checks and the sweeps of `lib`, each against the bounds.
+fn check(lib: &[u8]) -> Vec<gaitmix::verify::Sweep> {
     let robot = gaitmix::robot::default_robot().expect("H6");
-    let [fwd, perp] = paper_checks(&robot, H6_LIBRARY).expect("checks run");
+    let [fwd, perp] = paper_checks(&robot, lib).expect("checks run");
     // Forward mixture (paper: 0.6 mm) and perpendicular mixture (paper: 0.4 mm): average
     // <= 0.6 mm, max <= 1.5 mm, ZMP inside the support polygon.
     for (name, e) in [("forward", &fwd), ("perpendicular", &perp)] {
@@ -23,7 +48,7 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
         assert!(e.min_margin > 0.0, "{name} leaves the support polygon");
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let all = sweeps(&robot, H6_LIBRARY, 10, threads).expect("sweeps run");
+    let all = sweeps(&robot, lib, 10, threads).expect("sweeps run");
     // Forward, sideward, combined, start, stop, and each turning type x foot x phase.
     assert_eq!(all.len(), 5 + 4 * 2 * 3);
     for s in &all {
@@ -59,17 +84,5 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
             );
         }
     }
-    // The heat-map picture of the sweeps: one rectangle per grid point of every multi-cell sweep
-    // (evaluated or skipped), 50 for the colour bar, 1 for the background.
-    let text = gaitmix::plot::sweep_svg(&all, "sweeps").expect("draws");
-    let grid_points: usize = all
-        .iter()
-        .filter(|s| s.grid.len() > 1)
-        .map(|s| s.grid.len())
-        .sum();
-    assert_eq!(grid_points, (5 + 4 * 2 * 2) * 100);
-    assert_eq!(text.matches("<rect").count(), grid_points + 50 + 1);
-    for s in &all {
-        assert_eq!(s.grid.len(), s.cells.len() + s.skipped, "{}", s.name);
-    }
+    all
 }

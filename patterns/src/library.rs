@@ -5,7 +5,10 @@
 use std::io::Write;
 use std::path::Path;
 
-use gaitmix_core::library::{CHANNELS, ENTRY_LEN, HEADER_LEN, MAGIC, VERSION, checksum};
+use gaitmix_core::library::{
+    CHANNELS, ENTRY_LEN, HEADER_LEN, LibraryError, MAGIC, MAX_STRIDE, PatternLibrary, VERSION,
+    VERSION_SPLINE, checksum,
+};
 use serde::Serialize;
 
 use crate::build::{Built, Constants};
@@ -103,6 +106,155 @@ pub fn encode(patterns: &[Built], model_hash: u64, dt: f64, k: &Constants) -> Ve
     let sum = checksum(&out);
     out.extend_from_slice(&sum.to_le_bytes());
     out
+}
+
+/// Why a library cannot be made compact.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CompactError {
+    /// The input is not a valid library.
+    #[error("input library: {0}")]
+    Library(LibraryError),
+    /// The input is compact already.
+    #[error("the input library is compact already (stride {0}); give the full library")]
+    AlreadyCompact(usize),
+    /// The stride is out of range.
+    #[error("stride {0} is out of range (2 ..= {MAX_STRIDE})")]
+    Stride(usize),
+    /// A pattern's sample count does not fit the stride.
+    #[error("pattern {pattern} has {samples} samples: samples - 1 is not a multiple of {stride}")]
+    Samples {
+        /// Pattern index.
+        pattern: usize,
+        /// Its samples.
+        samples: usize,
+        /// The stride asked for.
+        stride: usize,
+    },
+}
+
+/// Second derivatives `M` of the clamped cubic spline through `y` (two knots or more, `h`
+/// apart) with end slopes `d0`, `dn`: the tridiagonal system `2M₀ + M₁ = 6/h ((y₁ − y₀)/h − d₀)`,
+/// `M_{i−1} + 4M_i + M_{i+1} = 6/h² (y_{i+1} − 2y_i + y_{i−1})`,
+/// `M_{n−1} + 2M_n = 6/h (d_n − (y_n − y_{n−1})/h)`, by the Thomas algorithm.
+fn clamped_spline(y: &[f64], h: f64, d0: f64, dn: f64) -> Vec<f64> {
+    let n = y.len();
+    let mut diag = vec![4.0; n];
+    let mut rhs = vec![0.0; n];
+    diag[0] = 2.0;
+    diag[n - 1] = 2.0;
+    rhs[0] = 6.0 / h * ((y[1] - y[0]) / h - d0);
+    rhs[n - 1] = 6.0 / h * (dn - (y[n - 1] - y[n - 2]) / h);
+    for i in 1..n - 1 {
+        rhs[i] = 6.0 / (h * h) * (y[i + 1] - 2.0 * y[i] + y[i - 1]);
+    }
+    // Forward sweep (the off-diagonals are 1), then back substitution.
+    for i in 1..n {
+        let w = 1.0 / diag[i - 1];
+        diag[i] -= w;
+        rhs[i] -= w * rhs[i - 1];
+    }
+    let mut m = vec![0.0; n];
+    m[n - 1] = rhs[n - 1] / diag[n - 1];
+    for i in (0..n - 1).rev() {
+        m[i] = (rhs[i] - m[i + 1]) / diag[i];
+    }
+    m
+}
+
+/// Spline second derivatives at the knots of one channel `v` (its 1 ms samples), `stride`
+/// samples apart. Intervals over which the samples are exactly constant (a sole on the ground,
+/// the ZMP held at a sole) get `M = 0` and stay exactly constant; each run of the other intervals
+/// gets its own clamped spline, with end slopes from the 1 ms samples (second-order one-sided
+/// differences), so a constant stretch does not ring with the curvature of its neighbours.
+fn knot_moments(v: &[f64], stride: usize, dt: f64) -> Vec<f64> {
+    let knots = (v.len() - 1) / stride + 1;
+    let h = stride as f64 * dt;
+    let constant: Vec<bool> = (0..knots - 1)
+        .map(|j| {
+            v[j * stride..=(j + 1) * stride]
+                .iter()
+                .all(|&x| x == v[j * stride])
+        })
+        .collect();
+    let mut m = vec![0.0; knots];
+    let mut j = 0;
+    while j < knots - 1 {
+        if constant[j] {
+            j += 1;
+            continue;
+        }
+        // A run of moving intervals: knots a ..= b.
+        let a = j;
+        while j < knots - 1 && !constant[j] {
+            j += 1;
+        }
+        let b = j;
+        let (sa, sb) = (a * stride, b * stride);
+        let d0 = (-3.0 * v[sa] + 4.0 * v[sa + 1] - v[sa + 2]) / (2.0 * dt);
+        let dn = (3.0 * v[sb] - 4.0 * v[sb - 1] + v[sb - 2]) / (2.0 * dt);
+        let ys: Vec<f64> = (a..=b).map(|k| v[k * stride]).collect();
+        m[a..=b].copy_from_slice(&clamped_spline(&ys, h, d0, dn));
+    }
+    m
+}
+
+/// A compact copy (format version 2) of the full library `full`: every `stride`-th sample of
+/// each pattern as the knots of a cubic spline, its second derivatives stored beside them as
+/// `f32` ([`knot_moments`]). The header, table and boundary constants are kept; only the
+/// version, the stride, the data offsets and the checksum change. See `gaitmix_core::library`
+/// for the layout and the evaluation.
+pub fn compact(full: &[u8], stride: usize) -> Result<Vec<u8>, CompactError> {
+    let lib = PatternLibrary::parse(full).map_err(CompactError::Library)?;
+    if lib.stride != 1 {
+        return Err(CompactError::AlreadyCompact(lib.stride));
+    }
+    if !(2..=MAX_STRIDE).contains(&stride) {
+        return Err(CompactError::Stride(stride));
+    }
+    let n = lib.len();
+    let table_end = HEADER_LEN + n * ENTRY_LEN;
+    let mut out = full[..table_end].to_vec();
+    out[8..12].copy_from_slice(&VERSION_SPLINE.to_le_bytes());
+    out[104..108].copy_from_slice(&(stride as u32).to_le_bytes());
+    let mut data = Vec::new();
+    for i in 0..n {
+        let info = lib
+            .info(i)
+            .ok_or(CompactError::Library(LibraryError::BadField("entry")))?;
+        let samples = info.samples;
+        if (samples - 1) % stride != 0 || samples < 3 {
+            return Err(CompactError::Samples {
+                pattern: i,
+                samples,
+                stride,
+            });
+        }
+        let offset = (table_end + data.len()) as u64;
+        let e = HEADER_LEN + i * ENTRY_LEN;
+        out[e + 64..e + 72].copy_from_slice(&offset.to_le_bytes());
+        let knots = (samples - 1) / stride + 1;
+        let mut ys = [const { Vec::new() }; CHANNELS];
+        let mut ms = [const { Vec::new() }; CHANNELS];
+        for c in 0..CHANNELS {
+            let v: Vec<f64> = (0..samples)
+                .map(|j| lib.value(&info, j, c).unwrap_or(0.0))
+                .collect();
+            ms[c] = knot_moments(&v, stride, lib.sample_period);
+            ys[c] = (0..knots).map(|k| v[k * stride]).collect();
+        }
+        for k in 0..knots {
+            for y in &ys {
+                data.extend_from_slice(&y[k].to_le_bytes());
+            }
+            for m in &ms {
+                data.extend_from_slice(&(m[k] as f32).to_le_bytes());
+            }
+        }
+    }
+    out.extend_from_slice(&data);
+    let sum = checksum(&out);
+    out.extend_from_slice(&sum.to_le_bytes());
+    Ok(out)
 }
 
 /// One pattern in the manifest.

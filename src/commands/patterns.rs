@@ -1,5 +1,5 @@
 //! `gaitmix patterns inspect DIR`: a pattern library's manifest as a table, after validating the
-//! library file itself.
+//! library file itself. `gaitmix patterns compact DIR --out DIR2`: its compact copy.
 
 use std::path::PathBuf;
 
@@ -18,13 +18,52 @@ pub enum Command {
         #[arg(long)]
         robot: Option<PathBuf>,
     },
+    /// Write a compact copy of a library (format v2: every STRIDE-th sample as the knots of a
+    /// cubic spline, about 40/12 times smaller at stride 5) for controllers with little memory.
+    Compact {
+        /// The full library's folder.
+        dir: PathBuf,
+        /// The folder to write the compact library.gmp (and a copy of the manifest) into.
+        #[arg(long)]
+        out: PathBuf,
+        /// Samples per knot.
+        #[arg(long, default_value_t = 5)]
+        stride: usize,
+    },
 }
 
 /// Runs the subcommand.
 pub fn run(cmd: &Command) -> anyhow::Result<()> {
     match cmd {
         Command::Inspect { dir, robot } => inspect(dir, robot.as_deref()),
+        Command::Compact { dir, out, stride } => compact(dir, out, *stride),
     }
+}
+
+fn compact(dir: &std::path::Path, out: &std::path::Path, stride: usize) -> anyhow::Result<()> {
+    let src = dir.join(LIBRARY_FILE);
+    let full = std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
+    let bytes = gaitmix_patterns::library::compact(&full, stride)
+        .with_context(|| format!("compacting {}", src.display()))?;
+    let dst = out.join(LIBRARY_FILE);
+    gaitmix_patterns::library::write_atomic(&dst, &bytes)
+        .with_context(|| format!("writing {}", dst.display()))?;
+    // The manifest describes the patterns, which are the same (its figures are the full
+    // library's; `gaitmix verify --library` measures the compact one).
+    let man = dir.join(MANIFEST_FILE);
+    if let Ok(text) = std::fs::read(&man) {
+        gaitmix_patterns::library::write_atomic(&out.join(MANIFEST_FILE), &text)
+            .with_context(|| format!("writing {}", out.join(MANIFEST_FILE).display()))?;
+    }
+    println!(
+        "{}: {:.2} MB -> {}: {:.2} MB (stride {stride}, {:.1}x smaller)",
+        src.display(),
+        full.len() as f64 / 1e6,
+        dst.display(),
+        bytes.len() as f64 / 1e6,
+        full.len() as f64 / bytes.len() as f64
+    );
+    Ok(())
 }
 
 fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Result<()> {

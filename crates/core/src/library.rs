@@ -25,13 +25,34 @@
 //!
 //! Channels, in the stance-sole frame of a left step: torso x, y, z, yaw; swing sole x, y, z,
 //! yaw; reference ZMP x, y.
+//!
+//! **Version 2, compact** ([`VERSION_SPLINE`]): the same header and table, with the stride `k`
+//! (`u32`, ≥ 2) at offset 104. A pattern of `n` samples stores only every `k`-th one, its
+//! `(n − 1)/k + 1` knots (`n − 1` divisible by `k`), each as `C` values (`f64`) followed by the
+//! `C` second derivatives `M` of a cubic spline through them (`f32`): 120 bytes a knot instead of
+//! `8 C k`. Reading sample `s = i k + r` evaluates the spline (`h = k · dt`, `B = r / k`,
+//! `A = 1 − B`):
+//!
+//! `y = A y_i + B y_{i+1} + ((A³ − A) M_i + (B³ − B) M_{i+1}) h² / 6`,
+//!
+//! exact at the knots, both boundaries included, with a continuous second derivative, so the
+//! whole-body ZMP of the 1 ms motion (second differences) stays smooth; where a channel is
+//! constant between knots (a sole on the ground, the ZMP held at a sole), `M = 0` keeps it
+//! exactly constant. The writer is `gaitmix_patterns::library::compact`.
 
 use crate::hash::{FNV_OFFSET, fnv1a64};
 
 /// File magic.
 pub const MAGIC: [u8; 8] = *b"GAITMIX\x01";
-/// Format version this code reads and writes.
+/// Format version of a library with every sample stored (`f64`).
 pub const VERSION: u32 = 1;
+/// Format version of a compact library: every `stride`-th sample and spline second derivatives.
+pub const VERSION_SPLINE: u32 = 2;
+/// Bytes of one knot of a compact library: `CHANNELS` values (`f64`) and second derivatives
+/// (`f32`).
+pub const KNOT_LEN: usize = 12 * CHANNELS;
+/// Largest stride of a compact library.
+pub const MAX_STRIDE: usize = 1000;
 /// Header size, bytes.
 pub const HEADER_LEN: usize = 128;
 /// Table entry size, bytes.
@@ -211,6 +232,9 @@ pub struct PatternLibrary<'a> {
     pub constants: BoundaryConstants,
     /// Pattern counts: start/normal/stop x-z, start/normal/stop y-z, turning.
     pub counts: [u32; 7],
+    /// Samples per stored knot: 1 when every sample is stored (version 1), the spline stride of
+    /// a compact library (version 2).
+    pub stride: usize,
 }
 
 fn u32_at(b: &[u8], o: usize) -> u32 {
@@ -227,6 +251,10 @@ fn u64_at(b: &[u8], o: usize) -> u64 {
 
 fn f64_at(b: &[u8], o: usize) -> f64 {
     f64::from_bits(u64_at(b, o))
+}
+
+fn f32_at(b: &[u8], o: usize) -> f32 {
+    f32::from_bits(u32_at(b, o))
 }
 
 /// FNV-1a 64 checksum of a library's content (everything before the checksum itself).
@@ -248,9 +276,17 @@ impl<'a> PatternLibrary<'a> {
             return Err(LibraryError::BadMagic);
         }
         let version = u32_at(bytes, 8);
-        if version != VERSION {
-            return Err(LibraryError::UnsupportedVersion(version));
-        }
+        let stride = match version {
+            VERSION => 1,
+            VERSION_SPLINE => {
+                let k = u32_at(bytes, 104) as usize;
+                if !(2..=MAX_STRIDE).contains(&k) {
+                    return Err(LibraryError::BadField("stride"));
+                }
+                k
+            }
+            _ => return Err(LibraryError::UnsupportedVersion(version)),
+        };
         let n = u32_at(bytes, 12) as usize;
         let table_end = n
             .checked_mul(ENTRY_LEN)
@@ -271,7 +307,8 @@ impl<'a> PatternLibrary<'a> {
             return Err(LibraryError::BadField("channel count"));
         }
         let sample_period = f64_at(bytes, 24);
-        if !(sample_period.is_finite() && sample_period > 0.0) {
+        // At most a second: the spline of a compact library squares `stride · dt`.
+        if !(sample_period.is_finite() && sample_period > 0.0 && sample_period <= 1.0) {
             return Err(LibraryError::BadField("sample period"));
         }
         let constants = BoundaryConstants {
@@ -306,14 +343,22 @@ impl<'a> PatternLibrary<'a> {
             sample_period,
             constants,
             counts,
+            stride,
         };
         // Every entry must be well-formed and its samples inside the data area.
         let data_end = len - 8;
         for i in 0..n {
             let info = lib.read_info(i)?;
-            let size = info
-                .samples
-                .checked_mul(8 * CHANNELS)
+            if info.samples < 5 || (info.samples - 1) % stride != 0 {
+                return Err(LibraryError::BadField("samples"));
+            }
+            let (records, record_len) = if stride == 1 {
+                (info.samples, 8 * CHANNELS)
+            } else {
+                ((info.samples - 1) / stride + 1, KNOT_LEN)
+            };
+            let size = records
+                .checked_mul(record_len)
                 .ok_or(LibraryError::BadField("samples"))?;
             let end = info
                 .offset
@@ -322,13 +367,15 @@ impl<'a> PatternLibrary<'a> {
             if info.offset < table_end - 8 || end > data_end {
                 return Err(LibraryError::BadField("data offset"));
             }
-            if info.samples < 5 {
-                return Err(LibraryError::BadField("samples"));
-            }
             // A checksum only proves the bytes are as written; refuse non-finite samples too.
-            for k in 0..info.samples * CHANNELS {
-                if !f64_at(bytes, info.offset + 8 * k).is_finite() {
-                    return Err(LibraryError::BadField("non-finite sample"));
+            for r in 0..records {
+                let o = info.offset + r * record_len;
+                for c in 0..CHANNELS {
+                    let y_ok = f64_at(bytes, o + 8 * c).is_finite();
+                    let m_ok = stride == 1 || f32_at(bytes, o + 8 * CHANNELS + 4 * c).is_finite();
+                    if !(y_ok && m_ok) {
+                        return Err(LibraryError::BadField("non-finite sample"));
+                    }
                 }
             }
         }
@@ -422,10 +469,31 @@ impl<'a> PatternLibrary<'a> {
         if sample >= info.samples || channel >= CHANNELS {
             return None;
         }
-        Some(f64_at(
-            self.bytes,
-            info.offset + 8 * (sample * CHANNELS + channel),
-        ))
+        if self.stride == 1 {
+            return Some(f64_at(
+                self.bytes,
+                info.offset + 8 * (sample * CHANNELS + channel),
+            ));
+        }
+        Some(self.spline(info, sample, channel))
+    }
+
+    /// The cubic spline of a compact library at `sample` (indices validated by the caller).
+    fn spline(&self, info: &PatternInfo, sample: usize, channel: usize) -> f64 {
+        let k = self.stride;
+        let (i, r) = (sample / k, sample % k);
+        let at = |knot: usize| info.offset + knot * KNOT_LEN;
+        let y0 = f64_at(self.bytes, at(i) + 8 * channel);
+        if r == 0 {
+            return y0;
+        }
+        let y1 = f64_at(self.bytes, at(i + 1) + 8 * channel);
+        let m0 = f64::from(f32_at(self.bytes, at(i) + 8 * CHANNELS + 4 * channel));
+        let m1 = f64::from(f32_at(self.bytes, at(i + 1) + 8 * CHANNELS + 4 * channel));
+        let b = r as f64 / k as f64;
+        let a = 1.0 - b;
+        let h = k as f64 * self.sample_period;
+        a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
     }
 
     /// All channels of `sample` of pattern `info`.
@@ -434,6 +502,12 @@ impl<'a> PatternLibrary<'a> {
             return None;
         }
         let mut out = [0.0; CHANNELS];
+        if self.stride != 1 {
+            for (c, v) in out.iter_mut().enumerate() {
+                *v = self.spline(info, sample, c);
+            }
+            return Some(out);
+        }
         let base = info.offset + 8 * sample * CHANNELS;
         // One bounds check for the whole sample (validated at parse), then plain reads.
         let bytes = self.bytes.get(base..base + 8 * CHANNELS)?;
