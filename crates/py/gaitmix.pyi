@@ -32,6 +32,9 @@ class RobotError(ValueError):
 class IkError(ValueError):
     """A leg cannot reach the pose asked for."""
 
+class SimError(RuntimeError):
+    """A simulation could not be built or its log not written."""
+
 class Robot:
     """A robot: its URDF model and robot.toml configuration."""
 
@@ -131,3 +134,50 @@ class Walker:
     @property
     def dt(self) -> float:
         """Sample period, s."""
+
+class SimReport:
+    """The outcome of a closed-loop run on the simulated robot."""
+
+    steps: int
+    kinds: list[str]
+    """Kinds of the steps played; a trailing "*" marks an automatic stopping step."""
+    fell: bool
+    fell_at: Optional[float]
+    zmp_inside: float
+    """Share of the ticks with contact whose measured ZMP is inside the support polygon."""
+    zmp_error_avg: float
+    """Mean |measured - reference| ZMP, m."""
+    max_footprint_error: float
+    """Largest landed-vs-commanded footprint error relative to the stance sole, m."""
+    max_footprint_yaw_error: float
+    max_world_drift: float
+    min_torso_height: float
+    max_tilt: float
+    sim_s: float
+    wall_s: float
+    real_time_factor: float
+    footprints: list[tuple[str, tuple[float, float, float], tuple[float, float, float]]]
+    """Per step: foot, commanded and achieved world landing (x m, y m, yaw rad)."""
+    rejected: list[tuple[int, tuple[float, float, float], str]]
+    """Refused footprints: index or tick, (forward mm, sideward mm, turn deg), reason."""
+    log_messages: int
+
+def simulate(
+    footprints: Optional[list[tuple[float, float, float]]] = None,
+    inputs: Optional[list[tuple[float, float, float, float]]] = None,
+    *,
+    robot: Optional[Robot] = None,
+    library: Optional[Union[str, PathLike[str]]] = None,
+    first: str = "left",
+    balancer: bool = True,
+    log: Optional[Union[str, PathLike[str]]] = None,
+    servo_all: bool = False,
+    noise_n: float = 0.0,
+    seed: int = 7,
+    pushes: Optional[list[tuple[float, float, float, float, float]]] = None,
+    max_s: float = 300.0,
+) -> SimReport:
+    """Runs footprints [(forward mm, sideward mm, turn deg), ...] or a joystick timeline
+    [(t s, forward, sideward, turn), ...] on the simulated robot in the closed loop (rapier3d, PD
+    servo, sole sensors, online balancer); `log` writes an MCAP file for Foxglove; `pushes` are
+    (t s, duration s, fx, fy, fz N) on the torso. Releases the GIL while it runs."""

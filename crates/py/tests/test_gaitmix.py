@@ -159,3 +159,40 @@ def test_legs_ik_of_the_nominal_posture_and_beyond_reach():
     assert knee_l > 0.5 and knee_l == pytest.approx(knee_r, abs=1e-12)
     with pytest.raises(gaitmix.IkError):
         r.legs_ik((0.0, 0.0, 2.0, 0.0), (0.0, w, 0.0, 0.0), (0.0, -w, 0.0, 0.0))
+
+
+def test_simulate_walks_h6_in_the_closed_loop(tmp_path):
+    """Six footprints on the simulated H6 with the balancer: no fall, the issue's bounds (10 mm
+    footprints, 99 % ZMP inside), the refused footprint reported, the log written; the same
+    walk twice gives the same report, and the same log bytes."""
+    fps = [(90, 0, 0), (120, 0, 0), (900, 0, 0), (100, 40, 0), (60, 0, 0), (0, 0, 0), (90, 0, 0)]
+    logs = [tmp_path / "a.mcap", tmp_path / "b.mcap"]
+    reports = [gaitmix.simulate(footprints=fps, log=str(p)) for p in logs]
+    r = reports[0]
+    assert not r.fell and r.fell_at is None
+    assert r.steps == 7, r.kinds  # six accepted footprints and the automatic stop
+    assert r.kinds[-1] == "Stop*"
+    assert r.max_footprint_error <= 0.010
+    assert r.zmp_inside >= 0.99
+    assert r.min_torso_height > 0.8 * gaitmix.Robot().torso_height
+    assert [(i, fp[0]) for i, fp, _ in r.rejected] == [(2, 900.0)]
+    assert len(r.footprints) == r.steps and r.log_messages > 100
+    assert logs[0].read_bytes() == logs[1].read_bytes()
+    a, b = reports
+    assert (a.footprints, a.zmp_inside, a.zmp_error_avg) == (b.footprints, b.zmp_inside, b.zmp_error_avg)
+
+
+def test_simulate_refuses_bad_arguments():
+    with pytest.raises(ValueError, match="either"):
+        gaitmix.simulate()
+    with pytest.raises(ValueError, match="either"):
+        gaitmix.simulate(footprints=[(90, 0, 0)], inputs=[(0.0, 1.0, 0.0, 0.0)])
+    with pytest.raises(ValueError, match="max_s"):
+        gaitmix.simulate(footprints=[(90, 0, 0)], max_s=math.inf)
+    with pytest.raises(ValueError, match="pushes"):
+        gaitmix.simulate(footprints=[(90, 0, 0)], pushes=[(1.0, 0.1, math.nan, 0.0, 0.0)])
+    with pytest.raises(gaitmix.SimError):
+        gaitmix.simulate(footprints=[(90, 0, 0)], log="/nonexistent/dir/walk.mcap")
+    # Standing still: nothing to do, an empty timeline ends at once.
+    r = gaitmix.simulate(inputs=[(0.0, 0.0, 0.0, 0.0)])
+    assert r.steps == 0 and not r.fell
