@@ -34,6 +34,9 @@ pub enum PlotError {
     /// The log holds no ZMP or torso samples.
     #[error("the log holds no walk to draw (no {0} messages)")]
     Empty(&'static str),
+    /// The log's coordinates span more than [`MAX_SPAN`] metres (or seconds): not a walk.
+    #[error("coordinates span {0:e}, more than a walk can (at most {MAX_SPAN:e})")]
+    OutOfRange(f64),
     /// No sweep has more than one cell.
     #[error("no sweep with a grid of cells to draw")]
     NoSweep,
@@ -161,6 +164,19 @@ fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError::Draw(e.to_string())
 }
 
+/// Largest extent of a picture's axes (m, or s of time): a log beyond it is refused, rather
+/// than asking the plotting library for an axis it cannot tick.
+pub const MAX_SPAN: f64 = 1e6;
+
+fn check_span(lo: f64, hi: f64) -> Result<(), PlotError> {
+    let span = hi - lo;
+    if span.is_finite() && span <= MAX_SPAN && lo.abs() <= MAX_SPAN && hi.abs() <= MAX_SPAN {
+        Ok(())
+    } else {
+        Err(PlotError::OutOfRange(span))
+    }
+}
+
 /// Width of the picture, px.
 const WIDTH: u32 = 1200;
 
@@ -189,6 +205,8 @@ pub fn svg(trace: &WalkTrace, sole: [f64; 2], title: &str) -> Result<String, Plo
     if lo[0] > hi[0] {
         (lo, hi) = ([-1.0; 2], [1.0; 2]);
     }
+    check_span(lo[0], hi[0])?;
+    check_span(lo[1], hi[1])?;
     let pad = 0.15;
     let (x0, x1) = (lo[0] - pad, hi[0] + pad);
     let (y0, y1) = (lo[1] - pad, hi[1] + pad);
@@ -289,6 +307,8 @@ fn time_panel(
     if lo > hi {
         (lo, hi) = (-1.0, 1.0);
     }
+    check_span(lo, hi)?;
+    check_span(0.0, t_end)?;
     let mut chart = ChartBuilder::on(area)
         .margin(10)
         .x_label_area_size(30)

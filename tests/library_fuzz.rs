@@ -3,8 +3,8 @@
 //! walking pattern generator and the sequence manager must turn it into a typed error or a walk;
 //! never a panic, never a non-finite pose from a library they accepted.
 //!
-//! Each case mutates 1-4 bytes of the header and pattern table of the shipped H6 library, or of
-//! its compact copy (the part the checksum used to protect), recomputes the checksum, and then
+//! Each case mutates 1-4 bytes or f64s, mostly of the header and pattern table, sometimes of the
+//! samples, of the shipped H6 library or of its compact copy, recomputes the checksum, and then
 //! walks the result.
 
 use std::cell::{Cell, RefCell};
@@ -48,10 +48,13 @@ enum Mutation {
     F64(usize, f64),
 }
 
-fn mutation(end: usize) -> impl Strategy<Value = Mutation> {
+/// A mutation of the header and table (`..end`), or now and then of the samples (`..content`).
+fn mutation(end: usize, content: usize) -> impl Strategy<Value = Mutation> {
     prop_oneof![
-        (0..end, any::<u8>()).prop_map(|(at, v)| Mutation::Byte(at, v)),
-        (0..end / 8, special_f64()).prop_map(|(k, v)| Mutation::F64(8 * k, v)),
+        4 => (0..end, any::<u8>()).prop_map(|(at, v)| Mutation::Byte(at, v)),
+        4 => (0..end / 8, special_f64()).prop_map(|(k, v)| Mutation::F64(8 * k, v)),
+        1 => (0..content, any::<u8>()).prop_map(|(at, v)| Mutation::Byte(at, v)),
+        1 => (0..content / 8, special_f64()).prop_map(|(k, v)| Mutation::F64(8 * k, v)),
     ]
 }
 
@@ -113,13 +116,14 @@ fn fuzz(original: &[u8], cases: u32) {
         let sum = checksum(&bytes[..content_len]);
         bytes[content_len..].copy_from_slice(&sum.to_le_bytes());
     };
-    // Every f64 of the header (sample period, the constants of Eqs. (3)-(6)) set to each special
-    // value, and each field of the first table entry: deterministic, beside the random cases.
+    // Every f64 of the header (sample period, the constants of Eqs. (3)-(6)) and of the first
+    // table entry (turn angle, footprints, data offset) set to each special value, and its
+    // sample count to each special count: deterministic, beside the random cases.
     let specials = [f64::NAN, f64::INFINITY, -f64::INFINITY, 0.0, -1.0, 1e300];
     let mut targeted = 0;
     for at in (24..72)
         .step_by(8)
-        .chain((16..72).step_by(8).map(|k| HEADER_LEN + k))
+        .chain((8..72).step_by(8).map(|k| HEADER_LEN + k))
     {
         for v in specials {
             let mut bytes = original.to_vec();
@@ -131,7 +135,16 @@ fn fuzz(original: &[u8], cases: u32) {
             targeted += 1;
         }
     }
-    assert_eq!(targeted, (6 + 7) * specials.len());
+    assert_eq!(targeted, (6 + 8) * specials.len());
+    for count in [0u32, 1, 4, 5, 6, 1000, u32::MAX] {
+        let mut bytes = original.to_vec();
+        let at = HEADER_LEN + 4;
+        bytes[at..at + 4].copy_from_slice(&count.to_le_bytes());
+        reseal(&mut bytes);
+        if let Err(e) = walk(&robot, &bytes) {
+            assert!(!e.starts_with("non-finite"), "sample count {count}: {e}");
+        }
+    }
     let mut runner = TestRunner::new(Config {
         cases,
         failure_persistence: None,
@@ -141,25 +154,28 @@ fn fuzz(original: &[u8], cases: u32) {
     let walked = Cell::new(0usize);
     let bytes = RefCell::new(original.to_vec());
     runner
-        .run(&prop::collection::vec(mutation(end), 1..=4), |muts| {
-            let mut bytes = bytes.borrow_mut();
-            bytes.copy_from_slice(original);
-            for m in &muts {
-                match *m {
-                    Mutation::Byte(at, v) => bytes[at] = v,
-                    Mutation::F64(at, v) => bytes[at..at + 8].copy_from_slice(&v.to_le_bytes()),
+        .run(
+            &prop::collection::vec(mutation(end, content_len - 8), 1..=4),
+            |muts| {
+                let mut bytes = bytes.borrow_mut();
+                bytes.copy_from_slice(original);
+                for m in &muts {
+                    match *m {
+                        Mutation::Byte(at, v) => bytes[at] = v,
+                        Mutation::F64(at, v) => bytes[at..at + 8].copy_from_slice(&v.to_le_bytes()),
+                    }
                 }
-            }
-            reseal(&mut bytes);
-            match walk(&robot, &bytes) {
-                Ok(_) => walked.set(walked.get() + 1),
-                Err(e) if e.starts_with("non-finite") => {
-                    return Err(TestCaseError::fail(format!("{muts:?}: {e}")));
+                reseal(&mut bytes);
+                match walk(&robot, &bytes) {
+                    Ok(_) => walked.set(walked.get() + 1),
+                    Err(e) if e.starts_with("non-finite") => {
+                        return Err(TestCaseError::fail(format!("{muts:?}: {e}")));
+                    }
+                    Err(_) => refused.set(refused.get() + 1),
                 }
-                Err(_) => refused.set(refused.get() + 1),
-            }
-            Ok(())
-        })
+                Ok(())
+            },
+        )
         .expect("no panic, no non-finite pose from an accepted library");
     let (walked, refused) = (walked.get(), refused.get());
     println!("resealed libraries: {walked} walked, {refused} refused");

@@ -260,6 +260,8 @@ fn non_finite_or_negative_servo_and_balancer_numbers_are_bad_params() {
             "balancer.max_offset_mm",
         ),
         ("leak_s = 0.5", "leak_s = 0.0", "balancer.leak_s"),
+        ("kp_leg = 100000.0", "kp_leg = 1e300", "servo.kp_leg"),
+        ("gain = 2.0", "gain = 1e12", "balancer.gain"),
     ] {
         match load(&edit(H6_ROBOT_TOML, from, to), H6_URDF) {
             Err(LoadError::Model(ModelError::BadParam(p))) => assert_eq!(p, param),

@@ -165,7 +165,7 @@ fn sixty_second_walk_does_not_allocate() {
             dt,
             &mut q,
         ) {
-            Ok(o) => max_offset = max_offset.max(o[0].hypot(o[1])),
+            Ok(o) => max_offset = max_offset.max(o[0].abs()).max(o[1].abs()),
             Err(_) => ik_failures += 1,
         }
         if tick.request_next && w.queued() == 0 {
@@ -198,7 +198,7 @@ fn sixty_second_walk_does_not_allocate() {
     assert_eq!(ik_failures, 0, "the balancer's leg IK failed");
     assert!(
         max_offset > 0.0 && max_offset <= params.max_offset + 1e-12,
-        "balancer offset {max_offset} m, limit {} m",
+        "balancer offset {max_offset} m on one axis, limit {} m",
         params.max_offset
     );
     assert!(steps >= 40, "only {steps} steps");

@@ -164,13 +164,34 @@ fn the_compact_library_meets_the_same_bounds() {
         compact.len(),
         full.len()
     );
+    let mut held = 0usize;
     for i in 0..a.len() {
         let (ia, ib) = (a.info(i).expect("entry"), b.info(i).expect("entry"));
         assert_eq!(ia.samples, ib.samples);
         for k in (0..ia.samples).step_by(5) {
             assert_eq!(a.sample(&ia, k), b.sample(&ib, k), "pattern {i} knot {k}");
         }
+        // Where the full library holds a channel constant over a knot interval (a sole on the
+        // ground, the ZMP at a sole), the compact one gives the very same value at every sample.
+        for c in 0..CHANNELS {
+            for k0 in (0..ia.samples - 1).step_by(5) {
+                let v0 = a.value(&ia, k0, c).expect("in range");
+                if (k0..=k0 + 5).all(|j| a.value(&ia, j, c) == Some(v0)) {
+                    for j in k0..=k0 + 5 {
+                        assert_eq!(
+                            b.value(&ib, j, c),
+                            Some(v0),
+                            "pattern {i} channel {c} sample {j}"
+                        );
+                    }
+                    held += 1;
+                }
+            }
+        }
+        // An info of the other library (other offsets) is refused or read in range, never a panic.
+        let _ = b.sample(&ia, ia.samples - 1);
     }
+    assert!(held > 1000, "{held} constant intervals");
     println!("compact: {} bytes ({} full)", compact.len(), full.len());
     check_every_pattern(&compact);
     check_boundaries(&compact);

@@ -117,3 +117,26 @@ fn a_file_that_is_not_a_walk_log_is_a_typed_error() {
         Err(PlotError::Empty(TOPIC_ZMP))
     ));
 }
+
+#[test]
+fn a_log_with_absurd_coordinates_is_refused_not_plotted_forever() {
+    // Finite JSON numbers, far beyond any walk: the axis would span infinity.
+    let trace = WalkTrace {
+        zmp: vec![(0.0, [0.0, 0.0], None), (0.02, [0.0, 0.0], None)],
+        torso: vec![[-1.7e308, 0.0], [1.7e308, 0.0]],
+        steps: Vec::new(),
+    };
+    assert!(matches!(
+        svg(&trace, [0.2, 0.1], "absurd"),
+        Err(PlotError::OutOfRange(_))
+    ));
+    let trace = WalkTrace {
+        zmp: vec![(0.0, [0.0, 0.0], Some([1e300, 0.0]))],
+        torso: vec![[0.0, 0.0]],
+        steps: Vec::new(),
+    };
+    assert!(matches!(
+        svg(&trace, [0.2, 0.1], "absurd"),
+        Err(PlotError::OutOfRange(_))
+    ));
+}

@@ -162,11 +162,12 @@ fn clamped_spline(y: &[f64], h: f64, d0: f64, dn: f64) -> Vec<f64> {
 }
 
 /// Spline second derivatives at the knots of one channel `v` (its 1 ms samples), `stride`
-/// samples apart. Intervals over which the samples are exactly constant (a sole on the ground,
-/// the ZMP held at a sole) get `M = 0` and stay exactly constant; each run of the other intervals
-/// gets its own clamped spline, with end slopes from the 1 ms samples (second-order one-sided
-/// differences), so a constant stretch does not ring with the curvature of its neighbours.
-fn knot_moments(v: &[f64], stride: usize, dt: f64) -> Vec<f64> {
+/// samples apart, and which intervals are constant. Intervals over which the samples are
+/// exactly constant (a sole on the ground, the ZMP held at a sole) are flagged, and the reader
+/// returns their stored value; each run of the other intervals gets its own clamped spline, with
+/// end slopes from the 1 ms samples (second-order one-sided differences), so a constant stretch
+/// neither rings with the curvature of its neighbours nor couples them.
+fn knot_moments(v: &[f64], stride: usize, dt: f64) -> (Vec<f64>, Vec<bool>) {
     let knots = (v.len() - 1) / stride + 1;
     let h = stride as f64 * dt;
     let constant: Vec<bool> = (0..knots - 1)
@@ -195,12 +196,12 @@ fn knot_moments(v: &[f64], stride: usize, dt: f64) -> Vec<f64> {
         let ys: Vec<f64> = (a..=b).map(|k| v[k * stride]).collect();
         m[a..=b].copy_from_slice(&clamped_spline(&ys, h, d0, dn));
     }
-    m
+    (m, constant)
 }
 
 /// A compact copy (format version 2) of the full library `full`: every `stride`-th sample of
 /// each pattern as the knots of a cubic spline, its second derivatives stored beside them as
-/// `f32` ([`knot_moments`]). The header, table and boundary constants are kept; only the
+/// `f32` and the constant intervals as bits ([`knot_moments`]). The header, table and boundary constants are kept; only the
 /// version, the stride, the data offsets and the checksum change. See `gaitmix_core::library`
 /// for the layout and the evaluation.
 pub fn compact(full: &[u8], stride: usize) -> Result<Vec<u8>, CompactError> {
@@ -235,11 +236,16 @@ pub fn compact(full: &[u8], stride: usize) -> Result<Vec<u8>, CompactError> {
         let knots = (samples - 1) / stride + 1;
         let mut ys = [const { Vec::new() }; CHANNELS];
         let mut ms = [const { Vec::new() }; CHANNELS];
+        let mut flags = vec![0u16; knots];
         for c in 0..CHANNELS {
             let v: Vec<f64> = (0..samples)
                 .map(|j| lib.value(&info, j, c).unwrap_or(0.0))
                 .collect();
-            ms[c] = knot_moments(&v, stride, lib.sample_period);
+            let (m, constant) = knot_moments(&v, stride, lib.sample_period);
+            for (f, _) in flags.iter_mut().zip(&constant).filter(|(_, flat)| **flat) {
+                *f |= 1 << c;
+            }
+            ms[c] = m;
             ys[c] = (0..knots).map(|k| v[k * stride]).collect();
         }
         for k in 0..knots {
@@ -249,6 +255,7 @@ pub fn compact(full: &[u8], stride: usize) -> Result<Vec<u8>, CompactError> {
             for m in &ms {
                 data.extend_from_slice(&(m[k] as f32).to_le_bytes());
             }
+            data.extend_from_slice(&flags[k].to_le_bytes());
         }
     }
     out.extend_from_slice(&data);
@@ -387,4 +394,45 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
         f.sync_all()?;
     }
     std::fs::rename(&tmp, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A clamped cubic spline through the knots of a cubic, with its exact end slopes, is that
+    /// cubic: the moments are its second derivative at every knot.
+    #[test]
+    fn the_clamped_spline_reproduces_a_cubic() {
+        let f = |t: f64| 1.0 + 2.0 * t - 3.0 * t * t + 0.5 * t * t * t;
+        let d = |t: f64| 2.0 - 6.0 * t + 1.5 * t * t;
+        let dd = |t: f64| -6.0 + 3.0 * t;
+        let h = 0.005;
+        let ts: Vec<f64> = (0..41).map(|k| k as f64 * h).collect();
+        let y: Vec<f64> = ts.iter().map(|&t| f(t)).collect();
+        let m = clamped_spline(&y, h, d(ts[0]), d(ts[40]));
+        for (t, m) in ts.iter().zip(&m) {
+            assert!((m - dd(*t)).abs() < 1e-6, "M({t}) = {m}, y'' = {}", dd(*t));
+        }
+    }
+
+    /// A channel that rests, moves, and rests again: the rests are flagged constant and the
+    /// moving stretch gets its own spline.
+    #[test]
+    fn constant_stretches_are_flagged() {
+        let dt = 1e-3;
+        let v: Vec<f64> = (0..=40)
+            .map(|j| {
+                let s = ((j as f64 - 10.0) / 20.0).clamp(0.0, 1.0);
+                s * s * s * (10.0 - 15.0 * s + 6.0 * s * s)
+            })
+            .collect();
+        let (m, constant) = knot_moments(&v, 5, dt);
+        assert_eq!(m.len(), 9);
+        assert_eq!(
+            constant,
+            [true, true, false, false, false, false, true, true]
+        );
+        assert_eq!((m[0], m[1], m[7], m[8]), (0.0, 0.0, 0.0, 0.0));
+    }
 }

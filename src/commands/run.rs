@@ -94,7 +94,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     for r in &walk.rejected {
-        println!("rejected footprint {} {r}", r.at + 1);
+        if scenario.step.is_empty() {
+            println!("rejected footprint at t = {:.3} s {r}", r.at as f64 * dt);
+        } else {
+            println!("rejected footprint {} {r}", r.at + 1);
+        }
     }
     for (i, from, to) in &walk.clamped {
         println!(

@@ -28,17 +28,19 @@
 //!
 //! **Version 2, compact** ([`VERSION_SPLINE`]): the same header and table, with the stride `k`
 //! (`u32`, ≥ 2) at offset 104. A pattern of `n` samples stores only every `k`-th one, its
-//! `(n − 1)/k + 1` knots (`n − 1` divisible by `k`), each as `C` values (`f64`) followed by the
-//! `C` second derivatives `M` of a cubic spline through them (`f32`): 120 bytes a knot instead of
-//! `8 C k`. Reading sample `s = i k + r` evaluates the spline (`h = k · dt`, `B = r / k`,
-//! `A = 1 − B`):
+//! `(n − 1)/k + 1` knots (`n − 1` divisible by `k`), each as `C` values (`f64`), the `C` second
+//! derivatives `M` of a cubic spline through them (`f32`), and a `u16` whose bit `c` says that
+//! channel `c` is constant from this knot to the next: 122 bytes a knot instead of `8 C k`.
+//! Reading sample `s = i k + r` of a channel gives `y_i` where its bit is set (a sole on the
+//! ground, the ZMP held at a sole stay exactly as stored), and otherwise evaluates the spline
+//! (`h = k · dt`, `B = r / k`, `A = 1 − B`):
 //!
-//! `y = A y_i + B y_{i+1} + ((A³ − A) M_i + (B³ − B) M_{i+1}) h² / 6`,
+//! `y = y_i + B (y_{i+1} − y_i) + ((A³ − A) M_i + (B³ − B) M_{i+1}) h² / 6`,
 //!
-//! exact at the knots, both boundaries included, with a continuous second derivative, so the
-//! whole-body ZMP of the 1 ms motion (second differences) stays smooth; where a channel is
-//! constant between knots (a sole on the ground, the ZMP held at a sole), `M = 0` keeps it
-//! exactly constant. The writer is `gaitmix_patterns::library::compact`.
+//! exact at the knots, both boundaries included, with a continuous second derivative inside each
+//! moving stretch, so the whole-body ZMP of the 1 ms motion (second differences) stays smooth.
+//! Every stored value must lie within ±[`MAX_VALUE`] and every `M` within ±[`MAX_MOMENT`]. The
+//! writer is `gaitmix_patterns::library::compact`.
 
 use crate::hash::{FNV_OFFSET, fnv1a64};
 
@@ -48,9 +50,14 @@ pub const MAGIC: [u8; 8] = *b"GAITMIX\x01";
 pub const VERSION: u32 = 1;
 /// Format version of a compact library: every `stride`-th sample and spline second derivatives.
 pub const VERSION_SPLINE: u32 = 2;
-/// Bytes of one knot of a compact library: `CHANNELS` values (`f64`) and second derivatives
-/// (`f32`).
-pub const KNOT_LEN: usize = 12 * CHANNELS;
+/// Bytes of one knot of a compact library: `CHANNELS` values (`f64`), second derivatives
+/// (`f32`), and the constant-interval bits (`u16`).
+pub const KNOT_LEN: usize = 12 * CHANNELS + 2;
+/// Largest magnitude of a stored sample (m or rad): a library beyond it is refused, so mixing
+/// (weights up to ±1, a few terms) stays far from overflow.
+pub const MAX_VALUE: f64 = 1e3;
+/// Largest magnitude of a stored spline second derivative (m/s² or rad/s²).
+pub const MAX_MOMENT: f64 = 1e9;
 /// Largest stride of a compact library.
 pub const MAX_STRIDE: usize = 1000;
 /// Header size, bytes.
@@ -129,7 +136,7 @@ impl core::fmt::Display for LibraryError {
             LibraryError::UnsupportedVersion(v) => {
                 write!(
                     f,
-                    "pattern library format version {v}, this build reads {VERSION}"
+                    "pattern library format version {v}, this build reads {VERSION} and {VERSION_SPLINE}"
                 )
             }
             LibraryError::BadChecksum { stored, computed } => write!(
@@ -367,14 +374,19 @@ impl<'a> PatternLibrary<'a> {
             if info.offset < table_end - 8 || end > data_end {
                 return Err(LibraryError::BadField("data offset"));
             }
-            // A checksum only proves the bytes are as written; refuse non-finite samples too.
+            // A checksum only proves the bytes are as written; refuse non-finite or absurd
+            // samples too.
             for r in 0..records {
                 let o = info.offset + r * record_len;
                 for c in 0..CHANNELS {
-                    let y_ok = f64_at(bytes, o + 8 * c).is_finite();
-                    let m_ok = stride == 1 || f32_at(bytes, o + 8 * CHANNELS + 4 * c).is_finite();
-                    if !(y_ok && m_ok) {
-                        return Err(LibraryError::BadField("non-finite sample"));
+                    let y = f64_at(bytes, o + 8 * c);
+                    let m = if stride == 1 {
+                        0.0
+                    } else {
+                        f64::from(f32_at(bytes, o + 8 * CHANNELS + 4 * c))
+                    };
+                    if !(y.abs() <= MAX_VALUE && m.abs() <= MAX_MOMENT) {
+                        return Err(LibraryError::BadField("sample out of range"));
                     }
                 }
             }
@@ -464,28 +476,43 @@ impl<'a> PatternLibrary<'a> {
         self.read_info(i).ok()
     }
 
-    /// Value of `channel` at `sample` of pattern `info` (`None` out of range).
+    /// Value of `channel` at `sample` of pattern `info` (`None` out of range, or for an `info`
+    /// that is not this library's).
     pub fn value(&self, info: &PatternInfo, sample: usize, channel: usize) -> Option<f64> {
         if sample >= info.samples || channel >= CHANNELS {
             return None;
         }
         if self.stride == 1 {
-            return Some(f64_at(
-                self.bytes,
-                info.offset + 8 * (sample * CHANNELS + channel),
-            ));
+            let o = sample
+                .checked_mul(CHANNELS)
+                .and_then(|v| v.checked_add(channel))
+                .and_then(|v| v.checked_mul(8))
+                .and_then(|v| v.checked_add(info.offset))?;
+            return self
+                .bytes
+                .get(o..o.checked_add(8)?)
+                .map(|_| f64_at(self.bytes, o));
         }
-        Some(self.spline(info, sample, channel))
+        self.spline(info, sample, channel)
     }
 
-    /// The cubic spline of a compact library at `sample` (indices validated by the caller).
-    fn spline(&self, info: &PatternInfo, sample: usize, channel: usize) -> f64 {
+    /// The spline of a compact library at `sample` (see the module docs).
+    fn spline(&self, info: &PatternInfo, sample: usize, channel: usize) -> Option<f64> {
         let k = self.stride;
         let (i, r) = (sample / k, sample % k);
-        let at = |knot: usize| info.offset + knot * KNOT_LEN;
+        // One bounds check for the knots read (validated at parse for this library's entries;
+        // checked here too, so an `info` from elsewhere gives `None`).
+        let first = i.checked_mul(KNOT_LEN)?.checked_add(info.offset)?;
+        let end = first.checked_add(KNOT_LEN * (1 + usize::from(r != 0)))?;
+        self.bytes.get(first..end)?;
+        let at = |knot: usize| first + (knot - i) * KNOT_LEN;
         let y0 = f64_at(self.bytes, at(i) + 8 * channel);
-        if r == 0 {
-            return y0;
+        let flags = u16::from_le_bytes([
+            self.bytes[at(i) + 12 * CHANNELS],
+            self.bytes[at(i) + 12 * CHANNELS + 1],
+        ]);
+        if r == 0 || flags & (1 << channel) != 0 {
+            return Some(y0);
         }
         let y1 = f64_at(self.bytes, at(i + 1) + 8 * channel);
         let m0 = f64::from(f32_at(self.bytes, at(i) + 8 * CHANNELS + 4 * channel));
@@ -493,10 +520,10 @@ impl<'a> PatternLibrary<'a> {
         let b = r as f64 / k as f64;
         let a = 1.0 - b;
         let h = k as f64 * self.sample_period;
-        a * y0 + b * y1 + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0
+        Some(y0 + b * (y1 - y0) + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0)
     }
 
-    /// All channels of `sample` of pattern `info`.
+    /// All channels of `sample` of pattern `info` (`None` as for [`value`](Self::value)).
     pub fn sample(&self, info: &PatternInfo, sample: usize) -> Option<[f64; CHANNELS]> {
         if sample >= info.samples {
             return None;
@@ -504,13 +531,15 @@ impl<'a> PatternLibrary<'a> {
         let mut out = [0.0; CHANNELS];
         if self.stride != 1 {
             for (c, v) in out.iter_mut().enumerate() {
-                *v = self.spline(info, sample, c);
+                *v = self.spline(info, sample, c)?;
             }
             return Some(out);
         }
-        let base = info.offset + 8 * sample * CHANNELS;
+        let base = sample
+            .checked_mul(8 * CHANNELS)
+            .and_then(|v| v.checked_add(info.offset))?;
         // One bounds check for the whole sample (validated at parse), then plain reads.
-        let bytes = self.bytes.get(base..base + 8 * CHANNELS)?;
+        let bytes = self.bytes.get(base..base.checked_add(8 * CHANNELS)?)?;
         for (v, b) in out.iter_mut().zip(bytes.chunks_exact(8)) {
             let mut a = [0u8; 8];
             a.copy_from_slice(b);

@@ -579,11 +579,12 @@ fn build(
     })
 }
 
-/// The `[servo]` and `[balancer]` numbers: finite, gains and limits not negative, scales and time
-/// constants positive.
+/// The `[servo]` and `[balancer]` numbers: gains and limits in `[0, 1e9]`, scales and time
+/// constants in `(0, 1e9]` (beyond, a PD torque can overflow to infinity and NaN).
 fn check_gains(cfg: &RobotToml) -> Result<(), LoadError> {
-    let at_least_zero = |v: f64| v.is_finite() && v >= 0.0;
-    let positive = |v: f64| v.is_finite() && v > 0.0;
+    const MAX: f64 = 1e9;
+    let at_least_zero = |v: f64| (0.0..=MAX).contains(&v);
+    let positive = |v: f64| v > 0.0 && v <= MAX;
     if let Some(s) = &cfg.servo {
         for (v, name) in [
             (s.kp_leg, "servo.kp_leg"),

@@ -12,17 +12,19 @@
 //! ticks = w.ticks(1500)                     # (1500, len(gaitmix.TICK_COLUMNS)) float64
 //! ```
 //!
-//! Errors are Python exceptions, all subclasses of `ValueError`: `StepError` for a refused
-//! footprint (the walker is unchanged), `LibraryError` for a library that is corrupted or built
-//! for another robot, `RobotError` for a robot that does not load, `IkError` for a pose the legs
-//! cannot reach.
+//! Errors are Python exceptions: `StepError` for a refused footprint (the walker is unchanged),
+//! `LibraryError` for a library that is corrupted or built for another robot, `RobotError` for a
+//! robot that does not load, `IkError` for a pose the legs cannot reach (all `ValueError`), and
+//! `SimError` (`RuntimeError`) for a simulation that cannot be built or logged.
+//!
+//! `gaitmix.simulate` runs the closed loop on the simulated robot.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
 use gaitmix_core::ik::leg_ik;
-use gaitmix_core::library::checksum;
+use gaitmix_core::library::{PatternLibrary, checksum};
 use gaitmix_core::model::Side;
 use gaitmix_core::posture::{KNEE_BENT_SEED, fill_nominal, set_leg};
 use gm::core::load::LoadedRobot;
@@ -133,17 +135,25 @@ fn library_bytes(path: Option<&Path>) -> PyResult<&'static [u8]> {
     };
     let bytes = std::fs::read(&file)
         .map_err(|e| LibraryError::new_err(format!("cannot read {}: {e}", file.display())))?;
-    /// Leaked library contents by (length, checksum).
-    type Cache = Mutex<HashMap<(usize, u64), &'static [u8]>>;
+    /// Kept library contents by (length, checksum).
+    type Cache = Mutex<HashMap<(usize, u64), Vec<&'static [u8]>>>;
     static CACHE: OnceLock<Cache> = OnceLock::new();
+    // Refuse what is not a library before keeping anything.
+    PatternLibrary::parse(&bytes)
+        .map_err(|e| LibraryError::new_err(format!("{}: {e}", file.display())))?;
     let key = (bytes.len(), checksum(&bytes));
     let mut cache = CACHE
         .get_or_init(|| Mutex::new(HashMap::new()))
         .lock()
         .map_err(|_| LibraryError::new_err("library cache poisoned"))?;
-    Ok(cache
-        .entry(key)
-        .or_insert_with(|| Box::leak(bytes.into_boxed_slice())))
+    let kept = cache.entry(key).or_default();
+    // The key is only a hash: compare the bytes, and keep another copy on a collision.
+    if let Some(same) = kept.iter().find(|k| ***k == bytes[..]) {
+        return Ok(*same);
+    }
+    let leaked: &'static [u8] = Box::leak(bytes.into_boxed_slice());
+    kept.push(leaked);
+    Ok(leaked)
 }
 
 /// A robot: its URDF model and `robot.toml` configuration.

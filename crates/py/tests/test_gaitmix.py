@@ -48,9 +48,10 @@ def test_the_built_in_robot_is_h6():
 def test_a_walk_matches_the_rust_runner_exactly(tmp_path):
     """examples/forward.toml walked here and by `gaitmix run --export`: the same torso and
     reference ZMP at every tick, to the last bit (the CSV holds shortest round-trip decimals)."""
+    # Build (or confirm up to date) the CLI of this checkout, so the comparison is never with a
+    # stale binary.
+    subprocess.run(["cargo", "build", "--release", "--locked", "-q", "-p", "gaitmix"], cwd=REPO, check=True)
     exe = REPO / "target" / "release" / "gaitmix"
-    if not exe.exists():
-        subprocess.run(["cargo", "build", "--release", "--locked", "-q"], cwd=REPO, check=True)
     out = tmp_path / "walk.csv"
     subprocess.run(
         [str(exe), "run", "examples/forward.toml", "--export", str(out)],
