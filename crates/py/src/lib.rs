@@ -122,6 +122,27 @@ fn side_name(s: Side) -> &'static str {
     }
 }
 
+/// The foot named `first`, "left" or "right".
+fn first_foot(first: &str) -> PyResult<Side> {
+    match first {
+        "left" => Ok(Side::Left),
+        "right" => Ok(Side::Right),
+        other => Err(PyValueError::new_err(format!(
+            "first must be \"left\" or \"right\", not {other:?}"
+        ))),
+    }
+}
+
+/// The given robot, or the built-in H6.
+fn robot_or_h6(robot: Option<&Robot>) -> PyResult<Arc<LoadedRobot>> {
+    match robot {
+        Some(r) => Ok(Arc::clone(&r.inner)),
+        None => Ok(Arc::new(
+            gm::robot::default_robot().map_err(|e| RobotError::new_err(e.to_string()))?,
+        )),
+    }
+}
+
 /// Library bytes for the life of the process: the built-in H6 library, or a file read once per
 /// distinct content (a walker borrows its library; Python objects cannot carry the borrow).
 fn library_bytes(path: Option<&Path>) -> PyResult<&'static [u8]> {
@@ -368,27 +389,10 @@ impl Walker {
     #[new]
     #[pyo3(signature = (robot=None, library=None, first="left"))]
     fn new(robot: Option<&Robot>, library: Option<PathBuf>, first: &str) -> PyResult<Self> {
-        let side = match first {
-            "left" => Side::Left,
-            "right" => Side::Right,
-            other => {
-                return Err(PyValueError::new_err(format!(
-                    "first must be \"left\" or \"right\", not {other:?}"
-                )));
-            }
-        };
-        let default;
-        let robot = match robot {
-            Some(r) => &r.inner,
-            None => {
-                default = Arc::new(
-                    gm::robot::default_robot().map_err(|e| RobotError::new_err(e.to_string()))?,
-                );
-                &default
-            }
-        };
+        let side = first_foot(first)?;
+        let robot = robot_or_h6(robot)?;
         let lib = library_bytes(library.as_deref())?;
-        let w = walker(robot, lib, side).map_err(|e| LibraryError::new_err(e.to_string()))?;
+        let w = walker(&robot, lib, side).map_err(|e| LibraryError::new_err(e.to_string()))?;
         let dt = w.generator.patterns.lib.sample_period;
         Ok(Walker { walker: w, dt })
     }
@@ -652,27 +656,10 @@ fn simulate(
             "pushes must be finite (t_s, duration_s, fx, fy, fz)",
         ));
     }
-    let default;
-    let robot = match robot {
-        Some(r) => &r.inner,
-        None => {
-            default = Arc::new(
-                gm::robot::default_robot().map_err(|e| RobotError::new_err(e.to_string()))?,
-            );
-            &default
-        }
-    };
+    let robot = robot_or_h6(robot)?;
     let lib = library_bytes(library.as_deref())?;
-    let mut cfg = LoopConfig::for_robot(robot);
-    cfg.first = match first {
-        "left" => Side::Left,
-        "right" => Side::Right,
-        other => {
-            return Err(PyValueError::new_err(format!(
-                "first must be \"left\" or \"right\", not {other:?}"
-            )));
-        }
-    };
+    let mut cfg = LoopConfig::for_robot(&robot);
+    cfg.first = first_foot(first)?;
     cfg.balancer.enabled = balancer;
     cfg.sim.weld_upper_body = !servo_all;
     if noise_n > 0.0 {
@@ -683,7 +670,7 @@ fn simulate(
     }
     cfg.pushes = pushes;
     cfg.max_s = max_s;
-    let robot: &LoadedRobot = robot;
+    let robot: &LoadedRobot = &robot;
     let result = py.detach(|| run(robot, lib, &commands, &cfg, log.as_deref(), &mut |_| {}));
     let r = result.map_err(|e| match e {
         gaitmix_sim::closed_loop::LoopError::Library(m) => LibraryError::new_err(m),
