@@ -34,6 +34,13 @@ enum Command {
 }
 
 fn main() -> anyhow::Result<()> {
+    // A closed pipe (`gaitmix patterns inspect DIR | head`) ends the process as it does any Unix
+    // tool, instead of making println! panic. Rust starts programs with SIGPIPE ignored.
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any thread exists; SIG_DFL is a valid action.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     match cli.command {
         Command::Model(args) => commands::model::run(&args),

@@ -49,11 +49,16 @@ fn compact(dir: &std::path::Path, out: &std::path::Path, stride: usize) -> anyho
     gaitmix_patterns::library::write_atomic(&dst, &bytes)
         .with_context(|| format!("writing {}", dst.display()))?;
     // The manifest describes the patterns, which are the same (its figures are the full
-    // library's; `gaitmix verify --library` measures the compact one).
+    // library's; `gaitmix verify --library` measures the compact one); only the format differs.
     let man = dir.join(MANIFEST_FILE);
-    if let Ok(text) = std::fs::read(&man) {
-        gaitmix_patterns::library::write_atomic(&out.join(MANIFEST_FILE), &text)
-            .with_context(|| format!("writing {}", out.join(MANIFEST_FILE).display()))?;
+    if let Ok(text) = std::fs::read_to_string(&man) {
+        let mut m: Manifest =
+            toml::from_str(&text).with_context(|| format!("parsing {}", man.display()))?;
+        m.format_version = gaitmix::core::library::VERSION_SPLINE;
+        let text = toml::to_string(&m).context("serialising the manifest")?;
+        let dst = out.join(MANIFEST_FILE);
+        gaitmix_patterns::library::write_atomic(&dst, text.as_bytes())
+            .with_context(|| format!("writing {}", dst.display()))?;
     }
     println!(
         "{}: {:.2} MB -> {}: {:.2} MB (stride {stride}, {:.1}x smaller)",
