@@ -44,5 +44,7 @@ rm -rf target/wheels
 "$venv/bin/maturin" build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl
 "$venv/bin/python" -m pytest -q crates/py/tests
+# The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
+(cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 
 step "all checks passed"

@@ -5,10 +5,29 @@ times; mm and degrees in footprints, as in robot.toml and the scenario files.
 """
 
 from os import PathLike
-from typing import Optional, Union
+from typing import Optional, Union, final
+
+from typing_extensions import Self
 
 import numpy as np
 import numpy.typing as npt
+
+__all__ = [
+    "Robot",
+    "Walker",
+    "Step",
+    "Tick",
+    "SimReport",
+    "simulate",
+    "StepError",
+    "LibraryError",
+    "RobotError",
+    "IkError",
+    "SimError",
+    "TICK_COLUMNS",
+    "MAX_TICKS",
+    "__version__",
+]
 
 __version__: str
 
@@ -17,7 +36,7 @@ TICK_COLUMNS: list[str]
 #: Most ticks `Walker.ticks` takes at once (one hour at 1 ms).
 MAX_TICKS: int
 
-Pose4 = tuple[float, float, float, float]
+_Pose4 = tuple[float, float, float, float]
 """(x, y, z, yaw): m and rad, world frame."""
 
 class StepError(ValueError):
@@ -35,10 +54,11 @@ class IkError(ValueError):
 class SimError(RuntimeError):
     """A simulation could not be built or its log not written."""
 
+@final
 class Robot:
     """A robot: its URDF model and robot.toml configuration."""
 
-    def __init__(self, path: Optional[Union[str, PathLike[str]]] = None) -> None:
+    def __new__(cls, path: Optional[Union[str, PathLike[str]]] = None) -> Self:
         """The robot of the robot.toml at `path`, or the built-in H6 when None."""
     @property
     def name(self) -> str: ...
@@ -54,10 +74,11 @@ class Robot:
     @property
     def limits(self) -> tuple[float, float, float, list[float]]:
         """Forward, backward and sideward step limits (mm) and the supported turns (degrees)."""
-    def legs_ik(self, torso: Pose4, left: Pose4, right: Pose4) -> npt.NDArray[np.float64]:
+    def legs_ik(self, torso: _Pose4, left: _Pose4, right: _Pose4) -> npt.NDArray[np.float64]:
         """The joint vector (rad, `joint_names` order) putting the soles at `left` and `right`
         under `torso`; the other joints at the nominal posture. Raises IkError."""
 
+@final
 class Step:
     """One mixed step, as the generator planned it."""
 
@@ -74,13 +95,14 @@ class Step:
     duration: float
     """Seconds."""
 
+@final
 class Tick:
     """One 1 ms output of the sequence manager."""
 
     t: float
-    torso: Pose4
-    left: Pose4
-    right: Pose4
+    torso: _Pose4
+    left: _Pose4
+    right: _Pose4
     zmp: tuple[float, float]
     """Reference ZMP (x, y), m."""
     kind: Optional[str]
@@ -92,15 +114,16 @@ class Tick:
     stopping: bool
     """True while an automatic stopping step plays."""
 
+@final
 class Walker:
     """The walking pattern generator and the sequence manager of one robot."""
 
-    def __init__(
-        self,
+    def __new__(
+        cls,
         robot: Optional[Robot] = None,
         library: Optional[Union[str, PathLike[str]]] = None,
         first: str = "left",
-    ) -> None:
+    ) -> Self:
         """A walker at rest: `robot` (built-in H6 when None), `library` a pattern-library folder
         or file (built-in H6 library when None), `first` the foot that swings first."""
     def command(
@@ -135,6 +158,7 @@ class Walker:
     def dt(self) -> float:
         """Sample period, s."""
 
+@final
 class SimReport:
     """The outcome of a closed-loop run on the simulated robot."""
 
