@@ -160,6 +160,14 @@ fn sole_outline(p: &[f64; 3], sole: [f64; 2]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Colour of the measured ZMP.
+const ORANGE: RGBColor = RGBColor(240, 150, 0);
+
+/// A legend entry: a short line in `color`.
+fn legend_line(color: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)> {
+    move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color)
+}
+
 fn draw_err<E: std::fmt::Display>(e: E) -> PlotError {
     PlotError::Draw(e.to_string())
 }
@@ -253,7 +261,7 @@ pub fn svg(trace: &WalkTrace, sole: [f64; 2], title: &str) -> Result<String, Plo
             }))
             .map_err(draw_err)?
             .label("achieved (simulated sole)")
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], green));
+            .legend(legend_line(green));
         chart
             .draw_series(LineSeries::new(
                 trace.zmp.iter().map(|z| (z.1[0], z.1[1])),
@@ -261,7 +269,7 @@ pub fn svg(trace: &WalkTrace, sole: [f64; 2], title: &str) -> Result<String, Plo
             ))
             .map_err(draw_err)?
             .label("reference ZMP")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+            .legend(legend_line(RED));
         chart
             .draw_series(LineSeries::new(
                 trace.torso.iter().map(|p| (p[0], p[1])),
@@ -269,7 +277,7 @@ pub fn svg(trace: &WalkTrace, sole: [f64; 2], title: &str) -> Result<String, Plo
             ))
             .map_err(draw_err)?
             .label("torso")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+            .legend(legend_line(BLACK));
         chart
             .configure_series_labels()
             .background_style(WHITE.mix(0.85))
@@ -325,11 +333,11 @@ fn time_panel(
     chart
         .draw_series(LineSeries::new(
             trace.zmp.iter().filter_map(|z| z.2.map(|m| (z.0, m[axis]))),
-            RGBColor(240, 150, 0).stroke_width(1),
+            ORANGE.stroke_width(1),
         ))
         .map_err(draw_err)?
         .label("measured (sole sensors)")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RGBColor(240, 150, 0)));
+        .legend(legend_line(ORANGE));
     chart
         .draw_series(LineSeries::new(
             trace.zmp.iter().map(|z| (z.0, z.1[axis])),
@@ -337,7 +345,7 @@ fn time_panel(
         ))
         .map_err(draw_err)?
         .label("reference")
-        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED));
+        .legend(legend_line(RED));
     chart
         .configure_series_labels()
         .background_style(WHITE.mix(0.85))
