@@ -28,5 +28,6 @@ pub use gaitmix_robots as robots;
 pub use gaitmix_sim as sim;
 
 pub mod export;
+pub mod output;
 pub mod plot;
 pub mod posture;

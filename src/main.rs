@@ -1,5 +1,7 @@
 //! The `gaitmix` command-line tool. One file per subcommand in `src/commands/`.
 
+use std::process::ExitCode;
+
 use clap::{Parser, Subcommand};
 
 mod commands;
@@ -31,9 +33,14 @@ enum Command {
     /// Work with a built pattern library.
     #[command(subcommand)]
     Patterns(commands::patterns::Command),
+    /// Work with MCAP logs (recover a killed run's log).
+    #[command(subcommand)]
+    Log(commands::log::Command),
 }
 
-fn main() -> anyhow::Result<()> {
+/// Exit codes: 0 success; 1 an error (the message says which input and what is wrong); 2 a
+/// command line clap refuses; 128 + N a run that signal N stopped (its log finished).
+fn main() -> ExitCode {
     // A closed pipe (`gaitmix patterns inspect DIR | head`) ends the process as it does any Unix
     // tool, instead of making println! panic. Rust starts programs with SIGPIPE ignored.
     #[cfg(unix)]
@@ -42,7 +49,7 @@ fn main() -> anyhow::Result<()> {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
     let cli = Cli::parse();
-    match cli.command {
+    let result = match cli.command {
         Command::Model(args) => commands::model::run(&args),
         Command::BuildPatterns(args) => commands::build_patterns::run(&args),
         Command::Patterns(cmd) => commands::patterns::run(&cmd),
@@ -51,5 +58,18 @@ fn main() -> anyhow::Result<()> {
         Command::Sim(args) => commands::sim::sim(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Log(cmd) => commands::log::run(&cmd),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            if let Some(i) = e.downcast_ref::<commands::sim::Interrupted>() {
+                eprintln!("{i}");
+                return ExitCode::from(i.exit_code());
+            }
+            // As `fn main() -> anyhow::Result<()>` prints it.
+            eprintln!("Error: {e:?}");
+            ExitCode::FAILURE
+        }
     }
 }

@@ -11,8 +11,8 @@ use std::path::Path;
 
 use gaitmix_patterns::verify::Sweep;
 use gaitmix_sim::log::{
-    LogError, PoseInFrameMsg, StepEventMsg, TOPIC_STEP_EVENTS, TOPIC_TORSO_POSE, TOPIC_ZMP, ZmpMsg,
-    read_messages_tolerant, read_topic,
+    LogEnd, LogError, PoseInFrameMsg, StepEventMsg, TOPIC_STEP_EVENTS, TOPIC_TORSO_POSE, TOPIC_ZMP,
+    ZmpMsg, read_log, read_topic,
 };
 use plotters::prelude::*;
 
@@ -37,7 +37,7 @@ pub enum PlotError {
 }
 
 /// What a log holds for the picture.
-#[derive(Debug, Clone, Default, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct WalkTrace {
     /// Time (s), reference ZMP (x, y) and measured ZMP, per logged frame.
     pub zmp: Vec<(f64, [f64; 2], Option<[f64; 2]>)>,
@@ -45,12 +45,20 @@ pub struct WalkTrace {
     pub torso: Vec<[f64; 2]>,
     /// Per step (by index): commanded landing and, once landed, the achieved one (x, y, yaw).
     pub steps: Vec<([f64; 3], Option<[f64; 3]>)>,
+    /// Whether the log was complete, or ended without its footer (a killed run: the walk is
+    /// drawn up to the last record read).
+    pub end: LogEnd,
 }
 
 impl WalkTrace {
     /// Reads the walk out of an MCAP log written by `gaitmix_sim::log::McapLog`.
     pub fn from_mcap(bytes: &[u8]) -> Result<Self, PlotError> {
-        let messages = read_messages_tolerant(bytes)?;
+        let log = read_log(bytes)?;
+        let messages: Vec<(String, u64, Vec<u8>)> = log
+            .messages
+            .iter()
+            .map(|m| (log.topic(m).to_string(), m.log_time, m.data.clone()))
+            .collect();
         let zmp: Vec<(u64, ZmpMsg)> = read_topic(&messages, TOPIC_ZMP)?;
         let torso: Vec<(u64, PoseInFrameMsg)> = read_topic(&messages, TOPIC_TORSO_POSE)?;
         let events: Vec<(u64, StepEventMsg)> = read_topic(&messages, TOPIC_STEP_EVENTS)?;
@@ -85,6 +93,7 @@ impl WalkTrace {
                 .map(|(_, m)| [m.pose.position.x, m.pose.position.y])
                 .collect(),
             steps: steps.into_values().collect(),
+            end: log.end,
         })
     }
 }
@@ -295,13 +304,13 @@ fn time_panel(
     Ok(())
 }
 
-/// Reads the MCAP log at `log` and writes its picture to `out` (atomically).
-pub fn plot_log(log: &Path, out: &Path, sole: [f64; 2], title: &str) -> Result<usize, PlotError> {
+/// Reads the MCAP log at `log` and draws its picture: the walk read ([`WalkTrace::end`] says
+/// whether the log was complete) and the SVG text, for the caller to write.
+pub fn plot_log(log: &Path, sole: [f64; 2], title: &str) -> Result<(WalkTrace, String), PlotError> {
     let bytes = std::fs::read(log).map_err(|e| PlotError::Log(LogError::Io(e)))?;
     let trace = WalkTrace::from_mcap(&bytes)?;
     let text = svg(&trace, sole, title)?;
-    gaitmix_patterns::library::write_atomic(out, text.as_bytes()).map_err(draw_err)?;
-    Ok(trace.steps.len())
+    Ok((trace, text))
 }
 
 /// Colour of `v` in [0, 1] on a blue (low) to red (high) scale.

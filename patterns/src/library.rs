@@ -1,9 +1,7 @@
-//! Writing a pattern library (the format is defined and read in `gaitmix_core::library`) and its
-//! human-readable manifest, atomically: a file is written beside its target and renamed over it,
-//! so an interrupted build never leaves a half-written library.
-
-use std::io::Write;
-use std::path::Path;
+//! Encoding a pattern library (the format is defined and read in `gaitmix_core::library`), its
+//! compact form and its human-readable manifest. The CLI writes them with
+//! `gaitmix::output::write_file` (atomically), so an interrupted build never leaves a
+//! half-written library.
 
 use gaitmix_core::library::{
     CHANNELS, ENTRY_LEN, HEADER_LEN, LibraryError, MAGIC, MAX_STRIDE, PatternLibrary, VERSION,
@@ -349,23 +347,6 @@ pub fn manifest(
             })
             .collect(),
     }
-}
-
-/// Writes `bytes` to `path` atomically (temporary file in the same folder, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-    }
-    std::fs::rename(&tmp, path)
 }
 
 #[cfg(test)]

@@ -5,8 +5,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::Context;
+use gaitmix::output::write_file;
 use gaitmix_patterns::build::{Settings, build_library};
-use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, encode, manifest, write_atomic};
+use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, encode, manifest};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Arguments of `gaitmix build-patterns`.
@@ -53,9 +54,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let bytes = encode(&lib.patterns, hash, dt, &lib.constants);
     let man = manifest(model.name.as_str(), hash, dt, &lib.constants, &lib.patterns);
     let man_text = toml::to_string(&man).context("serialising the manifest")?;
-    write_atomic(&args.out.join(LIBRARY_FILE), &bytes)
+    write_file(&args.out.join(LIBRARY_FILE), &bytes)
         .with_context(|| format!("writing {}", args.out.display()))?;
-    write_atomic(&args.out.join(MANIFEST_FILE), man_text.as_bytes())
+    write_file(&args.out.join(MANIFEST_FILE), man_text.as_bytes())
         .with_context(|| format!("writing {}", args.out.display()))?;
     let worst_avg = lib.patterns.iter().map(|b| b.eval.avg).fold(0.0, f64::max);
     let worst_max = lib.patterns.iter().map(|b| b.eval.max).fold(0.0, f64::max);
@@ -70,29 +71,29 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .map(|b| b.eval.min_joint_margin)
         .fold(f64::INFINITY, f64::min);
     let k = &lib.constants;
-    println!(
+    outln!(
         "built {} patterns for {} in {:.2} s on {threads} thread(s) -> {} ({:.1} MB)",
         lib.patterns.len(),
         model.name,
         elapsed.as_secs_f64(),
         args.out.join(LIBRARY_FILE).display(),
         bytes.len() as f64 / 1e6
-    );
-    println!(
+    )?;
+    outln!(
         "constants: x_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s, z_c {:.1} mm",
         k.x_t * 1e3,
         k.k_x,
         k.k_y,
         k.v_y * 1e3,
         k.z_c * 1e3
-    );
-    println!(
+    )?;
+    outln!(
         "whole-body ZMP error: worst average {:.5} mm, worst maximum {:.5} mm; min ZMP margin {:.1} mm; min joint margin {:.2} deg",
         worst_avg * 1e3,
         worst_max * 1e3,
         min_zmp * 1e3,
         min_joint.to_degrees()
-    );
+    )?;
     if worst_avg > 1e-4 || worst_max > 1e-3 || min_zmp < 0.0 || min_joint < 2f64.to_radians() {
         eprintln!(
             "warning: some patterns miss the quality bounds (avg 0.1 mm, max 1 mm, ZMP inside, joints 2 deg); see the manifest"

@@ -1,9 +1,95 @@
-//! Subcommands of the `gaitmix` CLI.
+//! Subcommands of the `gaitmix` CLI, and what they share: printing that fails instead of
+//! panicking ([`outln!`]), the checks of numeric arguments, the time limit of a walk.
+//!
+//! **Time limits.** `run` and `sim` play a scenario for at most `--max-s` seconds. Without
+//! `--max-s`, a scenario whose walk may be longer than the command's default limit (its
+//! [`Scenario::duration_bound`]: a step per footprint of the longest step time, plus the
+//! stopping steps) is refused before anything runs, and so is a timeline whose last input never
+//! stops the walk; with `--max-s`, the walk is cut there deliberately and the command warns on
+//! standard error when it was. A walk is never cut without a word.
+
+use std::path::Path;
+
+use anyhow::bail;
+use gaitmix::core::model::RobotParams;
+use gaitmix::mixer::scenario::Scenario;
+
+/// `println!` that returns an error instead of panicking when standard output cannot be
+/// written (a full disk, `> /dev/full`). A closed pipe still ends the process by SIGPIPE.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*)
+            .map_err(|e| anyhow::Error::new(e).context("writing to standard output"))
+    }};
+}
 
 pub mod build_patterns;
+pub mod log;
 pub mod model;
 pub mod patterns;
 pub mod plot;
 pub mod run;
 pub mod sim;
 pub mod verify;
+
+/// Checks that the value of option `name` is finite and in `[lo, hi]`.
+pub fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> anyhow::Result<f64> {
+    if !(value.is_finite() && (lo..=hi).contains(&value)) {
+        bail!("{name} {value}: must be a number in [{lo}, {hi}]");
+    }
+    Ok(value)
+}
+
+/// The time limit of playing `sc` (from the file `path`), s: `--max-s` as given (in
+/// `(0, max]`), or `default` when the walk fits in it (see the module docs).
+pub fn time_limit(
+    sc: &Scenario,
+    path: &Path,
+    params: &RobotParams,
+    given: Option<f64>,
+    default: f64,
+    max: f64,
+) -> anyhow::Result<f64> {
+    if let Some(s) = given {
+        if !(s.is_finite() && s > 0.0 && s <= max) {
+            bail!("--max-s {s}: must be a number of seconds in (0, {max}]");
+        }
+        return Ok(s);
+    }
+    match sc.duration_bound(params) {
+        None => bail!(
+            "{}: the timeline's last input keeps walking, so the walk never ends; end the \
+             timeline with an input in the dead zone (all components 0), or give --max-s to \
+             cut the walk there",
+            path.display()
+        ),
+        Some(d) if d > default => bail!(
+            "{}: the walk may take up to {:.0} s, longer than the {default} s limit; give \
+             --max-s {:.0} (at most {max}) to play it whole, or a smaller --max-s to cut it",
+            path.display(),
+            d,
+            d.ceil()
+        ),
+        Some(_) => Ok(default),
+    }
+}
+
+/// After a walk: a cut one is an error unless `--max-s` asked for the limit (then a warning).
+pub fn check_cut(cut: bool, path: &Path, limit: f64, given: bool) -> anyhow::Result<()> {
+    if !cut {
+        return Ok(());
+    }
+    if given {
+        eprintln!(
+            "warning: {}: the walk was cut at --max-s {limit} s before the scenario was played",
+            path.display()
+        );
+        Ok(())
+    } else {
+        bail!(
+            "{}: the walk did not end within the {limit} s limit; give --max-s to play it longer",
+            path.display()
+        )
+    }
+}

@@ -39,25 +39,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     forward_kinematics(m, &nominal_torso(m), &q, &mut poses)?;
     let com = m.com(&poses.poses);
     let p = &m.params;
-    println!("robot            {}", m.name);
-    println!("URDF             {}", robot.urdf_path.display());
-    println!(
+    outln!("robot            {}", m.name)?;
+    outln!("URDF             {}", robot.urdf_path.display())?;
+    outln!(
         "links            {} ({} with mass)",
         m.n_links(),
         m.links().filter(|l| l.mass > 0.0).count()
-    );
-    println!(
+    )?;
+    outln!(
         "DOF              {} revolute in the URDF{}",
         revolute,
         robot
             .dof_documented
             .map_or(String::new(), |d| format!(", {d} as documented"))
-    );
-    println!("total mass       {:.3} kg", m.total_mass());
-    println!(
+    )?;
+    outln!("total mass       {:.3} kg", m.total_mass())?;
+    outln!(
         "height           {:.1} mm (zero pose, lowest to highest geometry)",
         (hi - lo) * 1e3
-    );
+    )?;
     for side in Side::BOTH {
         let leg = m.leg(side);
         let hip = poses.poses[leg.links[0]].translation.vector;
@@ -67,26 +67,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         } else {
             "numerical"
         };
-        println!(
+        outln!(
             "{:<5} leg        {} .. {}, IK {ik}, hip-to-ankle {:.1} mm (nominal posture)",
             format!("{side:?}"),
             m.link(leg.links[0]).joint_name,
             m.link(leg.links[5]).joint_name,
             (hip - ankle).norm() * 1e3
-        );
+        )?;
     }
-    println!(
+    outln!(
         "nominal posture  torso at {:.0} mm, stance width {:.0} mm",
         p.torso_height * 1e3,
         p.stance_width * 1e3
-    );
-    println!(
+    )?;
+    outln!(
         "CoM (nominal)    x {:+.1} mm, y {:+.1} mm, z {:.1} mm above the ground",
         com.x * 1e3,
         com.y * 1e3,
         com.z * 1e3
-    );
-    println!(
+    )?;
+    outln!(
         "sole             {:.0} x {:.0} mm; limits {:.0} mm forward, {:.0} mm sideward, turns {:.0}/{:.0} deg",
         (p.sole.front + p.sole.back) * 1e3,
         (p.sole.inner + p.sole.outer) * 1e3,
@@ -94,7 +94,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         p.sideward_limit * 1e3,
         p.turn_angles[0].to_degrees(),
         p.turn_angles[1].to_degrees()
-    );
-    println!("model hash       {:016x}", m.hash());
+    )?;
+    outln!("model hash       {:016x}", m.hash())?;
     Ok(())
 }

@@ -46,7 +46,7 @@ fn compact(dir: &std::path::Path, out: &std::path::Path, stride: usize) -> anyho
     let bytes = gaitmix_patterns::library::compact(&full, stride)
         .with_context(|| format!("compacting {}", src.display()))?;
     let dst = out.join(LIBRARY_FILE);
-    gaitmix_patterns::library::write_atomic(&dst, &bytes)
+    gaitmix::output::write_file(&dst, &bytes)
         .with_context(|| format!("writing {}", dst.display()))?;
     // The manifest describes the patterns, which are the same (its figures are the full
     // library's; `gaitmix verify --library` measures the compact one); only the format differs.
@@ -57,17 +57,17 @@ fn compact(dir: &std::path::Path, out: &std::path::Path, stride: usize) -> anyho
         m.format_version = gaitmix::core::library::VERSION_SPLINE;
         let text = toml::to_string(&m).context("serialising the manifest")?;
         let dst = out.join(MANIFEST_FILE);
-        gaitmix_patterns::library::write_atomic(&dst, text.as_bytes())
+        gaitmix::output::write_file(&dst, text.as_bytes())
             .with_context(|| format!("writing {}", dst.display()))?;
     }
-    println!(
+    outln!(
         "{}: {:.2} MB -> {}: {:.2} MB (stride {stride}, {:.1}x smaller)",
         src.display(),
         full.len() as f64 / 1e6,
         dst.display(),
         bytes.len() as f64 / 1e6,
         full.len() as f64 / bytes.len() as f64
-    );
+    )?;
     Ok(())
 }
 
@@ -91,7 +91,7 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
             lib.len()
         );
     }
-    println!(
+    outln!(
         "{}: {} patterns for {} (model {}), format v{}, {:.1} ms samples, {:.1} MB",
         lib_path.display(),
         lib.len(),
@@ -100,17 +100,29 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
         man.format_version,
         man.sample_ms,
         bytes.len() as f64 / 1e6
-    );
-    println!(
+    )?;
+    outln!(
         "Eqs. (3)-(6): x_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s; cart height {:.1} mm",
-        man.x_t_mm, man.k_x, man.k_y, man.v_y_mm_s, man.z_c_mm
-    );
-    println!(
+        man.x_t_mm,
+        man.k_x,
+        man.k_y,
+        man.v_y_mm_s,
+        man.z_c_mm
+    )?;
+    outln!(
         "{:>3}  {:<34} {:<12} {:>16} {:>4} {:>10} {:>10} {:>10} {:>10}",
-        "#", "name", "group", "corner mm", "it", "avg mm", "max mm", "ZMP mrg", "joint deg"
-    );
+        "#",
+        "name",
+        "group",
+        "corner mm",
+        "it",
+        "avg mm",
+        "max mm",
+        "ZMP mrg",
+        "joint deg"
+    )?;
     for p in &man.pattern {
-        println!(
+        outln!(
             "{:>3}  {:<34} {:<12} {:>16} {:>4} {:>10.5} {:>10.5} {:>10.1} {:>10.2}",
             p.index,
             p.name,
@@ -121,7 +133,7 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
             p.max_error_mm,
             p.min_zmp_margin_mm,
             p.min_joint_margin_deg
-        );
+        )?;
     }
     Ok(())
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use gaitmix::core::load::LoadedRobot;
+use gaitmix::sim::log::LogEnd;
 
 /// Arguments of `gaitmix plot`.
 #[derive(clap::Args)]
@@ -32,8 +33,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| args.log.with_extension("svg"));
     let title = format!("{}: {}", robot.model.name, args.log.display());
-    let steps = gaitmix::plot::plot_log(&args.log, &out, sole_size(&robot), &title)
+    let (trace, text) = gaitmix::plot::plot_log(&args.log, sole_size(&robot), &title)
         .with_context(|| format!("plotting {}", args.log.display()))?;
-    println!("picture: {} ({steps} footprints)", out.display());
+    if trace.end == LogEnd::Truncated {
+        eprintln!(
+            "warning: {} ends without its summary and footer (a killed run, or a cut file): \
+             drawn up to its last complete record, t = {:.3} s; `gaitmix log recover` writes a \
+             complete copy",
+            args.log.display(),
+            trace.zmp.last().map_or(0.0, |z| z.0)
+        );
+    }
+    gaitmix::output::write_file(&out, text.as_bytes())
+        .with_context(|| format!("writing {}", out.display()))?;
+    outln!(
+        "picture: {} ({} footprints)",
+        out.display(),
+        trace.steps.len()
+    )?;
     Ok(())
 }

@@ -2,13 +2,14 @@
 //! pattern generator and the sequence manager, prints a table per step and the whole-body ZMP
 //! figures, and optionally exports the motion as CSV.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use anyhow::Context;
+use anyhow::{Context, bail};
 use gaitmix::core::pose::BodyReference;
 use gaitmix::export::csv;
+
 use gaitmix::mixer::mix::Mix;
-use gaitmix::mixer::play::play;
+use gaitmix::mixer::play::{Walk, play};
 use gaitmix::mixer::scenario::Scenario;
 use gaitmix::mixer::walker::Walker;
 use gaitmix::patterns::wholebody::{evaluate, joint_vectors};
@@ -27,10 +28,17 @@ pub struct Args {
     /// A pattern-library folder; the built-in H6 library when omitted.
     #[arg(long)]
     library: Option<PathBuf>,
-    /// Longest walk to simulate, s.
-    #[arg(long, default_value_t = 600.0)]
-    max_s: f64,
+    /// Longest walk to play, s (at most 1800: the whole-body evaluation keeps every 1 ms
+    /// sample, about 6 MB a second). Default: 600 s, and a scenario that may be longer is
+    /// refused; with --max-s a longer walk is cut there, with a warning.
+    #[arg(long)]
+    max_s: Option<f64>,
 }
+
+/// Default limit of a walk, s.
+const DEFAULT_MAX_S: f64 = 600.0;
+/// Largest `--max-s`, s.
+const MAX_MAX_S: f64 = 1800.0;
 
 fn weights(m: &Mix) -> String {
     (0..m.n)
@@ -42,15 +50,28 @@ fn weights(m: &Mix) -> String {
 /// Runs the scenario.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
-    let scenario = Scenario::read(&args.scenario)?;
+    let scenario = Scenario::read(&args.scenario)
+        .with_context(|| format!("scenario {}", args.scenario.display()))?;
+    let max_s = super::time_limit(
+        &scenario,
+        &args.scenario,
+        &robot.model.params,
+        args.max_s,
+        DEFAULT_MAX_S,
+        MAX_MAX_S,
+    )?;
     let lib_bytes =
         gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")?;
     let mut walker = Walker::from_library(&lib_bytes, &robot.model, scenario.first)?;
     let dt = walker.dt();
-    let walk = play(&mut walker, scenario.script(), (args.max_s / dt) as usize);
+    let walk = play(&mut walker, scenario.script(), (max_s / dt) as usize);
+    super::check_cut(walk.cut, &args.scenario, max_s, args.max_s.is_some())?;
+    if walk.played.is_empty() {
+        return no_step(&scenario, &walk, dt, &args.scenario, args.export.as_deref());
+    }
     let samples: Vec<BodyReference> = walk.ticks.iter().map(|t| t.sample).collect();
     let eval = evaluate(&robot.model, &samples, dt).context("whole-body evaluation of the walk")?;
-    println!(
+    outln!(
         "{:>3} {:<5} {:<11} {:>8} {:>8} {:>6}  {:<40} {:<32} {:>8} {:>8} {:>8}",
         "#",
         "foot",
@@ -63,7 +84,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "avg mm",
         "max mm",
         "mrg mm"
-    );
+    )?;
     for (i, p) in walk.played.iter().enumerate() {
         let s = &p.step;
         let range = p.first_tick.max(1)..p.end_tick.min(samples.len() - 1);
@@ -79,7 +100,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         } else {
             weights(&s.y_mix)
         };
-        println!(
+        outln!(
             "{:>3} {:<5} {:<11} {:>8.1} {:>8.1} {:>6.1}  {:<40} {:<32} {:>8.4} {:>8.4} {:>8}",
             i + 1,
             format!("{:?}", s.swing),
@@ -92,33 +113,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             avg * 1e3,
             max * 1e3,
             ""
-        );
+        )?;
     }
-    for r in &walk.rejected {
-        if scenario.is_timeline() {
-            println!("rejected footprint at t = {:.3} s {r}", r.at as f64 * dt);
-        } else {
-            println!("rejected footprint {} {r}", r.at + 1);
-        }
-    }
-    for (i, from, to) in &walk.clamped {
-        println!(
-            "clamped footprint {}: ({:.1}, {:.1}, {:.1}) -> ({:.1}, {:.1}, {:.1})",
-            i + 1,
-            from.forward * 1e3,
-            from.sideward * 1e3,
-            from.turn.to_degrees(),
-            to.forward * 1e3,
-            to.sideward * 1e3,
-            to.turn.to_degrees()
-        );
-    }
-    println!("(* automatic stopping step)");
-    if walk.played.is_empty() {
-        println!("walk: no step played: the generator refused every footprint (above)");
-        return Ok(());
-    }
-    println!(
+    print_refusals(&scenario, &walk, dt)?;
+    outln!("(* automatic stopping step)")?;
+    outln!(
         "walk: {} steps, {:.3} s; whole-body ZMP error over {} samples: average {:.6} mm (x {:.6}, y {:.6}), max {:.6} mm; min ZMP margin {:.1} mm",
         walk.played.len(),
         walk.ticks.len() as f64 * dt,
@@ -128,13 +127,67 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         eval.avg_y * 1e3,
         eval.max * 1e3,
         eval.min_zmp_margin * 1e3
-    );
+    )?;
     if let Some(path) = &args.export {
         let q = joint_vectors(&robot.model, &samples)?;
         let text = csv(&robot, &walk.ticks, &q);
-        gaitmix_patterns::library::write_atomic(path, text.as_bytes())
+        gaitmix::output::write_file(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
-        println!("exported {} rows to {}", walk.ticks.len(), path.display());
+        outln!("exported {} rows to {}", walk.ticks.len(), path.display())?;
     }
+    Ok(())
+}
+
+/// The footprints the generator refused or clamped.
+fn print_refusals(scenario: &Scenario, walk: &Walk, dt: f64) -> anyhow::Result<()> {
+    for r in &walk.rejected {
+        if scenario.is_timeline() {
+            outln!("rejected footprint at t = {:.3} s {r}", r.at as f64 * dt)?;
+        } else {
+            outln!("rejected footprint {} {r}", r.at + 1)?;
+        }
+    }
+    for (i, from, to) in &walk.clamped {
+        outln!(
+            "clamped footprint {}: ({:.1}, {:.1}, {:.1}) -> ({:.1}, {:.1}, {:.1})",
+            i + 1,
+            from.forward * 1e3,
+            from.sideward * 1e3,
+            from.turn.to_degrees(),
+            to.forward * 1e3,
+            to.sideward * 1e3,
+            to.turn.to_degrees()
+        )?;
+    }
+    Ok(())
+}
+
+/// A walk without a step: the generator refused every footprint (an error), or the timeline
+/// commands none (all its inputs in the dead zone; an error only with --export, since there is
+/// no walk to export).
+fn no_step(
+    scenario: &Scenario,
+    walk: &Walk,
+    dt: f64,
+    path: &Path,
+    export: Option<&Path>,
+) -> anyhow::Result<()> {
+    print_refusals(scenario, walk, dt)?;
+    if !walk.rejected.is_empty() {
+        bail!(
+            "{}: no step played: the generator refused all {} footprint(s) (above)",
+            path.display(),
+            walk.rejected.len()
+        );
+    }
+    if let Some(out) = export {
+        bail!(
+            "{}: no step played: the scenario commands none (every input is in the dead zone); \
+             nothing to export to {}",
+            path.display(),
+            out.display()
+        );
+    }
+    outln!("walk: no step played: the scenario commands none (every input is in the dead zone)")?;
     Ok(())
 }

@@ -2,14 +2,18 @@
 //! robot, logged to MCAP.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
-use anyhow::Context;
+use anyhow::{Context, bail};
 use gaitmix::core::load::LoadedRobot;
 use gaitmix::core::rng::SplitMix64;
 use gaitmix::mixer::scenario::Scenario;
-use gaitmix::sim::closed_loop::{LoopConfig, Push, run};
+use gaitmix::sim::closed_loop::{LoopConfig, Push, StopFlag, run};
 use gaitmix::sim::report::Report;
 use indicatif::{ProgressBar, ProgressStyle};
+
+use super::check_range;
 
 /// The demo walk (examples/demo.toml), built in.
 pub const DEMO: &str = include_str!("../../examples/demo.toml");
@@ -36,9 +40,77 @@ pub struct SimArgs {
     /// joints outside the legs at their targets as an ideally stiff servo; about half as fast.
     #[arg(long)]
     servo_all: bool,
-    /// Standard deviation of the noise on each sole sensor force, N (0: none).
+    /// Standard deviation of the noise on each sole sensor force, N (0: none; at most 1e4).
     #[arg(long, default_value_t = 0.0)]
     noise_n: f64,
+}
+
+/// Largest `--noise-n`, N (a hundred times the robot's weight on one sensor is no sensor).
+const MAX_NOISE_N: f64 = 1e4;
+/// Default limit of a `sim` run, s.
+const DEFAULT_MAX_S: f64 = 300.0;
+/// Largest `--max-s` of `sim`, s (a day).
+const MAX_MAX_S: f64 = 86_400.0;
+
+/// A run stopped by SIGINT or SIGTERM: its log was finished; the process exits with
+/// 128 + the signal number, as a shell reports a process the signal ended.
+#[derive(Debug, thiserror::Error)]
+#[error("interrupted by {name} at t = {t:.3} s simulated{log}")]
+pub struct Interrupted {
+    /// `SIGINT` or `SIGTERM`.
+    name: &'static str,
+    /// The signal number.
+    signal: i32,
+    /// Simulated time reached, s.
+    t: f64,
+    /// What became of the log, as text (empty without a log).
+    log: String,
+}
+
+impl Interrupted {
+    /// The exit code: 128 + the signal number (130 for SIGINT, 143 for SIGTERM).
+    pub fn exit_code(&self) -> u8 {
+        u8::try_from(128 + self.signal).unwrap_or(1)
+    }
+}
+
+/// The stop flag of the closed loop, raised by SIGINT (Ctrl-C) and SIGTERM, and which of them
+/// came. A second signal while the run finishes its log ends the process at once (exit 130).
+fn stop_on_signals() -> anyhow::Result<(StopFlag, Arc<AtomicUsize>)> {
+    use signal_hook::consts::{SIGINT, SIGTERM};
+    let stop = StopFlag::new();
+    let which = Arc::new(AtomicUsize::new(0));
+    for sig in [SIGINT, SIGTERM] {
+        // Registered first, so that only a signal arriving after the flag is raised exits.
+        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(stop.as_atomic()))
+            .context("installing the signal handlers")?;
+        signal_hook::flag::register_usize(sig, Arc::clone(&which), sig as usize)
+            .context("installing the signal handlers")?;
+        signal_hook::flag::register(sig, Arc::clone(stop.as_atomic()))
+            .context("installing the signal handlers")?;
+    }
+    Ok((stop, which))
+}
+
+/// The error of a run that `which` (a signal number) interrupted.
+fn interrupted(which: &AtomicUsize, r: &Report, log: Option<&Path>) -> Interrupted {
+    let signal = which.load(Ordering::Relaxed) as i32;
+    Interrupted {
+        name: if signal == signal_hook::consts::SIGTERM {
+            "SIGTERM"
+        } else {
+            "SIGINT"
+        },
+        signal,
+        t: r.sim_s,
+        log: log.map_or(String::new(), |l| {
+            format!(
+                "; the log {} is complete ({} messages)",
+                l.display(),
+                r.log_messages
+            )
+        }),
+    }
 }
 
 /// Arguments of `gaitmix demo`.
@@ -58,6 +130,10 @@ pub struct ScenarioArgs {
     scenario: PathBuf,
     #[command(flatten)]
     common: SimArgs,
+    /// Longest simulated walk, s (at most a day). Default: 300 s, and a scenario that may be
+    /// longer is refused; with --max-s a longer walk is cut there, with a warning.
+    #[arg(long)]
+    max_s: Option<f64>,
 }
 
 fn library(args: &SimArgs) -> anyhow::Result<std::borrow::Cow<'static, [u8]>> {
@@ -82,14 +158,21 @@ fn simulate(
     bar.set_message(label.to_string());
     let r = run(robot, lib, sc.script(), cfg, log, &mut |t| {
         bar.set_position((t * 10.0) as u64)
-    })?;
+    });
     bar.finish_and_clear();
-    Ok(r)
+    Ok(r?)
 }
 
-fn config(robot: &LoadedRobot, sc: &Scenario, args: &SimArgs) -> LoopConfig {
+fn config(
+    robot: &LoadedRobot,
+    sc: &Scenario,
+    args: &SimArgs,
+    stop: &StopFlag,
+) -> anyhow::Result<LoopConfig> {
+    check_range("--noise-n", args.noise_n, 0.0, MAX_NOISE_N)?;
     let mut cfg = LoopConfig {
         first: sc.first,
+        stop: stop.clone(),
         ..LoopConfig::for_robot(robot)
     };
     cfg.balancer.enabled = !args.no_balancer;
@@ -100,11 +183,11 @@ fn config(robot: &LoadedRobot, sc: &Scenario, args: &SimArgs) -> LoopConfig {
             force_std: args.noise_n,
         });
     }
-    cfg
+    Ok(cfg)
 }
 
-fn print_table(rows: &[(&str, &Report)]) {
-    println!(
+fn print_table(rows: &[(&str, &Report)]) -> anyhow::Result<()> {
+    outln!(
         "{:<26} {:>6} {:>5} {:>9} {:>9} {:>12} {:>8} {:>8} {:>9} {:>8} {:>7}",
         "run",
         "steps",
@@ -117,9 +200,9 @@ fn print_table(rows: &[(&str, &Report)]) {
         "min h mm",
         "tilt deg",
         "RTF"
-    );
+    )?;
     for (name, r) in rows {
-        println!(
+        outln!(
             "{:<26} {:>6} {:>5} {:>9.1} {:>9.2} {:>12} {:>8.2} {:>8.1} {:>9.0} {:>8.2} {:>7.2}",
             name,
             r.steps,
@@ -136,27 +219,31 @@ fn print_table(rows: &[(&str, &Report)]) {
             r.min_torso_height * 1e3,
             r.max_tilt.to_degrees(),
             r.real_time_factor()
-        );
+        )?;
     }
+    Ok(())
 }
 
 /// The footprints the generator refused: by scenario index (footprints) or time (joystick).
-fn print_rejected(r: &Report, sc: &Scenario, dt: f64) {
+fn print_rejected(r: &Report, sc: &Scenario, dt: f64) -> anyhow::Result<()> {
     for x in &r.rejected {
         if sc.is_timeline() {
-            println!("rejected footprint at t = {:.3} s {x}", x.at as f64 * dt);
+            outln!("rejected footprint at t = {:.3} s {x}", x.at as f64 * dt)?;
         } else {
-            println!("rejected footprint {} {x}", x.at + 1);
+            outln!("rejected footprint {} {x}", x.at + 1)?;
         }
     }
+    Ok(())
 }
 
 /// Draws the log's picture beside it (`walk.mcap` -> `walk.svg`).
 fn picture(robot: &LoadedRobot, log: &Path, title: &str) -> anyhow::Result<()> {
     let out = log.with_extension("svg");
-    gaitmix::plot::plot_log(log, &out, super::plot::sole_size(robot), title)
-        .with_context(|| format!("drawing {}", out.display()))?;
-    println!("picture: {}", out.display());
+    let (_, text) = gaitmix::plot::plot_log(log, super::plot::sole_size(robot), title)
+        .with_context(|| format!("drawing {}", log.display()))?;
+    gaitmix::output::write_file(&out, text.as_bytes())
+        .with_context(|| format!("writing {}", out.display()))?;
+    outln!("picture: {}", out.display())?;
     Ok(())
 }
 
@@ -186,8 +273,12 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
         .log
         .clone()
         .unwrap_or_else(|| PathBuf::from("demo.mcap"));
-    let cfg = config(&robot, &sc, &args.common);
+    let (stop, which) = stop_on_signals()?;
+    let cfg = config(&robot, &sc, &args.common, &stop)?;
     let main = simulate(&robot, &lib, &sc, &cfg, Some(&log), "demo walk")?;
+    if main.interrupted {
+        return Err(interrupted(&which, &main, Some(&log)).into());
+    }
     let mut rows: Vec<(String, Report)> = vec![(
         if cfg.balancer.enabled {
             "demo, balancer on"
@@ -206,6 +297,9 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
             ..cfg.clone()
         };
         let r = simulate(&robot, &lib, &sc, &off, None, "comparison")?;
+        if r.interrupted {
+            return Err(interrupted(&which, &r, None).into());
+        }
         rows.push((
             if off.balancer.enabled {
                 "balancer on"
@@ -220,17 +314,20 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
             ..cfg.clone()
         };
         let r = simulate(&robot, &lib, &sc, &pushed, None, "pushes")?;
+        if r.interrupted {
+            return Err(interrupted(&which, &r, None).into());
+        }
         rows.push((format!("3 x 30 N pushes (seed {})", args.common.seed), r));
     }
     let view: Vec<(&str, &Report)> = rows.iter().map(|(n, r)| (n.as_str(), r)).collect();
-    print_table(&view);
-    print_rejected(&main, &sc, cfg.sim.dt);
-    println!("steps: {}", main.kinds.join(" "));
-    println!(
+    print_table(&view)?;
+    print_rejected(&main, &sc, cfg.sim.dt)?;
+    outln!("steps: {}", main.kinds.join(" "))?;
+    outln!(
         "log: {} ({} messages); open it in Foxglove",
         log.display(),
         main.log_messages
-    );
+    )?;
     let title = format!(
         "{}: the demo walk on the simulated robot ({} steps)",
         robot.model.name, main.steps
@@ -242,20 +339,27 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
 pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = library(&args.common)?;
-    let sc = Scenario::read(&args.scenario)?;
-    let cfg = config(&robot, &sc, &args.common);
-    let r = simulate(
-        &robot,
-        &lib,
+    let sc = Scenario::read(&args.scenario)
+        .with_context(|| format!("scenario {}", args.scenario.display()))?;
+    let (stop, which) = stop_on_signals()?;
+    let mut cfg = config(&robot, &sc, &args.common, &stop)?;
+    cfg.max_s = super::time_limit(
         &sc,
-        &cfg,
-        args.common.log.as_deref(),
-        "simulating",
+        &args.scenario,
+        &robot.model.params,
+        args.max_s,
+        DEFAULT_MAX_S,
+        MAX_MAX_S,
     )?;
-    print_table(&[("scenario", &r)]);
-    print_rejected(&r, &sc, cfg.sim.dt);
+    let log = args.common.log.as_deref();
+    let r = simulate(&robot, &lib, &sc, &cfg, log, "simulating")?;
+    if r.interrupted {
+        return Err(interrupted(&which, &r, log).into());
+    }
+    print_table(&[("scenario", &r)])?;
+    print_rejected(&r, &sc, cfg.sim.dt)?;
     for f in &r.footprints {
-        println!(
+        outln!(
             "  step {:>3} {:<5} commanded ({:+.3}, {:+.3}, {:+6.1} deg) achieved ({:+.3}, {:+.3}, {:+6.1} deg)  error {:.1} mm {:.2} deg",
             f.index,
             format!("{:?}", f.foot),
@@ -267,12 +371,19 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
             f.achieved.yaw.to_degrees(),
             f.position_error() * 1e3,
             f.yaw_error().to_degrees()
-        );
+        )?;
     }
-    if let Some(l) = &args.common.log {
-        println!("log: {} ({} messages)", l.display(), r.log_messages);
+    if let Some(l) = log {
+        outln!("log: {} ({} messages)", l.display(), r.log_messages)?;
         let title = format!("{}: {}", robot.model.name, args.scenario.display());
         picture(&robot, l, &title)?;
     }
-    Ok(())
+    if r.steps == 0 && !r.rejected.is_empty() {
+        bail!(
+            "{}: no step played: the generator refused all {} footprint(s) (above)",
+            args.scenario.display(),
+            r.rejected.len()
+        );
+    }
+    super::check_cut(r.cut, &args.scenario, cfg.max_s, args.max_s.is_some())
 }

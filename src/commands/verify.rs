@@ -32,10 +32,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let [fwd, perp] = paper_checks(&robot.model, &lib)?;
     let mut ok = true;
-    println!(
+    outln!(
         "{:<58} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "check", "paper mm", "avg mm", "avg x", "avg y", "max mm", "margin"
-    );
+        "check",
+        "paper mm",
+        "avg mm",
+        "avg x",
+        "avg y",
+        "max mm",
+        "margin"
+    )?;
     for (name, paper, e) in [
         (
             "forward mixture, 60 mm behind -> 90 mm ahead (X1=-180, X2=180)",
@@ -51,7 +57,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let pass =
             e.avg * 1e3 <= CHECK_AVG_MM && e.max * 1e3 <= CHECK_MAX_MM && e.min_zmp_margin > 0.0;
         ok &= pass;
-        println!(
+        outln!(
             "{:<58} {:>9.2} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.1} {}",
             name,
             paper,
@@ -61,14 +67,19 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             e.max * 1e3,
             e.min_zmp_margin * 1e3,
             if pass { "ok" } else { "FAIL" }
-        );
+        )?;
     }
-    println!("(the paper's figures are averages; it does not say how they were measured)\n");
+    outln!("(the paper's figures are averages; it does not say how they were measured)\n")?;
     let all = sweeps(&robot.model, &lib, args.grid, threads)?;
-    println!(
+    outln!(
         "{:<44} {:>6} {:>5} {:>9} {:>9} {:>9}  worst cell",
-        "sweep", "cells", "skip", "avg mm", "max mm", "margin"
-    );
+        "sweep",
+        "cells",
+        "skip",
+        "avg mm",
+        "max mm",
+        "margin"
+    )?;
     let mut worst: Option<(f64, String)> = None;
     for s in &all {
         let avg = s.cells.iter().map(|c| c.eval.avg).sum::<f64>() / s.cells.len().max(1) as f64;
@@ -94,7 +105,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         {
             worst = Some((c.eval.avg, format!("{} {}", s.name, c.label)));
         }
-        println!(
+        outln!(
             "{:<44} {:>6} {:>5} {:>9.4} {:>9.4} {:>9.1}  {} avg {:.4} max {:.4}{}",
             s.name,
             s.cells.len(),
@@ -112,10 +123,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             } else {
                 String::new()
             }
-        );
+        )?;
     }
     if let Some((v, name)) = worst {
-        println!("\nworst cell: {name}, average {:.4} mm", v * 1e3);
+        outln!("\nworst cell: {name}, average {:.4} mm", v * 1e3)?;
     }
     if let Some(path) = &args.svg {
         let title = format!(
@@ -123,13 +134,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             robot.model.name, args.grid, args.grid
         );
         let text = gaitmix::plot::sweep_svg(&all, &title)?;
-        gaitmix_patterns::library::write_atomic(path, text.as_bytes())
+        gaitmix::output::write_file(path, text.as_bytes())
             .with_context(|| format!("writing {}", path.display()))?;
-        println!("picture: {}", path.display());
+        outln!("picture: {}", path.display())?;
     }
     if !ok {
         anyhow::bail!("some checks miss their bounds");
     }
-    println!("all checks within bounds");
+    outln!("all checks within bounds")?;
     Ok(())
 }

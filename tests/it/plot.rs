@@ -10,7 +10,7 @@ use gaitmix::mixer::main_planner::Script;
 use gaitmix::plot::{PlotError, WalkTrace, svg};
 use gaitmix::robots::h6::LIBRARY as H6_LIBRARY;
 use gaitmix::sim::closed_loop::{LoopConfig, run};
-use gaitmix::sim::log::{LogError, TOPIC_ZMP};
+use gaitmix::sim::log::{LogEnd, LogError, TOPIC_ZMP};
 
 #[test]
 fn the_picture_of_a_walk_holds_its_footprints_and_zmp() {
@@ -59,11 +59,11 @@ fn the_picture_of_a_walk_holds_its_footprints_and_zmp() {
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
     // A filled polygon per commanded footprint, nothing else drawn as a polygon.
     assert_eq!(text.matches("<polygon").count(), r.steps);
-    // The CLI path writes the file.
-    let out = dir.join("walk.svg");
-    let n = gaitmix::plot::plot_log(&log, &out, [0.2, 0.12], "test walk").expect("plots");
-    assert_eq!(n, r.steps);
-    assert_eq!(std::fs::read_to_string(&out).expect("svg written"), text);
+    // The CLI path reads the file and draws the same picture; a finished run's log is complete.
+    let (read, drawn) = gaitmix::plot::plot_log(&log, [0.2, 0.12], "test walk").expect("plots");
+    assert_eq!(read.steps.len(), r.steps);
+    assert_eq!(read.end, LogEnd::Complete);
+    assert_eq!(drawn, text);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -76,7 +76,6 @@ fn a_file_that_is_not_a_walk_log_is_a_typed_error() {
     assert!(matches!(
         gaitmix::plot::plot_log(
             std::path::Path::new("/nonexistent/walk.mcap"),
-            std::path::Path::new("/nonexistent/walk.svg"),
             [0.2, 0.1],
             "x"
         ),
@@ -129,6 +128,7 @@ fn a_log_with_absurd_coordinates_is_refused_not_plotted_forever() {
         zmp: vec![(0.0, [0.0, 0.0], None), (0.02, [0.0, 0.0], None)],
         torso: vec![[-1.7e308, 0.0], [1.7e308, 0.0]],
         steps: Vec::new(),
+        end: LogEnd::Complete,
     };
     assert!(matches!(
         svg(&trace, [0.2, 0.1], "absurd"),
@@ -138,6 +138,7 @@ fn a_log_with_absurd_coordinates_is_refused_not_plotted_forever() {
         zmp: vec![(0.0, [0.0, 0.0], Some([1e300, 0.0]))],
         torso: vec![[0.0, 0.0]],
         steps: Vec::new(),
+        end: LogEnd::Complete,
     };
     assert!(matches!(
         svg(&trace, [0.2, 0.1], "absurd"),

@@ -30,6 +30,52 @@ pub struct Input {
 
 /// Dead zone of the horizontal components.
 pub const DEAD_ZONE: f64 = 0.05;
+/// Below this `|turn|` the planner plans no turn; up to `0.75` the smaller library angle.
+pub const TURN_DEAD_ZONE: f64 = 0.25;
+
+/// A component of an [`Input`] that is NaN, infinite or outside [−1, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InputError {
+    /// `forward`, `sideward` or `turn`.
+    pub component: &'static str,
+    /// The value given.
+    pub value: f64,
+}
+
+impl core::fmt::Display for InputError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "{} = {} must be a number in [-1, 1]",
+            self.component, self.value
+        )
+    }
+}
+
+impl core::error::Error for InputError {}
+
+impl Input {
+    /// Checks every component: finite and in [−1, 1] (the planner itself clamps and reads NaN
+    /// as 0, so a glitch on the robot stops it; a script or a caller gets this error instead).
+    pub fn check(&self) -> Result<(), InputError> {
+        for (component, value) in [
+            ("forward", self.forward),
+            ("sideward", self.sideward),
+            ("turn", self.turn),
+        ] {
+            if !(value.is_finite() && (-1.0..=1.0).contains(&value)) {
+                return Err(InputError { component, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// True for an input that plans no step: every component inside its dead zone.
+    pub fn is_stop(&self) -> bool {
+        let (f, s, r) = (clean(self.forward), clean(self.sideward), clean(self.turn));
+        f.abs() < DEAD_ZONE && s.abs() < DEAD_ZONE && r.abs() < TURN_DEAD_ZONE
+    }
+}
 
 fn clean(v: f64) -> f64 {
     if v.is_finite() {
@@ -49,7 +95,7 @@ pub fn plan_step(g: &Generator, s: &GenState, input: &Input) -> Option<Footprint
     let angles = g.patterns.corners.angles;
     let turn = if r.abs() >= 0.75 {
         angles[1].copysign(r)
-    } else if r.abs() >= 0.25 {
+    } else if r.abs() >= TURN_DEAD_ZONE {
         angles[0].copysign(r)
     } else {
         0.0

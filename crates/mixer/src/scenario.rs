@@ -27,7 +27,7 @@ use std::path::Path;
 use std::string::{String, ToString};
 use std::vec::Vec;
 
-use gaitmix_core::model::Side;
+use gaitmix_core::model::{RobotParams, Side};
 use serde::Deserialize;
 
 use crate::footprint::Footprint;
@@ -189,6 +189,25 @@ impl Scenario {
         matches!(self.commands, Commands::Timeline(_))
     }
 
+    /// An upper bound of the walk's duration on a robot with the step timing of `params`, s:
+    /// every footprint one step, plus the automatic end-of-turning and stop steps and one step
+    /// of slack, each of the longest step time; for a timeline, its last time plus as much.
+    /// `None` for a timeline whose last input keeps walking (never in the dead zone): that walk
+    /// never ends.
+    pub fn duration_bound(&self, params: &RobotParams) -> Option<f64> {
+        let step = params
+            .start_step
+            .max(params.normal_step)
+            .max(params.stop_step);
+        match &self.commands {
+            Commands::Footprints(v) => Some((v.len() as f64 + 3.0) * step),
+            Commands::Timeline(v) => match v.last() {
+                Some(last) if !last.input.is_stop() => None,
+                _ => Some(v.iter().map(|i| i.t).fold(0.0, f64::max) + 3.0 * step),
+            },
+        }
+    }
+
     /// A rough duration of the scenario, s: the timeline's last time, or 1.1 s per footprint,
     /// plus 4 s for starting and stopping (for progress bars).
     pub fn expected_duration(&self) -> f64 {
@@ -258,13 +277,19 @@ fn timeline(inputs: &[InputToml]) -> Result<Vec<TimedInput>, ScenarioError> {
             t_ok,
             "must be finite and >= 0",
         )?;
-        for (key, v) in [
-            ("forward", s.forward),
-            ("sideward", s.sideward),
-            ("turn", s.turn),
-        ] {
-            let ok = v.is_finite() && (-1.0..=1.0).contains(&v);
-            check("input", i + 1, key, v, ok, "must be in [-1, 1]")?;
+        let input = Input {
+            forward: s.forward,
+            sideward: s.sideward,
+            turn: s.turn,
+        };
+        if let Err(e) = input.check() {
+            return Err(ScenarioError::Value {
+                entry: "input",
+                index: i + 1,
+                key: e.component,
+                value: e.value,
+                expected: "must be in [-1, 1]",
+            });
         }
         if let Some(prev) = out.last()
             && s.t_s < prev.t
@@ -275,14 +300,7 @@ fn timeline(inputs: &[InputToml]) -> Result<Vec<TimedInput>, ScenarioError> {
                 previous: prev.t,
             });
         }
-        out.push(TimedInput {
-            t: s.t_s,
-            input: Input {
-                forward: s.forward,
-                sideward: s.sideward,
-                turn: s.turn,
-            },
-        });
+        out.push(TimedInput { t: s.t_s, input });
     }
     Ok(out)
 }

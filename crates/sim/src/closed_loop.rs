@@ -22,6 +22,7 @@ use nalgebra::{Isometry3, Vector2, Vector3};
 
 use crate::log::{Frame, McapLog, Pose3, StepEvent};
 use crate::report::{FootprintRecord, Report};
+pub use crate::stop::StopFlag;
 use crate::world::{Sim, SimConfig};
 
 /// A push on the torso.
@@ -50,6 +51,9 @@ pub struct LoopConfig {
     pub max_s: f64,
     /// Which foot swings first.
     pub first: Side,
+    /// Raised (by a signal handler, another thread) to end the run early: the loop checks it
+    /// every tick, finishes the log and returns a [`Report`] with `interrupted` set.
+    pub stop: StopFlag,
 }
 
 impl LoopConfig {
@@ -72,6 +76,7 @@ impl Default for LoopConfig {
             log_every: 20,
             max_s: 300.0,
             first: Side::Left,
+            stop: StopFlag::default(),
         }
     }
 }
@@ -282,6 +287,11 @@ pub fn run(
         if h < 0.8 * nominal_h || tilt > 15f64.to_radians() {
             report.fell = true;
             report.fell_at = Some(t);
+            report.cut = false;
+            break;
+        }
+        if cfg.stop.is_raised() {
+            report.interrupted = true;
             report.cut = false;
             break;
         }

@@ -9,6 +9,7 @@
 //! | [`sensors`] | sole forces at the sensor points, centre of pressure, torso IMU, joint angles |
 //! | [`closed_loop`] | main planner → … → balancer → servo → robot → sensors, every 1 ms |
 //! | [`report`] | what a run measured |
+//! | [`stop`] | the flag that ends a run early (a signal handler raises it) |
 //! | [`log`] | the MCAP log with Foxglove schemas |
 
 pub mod closed_loop;
@@ -16,4 +17,5 @@ pub mod log;
 pub mod report;
 pub mod sensors;
 pub mod servo;
+pub mod stop;
 pub mod world;

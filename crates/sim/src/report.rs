@@ -70,6 +70,9 @@ pub struct Report {
     pub first_ik_failure: Option<(f64, gaitmix_core::posture::LegsError)>,
     /// True when the run reached its time limit before the script was played.
     pub cut: bool,
+    /// True when the run was stopped by its [`StopFlag`](crate::closed_loop::StopFlag) (a
+    /// signal) before the script was played; the log is finished all the same.
+    pub interrupted: bool,
     /// True when the torso fell below 80 % of its nominal height or tilted beyond 15°.
     pub fell: bool,
     /// When it fell, s.

@@ -1,7 +1,9 @@
 //! The MCAP log of a simulation run, with Foxglove schemas so the file opens in Foxglove.
 //!
 //! Files: `writer.rs` ([`McapLog`]), `messages.rs` (the JSON message types, which the writer
-//! serialises and [`read_topic`] deserialises), `schema.rs` (their JSON schemas), `reader.rs`.
+//! serialises and [`read_topic`] deserialises), `schema.rs` (their JSON schemas), `reader.rs`
+//! ([`read_log`]: any file, finished or killed, without trusting its sizes), `recover.rs`
+//! ([`recover`]: a killed file made complete and indexed).
 //!
 //! [`McapLog`] writes one [MCAP](https://mcap.dev) file per run. Every message is JSON
 //! (`message_encoding = "json"`) and every channel has a JSON schema
@@ -29,20 +31,28 @@
 //! **Killed runs.** Messages are written in zstd-compressed chunks.
 //! [`McapLog::flush_step`] ends the current chunk and flushes it to the OS, so a process killed
 //! afterwards leaves a file whose messages up to that call are readable (without the summary
-//! and footer, which [`McapLog::finish`] writes); [`read_messages_tolerant`] reads such a file.
-//! Messages after the last flush are lost unless a chunk filled up (1 MiB uncompressed) and was
-//! written on its own. Dropping a [`McapLog`] without [`McapLog::finish`] still finishes the
-//! file (the `mcap` writer does so on drop, ignoring errors).
+//! and footer, which [`McapLog::finish`] writes); [`read_log`] reads such a file and says it
+//! was [`LogEnd::Truncated`], and [`recover`] (`gaitmix log recover`) writes its complete,
+//! indexed copy, which the standard indexed readers open. Messages after the last flush are
+//! lost unless a chunk filled up (1 MiB uncompressed) and was written on its own. Dropping a
+//! [`McapLog`] without [`McapLog::finish`] still finishes the file (the `mcap` writer does so on
+//! drop, ignoring errors); a run stopped by a signal finishes it (see
+//! `gaitmix_sim::closed_loop::LoopConfig::stop`).
 
 use mcap::McapError;
 
 mod messages;
 mod reader;
+mod recover;
 mod schema;
 mod writer;
 
 pub use messages::{PoseInFrameMsg, StepEventMsg, Time, Xy, XyYaw, ZmpMsg};
-pub use reader::{read_messages_tolerant, read_topic};
+pub use reader::{
+    ChannelRecord, LogEnd, LogRecords, MAX_RECORD_LEN, MessageRecord, SchemaRecord, read_log,
+    read_messages_tolerant, read_topic,
+};
+pub use recover::{Recovered, recover};
 pub use writer::McapLog;
 
 /// Topic of the robot's URDF (`std_msgs/String`-like `{"data": urdf}`), written once at t = 0.

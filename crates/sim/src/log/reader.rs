@@ -1,24 +1,125 @@
-//! Reading logs back: every message of a finished or killed file, and the messages of one topic
-//! as the types the writer wrote them with.
+//! Reading logs back: every record of a finished or killed file ([`read_log`]), its messages
+//! ([`read_messages_tolerant`]), and the messages of one topic as the types the writer wrote
+//! them with ([`read_topic`]).
+//!
+//! Invariants of [`read_log`], for any bytes:
+//! - it never allocates more than [`MAX_RECORD_LEN`] for one record or one decompressed chunk,
+//!   whatever sizes the file declares, and never panics;
+//! - every chunk's CRC, the data section's CRC and the summary's CRC are checked where the file
+//!   has them: a changed byte that a CRC covers is an error, never a silently wrong message;
+//! - a file that ends without its footer and end magic (a killed writer) is read up to its last
+//!   complete record and reported as [`LogEnd::Truncated`]; the same structural error in a file
+//!   that does end with the magic is corruption, an error.
+
+use std::collections::BTreeMap;
 
 use mcap::McapError;
+use mcap::records::{Metadata, Record};
+use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use serde::de::DeserializeOwned;
 
 use super::LogError;
 
-/// Reads the messages of an MCAP file, finished or not, as `(topic, log_time, data)` in file
-/// order.
+/// Largest record (and largest decompressed chunk) a log may hold, bytes. The writer's chunks
+/// are 1 MiB; a message larger than a chunk (a robot description) gets a chunk of its own.
+pub const MAX_RECORD_LEN: usize = 64 << 20;
+
+/// A schema record of a log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SchemaRecord {
+    /// Schema id.
+    pub id: u16,
+    /// Schema name (e.g. `foxglove.PoseInFrame`).
+    pub name: String,
+    /// Schema encoding (e.g. `jsonschema`).
+    pub encoding: String,
+    /// The schema itself.
+    pub data: Vec<u8>,
+}
+
+/// A channel record of a log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChannelRecord {
+    /// Channel id.
+    pub id: u16,
+    /// Id of its schema (0: none).
+    pub schema_id: u16,
+    /// Topic.
+    pub topic: String,
+    /// Message encoding (e.g. `json`).
+    pub message_encoding: String,
+    /// Channel metadata.
+    pub metadata: BTreeMap<String, String>,
+}
+
+/// A message record of a log.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MessageRecord {
+    /// Id of its channel (a key of [`LogRecords::channels`]).
+    pub channel_id: u16,
+    /// Sequence number on its channel.
+    pub sequence: u32,
+    /// Log time, ns.
+    pub log_time: u64,
+    /// Publish time, ns.
+    pub publish_time: u64,
+    /// The payload.
+    pub data: Vec<u8>,
+}
+
+/// How a log ends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LogEnd {
+    /// With its data end record, summary, footer and end magic, every CRC matching.
+    Complete,
+    /// Without its footer (a killed writer, or a file cut short): read up to the last complete
+    /// record before the end.
+    Truncated,
+}
+
+/// Everything of a log that a reader or a rewrite needs, in file order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LogRecords {
+    /// Schemas by id.
+    pub schemas: BTreeMap<u16, SchemaRecord>,
+    /// Channels by id.
+    pub channels: BTreeMap<u16, ChannelRecord>,
+    /// File-level metadata records.
+    pub metadata: Vec<Metadata>,
+    /// Messages, in file order.
+    pub messages: Vec<MessageRecord>,
+    /// Whether the file was complete.
+    pub end: LogEnd,
+}
+
+impl LogRecords {
+    /// The topic of a message (every message's channel is known: [`read_log`] checks it).
+    pub fn topic(&self, m: &MessageRecord) -> &str {
+        self.channels
+            .get(&m.channel_id)
+            .map_or("", |c| c.topic.as_str())
+    }
+}
+
+/// Reads every record of an MCAP log, finished or killed (see the module docs for what is
+/// checked).
 ///
-/// A file whose writer was killed ends without a summary and footer, and often with a
-/// half-written chunk or record; reading stops there and returns every message before it. The
-/// data end record also ends reading, so the summary of a finished file is not needed. Fails
-/// with [`LogError::NotMcap`] if `bytes` do not start with the MCAP magic (an empty file, or one
-/// cut inside the magic, reads as no messages), and with [`LogError::Mcap`] on errors other
-/// than a truncated tail (e.g. a message on an unknown channel, or a corrupt compressed chunk).
-pub fn read_messages_tolerant(bytes: &[u8]) -> Result<Vec<(String, u64, Vec<u8>)>, LogError> {
+/// Fails with [`LogError::NotMcap`] if `bytes` do not start with the MCAP magic (an empty file,
+/// or one cut inside the magic, reads as an empty truncated log), and with [`LogError::Mcap`]
+/// on a CRC mismatch, a message on an unknown channel, a record larger than
+/// [`MAX_RECORD_LEN`], or a broken record in a file that ends with its footer.
+pub fn read_log(bytes: &[u8]) -> Result<LogRecords, LogError> {
+    let mut out = LogRecords {
+        schemas: BTreeMap::new(),
+        channels: BTreeMap::new(),
+        metadata: Vec::new(),
+        messages: Vec::new(),
+        end: LogEnd::Complete,
+    };
     if bytes.len() < mcap::MAGIC.len() {
         return if mcap::MAGIC.starts_with(bytes) {
-            Ok(Vec::new())
+            out.end = LogEnd::Truncated;
+            Ok(out)
         } else {
             Err(LogError::NotMcap)
         };
@@ -26,20 +127,116 @@ pub fn read_messages_tolerant(bytes: &[u8]) -> Result<Vec<(String, u64, Vec<u8>)
     if !bytes.starts_with(mcap::MAGIC) {
         return Err(LogError::NotMcap);
     }
-    let stream =
-        mcap::MessageStream::new_with_options(bytes, mcap::read::Options::IgnoreEndMagic.into())?;
-    let mut out = Vec::new();
-    for message in stream {
-        match message {
-            Ok(m) => out.push((m.channel.topic.clone(), m.log_time, m.data.into_owned())),
-            Err(e) if is_truncation(&e) => break,
+    // A writer that finished wrote the end magic last; one that was killed did not.
+    let finished = bytes.len() >= 2 * mcap::MAGIC.len() && bytes.ends_with(mcap::MAGIC);
+    let options = LinearReaderOptions::default()
+        .with_prevalidate_chunk_crcs(true)
+        .with_validate_data_section_crc(true)
+        .with_validate_summary_section_crc(true)
+        .with_check_finishes_after_end_magic(true)
+        .with_record_length_limit(MAX_RECORD_LEN);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut fed = 0usize;
+    let mut past_data_end = false;
+    while let Some(event) = reader.next_event() {
+        let event = match event {
+            Ok(e) => e,
+            Err(e) if !finished && is_truncation(&e) => {
+                out.end = LogEnd::Truncated;
+                break;
+            }
             Err(e) => return Err(e.into()),
+        };
+        match event {
+            LinearReadEvent::ReadRequest(n) => {
+                let n = n.min(bytes.len() - fed);
+                reader.insert(n).copy_from_slice(&bytes[fed..fed + n]);
+                reader.notify_read(n);
+                fed += n;
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                let record = mcap::parse_record(opcode, data)?;
+                if !past_data_end {
+                    past_data_end = matches!(record, Record::DataEnd(_));
+                    keep(&mut out, record)?;
+                }
+            }
         }
     }
     Ok(out)
 }
 
-/// Whether a reader error is what a file cut at an arbitrary byte produces.
+/// Adds one record of the data section to `out`.
+fn keep(out: &mut LogRecords, record: Record<'_>) -> Result<(), LogError> {
+    match record {
+        Record::Schema { header, data } => {
+            out.schemas.insert(
+                header.id,
+                SchemaRecord {
+                    id: header.id,
+                    name: header.name,
+                    encoding: header.encoding,
+                    data: data.into_owned(),
+                },
+            );
+        }
+        Record::Channel(c) => {
+            if c.schema_id != 0 && !out.schemas.contains_key(&c.schema_id) {
+                return Err(McapError::UnknownSchema(c.topic, c.schema_id).into());
+            }
+            out.channels.insert(
+                c.id,
+                ChannelRecord {
+                    id: c.id,
+                    schema_id: c.schema_id,
+                    topic: c.topic,
+                    message_encoding: c.message_encoding,
+                    metadata: c.metadata,
+                },
+            );
+        }
+        Record::Message { header, data } => {
+            if !out.channels.contains_key(&header.channel_id) {
+                return Err(McapError::UnknownChannel(header.sequence, header.channel_id).into());
+            }
+            out.messages.push(MessageRecord {
+                channel_id: header.channel_id,
+                sequence: header.sequence,
+                log_time: header.log_time,
+                publish_time: header.publish_time,
+                data: data.into_owned(),
+            });
+        }
+        Record::Metadata(m) => out.metadata.push(m),
+        _ => {}
+    }
+    Ok(())
+}
+
+/// Reads the messages of an MCAP file, finished or not, as `(topic, log_time, data)` in file
+/// order ([`read_log`] without the schemas, and without saying whether the file was complete).
+pub fn read_messages_tolerant(bytes: &[u8]) -> Result<Vec<(String, u64, Vec<u8>)>, LogError> {
+    let log = read_log(bytes)?;
+    let topics: BTreeMap<u16, &str> = log
+        .channels
+        .iter()
+        .map(|(id, c)| (*id, c.topic.as_str()))
+        .collect();
+    Ok(log
+        .messages
+        .iter()
+        .map(|m| {
+            (
+                topics.get(&m.channel_id).copied().unwrap_or("").to_string(),
+                m.log_time,
+                m.data.clone(),
+            )
+        })
+        .collect())
+}
+
+/// Whether a reader error is what a file cut at an arbitrary byte produces (a killed writer
+/// leaves its last chunk with the placeholder length `u64::MAX`).
 fn is_truncation(e: &McapError) -> bool {
     match e {
         McapError::UnexpectedEof

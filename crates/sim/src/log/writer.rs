@@ -49,14 +49,7 @@ impl<W: Write + Seek> McapLog<W> {
     /// every schema and channel, and the URDF on [`TOPIC_ROBOT_DESCRIPTION`] at t = 0, then
     /// flushes, so even a run killed in its first step leaves the robot description.
     pub fn new(writer: W, robot_name: &str, urdf: &str) -> Result<Self, LogError> {
-        let options = WriteOptions::new()
-            .compression(Some(mcap::Compression::Zstd))
-            .chunk_size(Some(WriteOptions::DEFAULT_CHUNK_SIZE))
-            // Single-threaded compression: no worker threads per log, and the same bytes on
-            // every machine.
-            .compression_threads(0)
-            .profile("");
-        let mut writer = options.create(writer)?;
+        let mut writer = write_options().create(writer)?;
 
         let mut metadata = BTreeMap::new();
         metadata.insert("robot".to_string(), robot_name.to_string());
@@ -303,6 +296,17 @@ impl<W: Write + Seek> McapLog<W> {
         self.message_count += 1;
         Ok(())
     }
+}
+
+/// The options of every log this crate writes (a run's, and a recovered copy's).
+pub(crate) fn write_options() -> WriteOptions {
+    WriteOptions::new()
+        .compression(Some(mcap::Compression::Zstd))
+        .chunk_size(Some(WriteOptions::DEFAULT_CHUNK_SIZE))
+        // Single-threaded compression: no worker threads per log, and the same bytes on every
+        // machine.
+        .compression_threads(0)
+        .profile("")
 }
 
 /// Sim time in s to ns.
