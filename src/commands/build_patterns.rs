@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::Context;
+use anyhow::{Context, bail};
 use gaitmix::output::write_file;
 use gaitmix_patterns::build::{Settings, build_library};
 use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, encode, manifest};
@@ -19,19 +19,24 @@ pub struct Args {
     /// Output folder (library.gmp and manifest.toml are written into it).
     #[arg(long, default_value = "patterns/h6")]
     out: PathBuf,
-    /// Worker threads (default: the machine's cores).
+    /// Worker threads, 1 to 1024 (default: the machine's cores).
     #[arg(long)]
     threads: Option<usize>,
 }
+
+/// Largest `--threads`.
+const MAX_THREADS: usize = 1024;
 
 /// Builds and writes the library.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
     let model = &robot.model;
     let settings = Settings::default();
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    let threads = match args.threads {
+        Some(n) if (1..=MAX_THREADS).contains(&n) => n,
+        Some(n) => bail!("--threads {n}: must be in [1, {MAX_THREADS}]"),
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
     let total = gaitmix_patterns::build::catalogue(model, &settings.grid).len();
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
@@ -54,6 +59,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let bytes = encode(&lib.patterns, hash, dt, &lib.constants);
     let man = manifest(model.name.as_str(), hash, dt, &lib.constants, &lib.patterns);
     let man_text = toml::to_string(&man).context("serialising the manifest")?;
+    // A pattern whose whole-body ZMP leaves the support polygon cannot be walked: no library.
+    if let Some(b) = lib
+        .patterns
+        .iter()
+        .min_by(|a, b| a.eval.min_zmp_margin.total_cmp(&b.eval.min_zmp_margin))
+        .filter(|b| !(b.eval.min_zmp_margin >= 0.0))
+    {
+        bail!(
+            "pattern {} leaves its support polygon (ZMP margin {:.1} mm): the robot's posture, \
+             limits or timing in {} cannot be walked; nothing written to {}",
+            b.spec.name,
+            b.eval.min_zmp_margin * 1e3,
+            args.robot
+                .as_ref()
+                .map_or("the built-in robot.toml".into(), |p| p
+                    .display()
+                    .to_string()),
+            args.out.display()
+        );
+    }
     write_file(&args.out.join(LIBRARY_FILE), &bytes)
         .with_context(|| format!("writing {}", args.out.display()))?;
     write_file(&args.out.join(MANIFEST_FILE), man_text.as_bytes())
@@ -94,9 +119,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         min_zmp * 1e3,
         min_joint.to_degrees()
     )?;
-    if worst_avg > 1e-4 || worst_max > 1e-3 || min_zmp < 0.0 || min_joint < 2f64.to_radians() {
+    if worst_avg > 1e-4 || worst_max > 1e-3 || min_joint < 2f64.to_radians() {
         eprintln!(
-            "warning: some patterns miss the quality bounds (avg 0.1 mm, max 1 mm, ZMP inside, joints 2 deg); see the manifest"
+            "warning: some patterns miss the quality bounds (avg 0.1 mm, max 1 mm, joints 2 deg); see the manifest"
         );
     }
     Ok(())

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 
 use anyhow::Context;
 use gaitmix::core::library::PatternLibrary;
+use gaitmix::mixer::mix::Patterns;
 use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, Manifest};
 
 /// `gaitmix patterns ...`.
@@ -78,6 +79,8 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     let robot = gaitmix::robots::load(robot).context("loading the robot")?;
     let lib = PatternLibrary::parse_for(&bytes, robot.model.hash())
         .with_context(|| format!("validating {}", lib_path.display()))?;
+    // What `run` and `sim` need of it too: every corner pattern the mixer indexes.
+    Patterns::new(lib).with_context(|| format!("validating {}", lib_path.display()))?;
     let man_path = dir.join(MANIFEST_FILE);
     let text = std::fs::read_to_string(&man_path)
         .with_context(|| format!("reading {}", man_path.display()))?;

@@ -16,7 +16,7 @@ pub struct Args {
     /// A pattern-library folder; the built-in H6 library when omitted.
     #[arg(long)]
     library: Option<PathBuf>,
-    /// Grid points per axis of each sweep.
+    /// Grid points per axis of each sweep (2 to 100).
     #[arg(long, default_value_t = 10)]
     grid: usize,
     /// Also draw the sweeps as heat maps of each cell's mean error to this SVG.
@@ -24,8 +24,18 @@ pub struct Args {
     svg: Option<PathBuf>,
 }
 
+/// Largest `--grid`: 100 × 100 cells a sweep is minutes of whole-body evaluation already.
+const MAX_GRID: usize = 100;
+
 /// Runs the checks; fails when a bound is missed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if !(2..=MAX_GRID).contains(&args.grid) {
+        anyhow::bail!(
+            "--grid {}: must be in [2, {MAX_GRID}] points per axis (a sweep needs both ends of \
+             its range)",
+            args.grid
+        );
+    }
     let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
     let lib =
         gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")?;

@@ -1,8 +1,10 @@
 //! The `gaitmix` command line and facade, one binary: the CLI as a Unix tool, the behaviour
 //! goldens, a killed demo, the CSV export checked from its own columns, pictures.
 
+mod bad_input;
 mod cli;
 mod demo;
 mod golden;
 mod plot;
 mod run_csv;
+mod signals;

@@ -313,6 +313,25 @@ pub fn checksum(content: &[u8]) -> u64 {
     fnv1a64(FNV_OFFSET, content)
 }
 
+/// The file length that the table of a library of `n` patterns asks for (the end of its last
+/// pattern's data and the checksum), read before anything is trusted; `None` when a field
+/// overflows (garbage, not a short file).
+fn data_needed(bytes: &[u8], n: usize, stride: usize) -> Option<usize> {
+    let mut end = HEADER_LEN.checked_add(n.checked_mul(ENTRY_LEN)?)?;
+    for i in 0..n {
+        let o = HEADER_LEN + i * ENTRY_LEN;
+        let samples = u32_at(bytes, o + 4) as usize;
+        let offset = usize::try_from(u64_at(bytes, o + 64)).ok()?;
+        let size = if stride == 1 {
+            samples.checked_mul(8 * CHANNELS)?
+        } else {
+            (samples.saturating_sub(1) / stride + 1).checked_mul(KNOT_LEN)?
+        };
+        end = end.max(offset.checked_add(size)?);
+    }
+    end.checked_add(8)
+}
+
 impl<'a> PatternLibrary<'a> {
     /// Validates `bytes` as a library (structure and checksum) without checking the model.
     pub fn parse(bytes: &'a [u8]) -> Result<Self, LibraryError> {
@@ -352,6 +371,12 @@ impl<'a> PatternLibrary<'a> {
         let stored = u64_at(bytes, len - 8);
         let computed = checksum(&bytes[..len - 8]);
         if stored != computed {
+            // A file cut short fails its checksum too; say so when its own table wants more.
+            if let Some(needed) = data_needed(bytes, n, stride)
+                && needed > len
+            {
+                return Err(LibraryError::Truncated { needed, len });
+            }
             return Err(LibraryError::BadChecksum { stored, computed });
         }
         if u32_at(bytes, 72) as usize != CHANNELS {

@@ -71,8 +71,8 @@ use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
 use crate::model::{
-    self, JointKind, Leg, Link, MAX_SENSORS, Model, ModelError, RobotModel, RobotParams, Side,
-    SoleRect,
+    self, DEFAULT_CAPACITY, JointKind, Leg, Link, MAX_SENSORS, Model, ModelError, RobotModel,
+    RobotParams, Side, SoleRect,
 };
 
 /// Why a robot could not be loaded.
@@ -126,7 +126,31 @@ pub enum LoadError {
     /// The model fails validation.
     #[error("invalid robot model: {0}")]
     Model(#[from] ModelError),
+    /// The URDF text is longer than [`MAX_URDF_BYTES`].
+    #[error(
+        "the URDF is {len} bytes, more than {MAX_URDF_BYTES} (a robot of at most {DEFAULT_CAPACITY} links)"
+    )]
+    UrdfTooLarge {
+        /// Its length, bytes.
+        len: usize,
+    },
+    /// Two joints share a name.
+    #[error("two joints are named `{0}`")]
+    DuplicateJoint(String),
+    /// A movable joint's effort limit (the simulator's torque limit) is NaN, infinite or
+    /// negative.
+    #[error("joint `{joint}` has effort limit {effort} N·m; it must be finite and >= 0")]
+    BadEffort {
+        /// Joint name.
+        joint: String,
+        /// The URDF `<limit effort>`.
+        effort: f64,
+    },
 }
+
+/// Longest URDF text read, bytes: far more than any robot of [`DEFAULT_CAPACITY`] links
+/// needs, and a bound on the parser's work.
+pub const MAX_URDF_BYTES: usize = 16 << 20;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -347,10 +371,7 @@ pub fn load_robot(config: &Path) -> Result<LoadedRobot, LoadError> {
     })?;
     let urdf_path = config.parent().unwrap_or(Path::new(".")).join(&cfg.urdf);
     let urdf_text = read(&urdf_path)?;
-    let robot = urdf_rs::read_from_string(&urdf_text).map_err(|e| LoadError::Urdf {
-        path: urdf_path.clone(),
-        message: e.to_string(),
-    })?;
+    let robot = parse_urdf(&urdf_text, &urdf_path)?;
     build(&cfg, &robot, urdf_path, urdf_text)
 }
 
@@ -360,11 +381,59 @@ pub fn load_robot_from_str(config_toml: &str, urdf: &str) -> Result<LoadedRobot,
         path: PathBuf::from("<string>"),
         message: e.to_string(),
     })?;
-    let robot = urdf_rs::read_from_string(urdf).map_err(|e| LoadError::Urdf {
-        path: PathBuf::from("<string>"),
-        message: e.to_string(),
-    })?;
+    let robot = parse_urdf(urdf, Path::new("<string>"))?;
     build(&cfg, &robot, PathBuf::from("<string>"), urdf.to_string())
+}
+
+/// Parses a URDF text of at most [`MAX_URDF_BYTES`].
+fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot, LoadError> {
+    if text.len() > MAX_URDF_BYTES {
+        return Err(LoadError::UrdfTooLarge { len: text.len() });
+    }
+    urdf_rs::read_from_string(text).map_err(|e| {
+        // The XML parser's words for a text cut short ("No elements found", "Unexpected end of
+        // stream") do not say so; a URDF that never closes its <robot> element is truncated.
+        let message = if text.trim_end().ends_with("</robot>") {
+            e.to_string()
+        } else {
+            format!("the text ends before </robot> (truncated?): {e}")
+        };
+        LoadError::Urdf {
+            path: path.to_path_buf(),
+            message,
+        }
+    })
+}
+
+/// The link and joint names of a URDF, checked before the tree is walked: at most
+/// [`DEFAULT_CAPACITY`] links (so the checks below stay small), no name used twice.
+fn check_names(robot: &urdf_rs::Robot) -> Result<(), LoadError> {
+    if robot.links.len() > DEFAULT_CAPACITY {
+        return Err(ModelError::TooManyLinks {
+            capacity: DEFAULT_CAPACITY,
+        }
+        .into());
+    }
+    if robot.joints.len() + 1 != robot.links.len() {
+        return Err(LoadError::NotATree(format!(
+            "{} joints for {} links (a tree has one joint fewer than links)",
+            robot.joints.len(),
+            robot.links.len()
+        )));
+    }
+    let mut links = std::collections::BTreeSet::new();
+    for l in &robot.links {
+        if !links.insert(l.name.as_str()) {
+            return Err(ModelError::DuplicateLink(nm(&l.name)?).into());
+        }
+    }
+    let mut joints = std::collections::BTreeSet::new();
+    for j in &robot.joints {
+        if !joints.insert(j.name.as_str()) {
+            return Err(LoadError::DuplicateJoint(j.name.clone()));
+        }
+    }
+    Ok(())
 }
 
 fn params(cfg: &RobotToml) -> RobotParams {
@@ -400,6 +469,7 @@ fn build(
     urdf_path: PathBuf,
     urdf_text: String,
 ) -> Result<LoadedRobot, LoadError> {
+    check_names(robot)?;
     let mut model: RobotModel = Model::new(nm(&cfg.name)?, params(cfg));
     // The root: the one link that is no joint's child.
     let is_child = |l: &str| robot.joints.iter().any(|j| j.child.link == l);
@@ -483,8 +553,15 @@ fn build(
             }
         };
         if kind.is_movable() {
+            let e = joint.map_or(0.0, |j| j.limit.effort);
+            if !(e.is_finite() && e >= 0.0) {
+                return Err(LoadError::BadEffort {
+                    joint: jname.to_string(),
+                    effort: e,
+                });
+            }
             joint_names.push(jname.to_string());
-            effort.push(joint.map_or(0.0, |j| j.limit.effort));
+            effort.push(e);
         }
         let inertial = &link.inertial;
         let r = pose(&inertial.origin);
@@ -510,10 +587,22 @@ fn build(
                 .map_or(0.0, |d| d.to_radians()),
         })?;
     }
-    for j in cfg.posture.joint_deg.keys() {
-        match model.find_joint(j) {
-            Some(i) if model.link(i).joint.is_movable() => {}
-            _ => return Err(ModelError::MissingJoint(model::name(j).unwrap_or_default()).into()),
+    for (j, deg) in &cfg.posture.joint_deg {
+        let Some(i) = model.find_joint(j) else {
+            return Err(ModelError::MissingJoint(model::name(j).unwrap_or_default()).into());
+        };
+        let JointKind::Revolute { lower, upper, .. } = model.link(i).joint else {
+            return Err(ModelError::MissingJoint(model::name(j).unwrap_or_default()).into());
+        };
+        let angle = deg.to_radians();
+        if !(angle.is_finite() && lower <= angle && angle <= upper) {
+            return Err(ModelError::NominalOutsideLimits {
+                joint: nm(j)?,
+                angle,
+                lower,
+                upper,
+            }
+            .into());
         }
     }
     let torso = model
@@ -577,36 +666,40 @@ fn build(
 /// constants in `(0, 1e9]` (beyond, a PD torque can overflow to infinity and NaN).
 fn check_gains(cfg: &RobotToml) -> Result<(), LoadError> {
     const MAX: f64 = 1e9;
-    let at_least_zero = |v: f64| (0.0..=MAX).contains(&v);
-    let positive = |v: f64| v > 0.0 && v <= MAX;
+    let at_least_zero = |key, v: f64| {
+        if (0.0..=MAX).contains(&v) {
+            Ok(())
+        } else {
+            Err(ModelError::BadParam {
+                key,
+                value: v,
+                expected: "must be in [0, 1e9]",
+            })
+        }
+    };
+    let positive = |key, v: f64| {
+        if v > 0.0 && v <= MAX {
+            Ok(())
+        } else {
+            Err(ModelError::BadParam {
+                key,
+                value: v,
+                expected: "must be in (0, 1e9]",
+            })
+        }
+    };
     if let Some(s) = &cfg.servo {
-        for (v, name) in [
-            (s.kp_leg, "servo.kp_leg"),
-            (s.kd_leg, "servo.kd_leg"),
-            (s.kp_other, "servo.kp_other"),
-            (s.kd_other, "servo.kd_other"),
-        ] {
-            if !at_least_zero(v) {
-                return Err(ModelError::BadParam(name).into());
-            }
-        }
-        if !positive(s.torque_scale) {
-            return Err(ModelError::BadParam("servo.torque_scale").into());
-        }
+        at_least_zero("servo.kp_leg", s.kp_leg)?;
+        at_least_zero("servo.kd_leg", s.kd_leg)?;
+        at_least_zero("servo.kp_other", s.kp_other)?;
+        at_least_zero("servo.kd_other", s.kd_other)?;
+        positive("servo.torque_scale", s.torque_scale)?;
     }
     if let Some(b) = &cfg.balancer {
-        if !at_least_zero(b.gain) {
-            return Err(ModelError::BadParam("balancer.gain").into());
-        }
-        if !at_least_zero(b.max_offset_mm) {
-            return Err(ModelError::BadParam("balancer.max_offset_mm").into());
-        }
-        if !positive(b.leak_s) {
-            return Err(ModelError::BadParam("balancer.leak_s").into());
-        }
-        if !at_least_zero(b.zmp_filter_ms) {
-            return Err(ModelError::BadParam("balancer.zmp_filter_ms").into());
-        }
+        at_least_zero("balancer.gain", b.gain)?;
+        at_least_zero("balancer.max_offset_mm", b.max_offset_mm)?;
+        positive("balancer.leak_s", b.leak_s)?;
+        at_least_zero("balancer.zmp_filter_ms", b.zmp_filter_ms)?;
     }
     Ok(())
 }

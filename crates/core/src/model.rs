@@ -126,12 +126,16 @@ pub enum ModelError {
         /// Upper limit, rad.
         upper: f64,
     },
-    /// A nominal posture angle outside the joint's limits.
+    /// A nominal posture angle (`posture.joint_deg`) not finite or outside the joint's limits.
     NominalOutsideLimits {
         /// Joint name.
         joint: Name,
         /// The angle, rad.
         angle: f64,
+        /// The joint's lower limit, rad.
+        lower: f64,
+        /// The joint's upper limit, rad.
+        upper: f64,
     },
     /// A leg that is not six revolute joints in one chain from the torso.
     LegNotSixDof {
@@ -145,7 +149,14 @@ pub enum ModelError {
     /// More sensor frames than [`MAX_SENSORS`].
     TooManySensors(Side),
     /// A robot.toml parameter (walking, servo or balancer) is out of its sensible range.
-    BadParam(&'static str),
+    BadParam {
+        /// The key, e.g. `walk.sample_ms`.
+        key: &'static str,
+        /// The value, in the key's unit.
+        value: f64,
+        /// What it must be.
+        expected: &'static str,
+    },
     /// Any other non-finite number.
     NotFinite(&'static str),
 }
@@ -175,10 +186,17 @@ impl fmt::Display for ModelError {
                 f,
                 "joint `{joint}` has limits lower {lower} > upper {upper} rad (or non-finite)"
             ),
-            ModelError::NominalOutsideLimits { joint, angle } => write!(
+            ModelError::NominalOutsideLimits {
+                joint,
+                angle,
+                lower,
+                upper,
+            } => write!(
                 f,
-                "nominal posture angle {:.2}° of joint `{joint}` is outside its limits",
-                angle.to_degrees()
+                "robot.toml: posture.joint_deg.{joint} = {}° is not inside the joint's limits [{:.2}, {:.2}]°",
+                angle.to_degrees(),
+                lower.to_degrees(),
+                upper.to_degrees()
             ),
             ModelError::LegNotSixDof { side, reason } => {
                 write!(
@@ -193,7 +211,11 @@ impl fmt::Display for ModelError {
                     "the {s:?} foot has more than {MAX_SENSORS} sensor frames"
                 )
             }
-            ModelError::BadParam(p) => write!(f, "robot.toml parameter `{p}` is out of range"),
+            ModelError::BadParam {
+                key,
+                value,
+                expected,
+            } => write!(f, "robot.toml: {key} = {value} {expected}"),
             ModelError::NotFinite(what) => write!(f, "{what} is not finite"),
         }
     }

@@ -51,9 +51,35 @@ pub struct RobotParams {
     pub sample_period: f64,
 }
 
-/// Checks every parameter's range; the key that is wrong is named in the error.
+/// Shortest pattern sample period, s (`walk.sample_ms`).
+pub const MIN_SAMPLE_PERIOD: f64 = 1e-4;
+/// Longest pattern sample period, s: a controller cycle, not a step.
+pub const MAX_SAMPLE_PERIOD: f64 = 0.01;
+/// Longest step (start, normal or stop), s.
+pub const MAX_STEP: f64 = 10.0;
+/// Most samples in one step: the pattern builder's tridiagonal systems and the library's size
+/// (93 patterns × 20 000 samples × 80 bytes = 149 MB) stay within a workstation.
+pub const MAX_STEP_SAMPLES: f64 = 20_000.0;
+/// Fewest samples in each phase of a step (a double support half, single support): the ZMP
+/// bumps and the swing-foot blends need a few.
+pub const MIN_PHASE_SAMPLES: f64 = 4.0;
+/// Largest length of a robot.toml parameter (sole, posture, limits, swing height), m.
+pub const MAX_LENGTH: f64 = 10.0;
+/// Largest turning angle per step, rad (90°).
+pub const MAX_TURN: f64 = core::f64::consts::FRAC_PI_2;
+
+fn bad(key: &'static str, value: f64, expected: &'static str) -> ModelError {
+    ModelError::BadParam {
+        key,
+        value,
+        expected,
+    }
+}
+
+/// Checks every parameter's range; the key that is wrong is named in the error, with the value
+/// in the key's own unit.
 pub(crate) fn validate_params(p: &RobotParams) -> Result<(), ModelError> {
-    let positive = [
+    let lengths = [
         (p.sole.front, "sole.front_mm"),
         (p.sole.back, "sole.back_mm"),
         (p.sole.inner, "sole.inner_mm"),
@@ -63,26 +89,89 @@ pub(crate) fn validate_params(p: &RobotParams) -> Result<(), ModelError> {
         (p.forward_limit, "limits.forward_mm"),
         (p.backward_limit, "limits.backward_mm"),
         (p.sideward_limit, "limits.sideward_mm"),
+        (p.swing_height, "walk.swing_height_mm"),
+    ];
+    for (v, key) in lengths {
+        if !(v.is_finite() && v > 0.0 && v <= MAX_LENGTH) {
+            return Err(bad(key, v * 1e3, "must be in (0, 10000] mm"));
+        }
+    }
+    let dt = p.sample_period;
+    if !(dt.is_finite() && (MIN_SAMPLE_PERIOD..=MAX_SAMPLE_PERIOD).contains(&dt)) {
+        return Err(bad("walk.sample_ms", dt * 1e3, "must be in [0.1, 10] ms"));
+    }
+    let steps = [
         (p.start_step, "walk.start_step_ms"),
         (p.normal_step, "walk.normal_step_ms"),
         (p.stop_step, "walk.stop_step_ms"),
-        (p.double_support, "walk.double_support_ms"),
-        (p.swing_height, "walk.swing_height_mm"),
-        (p.sample_period, "walk.sample_ms"),
     ];
-    for (v, what) in positive {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(ModelError::BadParam(what));
+    for (v, key) in steps {
+        if !(v.is_finite() && v > 0.0 && v <= MAX_STEP) {
+            return Err(bad(key, v * 1e3, "must be in (0, 10000] ms"));
+        }
+        if v / dt > MAX_STEP_SAMPLES {
+            return Err(bad(
+                "walk.sample_ms",
+                dt * 1e3,
+                "is too small for the step times: at most 20000 samples a step",
+            ));
         }
     }
-    if !(p.torso_height_min <= p.torso_height && p.torso_height <= p.torso_height_max) {
-        return Err(ModelError::BadParam("posture.torso_height_range_mm"));
+    let ds = p.double_support;
+    if !(ds.is_finite() && ds > 0.0 && 2.0 * ds < p.normal_step) {
+        return Err(bad(
+            "walk.double_support_ms",
+            ds * 1e3,
+            "must be > 0 and less than half of walk.normal_step_ms",
+        ));
     }
-    if !(2.0 * p.double_support < p.normal_step) {
-        return Err(ModelError::BadParam("walk.double_support_ms"));
+    // The phases of every group (patterns' `catalogue::timings`): half a double support at each
+    // connecting boundary, the single support of a normal step, and the longer first (start)
+    // or last (stop) double support.
+    let single = p.normal_step - ds;
+    if ds / 2.0 < MIN_PHASE_SAMPLES * dt || single < MIN_PHASE_SAMPLES * dt {
+        return Err(bad(
+            "walk.sample_ms",
+            dt * 1e3,
+            "is too long for the step phases: at least 4 samples in half a double support",
+        ));
     }
-    if !p.turn_angles.iter().all(|a| a.is_finite() && *a > 0.0) {
-        return Err(ModelError::BadParam("limits.turn_deg"));
+    if p.start_step - single - ds / 2.0 < MIN_PHASE_SAMPLES * dt {
+        return Err(bad(
+            "walk.start_step_ms",
+            p.start_step * 1e3,
+            "must exceed walk.normal_step_ms - walk.double_support_ms / 2",
+        ));
+    }
+    if p.stop_step - single - ds / 2.0 < MIN_PHASE_SAMPLES * dt {
+        return Err(bad(
+            "walk.stop_step_ms",
+            p.stop_step * 1e3,
+            "must exceed walk.normal_step_ms - walk.double_support_ms / 2",
+        ));
+    }
+    let [lo, hi] = [p.torso_height_min, p.torso_height_max];
+    if !(lo.is_finite()
+        && hi.is_finite()
+        && lo > 0.0
+        && lo <= p.torso_height
+        && p.torso_height <= hi
+        && hi <= MAX_LENGTH)
+    {
+        return Err(bad(
+            "posture.torso_height_range_mm",
+            lo * 1e3,
+            "must be [low, high] mm around posture.torso_height_mm, low > 0",
+        ));
+    }
+    for a in p.turn_angles {
+        if !(a.is_finite() && a > 0.0 && a <= MAX_TURN) {
+            return Err(bad(
+                "limits.turn_deg",
+                a.to_degrees(),
+                "must be in (0, 90] degrees",
+            ));
+        }
     }
     Ok(())
 }

@@ -121,9 +121,11 @@ impl fmt::Display for StepError {
                     Axis::Forward => "forward",
                     Axis::Sideward => "sideward",
                 };
+                // Enough decimals to tell the two apart (160.0000001 against 160.0).
+                let d = distinct_decimals(*requested_mm, *limit_mm);
                 write!(
                     f,
-                    "{axis} offset {requested_mm:.1} mm is beyond the limit {limit_mm:.1} mm"
+                    "{axis} offset {requested_mm:.d$} mm is beyond the limit {limit_mm:.d$} mm"
                 )
             }
             StepError::CrossingFeet { requested_mm } => {
@@ -156,3 +158,15 @@ impl fmt::Display for StepError {
 }
 
 impl core::error::Error for StepError {}
+
+/// The fewest decimals (1 to 12) at which `a` and `b` print differently.
+fn distinct_decimals(a: f64, b: f64) -> usize {
+    let mut scale = 10.0;
+    for d in 1..12 {
+        if libm::round(a * scale) != libm::round(b * scale) {
+            return d;
+        }
+        scale *= 10.0;
+    }
+    12
+}

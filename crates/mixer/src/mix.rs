@@ -70,6 +70,8 @@ pub enum IndexError {
     MissingPattern(&'static str),
     /// Turning segments of more than two turning angles (the mixer takes two, Section 6.2).
     MoreTurningAngles,
+    /// Turning segments of fewer than two turning angles (the mixer needs two, Section 6.2).
+    FewerTurningAngles(usize),
 }
 
 impl core::fmt::Display for IndexError {
@@ -82,6 +84,10 @@ impl core::fmt::Display for IndexError {
             IndexError::MoreTurningAngles => write!(
                 f,
                 "the library holds turning segments of more than two turning angles"
+            ),
+            IndexError::FewerTurningAngles(n) => write!(
+                f,
+                "the library holds turning segments of {n} turning angle(s); the mixer needs two (Section 6.2)"
             ),
         }
     }
@@ -241,7 +247,7 @@ impl<'a> Patterns<'a> {
             }
         }
         if n_angles != 2 {
-            return Err(IndexError::MissingPattern("turning"));
+            return Err(IndexError::FewerTurningAngles(n_angles));
         }
         if angles[0] > angles[1] {
             angles.swap(0, 1);

@@ -264,7 +264,7 @@ fn non_finite_or_negative_servo_and_balancer_numbers_are_bad_params() {
         ("gain = 2.0", "gain = 1e12", "balancer.gain"),
     ] {
         match load(&edit(H6_ROBOT_TOML, from, to), H6_URDF) {
-            Err(LoadError::Model(ModelError::BadParam(p))) => assert_eq!(p, param),
+            Err(LoadError::Model(ModelError::BadParam { key, .. })) => assert_eq!(key, param),
             other => panic!("{to}: expected BadParam({param}), got {other:?}"),
         }
     }

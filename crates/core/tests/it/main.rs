@@ -1,6 +1,7 @@
 //! gaitmix-core's integration tests, one binary (one link): the H6 model, the legs' IK, the
 //! loader's errors, support polygons, the whole-body ZMP.
 
+mod bad_robot;
 mod h6_model;
 mod ik_roundtrip;
 mod load_errors;

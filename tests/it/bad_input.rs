@@ -1,0 +1,360 @@
+//! Regression tests of issue 12 at the command line: each bad input or fault ends with exit
+//! code 1 (or clap's 2) and a message that names the input and what is wrong; no panic (101),
+//! no abort (134), no device node replaced, no temporary file left, no walk cut without a word.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("gaitmix-bad-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).expect("scratch dir");
+    d
+}
+
+fn gaitmix(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .args(args)
+        .current_dir(root())
+        .env_remove("RUST_BACKTRACE")
+        .stdin(Stdio::null())
+        .output()
+        .expect("the CLI starts")
+}
+
+/// Asserts exit code `code` and a standard error that holds every one of `words`.
+fn assert_fails(out: &Output, code: i32, words: &[&str], what: &str) {
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "{what}: {stderr}");
+    assert!(!stderr.contains("panicked"), "{what}: {stderr}");
+    for w in words {
+        assert!(stderr.contains(w), "{what}: `{w}` not in {stderr}");
+    }
+}
+
+fn p(path: &Path) -> &str {
+    path.to_str().expect("utf-8 path")
+}
+
+/// A copy of H6's robot.toml with one line replaced, beside a copy of its URDF.
+fn robot_with(dir: &Path, from: &str, to: &str) -> PathBuf {
+    let text = std::fs::read_to_string(root().join("models/h6/robot.toml")).expect("robot.toml");
+    assert!(text.contains(from), "{from}");
+    std::fs::copy(root().join("models/h6/h6.urdf"), dir.join("h6.urdf")).expect("urdf");
+    let path = dir.join("robot.toml");
+    std::fs::write(&path, text.replacen(from, to, 1)).expect("robot.toml written");
+    path
+}
+
+/// `build-patterns` with `walk.sample_ms = 5000` (or 1000) panicked in the cart-table solver;
+/// `1e-6` and `normal_step_ms = 1e9` aborted out of memory.
+#[test]
+fn build_patterns_refuses_walk_timing_out_of_range() {
+    let dir = scratch("timing");
+    for (from, to, key) in [
+        (
+            "sample_ms = 1.0",
+            "sample_ms = 5000.0",
+            "walk.sample_ms = 5000",
+        ),
+        (
+            "sample_ms = 1.0",
+            "sample_ms = 1000.0",
+            "walk.sample_ms = 1000",
+        ),
+        (
+            "sample_ms = 1.0",
+            "sample_ms = 1e-6",
+            "walk.sample_ms = 0.000001",
+        ),
+        (
+            "normal_step_ms = 1000.0",
+            "normal_step_ms = 1e9",
+            "walk.normal_step_ms = 1000000000",
+        ),
+    ] {
+        let robot = robot_with(&dir, from, to);
+        let out = gaitmix(&[
+            "build-patterns",
+            "--robot",
+            p(&robot),
+            "--out",
+            p(&dir.join("lib")),
+        ]);
+        assert_fails(&out, 1, &[key, "must be"], to);
+        assert!(!dir.join("lib").exists(), "{to}: nothing written");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Any command whose standard output is full (`> /dev/full`) panicked in println!.
+#[test]
+fn a_full_standard_output_is_an_error_not_a_panic() {
+    let forward = root().join("examples/forward.toml");
+    for args in [
+        vec!["model"],
+        vec!["run", p(&forward)],
+        vec!["patterns", "inspect", "patterns/h6"],
+        vec!["sim", p(&forward)],
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+            .args(&args)
+            .current_dir(root())
+            .env_remove("RUST_BACKTRACE")
+            .stdout(full)
+            .output()
+            .expect("the CLI starts");
+        assert_fails(
+            &out,
+            1,
+            &["writing to standard output", "No space left on device"],
+            &args.join(" "),
+        );
+    }
+}
+
+/// Every number is range-checked, the option or key named: `--max-s inf` with a joystick
+/// timeline grew the tick list without end; `--noise-n nan` was ignored; `--threads 0`
+/// reported "on 0 thread(s)"; `verify --grid 0|1` said "checks miss their bounds".
+#[test]
+fn numbers_out_of_range_are_refused_with_their_name() {
+    let joystick = root().join("examples/joystick.toml");
+    let forward = root().join("examples/forward.toml");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["run", p(&joystick), "--max-s", "inf"], "--max-s inf"),
+        (vec!["run", p(&forward), "--max-s", "nan"], "--max-s NaN"),
+        (vec!["run", p(&forward), "--max-s", "0"], "--max-s 0"),
+        (
+            vec!["run", p(&forward), "--max-s", "1e9"],
+            "--max-s 1000000000",
+        ),
+        (vec!["sim", p(&forward), "--max-s", "inf"], "--max-s inf"),
+        (
+            vec!["sim", p(&forward), "--noise-n", "nan"],
+            "--noise-n NaN",
+        ),
+        (vec!["sim", p(&forward), "--noise-n", "-1"], "--noise-n -1"),
+        (vec!["demo", "--noise-n", "inf"], "--noise-n inf"),
+        (vec!["build-patterns", "--threads", "0"], "--threads 0"),
+        (vec!["verify", "--grid", "0"], "--grid 0"),
+        (vec!["verify", "--grid", "1"], "--grid 1"),
+    ];
+    for (args, name) in cases {
+        let out = gaitmix(&args);
+        assert_fails(&out, 1, &[name, "must be"], &args.join(" "));
+    }
+}
+
+/// A scenario longer than the limit was cut at 600 s (`run`) or 300 s (`sim`) without a word:
+/// refused before it runs, unless `--max-s` asks for the cut, which is then warned about.
+#[test]
+fn a_scenario_longer_than_the_limit_is_refused_or_cut_with_a_warning() {
+    let dir = scratch("limit");
+    let long = dir.join("long.toml");
+    std::fs::write(&long, "[[step]]\nforward_mm = 90\n".repeat(100_000)).expect("scenario");
+    for cmd in ["run", "sim"] {
+        let out = gaitmix(&[cmd, p(&long)]);
+        assert_fails(&out, 1, &["long.toml", "longer than", "--max-s"], cmd);
+    }
+    let endless = dir.join("endless.toml");
+    std::fs::write(&endless, "[[input]]\nt_s = 0.0\nforward = 1.0\n").expect("scenario");
+    let out = gaitmix(&["run", p(&endless)]);
+    assert_fails(&out, 1, &["endless.toml", "never ends"], "endless run");
+    let out = gaitmix(&["run", p(&endless), "--max-s", "3"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning: ") && stderr.contains("cut at --max-s 3 s"),
+        "{stderr}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A scenario whose every footprint is refused exited 0 with `--export` and wrote nothing; a
+/// timeline that commands no step said "the generator refused every footprint (above)".
+#[test]
+fn a_walk_without_a_step_says_why() {
+    let dir = scratch("nostep");
+    let refused = root().join("crates/mixer/tests/fixtures/all_refused.toml");
+    let csv = dir.join("walk.csv");
+    let out = gaitmix(&["run", p(&refused), "--export", p(&csv)]);
+    assert_fails(
+        &out,
+        1,
+        &["all_refused.toml", "no step played", "refused all"],
+        "run",
+    );
+    assert!(!csv.exists());
+    let still = dir.join("still.toml");
+    std::fs::write(&still, "[[input]]\nt_s = 0.0\n").expect("scenario");
+    let out = gaitmix(&["run", p(&still)]);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(out.status.success());
+    assert!(stdout.contains("commands none"), "{stdout}");
+    assert!(!stdout.contains("refused"), "{stdout}");
+    let out = gaitmix(&["run", p(&still), "--export", p(&csv)]);
+    assert_fails(&out, 1, &["still.toml", "nothing to export"], "export");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A file-size limit stands for a full disk (`trap '' XFSZ` makes the write fail with EFBIG
+/// instead of killing the process): the export fails with its name, the old file stays, and
+/// no temporary file is left.
+#[cfg(unix)]
+#[test]
+fn a_failed_export_leaves_the_old_file_and_no_temporary_one() {
+    let dir = scratch("full");
+    let csv = dir.join("walk.csv");
+    std::fs::write(&csv, "old\n").expect("old export");
+    let script = format!(
+        "trap '' XFSZ; ulimit -f 100; exec '{}' run examples/forward.toml --export '{}'",
+        env!("CARGO_BIN_EXE_gaitmix"),
+        p(&csv)
+    );
+    let out = Command::new("sh")
+        .args(["-c", &script])
+        .current_dir(root())
+        .env_remove("RUST_BACKTRACE")
+        .output()
+        .expect("sh runs");
+    assert_fails(
+        &out,
+        1,
+        &["writing", "walk.csv", "File too large"],
+        "limited",
+    );
+    assert_eq!(std::fs::read_to_string(&csv).expect("still there"), "old\n");
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").file_name())
+        .collect();
+    assert_eq!(
+        left,
+        vec![std::ffi::OsString::from("walk.csv")],
+        "no temporary file"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Outputs to a pipe were written to a temporary file renamed over the pipe: now the bytes go
+/// through the pipe, which stays a pipe.
+#[cfg(unix)]
+#[test]
+fn an_export_to_a_pipe_goes_through_it() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("fifo");
+    let fifo = dir.join("walk.fifo");
+    let made = Command::new("mkfifo").arg(&fifo).status().expect("mkfifo");
+    assert!(made.success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read(&fifo).expect("read the pipe"))
+    };
+    let out = gaitmix(&["run", "examples/forward.toml", "--export", p(&fifo)]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = reader.join().expect("reader");
+    assert!(
+        bytes.starts_with(b"t,base_x"),
+        "the CSV came through the pipe"
+    );
+    let kind = std::fs::symlink_metadata(&fifo)
+        .expect("still there")
+        .file_type();
+    assert!(kind.is_fifo(), "still a pipe");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Run as root, `--export`, `plot -o` and `verify --svg` to a device replaced the device node
+/// by a regular file. Device nodes made here (null and full, as /dev has them) stand for /dev,
+/// so a failure cannot damage the machine; without root (no mknod) the pipe test above covers
+/// the same path.
+#[cfg(unix)]
+#[test]
+fn outputs_to_a_device_go_through_it_and_a_full_one_fails() {
+    use std::os::unix::fs::FileTypeExt;
+    let dir = scratch("dev");
+    let null = dir.join("null");
+    let full = dir.join("full");
+    let made = Command::new("mknod")
+        .arg(&null)
+        .args(["c", "1", "3"])
+        .status()
+        .is_ok_and(|s| s.success())
+        && Command::new("mknod")
+            .arg(&full)
+            .args(["c", "1", "7"])
+            .status()
+            .is_ok_and(|s| s.success());
+    if !made {
+        eprintln!("skipped: mknod needs root");
+        return;
+    }
+    let log = dir.join("walk.mcap");
+    let out = gaitmix(&["sim", "examples/forward.toml", "--log", p(&log)]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for args in [
+        vec!["run", "examples/forward.toml", "--export", p(&null)],
+        vec!["plot", p(&log), "-o", p(&null)],
+        vec!["verify", "--grid", "2", "--svg", p(&null)],
+    ] {
+        let out = gaitmix(&args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let out = gaitmix(&["run", "examples/forward.toml", "--export", p(&full)]);
+    assert_fails(
+        &out,
+        1,
+        &["writing", "full", "No space left on device"],
+        "full device",
+    );
+    for node in [&null, &full] {
+        let kind = std::fs::symlink_metadata(node).expect("node").file_type();
+        assert!(
+            kind.is_char_device(),
+            "{} is still a device",
+            node.display()
+        );
+    }
+    let left = std::fs::read_dir(&dir).expect("dir").count();
+    assert_eq!(
+        left, 4,
+        "null, full, the log and its picture; no temporary file"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `plot`'s write error named the input log.
+#[test]
+fn plot_names_the_picture_it_cannot_write() {
+    let dir = scratch("plotout");
+    let log = dir.join("walk.mcap");
+    let out = gaitmix(&["sim", "examples/forward.toml", "--log", p(&log)]);
+    assert!(out.status.success());
+    let blocker = dir.join("file");
+    std::fs::write(&blocker, "").expect("a file");
+    let svg = blocker.join("walk.svg");
+    let out = gaitmix(&["plot", p(&log), "-o", p(&svg)]);
+    assert_fails(&out, 1, &["writing", "file/walk.svg"], "plot -o");
+    let _ = std::fs::remove_dir_all(&dir);
+}
