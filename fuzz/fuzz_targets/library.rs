@@ -5,7 +5,7 @@
 #![no_main]
 
 use gaitmix_core::library::{PatternLibrary, checksum};
-use gaitmix_core::model::Side;
+use gaitmix_core::model::{RobotParams, Side};
 use gaitmix_core::pose::GroundPose;
 use gaitmix_mixer::footprint::Footprint;
 use gaitmix_mixer::generator::Generator;
@@ -13,6 +13,13 @@ use gaitmix_mixer::mix::Patterns;
 use gaitmix_mixer::sequence::NOTICE_S;
 use gaitmix_mixer::walker::Walker;
 use libfuzzer_sys::fuzz_target;
+use std::sync::OnceLock;
+
+/// H6's walking parameters, loaded once.
+fn h6_params() -> RobotParams {
+    static PARAMS: OnceLock<RobotParams> = OnceLock::new();
+    *PARAMS.get_or_init(|| gaitmix_robots::h6::robot().expect("H6").model.params)
+}
 
 fuzz_target!(|data: &[u8]| {
     let mut bytes = data.to_vec();
@@ -34,14 +41,15 @@ fuzz_target!(|data: &[u8]| {
     let Ok(patterns) = Patterns::new(lib) else {
         return;
     };
-    let params = gaitmix_robots::h6::robot().expect("H6").model.params;
+    let params = h6_params();
     let g = Generator::new(patterns, &params, Side::Left, GroundPose::default());
     let mut w = Walker::new(g, NOTICE_S);
     for fp in [(90.0, 0.0, 0.0), (160.0, 60.0, 0.0), (0.0, 0.0, 10.0)] {
         let _ = w.command(&Footprint::from_mm_deg(fp.0, fp.1, fp.2));
     }
-    // Patterns of at least five samples each: a few steps of them end well within this.
-    for _ in 0..200_000 {
+    // Three steps and the stopping ones; the walker rests well within this at any sample period
+    // the reader accepts.
+    for _ in 0..20_000 {
         let t = w.tick();
         let s = &t.sample;
         assert!(s.zmp.iter().all(|v| v.is_finite()));

@@ -2,8 +2,16 @@
 //! whose numbers are all finite and in range, or are a typed error; never a panic.
 #![no_main]
 
+use gaitmix_core::model::RobotParams;
 use gaitmix_mixer::scenario::{Commands, Scenario};
 use libfuzzer_sys::fuzz_target;
+use std::sync::OnceLock;
+
+/// H6's walking parameters, loaded once.
+fn h6_params() -> RobotParams {
+    static PARAMS: OnceLock<RobotParams> = OnceLock::new();
+    *PARAMS.get_or_init(|| gaitmix_robots::h6::robot().expect("H6").model.params)
+}
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -30,7 +38,7 @@ fuzz_target!(|data: &[u8]| {
             }
         }
     }
-    let params = gaitmix_robots::h6::robot().expect("H6").model.params;
+    let params = h6_params();
     if let Some(d) = sc.duration_bound(&params) {
         assert!(d >= 0.0);
     }

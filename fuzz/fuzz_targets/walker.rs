@@ -4,6 +4,8 @@
 //! the ground.
 #![no_main]
 
+use std::sync::OnceLock;
+
 use gaitmix_core::model::Side;
 use gaitmix_mixer::footprint::Footprint;
 use gaitmix_mixer::planner::Input;
@@ -33,11 +35,21 @@ struct Case {
     ops: Vec<Op>,
 }
 
+/// H6 and a walker at rest for each first foot, made once (parsing the 7.6 MB library per
+/// input would be most of the work).
+fn walkers() -> &'static [Walker<'static>; 2] {
+    static WALKERS: OnceLock<[Walker<'static>; 2]> = OnceLock::new();
+    WALKERS.get_or_init(|| {
+        let robot = gaitmix_robots::h6::robot().expect("H6");
+        [Side::Left, Side::Right].map(|first| {
+            Walker::from_library(gaitmix_robots::h6::LIBRARY, &robot.model, first)
+                .expect("H6 library")
+        })
+    })
+}
+
 fuzz_target!(|case: Case| {
-    let robot = gaitmix_robots::h6::robot().expect("H6");
-    let first = if case.right_first { Side::Right } else { Side::Left };
-    let mut w =
-        Walker::from_library(gaitmix_robots::h6::LIBRARY, &robot.model, first).expect("H6 library");
+    let mut w = walkers()[usize::from(case.right_first)].clone();
     for op in case.ops.iter().take(64) {
         let fp = match *op {
             Op::Footprint {
@@ -64,7 +76,10 @@ fuzz_target!(|case: Case| {
                         assert!(p.x.is_finite() && p.y.is_finite() && p.z.is_finite());
                         assert!(p.yaw.is_finite());
                     }
-                    assert!(s.left.z >= -1e-9 && s.right.z >= -1e-9, "soles above the ground");
+                    assert!(
+                        s.left.z >= -1e-9 && s.right.z >= -1e-9,
+                        "soles above the ground"
+                    );
                 }
                 None
             }

@@ -143,6 +143,12 @@ pub enum LogError {
     /// The bytes do not start with the MCAP magic.
     #[error("not an MCAP file: bad start magic")]
     NotMcap,
+    /// A schema, channel or metadata record whose strings or maps claim more bytes than it has.
+    #[error("corrupted MCAP record (opcode {opcode:#04x}): a length inside it exceeds the record")]
+    BadRecord {
+        /// The record's opcode.
+        opcode: u8,
+    },
     /// A message of a known topic does not have its schema's fields.
     #[error("message {index} on {topic}: {error}")]
     Message {

@@ -14,7 +14,7 @@
 use std::collections::BTreeMap;
 
 use mcap::McapError;
-use mcap::records::{Metadata, Record};
+use mcap::records::{Metadata, Record, op};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 use serde::de::DeserializeOwned;
 
@@ -155,15 +155,84 @@ pub fn read_log(bytes: &[u8]) -> Result<LogRecords, LogError> {
                 fed += n;
             }
             LinearReadEvent::Record { opcode, data } => {
-                let record = mcap::parse_record(opcode, data)?;
-                if !past_data_end {
-                    past_data_end = matches!(record, Record::DataEnd(_));
-                    keep(&mut out, record)?;
+                // Only the data section's schemas, channels, messages and metadata are read; the
+                // summary repeats them (its CRC is still checked by the reader).
+                if past_data_end || !WANTED.contains(&opcode) {
+                    continue;
                 }
+                if !lengths_fit(opcode, data) {
+                    return Err(LogError::BadRecord { opcode });
+                }
+                let record = mcap::parse_record(opcode, data)?;
+                past_data_end = matches!(record, Record::DataEnd(_));
+                keep(&mut out, record)?;
             }
         }
     }
     Ok(out)
+}
+
+/// The records [`read_log`] parses.
+const WANTED: [u8; 5] = [op::SCHEMA, op::CHANNEL, op::MESSAGE, op::METADATA, op::DATA_END];
+
+/// Whether every length prefix of a schema, channel or metadata record (its strings, schema
+/// bytes and string maps) fits inside the record. The `mcap` crate's parser reserves a
+/// string's declared length before reading it, so a corrupted prefix would ask for up to 4 GiB
+/// whatever the record's size; these records are checked here first. (Message records have no
+/// length prefix: their payload is the rest of the record.)
+fn lengths_fit(opcode: u8, body: &[u8]) -> bool {
+    let mut f = Fields(body);
+    match opcode {
+        op::SCHEMA => f.skip(2) && f.prefixed() && f.prefixed() && f.prefixed(),
+        op::CHANNEL => f.skip(4) && f.prefixed() && f.prefixed() && f.map(),
+        op::METADATA => f.prefixed() && f.map(),
+        _ => true,
+    }
+}
+
+/// The unread rest of a record body.
+struct Fields<'a>(&'a [u8]);
+
+impl Fields<'_> {
+    fn skip(&mut self, n: usize) -> bool {
+        match self.0.get(n..) {
+            Some(rest) => {
+                self.0 = rest;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// A `u32` length and that many bytes (a string, or the bytes of a schema).
+    fn prefixed(&mut self) -> bool {
+        let Some(len) = self.0.get(..4) else {
+            return false;
+        };
+        let n = u32::from_le_bytes([len[0], len[1], len[2], len[3]]) as usize;
+        self.skip(4) && self.skip(n)
+    }
+
+    /// A string map: a `u32` length in bytes, then key and value strings filling it exactly.
+    fn map(&mut self) -> bool {
+        let Some(len) = self.0.get(..4) else {
+            return false;
+        };
+        let n = u32::from_le_bytes([len[0], len[1], len[2], len[3]]) as usize;
+        if !self.skip(4) {
+            return false;
+        }
+        let Some(entries) = self.0.get(..n) else {
+            return false;
+        };
+        let mut m = Fields(entries);
+        while !m.0.is_empty() {
+            if !(m.prefixed() && m.prefixed()) {
+                return false;
+            }
+        }
+        self.skip(n)
+    }
 }
 
 /// Adds one record of the data section to `out`.
