@@ -142,7 +142,7 @@ fn numbers_out_of_range_are_refused_with_their_name() {
             vec!["sim", p(&forward), "--noise-n", "nan"],
             "--noise-n NaN",
         ),
-        (vec!["sim", p(&forward), "--noise-n", "-1"], "--noise-n -1"),
+        (vec!["sim", p(&forward), "--noise-n=-1"], "--noise-n -1"),
         (vec!["demo", "--noise-n", "inf"], "--noise-n inf"),
         (vec!["build-patterns", "--threads", "0"], "--threads 0"),
         (vec!["verify", "--grid", "0"], "--grid 0"),

@@ -1,6 +1,7 @@
 //! gaitmix-sim's integration tests, one binary: the simulated H6 standing and walking, the
 //! demo walk, refused footprints in the closed loop, the MCAP log.
 
+mod bad_log;
 mod demo;
 mod log;
 mod rejections;
