@@ -136,7 +136,8 @@ class Walker:
         """Queues the step to this footprint of the swing sole relative to the stance sole.
         Raises StepError (walker unchanged); with `clamp`, brings it inside the limits first."""
     def plan(self, forward: float, sideward: float = 0.0, turn: float = 0.0) -> Optional[tuple[float, float, float]]:
-        """The step planner: the footprint for a joystick input (components in [-1, 1])."""
+        """The step planner: the footprint for a joystick input (components in [-1, 1]; NaN or
+        anything beyond raises ValueError)."""
     def tick(self) -> Tick:
         """The next 1 ms output."""
     def ticks(self, n: int) -> npt.NDArray[np.float64]:

@@ -358,3 +358,82 @@ fn plot_names_the_picture_it_cannot_write() {
     assert_fails(&out, 1, &["writing", "file/walk.svg"], "plot -o");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A copy of the H6 library folder whose library bytes went through `change`.
+fn library_with(dir: &Path, change: impl Fn(&mut Vec<u8>)) -> PathBuf {
+    let lib = dir.join("lib");
+    std::fs::create_dir_all(&lib).expect("lib dir");
+    let mut bytes = std::fs::read(root().join("patterns/h6/library.gmp")).expect("H6 library");
+    change(&mut bytes);
+    std::fs::write(lib.join("library.gmp"), &bytes).expect("library");
+    std::fs::copy(
+        root().join("patterns/h6/manifest.toml"),
+        lib.join("manifest.toml"),
+    )
+    .expect("manifest");
+    lib
+}
+
+/// `patterns inspect` said OK for libraries that `run` refuses (a corner pattern the mixer
+/// needs is missing): both refuse it now, with the same reason.
+#[test]
+fn patterns_inspect_refuses_a_library_that_run_refuses() {
+    use gaitmix::core::library::{ENTRY_LEN, HEADER_LEN, checksum};
+    let dir = scratch("inspect");
+    let lib = library_with(&dir, |b| {
+        // The first stop x-z pattern (family 0, group 2) relabelled a normal one.
+        let n = u32::from_le_bytes(b[12..16].try_into().expect("4 bytes")) as usize;
+        let e = (0..n)
+            .map(|i| HEADER_LEN + i * ENTRY_LEN)
+            .find(|&o| b[o] == 0 && b[o + 1] == 2)
+            .expect("a stop x-z pattern");
+        b[e + 1] = 1;
+        let end = b.len() - 8;
+        let sum = checksum(&b[..end]);
+        b[end..].copy_from_slice(&sum.to_le_bytes());
+    });
+    let out = gaitmix(&["patterns", "inspect", p(&lib)]);
+    assert_fails(&out, 1, &["library.gmp", "lacks the stop x-z"], "inspect");
+    let out = gaitmix(&["run", "examples/forward.toml", "--library", p(&lib)]);
+    assert_fails(&out, 1, &["lacks the stop x-z"], "run");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A truncated library was reported as a checksum mismatch.
+#[test]
+fn a_truncated_library_is_reported_as_truncated() {
+    let dir = scratch("trunc");
+    let lib = library_with(&dir, |b| b.truncate(b.len() / 2));
+    let out = gaitmix(&["patterns", "inspect", p(&lib)]);
+    assert_fails(&out, 1, &["library.gmp", "truncated"], "inspect");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `plot` drew truncated logs without a warning, and chunks whose CRC fails.
+#[test]
+fn plot_warns_of_a_killed_log_and_refuses_a_corrupted_one() {
+    let dir = scratch("plotlog");
+    let log = dir.join("walk.mcap");
+    let out = gaitmix(&["sim", "examples/forward.toml", "--log", p(&log)]);
+    assert!(out.status.success());
+    let bytes = std::fs::read(&log).expect("log");
+    let cut = dir.join("cut.mcap");
+    std::fs::write(&cut, &bytes[..bytes.len() * 2 / 3]).expect("cut log");
+    let out = gaitmix(&["plot", p(&cut)]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    assert!(
+        stderr.contains("warning: ") && stderr.contains("cut.mcap ends without its summary"),
+        "{stderr}"
+    );
+    assert!(dir.join("cut.svg").exists());
+    let mut bad = bytes.clone();
+    let mid = bad.len() / 2;
+    bad[mid] ^= 0x10;
+    let corrupt = dir.join("corrupt.mcap");
+    std::fs::write(&corrupt, &bad).expect("corrupt log");
+    let out = gaitmix(&["plot", p(&corrupt)]);
+    assert_fails(&out, 1, &["corrupt.mcap"], "corrupt");
+    assert!(!dir.join("corrupt.svg").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -123,6 +123,11 @@ pub(crate) fn simulate(
     if timeline.iter().any(|i| !i.t.is_finite()) {
         return Err(PyValueError::new_err("input times must be finite"));
     }
+    for (k, i) in timeline.iter().enumerate() {
+        i.input
+            .check()
+            .map_err(|e| PyValueError::new_err(format!("inputs[{k}]: {e}")))?;
+    }
     if timeline.windows(2).any(|w| w[1].t < w[0].t) {
         return Err(PyValueError::new_err(
             "input times must be in increasing order",

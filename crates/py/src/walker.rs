@@ -202,17 +202,22 @@ impl Walker {
     }
 
     /// The step planner: the footprint (forward mm, sideward mm, turn degrees) for a joystick
-    /// input (each component in [-1, 1]) after the last queued step, or None for no step.
+    /// input (each component in [-1, 1], else ValueError) after the last queued step, or None
+    /// for no step.
     #[pyo3(signature = (forward, sideward=0.0, turn=0.0))]
-    fn plan(&self, forward: f64, sideward: f64, turn: f64) -> Option<(f64, f64, f64)> {
+    fn plan(&self, forward: f64, sideward: f64, turn: f64) -> PyResult<Option<(f64, f64, f64)>> {
         let input = Input {
             forward,
             sideward,
             turn,
         };
-        self.walker
+        input
+            .check()
+            .map_err(|e| PyValueError::new_err(format!("plan: {e}")))?;
+        Ok(self
+            .walker
             .plan(&input)
-            .map(|f| (f.forward * 1e3, f.sideward * 1e3, f.turn.to_degrees()))
+            .map(|f| (f.forward * 1e3, f.sideward * 1e3, f.turn.to_degrees())))
     }
 
     /// The next 1 ms output.

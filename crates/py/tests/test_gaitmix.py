@@ -197,3 +197,12 @@ def test_simulate_refuses_bad_arguments():
     # Standing still: nothing to do, an empty timeline ends at once.
     r = gaitmix.simulate(inputs=[(0.0, 0.0, 0.0, 0.0)])
     assert r.steps == 0 and not r.fell
+
+
+def test_plan_refuses_joystick_values_that_are_nan_or_beyond_one():
+    """NaN joystick values walked as 0 and values beyond [-1, 1] were clamped (issue 12)."""
+    w = gaitmix.Walker(gaitmix.Robot())
+    for bad in [(float("nan"), 0.0, 0.0), (0.0, 1.5, 0.0), (0.0, 0.0, float("-inf"))]:
+        with pytest.raises(ValueError, match="must be a number in"):
+            w.plan(*bad)
+    assert w.plan(1.0, 0.0, 0.0) is not None
