@@ -8,11 +8,15 @@
 #   mcap_log  gaitmix::plot::WalkTrace::from_mcap (gaitmix plot) and gaitmix_sim::log::recover
 #   walker    gaitmix_mixer::walker::Walker fed arbitrary footprint and joystick sequences
 #
-# Usage: bash scripts/fuzz.sh [SECONDS] [TARGET...]
+# Usage: bash scripts/fuzz.sh [--smoke] [SECONDS] [TARGET...]
+#
+# --smoke (scripts/test.sh): an unoptimised build without sanitizer or debug info, which compiles
+# about twice as fast from scratch; for runs of a few seconds speed does not matter. Without it:
+# release with debug assertions and AddressSanitizer (cargo-fuzz's defaults), for real runs.
 #
 # Installs what it needs: the nightly toolchain (rustup, minimal profile) and cargo-fuzz (pinned
 # below, from crates.io). The committed seeds are fuzz/corpus/<target>/ (small; the generated
-# ones come from `cargo +nightly run --release --bin make_seeds` in fuzz/); what the fuzzer adds
+# ones come from `cargo +nightly run --release --example make_seeds` in fuzz/); what the fuzzer adds
 # goes to target/fuzz-corpus/<target>/, its output to target/fuzz-logs/<target>.log, and a crash
 # to fuzz/artifacts/<target>/ (then the script fails). The last line per target gives the
 # executions per second and libFuzzer's coverage figures (cov: edges, ft: features).
@@ -20,6 +24,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 CARGO_FUZZ_VERSION=0.13.2
+build=(-O)
+work_root=target/fuzz-corpus
+if [ "${1:-}" = "--smoke" ]; then
+    build=(--dev --sanitizer none)
+    work_root=target/fuzz-corpus-smoke
+    shift
+fi
 seconds=${1:-60}
 shift || true
 if [ $# -gt 0 ]; then
@@ -35,19 +46,19 @@ if [ "$(cargo fuzz --version 2>/dev/null || true)" != "cargo-fuzz $CARGO_FUZZ_VE
     cargo install cargo-fuzz --version "=$CARGO_FUZZ_VERSION" --locked
 fi
 
-# One build of every target: release with debug assertions (cargo-fuzz's default), AddressSanitizer.
-(cd fuzz && cargo +nightly fuzz build -O)
+# One build of every target.
+(cd fuzz && cargo +nightly fuzz build "${build[@]}")
 
 mkdir -p target/fuzz-logs
 failed=0
 for t in "${targets[@]}"; do
-    work="target/fuzz-corpus/$t"
+    work="$work_root/$t"
     mkdir -p "$work"
     log="target/fuzz-logs/$t.log"
     # -timeout: an input that runs 10 s is a hang, reported as a crash; -rss_limit_mb: so is
     # one that needs more than 2 GB. The seeds are read from fuzz/corpus, new inputs written to
     # the work corpus.
-    if ! (cd fuzz && cargo +nightly fuzz run -O "$t" "../$work" "corpus/$t" -- \
+    if ! (cd fuzz && cargo +nightly fuzz run "${build[@]}" "$t" "../$work" "corpus/$t" -- \
         -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1) \
         >"$log" 2>&1; then
         failed=1

@@ -77,5 +77,12 @@ rm -rf target/wheels
 # The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
 (cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 
+# Fuzzing smoke: every cargo-fuzz target of fuzz/ (the scenario parser, robot.toml + URDF, the
+# pattern library, the MCAP reader behind plot, the walker) for a few seconds on its committed
+# seeds, in an unoptimised build; scripts/fuzz.sh installs nightly and cargo-fuzz when missing.
+# The long runs are `bash scripts/fuzz.sh 600`.
+step "fuzz smoke (5 s per target)"
+bash scripts/fuzz.sh --smoke 5
+
 step "all checks passed"
 printf '    (total: %d s)\n' $((SECONDS - started))

@@ -1,5 +1,7 @@
-//! Writes the generated seed corpora of the fuzz targets (`cargo +nightly run --release --bin
-//! make_seeds` in `fuzz/`; scripts/fuzz.sh copies the hand-written ones):
+//! Writes the generated seed corpora of the fuzz targets (`cargo +nightly run --release
+//! --example make_seeds` in `fuzz/`); the others are copies of the repository's files
+//! (`corpus/scenario/`: examples/ and the mixer's fixtures; `corpus/robot/h6`: H6's robot.toml,
+//! a NUL byte, its URDF):
 //!
 //! - `corpus/mcap_log/`: a short log of a three-frame, two-event walk as `McapLog` writes it,
 //!   finished and killed (cut after its last flushed step), with a tiny URDF so it stays small;

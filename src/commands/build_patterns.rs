@@ -64,7 +64,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .patterns
         .iter()
         .min_by(|a, b| a.eval.min_zmp_margin.total_cmp(&b.eval.min_zmp_margin))
-        .filter(|b| !(b.eval.min_zmp_margin >= 0.0))
+        .filter(|b| b.eval.min_zmp_margin < 0.0 || b.eval.min_zmp_margin.is_nan())
     {
         bail!(
             "pattern {} leaves its support polygon (ZMP margin {:.1} mm): the robot's posture, \

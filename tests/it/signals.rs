@@ -89,7 +89,7 @@ fn sigint_and_sigterm_finish_the_log_and_exit_with_the_signal() {
             args.push("--quick");
         }
         args.extend(["--log", log.to_str().expect("utf-8")]);
-        let mut child = start(&args);
+        let child = start(&args);
         wait_for_steps(&log, 4);
         signal(&child, sig);
         let out = child.wait_with_output().expect("it ends");

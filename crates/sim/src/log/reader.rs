@@ -173,7 +173,13 @@ pub fn read_log(bytes: &[u8]) -> Result<LogRecords, LogError> {
 }
 
 /// The records [`read_log`] parses.
-const WANTED: [u8; 5] = [op::SCHEMA, op::CHANNEL, op::MESSAGE, op::METADATA, op::DATA_END];
+const WANTED: [u8; 5] = [
+    op::SCHEMA,
+    op::CHANNEL,
+    op::MESSAGE,
+    op::METADATA,
+    op::DATA_END,
+];
 
 /// Whether every length prefix of a schema, channel or metadata record (its strings, schema
 /// bytes and string maps) fits inside the record. The `mcap` crate's parser reserves a

@@ -74,13 +74,19 @@ fn a_changed_byte_is_an_error_or_changes_nothing() {
         match read_log(&b) {
             Err(_) => refused += 1,
             Ok(log) => {
-                assert_eq!(log.messages, original.messages, "byte {pos} changed a message");
+                assert_eq!(
+                    log.messages, original.messages,
+                    "byte {pos} changed a message"
+                );
                 same += 1;
             }
         }
     }
     // Most bytes are covered by a CRC; the end magic and padding are not (they change nothing).
-    assert!(refused > 9 * same, "{refused} refused, {same} read the same");
+    assert!(
+        refused > 9 * same,
+        "{refused} refused, {same} read the same"
+    );
 }
 
 #[test]
