@@ -33,6 +33,9 @@ enum Command {
     /// Work with a built pattern library.
     #[command(subcommand)]
     Patterns(commands::patterns::Command),
+    /// Make a robot.toml for a new robot.
+    #[command(subcommand)]
+    Robot(commands::robot::Command),
     /// Work with MCAP logs (recover a killed run's log).
     #[command(subcommand)]
     Log(commands::log::Command),
@@ -58,6 +61,7 @@ fn main() -> ExitCode {
         Command::Sim(args) => commands::sim::sim(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Robot(cmd) => commands::robot::run(&cmd),
         Command::Log(cmd) => commands::log::run(&cmd),
     };
     match result {

@@ -19,11 +19,15 @@ __all__ = [
     "Tick",
     "SimReport",
     "simulate",
+    "Controller",
+    "ControlStatus",
     "StepError",
     "LibraryError",
     "RobotError",
     "IkError",
     "SimError",
+    "Scenario",
+    "ScenarioError",
     "TICK_COLUMNS",
     "MAX_TICKS",
     "__version__",
@@ -53,6 +57,35 @@ class IkError(ValueError):
 
 class SimError(RuntimeError):
     """A simulation could not be built or its log not written."""
+
+class ScenarioError(ValueError):
+    """A scenario file is unreadable or invalid."""
+
+@final
+class Scenario:
+    """A validated scenario file: footprints or a joystick timeline (the format of `gaitmix run`)."""
+
+    @staticmethod
+    def read(path: Union[str, PathLike[str]]) -> Scenario:
+        """Reads and validates the file at `path`; raises ScenarioError."""
+    @staticmethod
+    def parse(text: str) -> Scenario:
+        """Parses and validates TOML text; raises ScenarioError."""
+    @property
+    def first(self) -> str:
+        """The foot that swings first, "left" or "right"."""
+    @property
+    def clamp(self) -> bool:
+        """True when out-of-range footprints are clamped instead of refused."""
+    @property
+    def footprints(self) -> Optional[list[tuple[float, float, float]]]:
+        """(forward mm, sideward mm, turn deg) per step, or None for a timeline."""
+    @property
+    def timeline(self) -> Optional[list[tuple[float, float, float, float]]]:
+        """(t s, forward, sideward, turn) per entry, or None for footprints."""
+    @property
+    def expected_duration(self) -> float:
+        """A rough duration, s."""
 
 @final
 class Robot:
@@ -123,9 +156,11 @@ class Walker:
         robot: Optional[Robot] = None,
         library: Optional[Union[str, PathLike[str]]] = None,
         first: str = "left",
+        scenario: Optional[Scenario] = None,
     ) -> Self:
         """A walker at rest: `robot` (built-in H6 when None), `library` a pattern-library folder
-        or file (built-in H6 library when None), `first` the foot that swings first."""
+        or file (built-in H6 library when None), `first` the foot that swings first; with a
+        `scenario`, every tick runs the main planner on it (its first foot is taken)."""
     def command(
         self,
         forward_mm: float,
@@ -158,6 +193,71 @@ class Walker:
     @property
     def dt(self) -> float:
         """Sample period, s."""
+    @property
+    def finished(self) -> bool:
+        """With a scenario: True once it has been played and the walker rests."""
+    @property
+    def rejected(self) -> list[tuple[int, tuple[float, float, float], str]]:
+        """With a scenario: the refused footprints, (index or tick, (fwd mm, side mm, turn deg), reason)."""
+
+_Array = npt.NDArray[np.float64]
+_ArrayLike = Union[npt.NDArray[np.float64], list[float], tuple[float, ...]]
+
+@final
+class ControlStatus:
+    """What one `Controller.step` reports besides the joint targets."""
+
+    zmp_measured: Optional[tuple[float, float]]
+    """The measured ZMP (x, y) on the planned soles, unfiltered; None with no foot loaded."""
+    zmp_filtered: Optional[tuple[float, float]]
+    """The same after the balancer's low-pass filter."""
+    offset: tuple[float, float]
+    """The torso offset the balancer applied (x, y), m."""
+    tilt: tuple[tuple[float, float], tuple[float, float]]
+    """The foot compliance's ankle tilts ((roll, pitch) left, (roll, pitch) right), rad."""
+    lift: tuple[float, float]
+    """The heights the foot compliance added to the planned soles (left, right), m."""
+    ik_error: Optional[str]
+    """None when both legs were solved; otherwise why a leg was not."""
+
+@final
+class Controller:
+    """The robot side of Figure 8: the measured ZMP from the feet's force sensors, the online
+    balancer, both legs' IK; one call per control period, with the GIL released."""
+
+    def __new__(
+        cls,
+        robot: Optional[Robot] = None,
+        q0: Optional[_Array] = None,
+        dt: float = 0.001,
+        balancer: bool = True,
+    ) -> Self:
+        """A controller for `robot` (built-in H6 when None) whose servo holds `q0` (nominal
+        posture when None), every `dt` s, with robot.toml's balancer (`balancer=False`: off)."""
+    def step(
+        self,
+        reference: Union[Tick, _ArrayLike],
+        left_wrench: Optional[_Array] = None,
+        right_wrench: Optional[_Array] = None,
+        *,
+        left_cells: Optional[_Array] = None,
+        right_cells: Optional[_Array] = None,
+        torso_quat: Optional[tuple[float, float, float, float]] = None,
+        torso_rate: Optional[tuple[float, float, float]] = None,
+        q: Optional[_Array] = None,
+    ) -> tuple[_Array, _Array, ControlStatus]:
+        """One period: the sequence manager's `reference` (a Tick, or torso, left, right as x, y,
+        z, yaw and the ZMP x, y) and each foot's wrench (fx, fy, fz, mx, my, mz at the sole frame,
+        in the sole frame) or load cells; returns (joint targets rad, their rates rad/s, status)."""
+    @property
+    def dt(self) -> float:
+        """The control period, s."""
+    @property
+    def offset(self) -> tuple[float, float]:
+        """The balancer's torso offset (x, y), m."""
+    @property
+    def targets(self) -> _Array:
+        """The joint targets last computed (rad, joint order)."""
 
 @final
 class SimReport:
@@ -169,9 +269,13 @@ class SimReport:
     fell: bool
     fell_at: Optional[float]
     zmp_inside: float
-    """Share of the ticks with contact whose measured ZMP is inside the support polygon."""
+    """Share of the ticks with contact whose centre of pressure lies 10 mm or more inside the support polygon."""
     zmp_error_avg: float
-    """Mean |measured - reference| ZMP, m."""
+    """Mean |centre of pressure - reference ZMP|, m, unfiltered, each foot's on its planned sole."""
+    zmp_error_p95: float
+    """95th percentile of the same, m."""
+    sensed_error_rms: float
+    """RMS of |load-cell centre of pressure - exact one|, m: the sensor noise the balancer sees."""
     max_footprint_error: float
     """Largest landed-vs-commanded footprint error relative to the stance sole, m."""
     max_footprint_yaw_error: float
@@ -191,6 +295,7 @@ def simulate(
     footprints: Optional[list[tuple[float, float, float]]] = None,
     inputs: Optional[list[tuple[float, float, float, float]]] = None,
     *,
+    scenario: Optional[Scenario] = None,
     robot: Optional[Robot] = None,
     library: Optional[Union[str, PathLike[str]]] = None,
     first: str = "left",
@@ -202,7 +307,7 @@ def simulate(
     pushes: Optional[list[tuple[float, float, float, float, float]]] = None,
     max_s: float = 300.0,
 ) -> SimReport:
-    """Runs footprints [(forward mm, sideward mm, turn deg), ...] or a joystick timeline
-    [(t s, forward, sideward, turn), ...] on the simulated robot in the closed loop (rapier3d, PD
+    """Runs footprints [(forward mm, sideward mm, turn deg), ...], a joystick timeline
+    [(t s, forward, sideward, turn), ...] or a Scenario (its first foot) on the simulated robot in the closed loop (rapier3d, PD
     servo, sole sensors, online balancer); `log` writes an MCAP file for Foxglove; `pushes` are
     (t s, duration s, fx, fy, fz N) on the torso. Releases the GIL while it runs."""

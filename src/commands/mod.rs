@@ -29,6 +29,7 @@ pub mod log;
 pub mod model;
 pub mod patterns;
 pub mod plot;
+pub mod robot;
 pub mod run;
 pub mod sim;
 pub mod verify;

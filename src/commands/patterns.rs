@@ -80,7 +80,8 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     let lib = PatternLibrary::parse_for(&bytes, robot.model.hash())
         .with_context(|| format!("validating {}", lib_path.display()))?;
     // What `run` and `sim` need of it too: every corner pattern the mixer indexes.
-    Patterns::new(lib).with_context(|| format!("validating {}", lib_path.display()))?;
+    let patterns =
+        Patterns::new(lib).with_context(|| format!("validating {}", lib_path.display()))?;
     let man_path = dir.join(MANIFEST_FILE);
     let text = std::fs::read_to_string(&man_path)
         .with_context(|| format!("reading {}", man_path.display()))?;
@@ -105,13 +106,31 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
         bytes.len() as f64 / 1e6
     )?;
     outln!(
-        "Eqs. (3)-(6): x_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s; cart height {:.1} mm",
+        "Eqs. (3)-(6): x_T {:+.3} mm, y_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s; cart height {:.1} mm",
         man.x_t_mm,
+        man.y_t_mm,
         man.k_x,
         man.k_y,
         man.v_y_mm_s,
         man.z_c_mm
     )?;
+    {
+        let p = &patterns;
+        let c = &p.corners;
+        outln!(
+            "grid: forward {:.0} mm, sideward {:.0} mm, stance {:.0} mm, turns {:.0}/{:.0} deg; {}",
+            c.x * 1e3,
+            c.y * 1e3,
+            c.w0 * 1e3,
+            c.angles[0].to_degrees(),
+            c.angles[1].to_degrees(),
+            if p.right.is_some() {
+                "right-foot patterns of its own"
+            } else {
+                "right-foot steps mirror the left-foot patterns"
+            }
+        )?;
+    }
     outln!(
         "{:>3}  {:<34} {:<12} {:>16} {:>4} {:>10} {:>10} {:>10} {:>10}",
         "#",

@@ -24,13 +24,17 @@ use gaitmix_core::pose::LevelPose;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+mod controller;
 mod errors;
 mod robot;
+mod scenario;
 mod sim;
 mod walker;
 
-use errors::{IkError, LibraryError, RobotError, SimError, StepError};
+use controller::{ControlStatusPy, Controller};
+use errors::{IkError, LibraryError, RobotError, ScenarioError, SimError, StepError};
 use robot::Robot;
+use scenario::Scenario;
 use sim::{SimReport, simulate};
 use walker::{MAX_TICKS, Step, TICK_COLUMNS, Tick, Walker};
 
@@ -77,12 +81,16 @@ fn gaitmix_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Step>()?;
     m.add_class::<Tick>()?;
     m.add_class::<SimReport>()?;
+    m.add_class::<Controller>()?;
+    m.add_class::<Scenario>()?;
+    m.add_class::<ControlStatusPy>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add("StepError", py.get_type::<StepError>())?;
     m.add("LibraryError", py.get_type::<LibraryError>())?;
     m.add("RobotError", py.get_type::<RobotError>())?;
     m.add("IkError", py.get_type::<IkError>())?;
     m.add("SimError", py.get_type::<SimError>())?;
+    m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("TICK_COLUMNS", TICK_COLUMNS.to_vec())?;
     m.add("MAX_TICKS", MAX_TICKS)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

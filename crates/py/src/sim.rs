@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 
 use crate::errors::{LibraryError, SimError};
 use crate::robot::{Robot, library_bytes, robot_or_h6};
+use crate::scenario::Scenario;
 use crate::{Landing, PushArgs, first_foot, side_name};
 
 /// The outcome of a closed-loop run on the simulated robot.
@@ -24,10 +25,16 @@ pub(crate) struct SimReport {
     fell: bool,
     /// When it fell, s.
     fell_at: Option<f64>,
-    /// Share of the ticks with ground contact whose measured ZMP is inside the support polygon.
+    /// Share of the ticks with ground contact whose centre of pressure lies at least 10 mm inside
+    /// the support polygon.
     zmp_inside: f64,
-    /// Mean |measured - reference| ZMP, m.
+    /// Mean |centre of pressure - reference ZMP|, m, unfiltered (each foot's exact centre of
+    /// pressure placed on its planned sole).
     zmp_error_avg: f64,
+    /// 95th percentile of the same, m.
+    zmp_error_p95: f64,
+    /// RMS of |load-cell centre of pressure - exact one|, m: the sensor noise the balancer sees.
+    sensed_error_rms: f64,
     /// Largest footprint error (landed swing sole relative to the stance sole), m.
     max_footprint_error: f64,
     /// Largest footprint yaw error, rad.
@@ -74,7 +81,7 @@ const MAX_SIM_S: f64 = 3600.0;
 /// paper's Figure 8 (rapier3d, PD servo, sole sensors, online balancer), releasing the GIL.
 #[pyfunction]
 #[pyo3(signature = (
-    footprints=None, inputs=None, *, robot=None, library=None, first="left", balancer=true,
+    footprints=None, inputs=None, *, scenario=None, robot=None, library=None, first="left", balancer=true,
     log=None, servo_all=false, noise_n=0.0, seed=7, pushes=None, max_s=300.0
 ))]
 #[allow(clippy::too_many_arguments)]
@@ -82,6 +89,7 @@ pub(crate) fn simulate(
     py: Python<'_>,
     footprints: Option<Vec<(f64, f64, f64)>>,
     inputs: Option<Vec<(f64, f64, f64, f64)>>,
+    scenario: Option<&Scenario>,
     robot: Option<&Robot>,
     library: Option<PathBuf>,
     first: &str,
@@ -94,14 +102,15 @@ pub(crate) fn simulate(
     max_s: f64,
 ) -> PyResult<SimReport> {
     use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
-    let (list, timeline): (Vec<Footprint>, Vec<TimedInput>) = match (footprints, inputs) {
-        (Some(f), None) => (
+    let (list, timeline): (Vec<Footprint>, Vec<TimedInput>) = match (footprints, inputs, scenario) {
+        (None, None, Some(_)) => (Vec::new(), Vec::new()),
+        (Some(f), None, None) => (
             f.iter()
                 .map(|&(x, y, t)| Footprint::from_mm_deg(x, y, t))
                 .collect(),
             Vec::new(),
         ),
-        (None, Some(i)) => (
+        (None, Some(i), None) => (
             Vec::new(),
             i.iter()
                 .map(|&(t, forward, sideward, turn)| TimedInput {
@@ -116,7 +125,7 @@ pub(crate) fn simulate(
         ),
         _ => {
             return Err(PyValueError::new_err(
-                "give either footprints=[(forward_mm, sideward_mm, turn_deg), ...] or inputs=[(t_s, forward, sideward, turn), ...]",
+                "give one of footprints=[(forward_mm, sideward_mm, turn_deg), ...], inputs=[(t_s, forward, sideward, turn), ...] or scenario=Scenario",
             ));
         }
     };
@@ -133,7 +142,9 @@ pub(crate) fn simulate(
             "input times must be in increasing order",
         ));
     }
-    let script = if timeline.is_empty() {
+    let script = if let Some(sc) = scenario {
+        sc.inner.script()
+    } else if timeline.is_empty() {
         Script::Footprints {
             list: &list,
             clamp: false,
@@ -168,7 +179,10 @@ pub(crate) fn simulate(
     let robot = robot_or_h6(robot)?;
     let lib = library_bytes(library.as_deref())?;
     let mut cfg = LoopConfig::for_robot(&robot);
-    cfg.first = first_foot(first)?;
+    cfg.first = match scenario {
+        Some(sc) => sc.inner.first,
+        None => first_foot(first)?,
+    };
     cfg.balancer.enabled = balancer;
     cfg.sim.weld_upper_body = !servo_all;
     if noise_n > 0.0 {
@@ -192,6 +206,8 @@ pub(crate) fn simulate(
         fell_at: r.fell_at,
         zmp_inside: r.zmp_inside,
         zmp_error_avg: r.zmp_error_avg,
+        zmp_error_p95: r.zmp_error_p95,
+        sensed_error_rms: r.sensed_error_rms,
         max_footprint_error: r.max_footprint_error(),
         max_footprint_yaw_error: r.max_footprint_yaw_error(),
         max_world_drift: r.max_world_drift(),

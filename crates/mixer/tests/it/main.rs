@@ -4,6 +4,7 @@
 //! allocations of the whole process.
 
 mod bad_input;
+mod both_feet;
 mod connection;
 mod props;
 mod rejections;
