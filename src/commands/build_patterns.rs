@@ -34,7 +34,7 @@ const MAX_THREADS: usize = 1024;
 
 /// Builds and writes the library.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
+    let robot = super::load_robot(args.robot.as_deref())?;
     let model = &robot.model;
     let settings = Settings::for_robot(&robot);
     let threads = match args.threads {

@@ -10,7 +10,7 @@
 
 use std::path::Path;
 
-use anyhow::bail;
+use anyhow::{Context, bail};
 use gaitmix::core::model::RobotParams;
 use gaitmix::mixer::scenario::Scenario;
 
@@ -33,6 +33,14 @@ pub mod robot;
 pub mod run;
 pub mod sim;
 pub mod verify;
+
+/// The robot of `--robot PATH` (its robot.toml), or the built-in H6; an error names which.
+pub fn load_robot(path: Option<&Path>) -> anyhow::Result<gaitmix::core::load::LoadedRobot> {
+    gaitmix::robots::load(path).with_context(|| match path {
+        Some(p) => format!("loading the robot {}", p.display()),
+        None => "loading the built-in H6".to_string(),
+    })
+}
 
 /// Checks that the value of option `name` is finite and in `[lo, hi]`.
 pub fn check_range(name: &str, value: f64, lo: f64, hi: f64) -> anyhow::Result<f64> {

@@ -18,14 +18,7 @@ pub struct Args {
 
 /// Prints the summary.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = gaitmix::robots::load(args.robot.as_deref()).with_context(|| {
-        format!(
-            "loading {}",
-            args.robot
-                .as_ref()
-                .map_or("the built-in H6".into(), |p| p.display().to_string())
-        )
-    })?;
+    let robot = super::load_robot(args.robot.as_deref())?;
     let m = &robot.model;
     let mut poses = Box::new(LinkPoses::default());
     let zero = vec![0.0; m.n_q()];

@@ -76,7 +76,7 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     let lib_path = dir.join(LIBRARY_FILE);
     let bytes =
         std::fs::read(&lib_path).with_context(|| format!("reading {}", lib_path.display()))?;
-    let robot = gaitmix::robots::load(robot).context("loading the robot")?;
+    let robot = super::load_robot(robot)?;
     let lib = PatternLibrary::parse_for(&bytes, robot.model.hash())
         .with_context(|| format!("validating {}", lib_path.display()))?;
     // What `run` and `sim` need of it too: every corner pattern the mixer indexes.

@@ -27,7 +27,7 @@ pub fn sole_size(robot: &LoadedRobot) -> [f64; 2] {
 
 /// `gaitmix plot`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
+    let robot = super::load_robot(args.robot.as_deref())?;
     let out = args
         .out
         .clone()

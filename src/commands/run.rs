@@ -49,7 +49,7 @@ fn weights(m: &Mix) -> String {
 
 /// Runs the scenario.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
+    let robot = super::load_robot(args.robot.as_deref())?;
     let scenario = Scenario::read(&args.scenario)
         .with_context(|| format!("scenario {}", args.scenario.display()))?;
     let max_s = super::time_limit(

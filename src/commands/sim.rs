@@ -281,7 +281,7 @@ fn pushes(seed: u64, end: f64) -> Vec<Push> {
 
 /// `gaitmix demo`.
 pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
-    let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
+    let robot = super::load_robot(args.common.robot.as_deref())?;
     let lib = library(&args.common)?;
     let sc = Scenario::parse(DEMO)?;
     let log = args
@@ -353,7 +353,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
 
 /// `gaitmix sim SCENARIO.toml`.
 pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
-    let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
+    let robot = super::load_robot(args.common.robot.as_deref())?;
     let lib = library(&args.common)?;
     let sc = Scenario::read(&args.scenario)
         .with_context(|| format!("scenario {}", args.scenario.display()))?;

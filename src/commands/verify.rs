@@ -37,7 +37,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             args.grid
         );
     }
-    let robot = gaitmix::robots::load(args.robot.as_deref()).context("loading the robot")?;
+    let robot = super::load_robot(args.robot.as_deref())?;
     let lib =
         gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")?;
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());

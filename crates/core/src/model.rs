@@ -215,13 +215,26 @@ impl fmt::Display for ModelError {
                 key,
                 value,
                 expected,
-            } => write!(f, "robot.toml: {key} = {value} {expected}"),
+            } => write!(f, "robot.toml: {key} = {} {expected}", significant(*value)),
             ModelError::NotFinite(what) => write!(f, "{what} is not finite"),
         }
     }
 }
 
 impl core::error::Error for ModelError {}
+
+/// `v` rounded to 12 significant digits, so a value converted from the file's unit and back
+/// prints as written (`1e-6` ms, not `0.0000010000000000000002`).
+fn significant(v: f64) -> f64 {
+    if !v.is_finite() || v == 0.0 {
+        return v;
+    }
+    let scale = libm::pow(10.0, 11.0 - libm::floor(libm::log10(libm::fabs(v))));
+    if !scale.is_finite() {
+        return v;
+    }
+    libm::round(v * scale) / scale
+}
 
 /// An immutable robot model of at most `N` links. See the module docs for its invariants.
 #[derive(Clone, Debug)]
