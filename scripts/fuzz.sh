@@ -39,8 +39,16 @@ else
     targets=(scenario robot library mcap_log walker)
 fi
 
+# Where no nightly toolchain can be had (a machine that cannot download toolchains), the smoke
+# run of scripts/test.sh says so and skips; a real run fails.
 if ! rustup toolchain list | grep -q '^nightly'; then
-    rustup toolchain install nightly --profile minimal
+    if ! rustup toolchain install nightly --profile minimal; then
+        if [ "${build[0]}" = "--dev" ]; then
+            echo "SKIPPED: no nightly toolchain, which cargo-fuzz needs; the fuzz smoke did not run" >&2
+            exit 0
+        fi
+        exit 1
+    fi
 fi
 if [ "$(cargo fuzz --version 2>/dev/null || true)" != "cargo-fuzz $CARGO_FUZZ_VERSION" ]; then
     cargo install cargo-fuzz --version "=$CARGO_FUZZ_VERSION" --locked
