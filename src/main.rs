@@ -26,6 +26,10 @@ enum Command {
     Demo(commands::sim::DemoArgs),
     /// Run a scenario (the `run` format) on the simulated robot.
     Sim(commands::sim::ScenarioArgs),
+    /// Run one module of Figure 8 as its own process (iceoryx2 shared memory).
+    Node(commands::node::Args),
+    /// Run every module of Figure 8 as its own child process, lockstep or real time.
+    Launch(commands::launch::Args),
     /// Draw a simulated walk from its MCAP log as SVG (footprints, torso, ZMP).
     Plot(commands::plot::Args),
     /// Work with a built pattern library.
@@ -51,5 +55,7 @@ fn main() -> anyhow::Result<()> {
         Command::Sim(args) => commands::sim::sim(&args),
         Command::Verify(args) => commands::verify::run(&args),
         Command::Plot(args) => commands::plot::run(&args),
+        Command::Node(args) => commands::node::run(&args),
+        Command::Launch(args) => commands::launch::run(&args),
     }
 }

@@ -19,13 +19,13 @@ pub const DEMO: &str = include_str!("../../examples/demo.toml");
 pub struct SimArgs {
     /// The robot's robot.toml; the built-in H6 when omitted.
     #[arg(long)]
-    robot: Option<PathBuf>,
+    pub(crate) robot: Option<PathBuf>,
     /// A pattern-library folder; the built-in H6 library when omitted.
     #[arg(long)]
-    library: Option<PathBuf>,
+    pub(crate) library: Option<PathBuf>,
     /// MCAP log to write.
     #[arg(long)]
-    log: Option<PathBuf>,
+    pub(crate) log: Option<PathBuf>,
     /// Switch the online balancer off.
     #[arg(long)]
     no_balancer: bool,
@@ -39,6 +39,30 @@ pub struct SimArgs {
     /// Standard deviation of the noise on each sole sensor force, N (0: none).
     #[arg(long, default_value_t = 0.0)]
     noise_n: f64,
+}
+
+impl SimArgs {
+    /// These options as command-line arguments (without `--log`), for the nodes `gaitmix launch`
+    /// starts.
+    pub(crate) fn forwarded(&self) -> Vec<String> {
+        let mut v = vec!["--seed".to_string(), self.seed.to_string()];
+        if let Some(r) = &self.robot {
+            v.extend(["--robot".to_string(), r.display().to_string()]);
+        }
+        if let Some(l) = &self.library {
+            v.extend(["--library".to_string(), l.display().to_string()]);
+        }
+        if self.no_balancer {
+            v.push("--no-balancer".to_string());
+        }
+        if self.servo_all {
+            v.push("--servo-all".to_string());
+        }
+        if self.noise_n > 0.0 {
+            v.extend(["--noise-n".to_string(), self.noise_n.to_string()]);
+        }
+        v
+    }
 }
 
 /// Arguments of `gaitmix demo`.
@@ -60,7 +84,7 @@ pub struct ScenarioArgs {
     common: SimArgs,
 }
 
-fn library(args: &SimArgs) -> anyhow::Result<std::borrow::Cow<'static, [u8]>> {
+pub(crate) fn library(args: &SimArgs) -> anyhow::Result<std::borrow::Cow<'static, [u8]>> {
     gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")
 }
 
@@ -87,7 +111,7 @@ fn simulate(
     Ok(r)
 }
 
-fn config(robot: &LoadedRobot, sc: &Scenario, args: &SimArgs) -> LoopConfig {
+pub(crate) fn config(robot: &LoadedRobot, sc: &Scenario, args: &SimArgs) -> LoopConfig {
     let mut cfg = LoopConfig {
         first: sc.first,
         ..LoopConfig::for_robot(robot)
@@ -112,7 +136,7 @@ in 10mm %:      share of the ticks in contact whose centre of pressure lies 10 m
 min h mm:       lowest torso height; tilt deg: largest torso tilt; fell: torso below 80 % of its height or tilted over 15 deg
 RTF:            simulated seconds per wall-clock second (logging included); * after a step kind: an automatic stop";
 
-fn print_table(rows: &[(&str, &Report)]) {
+pub(crate) fn print_table(rows: &[(&str, &Report)]) {
     println!(
         "{:<26} {:>5} {:>5} {:>6} {:>6} {:>12} {:>8} {:>8} {:>9} {:>8} {:>8} {:>6}",
         "run",
@@ -157,7 +181,7 @@ fn print_table(rows: &[(&str, &Report)]) {
 }
 
 /// The footprints the generator refused: by scenario index (footprints) or time (joystick).
-fn print_rejected(r: &Report, sc: &Scenario, dt: f64) {
+pub(crate) fn print_rejected(r: &Report, sc: &Scenario, dt: f64) {
     for x in &r.rejected {
         if sc.is_timeline() {
             println!("rejected footprint at t = {:.3} s {x}", x.at as f64 * dt);

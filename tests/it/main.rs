@@ -4,5 +4,6 @@
 mod cli;
 mod demo;
 mod golden;
+mod ipc_lockstep;
 mod plot;
 mod run_csv;

@@ -47,7 +47,7 @@ pub mod scenario;
 
 pub use footprint::{Footprint, Rejected, StepError};
 pub use generator::{GenState, Generator, Mode, Stopping};
-pub use main_planner::{MainPlanner, PlannerEvent, Script, TimedInput};
+pub use main_planner::{Command, MainPlanner, PlannerEvent, Script, StepSink, TimedInput};
 pub use mix::Patterns;
 pub use planner::{Input, plan_step};
 pub use sequence::{NOTICE_S, SequenceManager, Tick};

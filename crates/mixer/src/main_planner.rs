@@ -8,12 +8,131 @@
 //! walker is at rest. Every runner of the project (open loop, the simulated closed loop, Python,
 //! a process node) uses this one. No allocation: the planner holds only its position in the
 //! script, which the caller passes to every call (always the same one).
+//!
+//! Split for a main planner in another process than the generator: [`Script::command`] is what
+//! the main planner answers for a script position and a time (a [`Command`]), and [`respond`]
+//! is what the step planner and the walking pattern generator do with the commands, through a
+//! [`StepSink`]; [`MainPlanner::on_tick`] is the two in one process.
 
-use crate::footprint::{Footprint, Rejected};
+use crate::footprint::{Footprint, Rejected, StepError};
+use crate::generator::Clamp;
 use crate::planner::Input;
 use crate::sequence::Tick;
 use crate::step::Step;
 use crate::walker::Walker;
+
+/// What the main planner answers for a script position and a time.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Command {
+    /// The footprint at script index `at`; clamp it into the limits instead of refusing it.
+    Footprint {
+        /// Index in the script.
+        at: usize,
+        /// The footprint.
+        footprint: Footprint,
+        /// Clamp instead of refusing.
+        clamp: bool,
+    },
+    /// The input vector in force (a timeline).
+    Input(Input),
+    /// Nothing more: the footprint list has been played.
+    End,
+}
+
+/// Where a step planner and a walking pattern generator take commands: the [`Walker`] in one
+/// process, or a generator node planning from a sequence manager's state.
+pub trait StepSink {
+    /// `fp` clamped into the limits, and what was changed.
+    fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp);
+    /// The step planner: the footprint for `input`, or `None` to stop.
+    fn plan(&self, input: &Input) -> Option<Footprint>;
+    /// Makes (and queues) the step for `fp`.
+    fn command(&mut self, fp: &Footprint) -> Result<Step, StepError>;
+}
+
+impl StepSink for Walker<'_> {
+    fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
+        Walker::clamp(self, fp)
+    }
+    fn plan(&self, input: &Input) -> Option<Footprint> {
+        Walker::plan(self, input)
+    }
+    fn command(&mut self, fp: &Footprint) -> Result<Step, StepError> {
+        Walker::command(self, fp)
+    }
+}
+
+/// The main planner went away before it answered (a process that died).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NoCommand;
+
+/// Answers one request of the sequence manager at time `t` (tick `tick_index`), from script
+/// position `*next`: asks `source` for commands (skipping footprints the generator refuses) until
+/// a step is made or there is none; `*next` moves past every footprint given. `source` returns
+/// `None` when the main planner is gone. Returns the step made, if any.
+pub fn respond(
+    next: &mut usize,
+    t: f64,
+    tick_index: usize,
+    source: &mut dyn FnMut(usize, f64) -> Option<Command>,
+    sink: &mut dyn StepSink,
+    events: &mut dyn FnMut(PlannerEvent),
+) -> Result<Option<Step>, NoCommand> {
+    loop {
+        match source(*next, t).ok_or(NoCommand)? {
+            Command::End => return Ok(None),
+            Command::Footprint {
+                at,
+                footprint: given,
+                clamp,
+            } => {
+                *next = at + 1;
+                let mut fp = given;
+                if clamp {
+                    let (to, report) = sink.clamp(&given);
+                    if !report.is_none() {
+                        events(PlannerEvent::Clamped {
+                            at,
+                            from: given,
+                            to,
+                        });
+                    }
+                    fp = to;
+                }
+                match sink.command(&fp) {
+                    Ok(step) => {
+                        events(PlannerEvent::Queued(step));
+                        return Ok(Some(step));
+                    }
+                    Err(error) => events(PlannerEvent::Rejected(Rejected {
+                        at,
+                        footprint: fp,
+                        error,
+                    })),
+                }
+            }
+            Command::Input(input) => {
+                let Some(fp) = sink.plan(&input) else {
+                    return Ok(None);
+                };
+                return match sink.command(&fp) {
+                    Ok(step) => {
+                        events(PlannerEvent::Queued(step));
+                        Ok(Some(step))
+                    }
+                    Err(error) => {
+                        events(PlannerEvent::Rejected(Rejected {
+                            at: tick_index,
+                            footprint: fp,
+                            error,
+                        }));
+                        Ok(None)
+                    }
+                };
+            }
+        }
+    }
+}
 
 /// A joystick-like input vector from time `t` on.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -87,6 +206,31 @@ impl<'a> Script<'a> {
             Script::Footprints { .. } => 0.0,
         }
     }
+
+    /// The main planner's answer for script position `next` at time `t` (s): the footprint at
+    /// `next`, or the input in force at `t`.
+    pub fn command(&self, next: usize, t: f64) -> Command {
+        match *self {
+            Script::Footprints { list, clamp } => match list.get(next) {
+                Some(&footprint) => Command::Footprint {
+                    at: next,
+                    footprint,
+                    clamp,
+                },
+                None => Command::End,
+            },
+            Script::Timeline(_) => Command::Input(self.input_at(t)),
+        }
+    }
+
+    /// True when the script has been played at position `next` and time `t`: every footprint
+    /// given, or the timeline's last entry passed (`last_t`: [`Script::last_input_time`]).
+    pub fn played(&self, next: usize, t: f64, last_t: f64) -> bool {
+        match self {
+            Script::Footprints { list, .. } => next >= list.len(),
+            Script::Timeline(_) => t > last_t,
+        }
+    }
 }
 
 impl MainPlanner {
@@ -117,59 +261,20 @@ impl MainPlanner {
         if !(tick.request_next && walker.queued() == 0) {
             return;
         }
-        match *script {
-            Script::Footprints { list, clamp } => {
-                while let Some(&given) = list.get(self.next) {
-                    let at = self.next;
-                    self.next += 1;
-                    let mut fp = given;
-                    if clamp {
-                        let (to, report) = walker.clamp(&given);
-                        if !report.is_none() {
-                            events(PlannerEvent::Clamped {
-                                at,
-                                from: given,
-                                to,
-                            });
-                        }
-                        fp = to;
-                    }
-                    match walker.command(&fp) {
-                        Ok(step) => {
-                            events(PlannerEvent::Queued(step));
-                            break;
-                        }
-                        Err(error) => events(PlannerEvent::Rejected(Rejected {
-                            at,
-                            footprint: fp,
-                            error,
-                        })),
-                    }
-                }
-            }
-            Script::Timeline(_) => {
-                let input = script.input_at(tick.t);
-                if let Some(fp) = walker.plan(&input) {
-                    match walker.command(&fp) {
-                        Ok(step) => events(PlannerEvent::Queued(step)),
-                        Err(error) => events(PlannerEvent::Rejected(Rejected {
-                            at: tick_index,
-                            footprint: fp,
-                            error,
-                        })),
-                    }
-                }
-            }
-        }
+        // In one process the main planner always answers.
+        let _ = respond(
+            &mut self.next,
+            tick.t,
+            tick_index,
+            &mut |next, t| Some(script.command(next, t)),
+            walker,
+            events,
+        );
     }
 
     /// True when the script has been played (every footprint given, or the timeline's last
     /// entry passed) and the walker is at rest with nothing queued.
     pub fn finished(&self, script: &Script<'_>, walker: &Walker, tick: &Tick) -> bool {
-        let given = match script {
-            Script::Footprints { list, .. } => self.next >= list.len(),
-            Script::Timeline(_) => tick.t > self.last_t,
-        };
-        given && tick.kind.is_none() && walker.queued() == 0
+        script.played(self.next, tick.t, self.last_t) && tick.kind.is_none() && walker.queued() == 0
     }
 }

@@ -135,9 +135,10 @@ impl<'a> Walker<'a> {
     }
 }
 
-/// The pose at rest before the first step: the torso over the midpoint of the feet (`x_T`
+/// The pose at rest before the first step (what a [`SequenceManager`] holds until its first step;
+/// a sequence manager in its own process starts from it too): the torso over the midpoint of the feet (`x_T`
 /// ahead) at the start patterns' height, the feet side by side.
-fn rest_pose(g: &Generator) -> BodyReference {
+pub fn rest_pose(g: &Generator) -> BodyReference {
     let s = g.state();
     let c = &g.patterns.corners;
     let sign = match s.swing {

@@ -8,11 +8,17 @@
 //! | [`servo`] | the motor servo: PD position control with rate feed-forward |
 //! | [`sensors`] | sole forces at the sensor points, centre of pressure, torso IMU, joint angles |
 //! | [`closed_loop`] | main planner → … → balancer → servo → robot → sensors, every 1 ms |
+//! | [`plant`] | the robot's side of one tick: servo, physics step, sensors, bookkeeping, figures |
+//! | [`book`] | step bookkeeping: the achieved footprint of each step, the log's step events |
+//! | [`evaluate`] | the figures of each tick (ZMP, tilt, support polygon) and the log frame |
 //! | [`report`] | what a run measured |
 //! | [`log`] | the MCAP log with Foxglove schemas |
 
+pub mod book;
 pub mod closed_loop;
+pub mod evaluate;
 pub mod log;
+pub mod plant;
 pub mod report;
 pub mod sensors;
 pub mod servo;

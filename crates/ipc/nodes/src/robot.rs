@@ -1,0 +1,714 @@
+//! The robot node: the 1 ms clock of the run and the one node real hardware replaces. It runs
+//! the same robot side of a tick as the one-process loop ([`Plant`]): step bookkeeping, the
+//! servo on the balancer's targets, one physics step, the sensors, the tick's figures, the log
+//! frame; it publishes the sensors of the next tick, the step events and the frames.
+//!
+//! **Lockstep**: it waits for the targets of tick `k` before it steps. **Real time**: it ticks on
+//! a 1 ms timerfd, publishes the sensors at the tick and waits for the targets until
+//! [`RobotOptions::deadline`]; a target that is not there by then is counted (`late`) and the
+//! servo holds the last one. With no balancer at all (killed) it holds the last targets, says so
+//! once, and goes on. The run ends when the script has been played and the robot stands, when it
+//! falls, when it has stood with no command source for [`RobotOptions::hold_s`], at the time limit,
+//! or on SIGINT/SIGTERM.
+
+use std::time::{Duration, Instant};
+
+use gaitmix_core::controller::{Controller, ControllerParams};
+use gaitmix_core::load::LoadedRobot;
+use gaitmix_ipc::msg::{
+    FrameMsg, Header, JointTargetsMsg, MAX_JOINTS, MAX_LINKS, MAX_POLYGON, ReferenceMsg,
+    SensorsMsg, StepEventMsg, event, ref_flags, step_kind,
+};
+use gaitmix_ipc::topic::{
+    FrameStreamWriter, JointTargetsReader, LoggerStatusReader, ReferenceStreamReader, RING,
+    SensorsWriter, StepEventStreamReader, StepEventStreamWriter,
+};
+use gaitmix_ipc::{Ipc, TimerFd, clock, topics, wire};
+use gaitmix_mixer::footprint::Rejected;
+use gaitmix_mixer::mix::Patterns;
+use gaitmix_sim::book::BookEvent;
+use gaitmix_sim::closed_loop::LoopConfig;
+use gaitmix_sim::plant::{Plant, initial_posture};
+use gaitmix_sim::report::Report;
+
+use crate::{NodeError, NodeOptions, Status, Timing, Wait, Waiter, alive, period_ns, wait_for};
+
+/// What the robot node is asked to do.
+#[derive(Clone, Debug)]
+pub struct RobotOptions {
+    /// The simulation, pushes, log rate, time limit (and the balancer's gains, for
+    /// `inprocess_balancer`).
+    pub cfg: LoopConfig,
+    /// Wait for a logger before the first tick (so the log starts at t = 0).
+    pub wait_for_logger: bool,
+    /// End the run after standing this long with no command source (main planner or generator
+    /// gone), s.
+    pub hold_s: f64,
+    /// Real time: how long after a tick starts the targets may come.
+    pub deadline: Duration,
+    /// Run the controller in this process instead of waiting for a balancer node (the one-process
+    /// loop of the latency benchmark).
+    pub inprocess_balancer: bool,
+}
+
+impl RobotOptions {
+    /// `cfg`, no logger, 1 s hold, a 500 µs deadline, the balancer in its own process.
+    pub fn new(cfg: LoopConfig) -> Self {
+        RobotOptions {
+            cfg,
+            wait_for_logger: false,
+            hold_s: 1.0,
+            deadline: Duration::from_micros(500),
+            inprocess_balancer: false,
+        }
+    }
+}
+
+/// Why a run ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum End {
+    /// The script was played and the robot stands.
+    Finished,
+    /// The torso fell (below 80 % of its height or tilted beyond 15°).
+    Fell,
+    /// The robot stood with no command source for `hold_s`.
+    Stranded,
+    /// The time limit.
+    Cut,
+    /// SIGINT or SIGTERM.
+    Stopped,
+}
+
+/// Round-trip figures (sensors sent → targets received), ns.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Latency {
+    /// Round trips measured.
+    pub n: usize,
+    /// Median.
+    pub p50_ns: u64,
+    /// 99th percentile.
+    pub p99_ns: u64,
+    /// 99.9th percentile.
+    pub p999_ns: u64,
+    /// Largest.
+    pub max_ns: u64,
+}
+
+impl Latency {
+    fn of(v: &mut [u64]) -> Self {
+        if v.is_empty() {
+            return Latency::default();
+        }
+        v.sort_unstable();
+        let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+        Latency {
+            n: v.len(),
+            p50_ns: q(0.5),
+            p99_ns: q(0.99),
+            p999_ns: q(0.999),
+            max_ns: v[v.len() - 1],
+        }
+    }
+}
+
+/// What a run of the robot node gave.
+#[derive(Clone, Debug)]
+pub struct RobotSummary {
+    /// The closed loop's report (as `gaitmix sim` gives it).
+    pub report: Report,
+    /// Why it ended.
+    pub end: End,
+    /// Ticks run.
+    pub ticks: u64,
+    /// Ticks whose targets did not come (balancer gone, or late in real time): the servo held
+    /// the last ones.
+    pub held: u64,
+    /// Real time: ticks whose targets came after the deadline.
+    pub late: u64,
+    /// Real time: timer expirations that passed without a tick (the loop overran).
+    pub overruns: u64,
+    /// Ticks whose reference was missing (real time) or refused.
+    pub reference_missing: u64,
+    /// Messages refused.
+    pub refused: u64,
+    /// When the balancer was found gone, s.
+    pub balancer_lost_at: Option<f64>,
+    /// Sensors → targets round trips.
+    pub latency: Latency,
+    /// Frames and step events sent to the logger.
+    pub frames: u64,
+    /// Step events sent.
+    pub events: u64,
+}
+
+/// The robot as a process.
+pub struct RobotNode<'r> {
+    ipc: Ipc,
+    robot: &'r LoadedRobot,
+    patterns: Patterns<'r>,
+    opts: RobotOptions,
+    timing: Timing,
+    liveness: Duration,
+    sensors: SensorsWriter,
+    targets: JointTargetsReader,
+    refs: ReferenceStreamReader,
+    step_events: StepEventStreamWriter,
+    planner_events: StepEventStreamReader,
+    frames: FrameStreamWriter,
+    logger: LoggerStatusReader,
+    targets_waiter: Waiter,
+    refs_waiter: Waiter,
+    logger_waiter: Waiter,
+    status: Status,
+    run_id: u64,
+    dt: f64,
+    dt_ns: u64,
+}
+
+impl<'r> RobotNode<'r> {
+    /// Opens the topics of `opts.ns` for `robot` with its pattern library `library` (to check
+    /// the steps the sequence manager reports).
+    pub fn new(
+        node: &NodeOptions,
+        robot: &'r LoadedRobot,
+        library: &'r [u8],
+        opts: RobotOptions,
+    ) -> Result<Self, NodeError> {
+        let lib = gaitmix_core::library::PatternLibrary::parse_for(library, robot.model.hash())
+            .map_err(|e| NodeError::Library(e.to_string()))?;
+        let patterns = Patterns::new(lib).map_err(|e| NodeError::Library(e.to_string()))?;
+        let dt = patterns.lib.sample_period;
+        let ipc = Ipc::new(&node.ns, "robot")?;
+        let sensors = SensorsWriter::open(&ipc, topics::SENSORS)?;
+        let targets = JointTargetsReader::open(&ipc, topics::TARGETS)?;
+        let refs = ReferenceStreamReader::open(&ipc, topics::REFERENCE)?;
+        let step_events = StepEventStreamWriter::open(&ipc, topics::STEP_EVENTS)?;
+        let planner_events = StepEventStreamReader::open(&ipc, topics::PLANNER_EVENTS)?;
+        let frames = FrameStreamWriter::open(&ipc, topics::FRAMES)?;
+        let logger = LoggerStatusReader::open(&ipc, topics::LOGGER)?;
+        let targets_waiter = Waiter::new(&[targets.fd()])?;
+        let refs_waiter = Waiter::new(&[refs.fd()])?;
+        let logger_waiter = Waiter::new(&[logger.fd()])?;
+        if robot.model.n_q() > MAX_JOINTS || robot.model.n_links() > MAX_LINKS {
+            return Err(NodeError::Library(format!(
+                "{} joints and {} links; the messages carry {MAX_JOINTS} and {MAX_LINKS}",
+                robot.model.n_q(),
+                robot.model.n_links()
+            )));
+        }
+        Ok(RobotNode {
+            ipc,
+            robot,
+            patterns,
+            opts,
+            timing: node.timing,
+            liveness: node.liveness,
+            sensors,
+            targets,
+            refs,
+            step_events,
+            planner_events,
+            frames,
+            logger,
+            targets_waiter,
+            refs_waiter,
+            logger_waiter,
+            status: Status::new(node.status_every),
+            run_id: clock::mono_ns(),
+            dt,
+            dt_ns: period_ns(dt),
+        })
+    }
+
+    /// The reference of tick `k` from the stream (`None`: the sequence manager is gone; real
+    /// time: not there yet).
+    fn reference(&mut self, k: u64, last: &mut Option<ReferenceMsg>) -> Result<Option<ReferenceMsg>, NodeError> {
+        let dt_ns = self.dt_ns;
+        let mut find = |refs: &mut ReferenceStreamReader| {
+            if let Some(l) = last
+                && l.header.seq == k
+            {
+                return Some(*l);
+            }
+            while let Some(r) = refs.next() {
+                if wire::check_tick(&r.header, r.header.seq, dt_ns).is_err() {
+                    continue;
+                }
+                *last = Some(r);
+                if r.header.seq == k {
+                    return Some(r);
+                }
+                if r.header.seq > k {
+                    return None;
+                }
+            }
+            None
+        };
+        if self.timing == Timing::RealTime {
+            return Ok(find(&mut self.refs));
+        }
+        match wait_for(
+            &self.ipc,
+            &mut self.refs_waiter,
+            self.liveness,
+            Duration::MAX,
+            &mut self.refs,
+            &mut find,
+        )? {
+            Wait::Got(r) => Ok(Some(r)),
+            Wait::Gone | Wait::Stopped => Ok(None),
+        }
+    }
+
+    fn wait_peers(&mut self) -> bool {
+        let mut status = Status::new(Some(Duration::from_secs(2)));
+        loop {
+            let balancer = self.opts.inprocess_balancer || self.targets.writers() > 0;
+            let logger = !self.opts.wait_for_logger || self.logger.writers() > 0;
+            if balancer && logger {
+                return true;
+            }
+            if gaitmix_ipc::signal::stop_requested() {
+                return false;
+            }
+            if status.due() {
+                eprintln!(
+                    "[robot] waiting for {}",
+                    if balancer { "the logger" } else { "the balancer" }
+                );
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+    }
+
+    fn publish_sensors(&mut self, k: u64, plant: &Plant, end: bool) -> Result<u64, NodeError> {
+        let mut m = SensorsMsg::zeroed();
+        m.header = Header {
+            seq: k,
+            stamp_ns: k * self.dt_ns,
+        };
+        m.run = self.run_id;
+        m.end = u8::from(end);
+        if plant.last_sensors().is_some() {
+            wire::sensors_into(&plant.readings(), &mut m).map_err(|error| NodeError::Refused {
+                what: "own sensors",
+                error,
+            })?;
+        }
+        let now = clock::mono_ns();
+        m.sent_mono_ns = now;
+        self.sensors.write(&m)?;
+        Ok(now)
+    }
+
+    /// Runs the robot until the run ends.
+    pub fn run(&mut self) -> Result<RobotSummary, NodeError> {
+        let m = &self.robot.model;
+        let dt = self.dt;
+        let params = ControllerParams::for_model(m, self.opts.cfg.balancer, dt);
+        // The first reference: the robot's first pose.
+        let mut last_ref: Option<ReferenceMsg> = None;
+        let mut status = Status::new(Some(Duration::from_secs(2)));
+        let first = loop {
+            if let Some(r) = self.refs.next() {
+                if r.header.seq == 0 {
+                    break r;
+                }
+                continue;
+            }
+            if gaitmix_ipc::signal::stop_requested() {
+                return Err(NodeError::PeerLost("sequence manager (stopped before it came)"));
+            }
+            if status.due() {
+                eprintln!("[robot] waiting for the sequence manager's first reference");
+            }
+            self.refs_waiter.wait(Duration::from_millis(100))?;
+            self.refs.drain_events()?;
+        };
+        last_ref = last_ref.or(Some(first));
+        let body0 = wire::body_of(&first.body).map_err(|error| NodeError::Refused {
+            what: "first reference",
+            error,
+        })?;
+        let q0 = initial_posture(self.robot, &body0).map_err(NodeError::Posture)?;
+        let mut plant = Plant::new(self.robot, &self.opts.cfg, &body0, &q0, params.contact_threshold_n)?;
+        let mut controller: Controller<{ gaitmix_core::DEFAULT_CAPACITY }> = Controller::new(&q0);
+        let mut q = q0.clone();
+        let mut rates = vec![0.0; q.len()];
+        let zero_rates = vec![0.0; q.len()];
+        let mut report = Report {
+            min_torso_height: f64::INFINITY,
+            cut: true,
+            ..Report::default()
+        };
+        if !self.wait_peers() {
+            return Err(NodeError::PeerLost("balancer (stopped before it came)"));
+        }
+        let max_ticks = (self.opts.cfg.max_s / dt) as u64;
+        let hold_ticks = (self.opts.hold_s / dt).round() as u64;
+        let nominal_h = m.params.torso_height;
+        let names: Vec<String> = m.links().map(|l| l.name.to_string()).collect();
+        let _ = &names;
+        let mut rtt: Vec<u64> = Vec::with_capacity(max_ticks.min(1 << 22) as usize);
+        let mut frame = FrameMsg::zeroed();
+        let (mut held, mut late, mut overruns, mut missing, mut refused) = (0u64, 0u64, 0u64, 0u64, 0u64);
+        let mut balancer_lost_at = None;
+        let mut stranded_ticks = 0u64;
+        let mut end = End::Cut;
+        let timer = match self.timing {
+            Timing::RealTime => Some(TimerFd::new(Duration::from_nanos(self.dt_ns))?),
+            Timing::Lockstep => None,
+        };
+        let mut tick_poller = match &timer {
+            Some(t) => Some(Waiter::new(&[t.fd()])?),
+            None => None,
+        };
+        let wall0 = Instant::now();
+        let mut k = 0u64;
+        while k < max_ticks {
+            let t = k as f64 * dt;
+            // The clock: in real time the timerfd, in lockstep at once.
+            if let (Some(timer), Some(p)) = (&timer, tick_poller.as_mut()) {
+                let mut n = timer.consume();
+                while n == 0 {
+                    p.wait(Duration::from_millis(5))?;
+                    n = timer.consume();
+                }
+                overruns += n - 1;
+            }
+            let tick_start = Instant::now();
+            let sent = self.publish_sensors(k, &plant, false)?;
+            // The targets of tick k.
+            let mut got: Option<JointTargetsMsg> = None;
+            if self.opts.inprocess_balancer {
+                let r = last_ref_for(&mut self.refs, k, &mut last_ref, self.dt_ns);
+                if let Some(r) = r
+                    && let Ok(body) = wire::body_of(&r.body)
+                {
+                    let status = controller.step(m, &params, &body, &plant.readings(), &mut q, &mut rates);
+                    if status.legs.is_err() {
+                        report.ik_failures += 1;
+                    }
+                    rtt.push(clock::mono_ns().saturating_sub(sent));
+                }
+            } else {
+                let n_q = q.len();
+                let mut check = |targets: &mut JointTargetsReader| {
+                    targets.take().filter(|x| x.header.seq == k)
+                };
+                match self.timing {
+                    Timing::Lockstep => {
+                        match wait_for(
+                            &self.ipc,
+                            &mut self.targets_waiter,
+                            self.liveness,
+                            crate::GIVE_UP,
+                            &mut self.targets,
+                            &mut check,
+                        )? {
+                            Wait::Got(x) => got = Some(x),
+                            Wait::Gone | Wait::Stopped => {}
+                        }
+                    }
+                    Timing::RealTime => loop {
+                        if let Some(x) = check(&mut self.targets) {
+                            got = Some(x);
+                            break;
+                        }
+                        let left = self.opts.deadline.saturating_sub(tick_start.elapsed());
+                        if left.is_zero() {
+                            late += 1;
+                            break;
+                        }
+                        self.targets_waiter.wait(left)?;
+                        self.targets.drain_events()?;
+                    },
+                }
+                match got {
+                    Some(x)
+                        if x.n_q as usize == n_q
+                            && x.legs_ok <= 1
+                            && finite(&x.q[..n_q])
+                            && finite(&x.rates[..n_q]) =>
+                    {
+                        rtt.push(clock::mono_ns().saturating_sub(sent));
+                        q.copy_from_slice(&x.q[..n_q]);
+                        rates.copy_from_slice(&x.rates[..n_q]);
+                        if x.legs_ok == 0 {
+                            report.ik_failures += 1;
+                        }
+                        if balancer_lost_at.take().is_some() {
+                            eprintln!("[robot] t = {t:.3} s: the balancer is back");
+                        }
+                    }
+                    other => {
+                        if other.is_some() {
+                            refused += 1;
+                        }
+                        held += 1;
+                        if self.timing == Timing::Lockstep
+                            && balancer_lost_at.is_none()
+                            && !alive(&self.ipc, &|| self.targets.writers(), false)
+                        {
+                            balancer_lost_at = Some(t);
+                            eprintln!("[robot] t = {t:.3} s: the balancer is gone: holding the last targets");
+                        }
+                    }
+                }
+            }
+            let use_rates = if got.is_some() || self.opts.inprocess_balancer {
+                &rates
+            } else {
+                &zero_rates
+            };
+            // The reference of tick k (bookkeeping, figures, the frame).
+            let r = match self.reference(k, &mut last_ref)? {
+                Some(r) => r,
+                None if self.timing == Timing::RealTime => {
+                    missing += 1;
+                    match last_ref {
+                        Some(r) => r,
+                        None => return Err(NodeError::PeerLost("sequence manager")),
+                    }
+                }
+                None => return Err(NodeError::PeerLost("sequence manager")),
+            };
+            let body = match wire::body_of(&r.body) {
+                Ok(b) => b,
+                Err(_) => {
+                    refused += 1;
+                    body0
+                }
+            };
+            // The generator's refusals and clamps, for the report.
+            while let Some(e) = self.planner_events.next() {
+                planner_event(&e, &mut report);
+            }
+            let started = if r.step.kind != step_kind::NONE {
+                match wire::step_of(&r.step, &self.patterns) {
+                    Ok(s) => Some(s),
+                    Err(_) => {
+                        refused += 1;
+                        None
+                    }
+                }
+            } else {
+                None
+            };
+            let events = plant.book(
+                r.flags & ref_flags::STEP_STARTED != 0,
+                r.step.kind == step_kind::NONE,
+                started,
+                r.flags & ref_flags::STOPPING != 0,
+                &mut report,
+            );
+            for e in events.iter().flatten() {
+                let msg = book_event(e, self.step_events.count() + 1, k * self.dt_ns, t);
+                self.step_events.push(&msg)?;
+            }
+            plant.actuate(t, &q, use_rates);
+            let eval = plant.sense(&body, &mut report);
+            if k % self.opts.cfg.log_every.max(1) as u64 == 0 {
+                let polygon = eval.polygon_points();
+                let parts = plant.frame_parts(t, &q, &body, &eval, &polygon);
+                fill_frame(&mut frame, k, k * self.dt_ns, &parts);
+                self.frames.push(&frame)?;
+                self.backpressure()?;
+            }
+            plant.end_tick();
+            report.sim_s = t + dt;
+            k += 1;
+            if self.status.due() {
+                eprintln!(
+                    "[robot] t = {t:.1} s, {} steps, held {held}, late {late}, overruns {overruns}",
+                    report.steps
+                );
+            }
+            if eval.fell(nominal_h) {
+                report.fell = true;
+                report.fell_at = Some(t);
+                report.cut = false;
+                end = End::Fell;
+                break;
+            }
+            if r.flags & ref_flags::FINISHED != 0 && !plant.in_step() {
+                report.cut = false;
+                end = End::Finished;
+                break;
+            }
+            if r.flags & ref_flags::STRANDED != 0 && !plant.in_step() {
+                stranded_ticks += 1;
+                if stranded_ticks >= hold_ticks {
+                    report.cut = false;
+                    end = End::Stranded;
+                    break;
+                }
+            } else {
+                stranded_ticks = 0;
+            }
+            if gaitmix_ipc::signal::stop_requested() {
+                end = End::Stopped;
+                break;
+            }
+        }
+        report.wall_s = wall0.elapsed().as_secs_f64();
+        // The last message of the run: the others end with it.
+        self.publish_sensors(k, &plant, true)?;
+        let frames = self.frames.count();
+        let events = self.step_events.count();
+        plant.finish(&mut report);
+        Ok(RobotSummary {
+            report,
+            end,
+            ticks: k,
+            held,
+            late,
+            overruns,
+            reference_missing: missing,
+            refused,
+            balancer_lost_at,
+            latency: Latency::of(&mut rtt),
+            frames,
+            events,
+        })
+    }
+
+    /// Lockstep: waits while the logger is more than half a ring behind (it would lose frames).
+    fn backpressure(&mut self) -> Result<(), NodeError> {
+        if self.timing != Timing::Lockstep {
+            return Ok(());
+        }
+        let pushed = self.frames.count();
+        let half = RING as u64 / 2;
+        let mut check = |l: &mut LoggerStatusReader| {
+            let s = l.peek()?;
+            (s.frames + half > pushed).then_some(())
+        };
+        if self.logger.writers() == 0 {
+            return Ok(());
+        }
+        let _ = wait_for(
+            &self.ipc,
+            &mut self.logger_waiter,
+            self.liveness,
+            crate::GIVE_UP,
+            &mut self.logger,
+            &mut check,
+        )?;
+        Ok(())
+    }
+}
+
+fn finite(v: &[f64]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// The newest reference of tick `k` from the stream (in-process balancer mode).
+fn last_ref_for(
+    refs: &mut ReferenceStreamReader,
+    k: u64,
+    last: &mut Option<ReferenceMsg>,
+    dt_ns: u64,
+) -> Option<ReferenceMsg> {
+    if let Some(l) = last
+        && l.header.seq == k
+    {
+        return Some(*l);
+    }
+    while let Some(r) = refs.next() {
+        if wire::check_tick(&r.header, r.header.seq, dt_ns).is_err() {
+            continue;
+        }
+        *last = Some(r);
+        if r.header.seq == k {
+            return Some(r);
+        }
+    }
+    None
+}
+
+/// A generator event into the report (refusals and clamps, as the one-process loop records them).
+fn planner_event(e: &StepEventMsg, report: &mut Report) {
+    match e.event {
+        event::REJECTED => {
+            if let Ok(error) = wire::step_error_of(e.error, e.error_values) {
+                report.rejected.push(Rejected {
+                    at: e.index as usize,
+                    footprint: wire::footprint_of(&e.footprint),
+                    error,
+                });
+            }
+        }
+        event::CLAMPED => report.clamped.push((
+            e.index as usize,
+            wire::footprint_of(&e.from),
+            wire::footprint_of(&e.footprint),
+        )),
+        _ => {}
+    }
+}
+
+/// A bookkeeping event as a step event message.
+fn book_event(e: &BookEvent, seq: u64, stamp_ns: u64, t: f64) -> StepEventMsg {
+    let mut m = StepEventMsg {
+        header: Header { seq, stamp_ns },
+        t,
+        ..StepEventMsg::default()
+    };
+    match e {
+        BookEvent::Landed { record, kind } => {
+            m.event = event::LANDED;
+            m.index = record.index as u64;
+            m.kind = wire::kind_code(*kind);
+            m.foot = wire::side_code(record.foot);
+            let g = |p: &gaitmix_core::pose::GroundPose| [p.x, p.y, p.yaw];
+            m.commanded = g(&record.commanded);
+            m.achieved = g(&record.achieved);
+            m.stance_commanded = g(&record.stance_commanded);
+            m.stance_achieved = g(&record.stance_achieved);
+        }
+        BookEvent::Started {
+            index,
+            step,
+            stopping,
+        } => {
+            m.event = event::STARTED;
+            m.index = *index as u64;
+            m.kind = wire::kind_code(step.kind);
+            m.foot = wire::side_code(step.swing);
+            m.stopping = u8::from(*stopping);
+            let c = step.landing();
+            m.commanded = [c.x, c.y, c.yaw];
+            m.footprint = wire::footprint(&step.footprint);
+        }
+    }
+    m
+}
+
+fn pose7(p: &gaitmix_sim::log::Pose3) -> [f64; 7] {
+    let [x, y, z] = p.position;
+    let [qx, qy, qz, qw] = p.orientation;
+    [x, y, z, qx, qy, qz, qw]
+}
+
+/// Fills a frame message from the frame's parts (exact copies).
+fn fill_frame(f: &mut FrameMsg, k: u64, stamp_ns: u64, p: &gaitmix_sim::evaluate::FrameParts) {
+    f.header = Header { seq: k, stamp_ns };
+    f.t = p.t;
+    let n = p.links.len().min(MAX_LINKS);
+    f.n_links = n as u32;
+    for (dst, src) in f.links.iter_mut().zip(&p.links[..n]) {
+        *dst = pose7(src);
+    }
+    let nq = p.joint_angles.len().min(MAX_JOINTS);
+    f.n_q = nq as u32;
+    f.q[..nq].copy_from_slice(&p.joint_angles[..nq]);
+    f.targets[..nq].copy_from_slice(&p.joint_targets[..nq]);
+    f.torso = pose7(&p.torso);
+    f.zmp_reference = p.zmp_reference;
+    f.has_zmp_measured = u8::from(p.zmp_measured.is_some());
+    f.zmp_measured = p.zmp_measured.unwrap_or([0.0; 2]);
+    let np = p.polygon.len().min(MAX_POLYGON);
+    f.n_polygon = np as u32;
+    f.polygon[..np].copy_from_slice(&p.polygon[..np]);
+}

@@ -1,0 +1,302 @@
+//! The sequence manager node: [`SequenceManager`] on the robot's clock. It runs one tick ahead of
+//! the robot: when the sensors of tick `k` arrive it computes tick `k + 1` and appends its body
+//! reference to the `reference` stream, so the balancer finds the reference of a tick ready when
+//! that tick's sensors come (the robot → balancer → robot round trip has no third hop).
+//!
+//! From 100 ms before a step's end it requests the next step from the generator, with the state
+//! to plan from; in lockstep it waits for the answer before its next tick (a step answered at tick
+//! `k` is played from tick `k + 1`, as in one process). With no generator, or a main planner gone,
+//! nothing is queued and it plays the stopping step it holds ([`SequenceManager::stopping`]).
+
+use std::time::Duration;
+
+use gaitmix_core::load::LoadedRobot;
+use gaitmix_core::model::Side;
+use gaitmix_core::pose::GroundPose;
+use gaitmix_ipc::msg::{
+    Header, MixedStepMsg, ReferenceMsg, StepMsg, StepRequestMsg, outcome, ref_flags,
+};
+use gaitmix_ipc::topic::{MixedStepReader, ReferenceStreamWriter, SensorsReader, StepRequestWriter};
+use gaitmix_ipc::{Ipc, WireError, topics, wire};
+use gaitmix_mixer::generator::{GenState, Generator};
+use gaitmix_mixer::mix::Patterns;
+use gaitmix_mixer::sequence::{NOTICE_S, SequenceManager};
+use gaitmix_mixer::walker::rest_pose;
+
+use crate::{
+    Counters, GIVE_UP, NodeError, NodeOptions, RunWatch, Status, Timing, Wait, Waiter, alive,
+    period_ns, wait_for,
+};
+
+/// The sequence manager as a process.
+pub struct SequenceNode<'a> {
+    ipc: Ipc,
+    generator: Generator<'a>,
+    seq: SequenceManager,
+    sensors: SensorsReader,
+    requests: StepRequestWriter,
+    answers: MixedStepReader,
+    refs: ReferenceStreamWriter,
+    waiter: Waiter,
+    answer_waiter: Waiter,
+    /// The state after the last queued step (or the stopping step being played).
+    basis_state: GenState,
+    basis: u64,
+    cursor: u64,
+    done: bool,
+    no_command: bool,
+    request_seq: u64,
+    next_tick: u64,
+    dt_ns: u64,
+    timing: Timing,
+    liveness: Duration,
+    watch: RunWatch,
+    status: Status,
+    /// What it counted.
+    pub counters: Counters,
+    /// Steps queued.
+    pub queued: u64,
+    /// Requests left without a step because no generator answered.
+    pub unanswered: u64,
+}
+
+impl<'a> SequenceNode<'a> {
+    /// Opens the topics of `opts.ns`; the robot at rest at the origin with the `first` foot to
+    /// swing first, the pattern library `library` (as `Walker::from_library`).
+    pub fn new(
+        opts: &NodeOptions,
+        robot: &LoadedRobot,
+        library: &'a [u8],
+        first: Side,
+    ) -> Result<Self, NodeError> {
+        let lib = gaitmix_core::library::PatternLibrary::parse_for(library, robot.model.hash())
+            .map_err(|e| NodeError::Library(e.to_string()))?;
+        let patterns = Patterns::new(lib).map_err(|e| NodeError::Library(e.to_string()))?;
+        let generator = Generator::new(patterns, &robot.model.params, first, GroundPose::default());
+        let dt = generator.patterns.lib.sample_period;
+        let seq = SequenceManager::new(rest_pose(&generator), generator.stopping(), dt, NOTICE_S);
+        let ipc = Ipc::new(&opts.ns, "sequence-manager")?;
+        let sensors = SensorsReader::open(&ipc, topics::SENSORS)?;
+        let requests = StepRequestWriter::open(&ipc, topics::STEP_REQUEST)?;
+        let answers = MixedStepReader::open(&ipc, topics::MIXED_STEP)?;
+        let refs = ReferenceStreamWriter::open(&ipc, topics::REFERENCE)?;
+        let waiter = Waiter::new(&[sensors.fd(), answers.fd()])?;
+        let answer_waiter = Waiter::new(&[answers.fd()])?;
+        Ok(SequenceNode {
+            basis_state: *generator.state(),
+            ipc,
+            generator,
+            seq,
+            sensors,
+            requests,
+            answers,
+            refs,
+            waiter,
+            answer_waiter,
+            basis: 1,
+            cursor: 0,
+            done: false,
+            no_command: false,
+            request_seq: 0,
+            next_tick: 0,
+            dt_ns: period_ns(dt),
+            timing: opts.timing,
+            liveness: opts.liveness,
+            watch: RunWatch::new(),
+            status: Status::new(opts.status_every),
+            counters: Counters::default(),
+            queued: 0,
+            unanswered: 0,
+        })
+    }
+
+    fn patterns(&self) -> &Patterns<'a> {
+        &self.generator.patterns
+    }
+
+    /// In lockstep, waits until a generator is there (so the first request is answered as in
+    /// one process), then computes and publishes tick 0.
+    pub fn start(&mut self) -> Result<bool, NodeError> {
+        if self.timing == Timing::Lockstep {
+            let mut status = Status::new(Some(Duration::from_secs(2)));
+            while self.answers.writers() == 0 {
+                if gaitmix_ipc::signal::stop_requested() {
+                    return Ok(false);
+                }
+                if status.due() {
+                    eprintln!("[sequence-manager] waiting for the generator");
+                }
+                std::thread::sleep(Duration::from_millis(5));
+            }
+        }
+        self.compute_tick()?;
+        Ok(true)
+    }
+
+    /// Waits up to `timeout` for the robot's sensors (and, in real time, answers) and runs the
+    /// ticks they call for. False once the run has ended or a signal arrived.
+    pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
+        self.waiter.wait(timeout)?;
+        self.sensors.drain_events()?;
+        self.answers.drain_events()?;
+        if self.timing == Timing::RealTime
+            && let Some(a) = self.answers.take()
+        {
+            self.apply(&a);
+        }
+        if let Some(s) = self.sensors.take() {
+            if self.watch.ended(&s) {
+                return Ok(false);
+            }
+            if s.header.stamp_ns != s.header.seq.saturating_mul(self.dt_ns) {
+                self.counters.refused += 1;
+            } else {
+                self.counters.handled += 1;
+                // One tick ahead of the robot; after a gap (real time) catch up.
+                while self.next_tick <= s.header.seq + 1 {
+                    self.compute_tick()?;
+                }
+            }
+        }
+        if self.status.due() {
+            eprintln!(
+                "[sequence-manager] tick {}, {} steps queued, {} refused, {} requests unanswered",
+                self.next_tick, self.queued, self.counters.refused, self.unanswered
+            );
+        }
+        Ok(!gaitmix_ipc::signal::stop_requested())
+    }
+
+    fn compute_tick(&mut self) -> Result<(), NodeError> {
+        let j = self.next_tick;
+        self.next_tick += 1;
+        let tick = self.seq.tick(&self.generator.patterns);
+        if let Some(after) = tick.fallback {
+            // A stopping step started on its own: the generator continues from after it.
+            self.basis_state = after;
+            self.basis += 1;
+        }
+        let stamp_ns = j.saturating_mul(self.dt_ns);
+        if tick.request_next && self.seq.queued() == 0 {
+            self.request_seq += 1;
+            let seq = self.request_seq;
+            self.requests.write(&StepRequestMsg {
+                header: Header { seq, stamp_ns },
+                tick: j,
+                t: tick.t,
+                basis: self.basis,
+                cursor: self.cursor,
+                state: wire::gen_state(&self.basis_state),
+            })?;
+            if self.timing == Timing::Lockstep {
+                let got = wait_for(
+                    &self.ipc,
+                    &mut self.answer_waiter,
+                    self.liveness,
+                    GIVE_UP,
+                    &mut self.answers,
+                    &mut |a| a.take().filter(|a| a.header.seq == seq),
+                )?;
+                match got {
+                    Wait::Got(a) => self.apply(&a),
+                    Wait::Gone | Wait::Stopped => {
+                        self.unanswered += 1;
+                        self.counters.peer_lost += 1;
+                        self.no_command = true;
+                    }
+                }
+            }
+        }
+        let at_rest = tick.kind.is_none();
+        let mut flags = 0;
+        if tick.step_started {
+            flags |= ref_flags::STEP_STARTED;
+        }
+        if tick.request_next {
+            flags |= ref_flags::REQUEST_NEXT;
+        }
+        if tick.stopping {
+            flags |= ref_flags::STOPPING;
+        }
+        if self.done && at_rest && self.seq.queued() == 0 {
+            flags |= ref_flags::FINISHED;
+        }
+        if at_rest
+            && (self.no_command
+                || (self.timing == Timing::RealTime && !alive(&self.ipc, &|| self.answers.writers(), false)))
+        {
+            flags |= ref_flags::STRANDED;
+        }
+        let step = self.seq.current().map_or(StepMsg::default(), |s| wire::step(&s));
+        self.refs.push(&ReferenceMsg {
+            header: Header { seq: j, stamp_ns },
+            t: tick.t,
+            body: wire::body(&tick.sample),
+            index: tick.index as u64,
+            steps_started: tick.steps_started as u64,
+            flags,
+            _pad: [0; 7],
+            step,
+        })?;
+        Ok(())
+    }
+
+    /// Takes an answer of the generator, or refuses it (counted): garbled, or planned from a
+    /// state that is no longer the one to plan from.
+    fn apply(&mut self, a: &MixedStepMsg) {
+        match self.check(a) {
+            Ok(()) => self.counters.handled += 1,
+            Err(_) => self.counters.refused += 1,
+        }
+    }
+
+    fn check(&mut self, a: &MixedStepMsg) -> Result<(), WireError> {
+        if a.basis != self.basis {
+            return Err(WireError::Sequence {
+                got: a.basis,
+                expected: self.basis,
+            });
+        }
+        match a.outcome {
+            outcome::STEP => {
+                let step = wire::step_of(&a.step, self.patterns())?;
+                let stopping = wire::stopping_of(&a.stopping, self.patterns())?;
+                let after = wire::gen_state_of(&a.after)?;
+                self.seq
+                    .push(step, stopping)
+                    .map_err(|_| WireError::BadStep("queue full"))?;
+                self.queued += 1;
+                self.basis_state = after;
+                self.basis += 1;
+                self.cursor = a.cursor;
+                self.done = false;
+                self.no_command = false;
+            }
+            outcome::NONE => {
+                self.cursor = a.cursor;
+                self.done = a.done == 1;
+                self.no_command = false;
+            }
+            outcome::NO_COMMAND => {
+                self.no_command = true;
+                self.unanswered += 1;
+            }
+            c => {
+                return Err(WireError::BadCode {
+                    field: "outcome",
+                    code: c as u64,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs until the run ends or a signal arrives.
+    pub fn run(&mut self) -> Result<Counters, NodeError> {
+        if !self.start()? {
+            return Ok(self.counters);
+        }
+        while self.step(Duration::from_millis(100))? {}
+        Ok(self.counters)
+    }
+}

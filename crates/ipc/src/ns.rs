@@ -1,0 +1,201 @@
+//! Namespaces and the per-process context.
+//!
+//! Two runs on one machine never mix: every service is named `gaitmix/<ns>/<topic>`, and every
+//! file iceoryx2 creates (shared memory in `/dev/shm`, node and service records under
+//! `/tmp/iceoryx2/`) starts with the prefix `gx_<ns>_` (`Config::global.prefix`), so processes of
+//! another namespace cannot even see them. Every process of a run gets the same namespace (the
+//! `--ns` option of every node); the config is built in code, never read from a file.
+//!
+//! A killed run leaves its files behind; the next [`Ipc::new`] of the same namespace removes
+//! those of dead processes (iceoryx2 cleans dead nodes when a node is created), and
+//! [`Namespace::purge_files`] removes every file of a namespace once no process of it lives.
+
+use std::path::{Path, PathBuf};
+
+use iceoryx2::config::Config;
+use iceoryx2::node::{NodeState, NodeView};
+use iceoryx2::prelude::*;
+
+use crate::Svc;
+use crate::error::{IpcError, Op};
+
+/// A validated namespace, such as `h6` or `test-4711-lockstep`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Namespace {
+    name: String,
+}
+
+impl Namespace {
+    /// `[A-Za-z0-9._-]`, 1 to 48 bytes (it is also a file-name prefix).
+    pub fn new(name: &str) -> Result<Self, IpcError> {
+        let ok = !name.is_empty()
+            && name.len() <= 48
+            && name
+                .bytes()
+                .all(|b| b.is_ascii_alphanumeric() || b == b'-' || b == b'_' || b == b'.');
+        if !ok {
+            return Err(IpcError::Namespace(name.to_string()));
+        }
+        Ok(Namespace {
+            name: name.to_string(),
+        })
+    }
+
+    /// A namespace of its own for one test: `<tag>-<pid>-<n>` (`n` counts the calls in this
+    /// process).
+    pub fn for_test(tag: &str) -> Result<Self, IpcError> {
+        use std::sync::atomic::{AtomicU64, Ordering};
+        static N: AtomicU64 = AtomicU64::new(0);
+        let n = N.fetch_add(1, Ordering::Relaxed);
+        Namespace::new(&format!("{tag}-{}-{n}", std::process::id()))
+    }
+
+    /// The name.
+    pub fn as_str(&self) -> &str {
+        &self.name
+    }
+
+    /// The service name of `topic`: `gaitmix/<ns>/<topic>`.
+    pub fn service(&self, topic: &str) -> Result<ServiceName, IpcError> {
+        ServiceName::new(&format!("gaitmix/{}/{topic}", self.name))
+            .map_err(|e| IpcError::op(Op::Name, format!("{topic}: {e:?}")))
+    }
+
+    /// The node name of `module`: `gaitmix/<ns>/<module>`.
+    pub fn node_name(&self, module: &str) -> Result<NodeName, IpcError> {
+        NodeName::new(&format!("gaitmix/{}/{module}", self.name))
+            .map_err(|e| IpcError::op(Op::Name, format!("{module}: {e:?}")))
+    }
+
+    /// The file-name prefix of every iceoryx2 file of this namespace: `gx_<ns>_`.
+    pub fn file_prefix(&self) -> String {
+        format!("gx_{}_", self.name)
+    }
+
+    /// The iceoryx2 config of this namespace (built in code).
+    pub fn config(&self) -> Result<Config, IpcError> {
+        let mut config = Config::default();
+        config.global.prefix = FileName::new(self.file_prefix().as_bytes())
+            .map_err(|e| IpcError::op(Op::Name, format!("prefix: {e:?}")))?;
+        Ok(config)
+    }
+
+    /// Every iceoryx2 file of this namespace, in `/dev/shm` and under `/tmp/iceoryx2`.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let prefix = self.file_prefix();
+        let mut out = Vec::new();
+        walk(Path::new("/dev/shm"), &prefix, &mut out);
+        walk(Path::new("/tmp/iceoryx2"), &prefix, &mut out);
+        out.sort();
+        out
+    }
+
+    /// Deletes every iceoryx2 file of this namespace; returns how many. Only when no process of
+    /// the namespace is alive (a test's teardown, or `gaitmix launch` after its children ended).
+    pub fn purge_files(&self) -> usize {
+        self.files()
+            .iter()
+            .filter(|f| std::fs::remove_file(f).is_ok())
+            .count()
+    }
+}
+
+fn walk(dir: &Path, prefix: &str, out: &mut Vec<PathBuf>) {
+    let Ok(rd) = std::fs::read_dir(dir) else {
+        return;
+    };
+    for e in rd.flatten() {
+        let p = e.path();
+        if p.is_dir() {
+            walk(&p, prefix, out);
+        } else if e.file_name().to_string_lossy().starts_with(prefix) {
+            out.push(p);
+        }
+    }
+}
+
+/// What [`Ipc::peers`] found.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Peers {
+    /// Modules of live nodes.
+    pub alive: Vec<String>,
+    /// Modules of dead nodes (cleaned up by this call).
+    pub dead: Vec<String>,
+}
+
+/// One process's connection to a namespace: its iceoryx2 node and config.
+pub struct Ipc {
+    ns: Namespace,
+    config: Config,
+    node: Node<Svc>,
+}
+
+impl Ipc {
+    /// The node of `module` (`gaitmix/<ns>/<module>`). Creating it removes the resources of dead
+    /// nodes of the namespace (a killed run's shared memory). iceoryx2 is told to leave SIGINT
+    /// and SIGTERM to the application.
+    pub fn new(ns: &Namespace, module: &str) -> Result<Self, IpcError> {
+        quiet();
+        let config = ns.config()?;
+        let node = NodeBuilder::new()
+            .name(&ns.node_name(module)?)
+            .config(&config)
+            .signal_handling_mode(SignalHandlingMode::Disabled)
+            .create::<Svc>()
+            .map_err(|e| IpcError::op(Op::CreateNode, format!("{e:?}")))?;
+        Ok(Ipc {
+            ns: ns.clone(),
+            config,
+            node,
+        })
+    }
+
+    /// The namespace.
+    pub fn namespace(&self) -> &Namespace {
+        &self.ns
+    }
+
+    pub(crate) fn node(&self) -> &Node<Svc> {
+        &self.node
+    }
+
+    /// Removes the ports of dead nodes (a killed peer) from every service: afterwards a reader's
+    /// `writers()` no longer counts them. Returns how many nodes were cleaned. Lists the node
+    /// directory: a fault path, not for every tick.
+    pub fn cleanup(&self) -> u64 {
+        self.node.try_cleanup_dead_nodes().cleanups
+    }
+
+    /// The live and dead nodes of the namespace, by module name; cleans up the dead.
+    pub fn peers(&self) -> Result<Peers, IpcError> {
+        let mut peers = Peers::default();
+        let prefix = format!("gaitmix/{}/", self.ns.as_str());
+        let module = |name: Option<String>| {
+            name.map(|n| n.strip_prefix(&prefix).map_or(n.clone(), str::to_string))
+                .unwrap_or_else(|| "?".to_string())
+        };
+        Node::<Svc>::list(&self.config, |state| {
+            match state {
+                NodeState::Alive(view) => peers.alive.push(module(
+                    view.details().as_ref().map(|d| d.name().to_string()),
+                )),
+                NodeState::Dead(view) => {
+                    peers.dead.push(module(
+                        view.details().as_ref().map(|d| d.name().to_string()),
+                    ));
+                    let _ = view.try_remove_stale_resources();
+                }
+                _ => {}
+            }
+            CallbackProgression::Continue
+        })
+        .map_err(|e| IpcError::op(Op::Nodes, format!("{e:?}")))?;
+        Ok(peers)
+    }
+}
+
+/// iceoryx2 logs warnings as multi-kB debug dumps on stderr (e.g. when it cleans a dead node);
+/// gaitmix reports faults itself. Errors still print.
+fn quiet() {
+    set_log_level(LogLevel::Error);
+}

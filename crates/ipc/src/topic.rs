@@ -1,0 +1,731 @@
+//! Topics: how a message crosses between processes without a heap allocation.
+//!
+//! Every topic is two iceoryx2 services of one name (`gaitmix/<ns>/<topic>`):
+//!
+//! * a **blackboard** holding the data. iceoryx2's publish-subscribe send allocates one `Rc` per
+//!   loaned sample in 0.10 (upstream issue #101); a blackboard entry is updated in place
+//!   (`EntryHandleMut::update_with_copy`, a lock-free single-producer cell in shared memory) and
+//!   read by copy, neither of which allocates;
+//! * an **event** service for the wake-ups: the writer notifies after each update, readers wait
+//!   on their listener's file descriptor (with [`crate::Poller`]).
+//!
+//! Two kinds, as concrete types per message (the macro at the bottom; iceoryx2's generics are
+//! instantiated here, once, and never in a crate that uses these):
+//!
+//! * **latest value** (`*Writer` / `*Reader`): the newest message wins. Right for the periodic
+//!   state (sensors, targets, the body reference) and for request/answer exchanges, where a
+//!   reader waits for the message whose sequence number it expects;
+//! * **stream** (`*StreamWriter` / `*StreamReader`): a ring of [`RING`] messages and a head, for
+//!   what must arrive complete and in order (step events, log frames). A reader that falls more
+//!   than [`RING`] behind loses the oldest and counts them.
+//!
+//! **Lanes.** A blackboard entry has one producer for its lifetime, and a writer killed by
+//! SIGKILL never gives its entries back. So each topic has [`LANES`] lanes (one entry, or one
+//! ring and head, each): a writer takes the first free lane, stamps every slot with its writer
+//! id (CLOCK_MONOTONIC at its start: a restarted writer's is larger), and a reader follows the
+//! lane of the newest writer. A topic's writer can therefore be restarted `LANES − 1` times
+//! after a kill within one run (a clean exit frees its lane).
+
+use core::fmt::Debug;
+
+use iceoryx2::port::listener::Listener;
+use iceoryx2::port::notifier::{Notifier, NotifierNotifyError};
+use iceoryx2::port::reader::{EntryHandle, Reader};
+use iceoryx2::port::writer::{EntryHandleMut, Writer};
+use iceoryx2::prelude::*;
+use iceoryx2::service::builder::blackboard::{BlackboardCreateError, BlackboardOpenError};
+use iceoryx2::service::port_factory::blackboard::PortFactory as BlackboardFactory;
+use iceoryx2::service::port_factory::event::PortFactory as EventFactory;
+
+use crate::error::{IpcError, Op};
+use crate::ns::Ipc;
+use crate::{Svc, clock};
+
+/// Lanes per topic (see the module docs).
+pub const LANES: usize = 4;
+/// Messages in a stream's ring.
+pub const RING: usize = 64;
+/// Readers per topic (blackboard readers, event listeners).
+pub const MAX_READERS: usize = 8;
+/// Nodes per service.
+pub const MAX_NODES: usize = 16;
+
+/// Attribute every gaitmix service carries; a process of another schema fails to open it.
+pub const SCHEMA_KEY: &str = "gaitmix.schema";
+/// The schema version (the message layouts of this build).
+pub const SCHEMA_VERSION: &str = "1";
+
+/// The event id of "new data".
+const DATA: EventId = EventId::new(1);
+
+/// The slot of a blackboard entry: the writer's id, its message counter, the message.
+pub(crate) trait SlotType: Copy + Debug + ZeroCopySend + 'static {
+    type Msg: Copy + Debug;
+    fn new(writer: u64, count: u64, msg: Self::Msg) -> Self;
+    fn writer(&self) -> u64;
+    fn count(&self) -> u64;
+    fn msg(&self) -> &Self::Msg;
+}
+
+/// A stream's head: `[writer id, messages written]`.
+type Head = [u64; 2];
+
+fn attributes() -> Result<(AttributeSpecifier, AttributeVerifier), IpcError> {
+    let key: iceoryx2::service::attribute::AttributeKey = SCHEMA_KEY
+        .try_into()
+        .map_err(|_| IpcError::op(Op::Name, "schema key"))?;
+    let value: iceoryx2::service::attribute::AttributeValue = SCHEMA_VERSION
+        .try_into()
+        .map_err(|_| IpcError::op(Op::Name, "schema value"))?;
+    let spec = AttributeSpecifier::new()
+        .define(&key, &value)
+        .map_err(|e| IpcError::op(Op::Name, format!("{e:?}")))?;
+    let verify = AttributeVerifier::new()
+        .require(&key, &value)
+        .map_err(|e| IpcError::op(Op::Name, format!("{e:?}")))?;
+    Ok((spec, verify))
+}
+
+/// The blackboard and event services of one topic.
+struct Services {
+    name: String,
+    board: BlackboardFactory<Svc, u64>,
+    event: EventFactory<Svc>,
+}
+
+impl Services {
+    /// Opens (or creates, with `define` adding every entry) both services of `topic`.
+    fn open(
+        ipc: &Ipc,
+        topic: &str,
+        define: &dyn Fn(
+            iceoryx2::service::builder::blackboard::Creator<u64, Svc>,
+        ) -> iceoryx2::service::builder::blackboard::Creator<u64, Svc>,
+    ) -> Result<Self, IpcError> {
+        let name = ipc.namespace().service(topic)?;
+        let (spec, verify) = attributes()?;
+        let text = name.to_string();
+        // Open, or create when nobody has yet; two processes racing to create retry.
+        let mut board = None;
+        for _ in 0..200 {
+            match ipc
+                .node()
+                .service_builder(&name)
+                .blackboard_opener::<u64>()
+                .max_readers(MAX_READERS)
+                .max_nodes(MAX_NODES)
+                .open_with_attributes(&verify)
+            {
+                Ok(b) => {
+                    board = Some(b);
+                    break;
+                }
+                Err(BlackboardOpenError::DoesNotExist)
+                | Err(BlackboardOpenError::IsMarkedForDestruction)
+                | Err(BlackboardOpenError::ServiceInCorruptedState) => {}
+                Err(e) => return Err(IpcError::op(Op::OpenService, format!("{text}: {e:?}"))),
+            }
+            let creator = ipc
+                .node()
+                .service_builder(&name)
+                .blackboard_creator::<u64>()
+                .max_readers(MAX_READERS)
+                .max_nodes(MAX_NODES);
+            match define(creator).create_with_attributes(&spec) {
+                Ok(b) => {
+                    board = Some(b);
+                    break;
+                }
+                Err(BlackboardCreateError::AlreadyExists)
+                | Err(BlackboardCreateError::IsBeingCreatedByAnotherInstance) => {}
+                Err(e) => return Err(IpcError::op(Op::OpenService, format!("{text}: {e:?}"))),
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        let board =
+            board.ok_or_else(|| IpcError::op(Op::OpenService, format!("{text}: contended")))?;
+        let event = ipc
+            .node()
+            .service_builder(&name)
+            .event()
+            .max_notifiers(LANES)
+            .max_listeners(MAX_READERS)
+            .max_nodes(MAX_NODES)
+            .event_id_max_value(4)
+            .open_or_create_with_attributes(&verify)
+            .map_err(|e| IpcError::op(Op::OpenService, format!("{text} (event): {e:?}")))?;
+        Ok(Services {
+            name: text,
+            board,
+            event,
+        })
+    }
+
+    fn notifier(&self) -> Result<Notifier<Svc>, IpcError> {
+        self.event
+            .notifier_builder()
+            .default_event_id(DATA)
+            .create()
+            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} notifier: {e:?}", self.name)))
+    }
+
+    fn listener(&self) -> Result<Listener<Svc>, IpcError> {
+        self.event
+            .listener_builder()
+            .create()
+            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} listener: {e:?}", self.name)))
+    }
+
+    fn writers(&self) -> usize {
+        self.event.dynamic_config().number_of_notifiers()
+    }
+}
+
+fn notify(n: &Notifier<Svc>, name: &str) -> Result<(), IpcError> {
+    match n.notify() {
+        Ok(_) | Err(NotifierNotifyError::MissedDeadline) => Ok(()),
+        Err(e) => Err(IpcError::op(Op::Notify, format!("{name}: {e:?}"))),
+    }
+}
+
+/// Consumes the listener's pending wake-ups (the fd is level-triggered); returns how many.
+fn drain(l: &Listener<Svc>, name: &str) -> Result<u64, IpcError> {
+    let mut n = 0;
+    l.try_wait(|a| n += a.count)
+        .map_err(|e| IpcError::op(Op::Wait, format!("{name}: {e:?}")))?;
+    Ok(n)
+}
+
+fn fd(l: &Listener<Svc>) -> i32 {
+    // SAFETY: the number is only registered with an epoll set while the listener lives.
+    unsafe { l.file_descriptor().native_handle() }
+}
+
+/// The writing side of a latest-value topic.
+pub(crate) struct LatestWriter<S: SlotType> {
+    services: Services,
+    _writer: Writer<Svc, u64>,
+    entry: EntryHandleMut<Svc, u64, S>,
+    notifier: Notifier<Svc>,
+    id: u64,
+    count: u64,
+}
+
+fn latest_define<S: SlotType + Default>(
+    c: iceoryx2::service::builder::blackboard::Creator<u64, Svc>,
+) -> iceoryx2::service::builder::blackboard::Creator<u64, Svc> {
+    let mut c = c;
+    for lane in 0..LANES as u64 {
+        c = c.add::<S>(lane, S::default());
+    }
+    c
+}
+
+impl<S: SlotType + Default> LatestWriter<S> {
+    pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+        let services = Services::open(ipc, topic, &latest_define::<S>)?;
+        let writer = services.board.writer_builder().create().map_err(|e| {
+            IpcError::op(
+                Op::CreatePort,
+                format!("{} writer: {e:?} (is another writer running?)", services.name),
+            )
+        })?;
+        let mut entry = None;
+        for lane in 0..LANES as u64 {
+            if let Ok(e) = writer.entry::<S>(&lane) {
+                entry = Some(e);
+                break;
+            }
+        }
+        let entry = entry.ok_or_else(|| IpcError::NoFreeLane(services.name.clone()))?;
+        let notifier = services.notifier()?;
+        Ok(LatestWriter {
+            services,
+            _writer: writer,
+            entry,
+            notifier,
+            id: clock::writer_id(),
+            count: 0,
+        })
+    }
+
+    pub(crate) fn write(&mut self, msg: &S::Msg) -> Result<(), IpcError> {
+        self.count += 1;
+        self.entry
+            .update_with_copy(S::new(self.id, self.count, *msg));
+        notify(&self.notifier, &self.services.name)
+    }
+
+    pub(crate) fn readers(&self) -> usize {
+        self.services.event.dynamic_config().number_of_listeners()
+    }
+}
+
+/// The reading side of a latest-value topic.
+pub(crate) struct LatestReader<S: SlotType> {
+    services: Services,
+    _reader: Reader<Svc, u64>,
+    entries: Vec<EntryHandle<Svc, u64, S>>,
+    listener: Listener<Svc>,
+    seen: (u64, u64),
+}
+
+impl<S: SlotType + Default> LatestReader<S> {
+    pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+        let services = Services::open(ipc, topic, &latest_define::<S>)?;
+        // Listener first: no update after it can go unnoticed.
+        let listener = services.listener()?;
+        let reader = services
+            .board
+            .reader_builder()
+            .create()
+            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name)))?;
+        let mut entries = Vec::with_capacity(LANES);
+        for lane in 0..LANES as u64 {
+            entries.push(reader.entry::<S>(&lane).map_err(|e| {
+                IpcError::op(Op::CreatePort, format!("{} entry: {e:?}", services.name))
+            })?);
+        }
+        Ok(LatestReader {
+            services,
+            _reader: reader,
+            entries,
+            listener,
+            seen: (0, 0),
+        })
+    }
+
+    /// The newest slot over all lanes (`None` before any write).
+    fn newest(&self) -> Option<S> {
+        let mut best: Option<S> = None;
+        for e in &self.entries {
+            let s = *e.get();
+            if s.count() > 0
+                && best.is_none_or(|b| (s.writer(), s.count()) > (b.writer(), b.count()))
+            {
+                best = Some(s);
+            }
+        }
+        best
+    }
+
+    /// The newest message if it is new since the last `take`.
+    pub(crate) fn take(&mut self) -> Option<S::Msg> {
+        let s = self.newest()?;
+        let key = (s.writer(), s.count());
+        if key == self.seen {
+            return None;
+        }
+        self.seen = key;
+        Some(*s.msg())
+    }
+
+    /// The newest message, new or not.
+    pub(crate) fn peek(&self) -> Option<S::Msg> {
+        self.newest().map(|s| *s.msg())
+    }
+
+    pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
+        drain(&self.listener, &self.services.name)
+    }
+
+    pub(crate) fn fd(&self) -> i32 {
+        fd(&self.listener)
+    }
+
+    pub(crate) fn writers(&self) -> usize {
+        self.services.writers()
+    }
+}
+
+fn stream_define<S: SlotType + Default>(
+    c: iceoryx2::service::builder::blackboard::Creator<u64, Svc>,
+) -> iceoryx2::service::builder::blackboard::Creator<u64, Svc> {
+    let mut c = c;
+    for lane in 0..LANES as u64 {
+        let base = lane * (RING as u64 + 1);
+        c = c.add::<Head>(base, [0, 0]);
+        for i in 0..RING as u64 {
+            c = c.add::<S>(base + 1 + i, S::default());
+        }
+    }
+    c
+}
+
+/// The writing side of a stream.
+pub(crate) struct StreamWriter<S: SlotType> {
+    services: Services,
+    _writer: Writer<Svc, u64>,
+    head: EntryHandleMut<Svc, u64, Head>,
+    ring: Vec<EntryHandleMut<Svc, u64, S>>,
+    notifier: Notifier<Svc>,
+    id: u64,
+    count: u64,
+}
+
+impl<S: SlotType + Default> StreamWriter<S> {
+    pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+        let services = Services::open(ipc, topic, &stream_define::<S>)?;
+        let writer = services.board.writer_builder().create().map_err(|e| {
+            IpcError::op(
+                Op::CreatePort,
+                format!("{} writer: {e:?} (is another writer running?)", services.name),
+            )
+        })?;
+        let mut taken = None;
+        for lane in 0..LANES as u64 {
+            let base = lane * (RING as u64 + 1);
+            let Ok(head) = writer.entry::<Head>(&base) else {
+                continue;
+            };
+            let mut ring = Vec::with_capacity(RING);
+            for i in 0..RING as u64 {
+                ring.push(writer.entry::<S>(&(base + 1 + i)).map_err(|e| {
+                    IpcError::op(Op::CreatePort, format!("{} ring: {e:?}", services.name))
+                })?);
+            }
+            taken = Some((head, ring));
+            break;
+        }
+        let (head, ring) = taken.ok_or_else(|| IpcError::NoFreeLane(services.name.clone()))?;
+        let notifier = services.notifier()?;
+        Ok(StreamWriter {
+            services,
+            _writer: writer,
+            head,
+            ring,
+            notifier,
+            id: clock::writer_id(),
+            count: 0,
+        })
+    }
+
+    pub(crate) fn push(&mut self, msg: &S::Msg) -> Result<(), IpcError> {
+        self.count += 1;
+        let i = ((self.count - 1) % RING as u64) as usize;
+        self.ring[i].update_with_copy(S::new(self.id, self.count, *msg));
+        self.head.update_with_copy([self.id, self.count]);
+        notify(&self.notifier, &self.services.name)
+    }
+
+    pub(crate) fn count(&self) -> u64 {
+        self.count
+    }
+
+    pub(crate) fn readers(&self) -> usize {
+        self.services.event.dynamic_config().number_of_listeners()
+    }
+}
+
+/// The reading side of a stream.
+pub(crate) struct StreamReader<S: SlotType> {
+    services: Services,
+    _reader: Reader<Svc, u64>,
+    heads: Vec<EntryHandle<Svc, u64, Head>>,
+    rings: Vec<Vec<EntryHandle<Svc, u64, S>>>,
+    listener: Listener<Svc>,
+    writer: u64,
+    lane: usize,
+    next: u64,
+    lost: u64,
+}
+
+impl<S: SlotType + Default> StreamReader<S> {
+    pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+        let services = Services::open(ipc, topic, &stream_define::<S>)?;
+        let listener = services.listener()?;
+        let reader = services
+            .board
+            .reader_builder()
+            .create()
+            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name)))?;
+        let mut heads = Vec::with_capacity(LANES);
+        let mut rings = Vec::with_capacity(LANES);
+        let err = |e| IpcError::op(Op::CreatePort, format!("{} entry: {e:?}", services.name));
+        for lane in 0..LANES as u64 {
+            let base = lane * (RING as u64 + 1);
+            heads.push(reader.entry::<Head>(&base).map_err(err)?);
+            let mut ring = Vec::with_capacity(RING);
+            for i in 0..RING as u64 {
+                ring.push(reader.entry::<S>(&(base + 1 + i)).map_err(err)?);
+            }
+            rings.push(ring);
+        }
+        Ok(StreamReader {
+            services,
+            _reader: reader,
+            heads,
+            rings,
+            listener,
+            writer: 0,
+            lane: 0,
+            next: 1,
+            lost: 0,
+        })
+    }
+
+    /// The next message in order, if any. A newer writer (a restart) restarts the stream at its
+    /// first message still in the ring.
+    pub(crate) fn next(&mut self) -> Option<S::Msg> {
+        // The lane of the newest writer.
+        let mut best: Option<(usize, Head)> = None;
+        for (lane, h) in self.heads.iter().enumerate() {
+            let head = *h.get();
+            if head[1] > 0 && best.is_none_or(|(_, b)| head[0] > b[0]) {
+                best = Some((lane, head));
+            }
+        }
+        let (lane, head) = best?;
+        if head[0] != self.writer {
+            self.writer = head[0];
+            self.lane = lane;
+            self.next = head[1].saturating_sub(RING as u64 - 1).max(1);
+        }
+        let ring = &self.rings[self.lane];
+        while self.next <= head[1] {
+            let s = *ring[((self.next - 1) % RING as u64) as usize].get();
+            if s.writer() == self.writer && s.count() == self.next {
+                self.next += 1;
+                return Some(*s.msg());
+            }
+            if s.writer() == self.writer && s.count() > self.next {
+                // Overwritten before we read it.
+                let oldest = s.count().saturating_sub(RING as u64 - 1).max(self.next + 1);
+                self.lost += oldest - self.next;
+                self.next = oldest;
+                continue;
+            }
+            // Not yet visible (cannot happen after the head); try again later.
+            return None;
+        }
+        None
+    }
+
+    pub(crate) fn lost(&self) -> u64 {
+        self.lost
+    }
+
+    pub(crate) fn position(&self) -> u64 {
+        self.next - 1
+    }
+
+    pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
+        drain(&self.listener, &self.services.name)
+    }
+
+    pub(crate) fn fd(&self) -> i32 {
+        fd(&self.listener)
+    }
+
+    pub(crate) fn writers(&self) -> usize {
+        self.services.writers()
+    }
+}
+
+/// Generates, for one message type, its blackboard slot (with a cross-language type name) and
+/// the concrete, non-generic writer and reader types of a latest-value topic or a stream.
+macro_rules! slot {
+    ($slot:ident, $msg:ty, $name:literal) => {
+        #[doc = concat!("The blackboard slot of [`", stringify!($msg), "`]: writer id, counter, message (`docs/ipc.md`).")]
+        #[derive(Debug, Clone, Copy, Default, ZeroCopySend)]
+        #[repr(C)]
+        #[type_name($name)]
+        pub struct $slot {
+            /// The writer's id (CLOCK_MONOTONIC ns at its start).
+            pub writer: u64,
+            /// The writer's message counter (1, 2, …; 0: never written).
+            pub count: u64,
+            /// The message.
+            pub msg: $msg,
+        }
+
+        impl SlotType for $slot {
+            type Msg = $msg;
+            fn new(writer: u64, count: u64, msg: $msg) -> Self {
+                $slot { writer, count, msg }
+            }
+            fn writer(&self) -> u64 {
+                self.writer
+            }
+            fn count(&self) -> u64 {
+                self.count
+            }
+            fn msg(&self) -> &$msg {
+                &self.msg
+            }
+        }
+    };
+}
+
+macro_rules! latest {
+    ($slot:ident, $writer:ident, $reader:ident, $msg:ty) => {
+        #[doc = concat!("Writes [`", stringify!($msg), "`] on a latest-value topic (no allocation).")]
+        pub struct $writer(LatestWriter<$slot>);
+
+        impl $writer {
+            /// Opens the topic (creating it if needed) and takes a free lane.
+            pub fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+                LatestWriter::open(ipc, topic).map($writer)
+            }
+            /// Replaces the topic's value and wakes the readers.
+            pub fn write(&mut self, msg: &$msg) -> Result<(), IpcError> {
+                self.0.write(msg)
+            }
+            /// Readers connected (their listeners).
+            pub fn readers(&self) -> usize {
+                self.0.readers()
+            }
+        }
+
+        #[doc = concat!("Reads [`", stringify!($msg), "`] from a latest-value topic (no allocation).")]
+        pub struct $reader(LatestReader<$slot>);
+
+        impl $reader {
+            /// Opens the topic (creating it if needed).
+            pub fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+                LatestReader::open(ipc, topic).map($reader)
+            }
+            /// The newest message, if it is new since the last call.
+            pub fn take(&mut self) -> Option<$msg> {
+                self.0.take()
+            }
+            /// The newest message, new or not.
+            pub fn peek(&self) -> Option<$msg> {
+                self.0.peek()
+            }
+            /// Consumes the pending wake-ups (after every wake-up of a poller).
+            pub fn drain_events(&self) -> Result<u64, IpcError> {
+                self.0.drain_events()
+            }
+            /// The file descriptor that becomes readable on a write (for [`crate::Poller`]).
+            pub fn fd(&self) -> i32 {
+                self.0.fd()
+            }
+            /// Writers registered (a killed one counts until [`Ipc::cleanup`] removed it).
+            pub fn writers(&self) -> usize {
+                self.0.writers()
+            }
+        }
+    };
+}
+
+macro_rules! stream {
+    ($slot:ident, $writer:ident, $reader:ident, $msg:ty) => {
+        #[doc = concat!("Appends [`", stringify!($msg), "`] to a stream (no allocation).")]
+        pub struct $writer(StreamWriter<$slot>);
+
+        impl $writer {
+            /// Opens the stream (creating it if needed) and takes a free lane.
+            pub fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+                StreamWriter::open(ipc, topic).map($writer)
+            }
+            /// Appends a message and wakes the readers.
+            pub fn push(&mut self, msg: &$msg) -> Result<(), IpcError> {
+                self.0.push(msg)
+            }
+            /// Messages pushed so far.
+            pub fn count(&self) -> u64 {
+                self.0.count()
+            }
+            /// Readers connected (their listeners).
+            pub fn readers(&self) -> usize {
+                self.0.readers()
+            }
+        }
+
+        #[doc = concat!("Reads [`", stringify!($msg), "`] from a stream, in order (no allocation).")]
+        pub struct $reader(StreamReader<$slot>);
+
+        impl $reader {
+            /// Opens the stream (creating it if needed).
+            pub fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+                StreamReader::open(ipc, topic).map($reader)
+            }
+            /// The next message in order, if any.
+            pub fn next(&mut self) -> Option<$msg> {
+                self.0.next()
+            }
+            /// Messages overwritten before they were read.
+            pub fn lost(&self) -> u64 {
+                self.0.lost()
+            }
+            /// The writer's counter of the last message read or lost (its `count()` then).
+            pub fn position(&self) -> u64 {
+                self.0.position()
+            }
+            /// Consumes the pending wake-ups (after every wake-up of a poller).
+            pub fn drain_events(&self) -> Result<u64, IpcError> {
+                self.0.drain_events()
+            }
+            /// The file descriptor that becomes readable on a push (for [`crate::Poller`]).
+            pub fn fd(&self) -> i32 {
+                self.0.fd()
+            }
+            /// Writers registered (a killed one counts until [`Ipc::cleanup`] removed it).
+            pub fn writers(&self) -> usize {
+                self.0.writers()
+            }
+        }
+    };
+}
+
+use crate::msg::*;
+
+slot!(InputSlot, InputMsg, "gaitmix.Input/v1");
+slot!(FootprintSlot, FootprintMsg, "gaitmix.Footprint/v1");
+slot!(CommandQuerySlot, CommandQueryMsg, "gaitmix.CommandQuery/v1");
+slot!(StepRequestSlot, StepRequestMsg, "gaitmix.StepRequest/v1");
+slot!(MixedStepSlot, MixedStepMsg, "gaitmix.MixedStep/v1");
+slot!(ReferenceSlot, ReferenceMsg, "gaitmix.Reference/v1");
+slot!(SensorsSlot, SensorsMsg, "gaitmix.Sensors/v1");
+slot!(JointTargetsSlot, JointTargetsMsg, "gaitmix.JointTargets/v1");
+slot!(StepEventSlot, StepEventMsg, "gaitmix.StepEvent/v1");
+slot!(FrameSlot, FrameMsg, "gaitmix.Frame/v1");
+slot!(LoggerStatusSlot, LoggerStatusMsg, "gaitmix.LoggerStatus/v1");
+
+latest!(InputSlot, InputWriter, InputReader, InputMsg);
+latest!(FootprintSlot, FootprintWriter, FootprintReader, FootprintMsg);
+latest!(
+    CommandQuerySlot,
+    CommandQueryWriter,
+    CommandQueryReader,
+    CommandQueryMsg
+);
+latest!(
+    StepRequestSlot,
+    StepRequestWriter,
+    StepRequestReader,
+    StepRequestMsg
+);
+latest!(
+    MixedStepSlot,
+    MixedStepWriter,
+    MixedStepReader,
+    MixedStepMsg
+);
+stream!(
+    ReferenceSlot,
+    ReferenceStreamWriter,
+    ReferenceStreamReader,
+    ReferenceMsg
+);
+latest!(SensorsSlot, SensorsWriter, SensorsReader, SensorsMsg);
+latest!(
+    JointTargetsSlot,
+    JointTargetsWriter,
+    JointTargetsReader,
+    JointTargetsMsg
+);
+latest!(
+    LoggerStatusSlot,
+    LoggerStatusWriter,
+    LoggerStatusReader,
+    LoggerStatusMsg
+);
+stream!(
+    StepEventSlot,
+    StepEventStreamWriter,
+    StepEventStreamReader,
+    StepEventMsg
+);
+stream!(FrameSlot, FrameStreamWriter, FrameStreamReader, FrameMsg);

@@ -1,0 +1,211 @@
+//! `gaitmix launch SCENARIO`: every module of Figure 8 as its own child process (`gaitmix node
+//! …`) in one namespace. It shows which run and which ended how, stops them in order on Ctrl-C or
+//! SIGTERM (the robot first: it ends the run, and the others end with it; the logger last), and
+//! exits non-zero when one of them failed. A node that dies does not stop the others: the robot
+//! comes to rest on its stopping step, as a real robot would.
+
+use std::path::PathBuf;
+use std::process::{Child, Command, ExitStatus};
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use gaitmix_ipc::Ipc;
+
+use super::node::{Module, RunArgs, namespace};
+use super::sim::SimArgs;
+
+/// Arguments of `gaitmix launch`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The scenario (the `gaitmix run` format).
+    scenario: PathBuf,
+    #[command(flatten)]
+    common: SimArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    /// Write `module pid` lines here once every child has started (for fault tests).
+    #[arg(long)]
+    pids: Option<PathBuf>,
+}
+
+struct Running {
+    module: Module,
+    child: Child,
+    status: Option<ExitStatus>,
+    /// Stopped by launch itself (not a failure).
+    stopped: bool,
+}
+
+fn describe(s: &ExitStatus) -> String {
+    use std::os::unix::process::ExitStatusExt;
+    match (s.code(), s.signal()) {
+        (Some(c), _) => format!("exit code {c}"),
+        (None, Some(sig)) => format!("killed by signal {sig}"),
+        _ => "ended".to_string(),
+    }
+}
+
+fn sigterm(child: &Child) {
+    // SAFETY: a plain kill(2) of our own child's pid.
+    unsafe {
+        libc::kill(child.id() as libc::pid_t, libc::SIGTERM);
+    }
+}
+
+/// `gaitmix launch`.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    gaitmix_ipc::signal::install();
+    let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
+    let ns = namespace(args.run.ns.as_deref(), robot.model.name.as_str())?;
+    // A run of this namespace must not be alive; the files of a killed one are removed here.
+    {
+        let ipc = Ipc::new(&ns, "launch")?;
+        let peers = ipc.peers()?;
+        let others: Vec<&String> = peers.alive.iter().filter(|m| *m != "launch").collect();
+        if !others.is_empty() {
+            anyhow::bail!(
+                "namespace {} is in use (live nodes: {others:?}); pass another --ns",
+                ns.as_str()
+            );
+        }
+        if !peers.dead.is_empty() {
+            eprintln!(
+                "[launch] cleaned up after a killed run: {:?}",
+                peers.dead
+            );
+        }
+    }
+    let exe = std::env::current_exe().context("finding the gaitmix binary")?;
+    let mut base: Vec<String> = vec![
+        args.scenario.display().to_string(),
+        "--ns".into(),
+        ns.as_str().into(),
+        "--hold-s".into(),
+        args.run.hold_s.to_string(),
+        "--deadline-us".into(),
+        args.run.deadline_us.to_string(),
+        "--max-s".into(),
+        args.run.max_s.to_string(),
+        "--liveness-ms".into(),
+        args.run.liveness_ms.to_string(),
+    ];
+    for (flag, on) in [
+        ("--realtime", args.run.realtime),
+        ("--quiet", args.run.quiet),
+        ("--inprocess-balancer", args.run.inprocess_balancer),
+    ] {
+        if on {
+            base.push(flag.into());
+        }
+    }
+    base.extend(args.common.forwarded());
+    let mut children: Vec<Running> = Vec::new();
+    for module in Module::ALL {
+        if module == Module::Logger && args.common.log.is_none() {
+            continue;
+        }
+        if module == Module::Balancer && args.run.inprocess_balancer {
+            continue;
+        }
+        let mut cmd = Command::new(&exe);
+        cmd.arg("node").arg(module.name()).args(&base);
+        if let Some(log) = &args.common.log {
+            cmd.arg("--log").arg(log);
+        }
+        if module == Module::Robot {
+            if args.common.log.is_some() {
+                cmd.arg("--wait-for-logger");
+            }
+            if let Some(r) = &args.run.report {
+                cmd.arg("--report").arg(r);
+            }
+        }
+        let child = cmd
+            .spawn()
+            .with_context(|| format!("starting {}", module.name()))?;
+        eprintln!("[launch] {} started (pid {})", module.name(), child.id());
+        children.push(Running {
+            module,
+            child,
+            status: None,
+            stopped: false,
+        });
+    }
+    if let Some(p) = &args.pids {
+        let text: String = children
+            .iter()
+            .map(|c| format!("{} {}\n", c.module.name(), c.child.id()))
+            .collect();
+        std::fs::write(p, text).with_context(|| format!("writing {}", p.display()))?;
+    }
+    let mut robot_done: Option<Instant> = None;
+    let mut stopping = false;
+    loop {
+        for c in children.iter_mut().filter(|c| c.status.is_none()) {
+            if let Some(s) = c.child.try_wait()? {
+                eprintln!("[launch] {} ended: {}", c.module.name(), describe(&s));
+                c.status = Some(s);
+                if c.module == Module::Robot {
+                    robot_done = Some(Instant::now());
+                }
+            }
+        }
+        if children.iter().all(|c| c.status.is_some()) {
+            break;
+        }
+        if gaitmix_ipc::signal::stop_requested() && !stopping {
+            // In order: the robot (the clock) ends the run; the others end with it.
+            stopping = true;
+            eprintln!("[launch] stopping");
+            for c in &mut children {
+                if c.status.is_none() && c.module == Module::Robot {
+                    sigterm(&c.child);
+                    c.stopped = true;
+                }
+            }
+            robot_done.get_or_insert_with(Instant::now);
+        }
+        // After the run, the nodes end by themselves; a straggler is stopped, logger last.
+        if let Some(t) = robot_done
+            && t.elapsed() > Duration::from_secs(5)
+        {
+            let order = [
+                Module::MainPlanner,
+                Module::Generator,
+                Module::SequenceManager,
+                Module::Balancer,
+                Module::Logger,
+            ];
+            let next = order.iter().find_map(|m| {
+                children
+                    .iter()
+                    .position(|c| c.module == *m && c.status.is_none() && !c.stopped)
+            });
+            if let Some(i) = next {
+                let c = &mut children[i];
+                eprintln!("[launch] {} did not end: stopping it", c.module.name());
+                sigterm(&c.child);
+                c.stopped = true;
+            } else if t.elapsed() > Duration::from_secs(15) {
+                for c in children.iter_mut().filter(|c| c.status.is_none()) {
+                    let _ = c.child.kill();
+                }
+            }
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    // Every process of the run has ended: its files can go.
+    let purged = ns.purge_files();
+    if purged > 0 && !args.run.quiet {
+        eprintln!("[launch] removed {purged} shared-memory files of {}", ns.as_str());
+    }
+    let failed: Vec<String> = children
+        .iter()
+        .filter(|c| !c.stopped && c.status.is_some_and(|s| !s.success()))
+        .map(|c| format!("{} ({})", c.module.name(), c.status.map(|s| describe(&s)).unwrap_or_default()))
+        .collect();
+    if !failed.is_empty() {
+        anyhow::bail!("failed: {}", failed.join(", "));
+    }
+    Ok(())
+}

@@ -1,0 +1,260 @@
+//! `gaitmix node MODULE SCENARIO`: one module of Figure 8 as its own process, over the iceoryx2
+//! topics of a namespace (crates/ipc). Every process of a run takes the same scenario, namespace
+//! and mode; `gaitmix launch` starts them all.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::Context;
+use gaitmix::mixer::scenario::Scenario;
+use gaitmix_ipc::Namespace;
+use gaitmix_nodes::robot::{End, RobotOptions, RobotSummary};
+use gaitmix_nodes::{NodeOptions, Timing};
+
+use super::sim::SimArgs;
+
+/// The modules.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Module {
+    /// The main planner: answers command queries from the scenario.
+    MainPlanner,
+    /// The step planner and the walking pattern generator.
+    Generator,
+    /// The sequence manager: the body reference every 1 ms, step requests.
+    SequenceManager,
+    /// The online balancer: joint targets from sensors and the reference.
+    Balancer,
+    /// The simulated robot (servo, rapier, sensors): the 1 ms clock.
+    Robot,
+    /// The MCAP logger (needs --log).
+    Logger,
+}
+
+impl Module {
+    /// Every module, in the order `launch` starts them (the robot, the clock, last).
+    pub const ALL: [Module; 6] = [
+        Module::Logger,
+        Module::MainPlanner,
+        Module::Generator,
+        Module::SequenceManager,
+        Module::Balancer,
+        Module::Robot,
+    ];
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Module::MainPlanner => "main-planner",
+            Module::Generator => "generator",
+            Module::SequenceManager => "sequence-manager",
+            Module::Balancer => "balancer",
+            Module::Robot => "robot",
+            Module::Logger => "logger",
+        }
+    }
+}
+
+/// What every node and `launch` take besides the simulation's options.
+#[derive(clap::Args, Clone, Debug)]
+pub struct RunArgs {
+    /// The run's namespace: services `gaitmix/<ns>/<topic>`, files `gx_<ns>_*` (default: the
+    /// robot's name).
+    #[arg(long)]
+    pub ns: Option<String>,
+    /// Real time: the robot ticks on a 1 ms timerfd and holds the last targets when new ones come
+    /// late. Default: lockstep (deterministic, as `gaitmix sim`).
+    #[arg(long)]
+    pub realtime: bool,
+    /// Robot: end the run after standing this long with no command source, s.
+    #[arg(long, default_value_t = 1.0)]
+    pub hold_s: f64,
+    /// Robot, real time: the targets' deadline after the start of a tick, µs.
+    #[arg(long, default_value_t = 500)]
+    pub deadline_us: u64,
+    /// Robot: run the controller in the robot's process (no balancer node).
+    #[arg(long)]
+    pub inprocess_balancer: bool,
+    /// Robot: the longest run, s.
+    #[arg(long, default_value_t = 300.0)]
+    pub max_s: f64,
+    /// Robot: write the run's figures as JSON here.
+    #[arg(long)]
+    pub report: Option<PathBuf>,
+    /// How long a wait for a peer goes before the peer's liveness is checked, ms.
+    #[arg(long, default_value_t = 20)]
+    pub liveness_ms: u64,
+    /// No status lines.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Arguments of `gaitmix node`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Which module.
+    #[arg(value_enum)]
+    module: Module,
+    /// The scenario (the `gaitmix run` format).
+    scenario: PathBuf,
+    #[command(flatten)]
+    common: SimArgs,
+    #[command(flatten)]
+    run: RunArgs,
+    /// Robot: wait for a logger before the first tick.
+    #[arg(long)]
+    wait_for_logger: bool,
+}
+
+/// The namespace of a run: `--ns`, or the robot's name made a valid namespace.
+pub fn namespace(ns: Option<&str>, robot_name: &str) -> anyhow::Result<Namespace> {
+    let name = match ns {
+        Some(n) => n.to_string(),
+        None => robot_name
+            .chars()
+            .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+            .collect(),
+    };
+    Namespace::new(&name).map_err(Into::into)
+}
+
+/// `gaitmix node`.
+pub fn run(args: &Args) -> anyhow::Result<()> {
+    gaitmix_ipc::signal::install();
+    let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
+    let lib = super::sim::library(&args.common)?;
+    let sc = Scenario::read(&args.scenario)?;
+    let mut opts = NodeOptions::new(namespace(args.run.ns.as_deref(), robot.model.name.as_str())?);
+    opts.timing = if args.run.realtime {
+        Timing::RealTime
+    } else {
+        Timing::Lockstep
+    };
+    opts.liveness = Duration::from_millis(args.run.liveness_ms.max(1));
+    if args.run.quiet {
+        opts.status_every = None;
+    }
+    let mut cfg = super::sim::config(&robot, &sc, &args.common);
+    cfg.max_s = args.run.max_s;
+    let name = args.module.name();
+    match args.module {
+        Module::MainPlanner => {
+            let c = gaitmix_nodes::main_planner::MainPlannerNode::new(&opts, sc.script())?.run()?;
+            eprintln!("[{name}] done: {} queries answered, {} refused", c.handled, c.refused);
+        }
+        Module::Generator => {
+            let c = gaitmix_nodes::generator::GeneratorNode::new(&opts, &robot, &lib)?.run()?;
+            eprintln!("[{name}] done: {} requests answered, {} refused", c.handled, c.refused);
+        }
+        Module::SequenceManager => {
+            let mut n = gaitmix_nodes::sequence::SequenceNode::new(&opts, &robot, &lib, sc.first)?;
+            let c = n.run()?;
+            eprintln!(
+                "[{name}] done: {} steps queued, {} requests unanswered, {} refused",
+                n.queued, n.unanswered, c.refused
+            );
+        }
+        Module::Balancer => {
+            let dt = gaitmix::mixer::Walker::from_library(&lib, &robot.model, sc.first)
+                .map_err(|e| anyhow::anyhow!("{e}"))?
+                .dt();
+            match gaitmix_nodes::balancer::BalancerNode::new(&opts, &robot, cfg.balancer, dt)? {
+                Some(mut n) => {
+                    let c = n.run()?;
+                    eprintln!(
+                        "[{name}] done: {} ticks answered, {} refused, {} IK failures",
+                        c.handled, c.refused, n.ik_failures
+                    );
+                }
+                None => eprintln!("[{name}] stopped before the run began"),
+            }
+        }
+        Module::Robot => {
+            let dt = cfg.sim.dt;
+            let mut ro = RobotOptions::new(cfg);
+            ro.wait_for_logger = args.wait_for_logger;
+            ro.hold_s = args.run.hold_s;
+            ro.deadline = Duration::from_micros(args.run.deadline_us);
+            ro.inprocess_balancer = args.run.inprocess_balancer;
+            let summary = gaitmix_nodes::robot::RobotNode::new(&opts, &robot, &lib, ro)?.run()?;
+            print_summary(&summary, &sc, &args.run, dt);
+            if let Some(p) = &args.run.report {
+                std::fs::write(p, report_json(&summary).to_string())
+                    .with_context(|| format!("writing {}", p.display()))?;
+            }
+            if summary.end == End::Fell {
+                anyhow::bail!("the robot fell at t = {:.2} s", summary.report.fell_at.unwrap_or(0.0));
+            }
+        }
+        Module::Logger => {
+            let path = args
+                .common
+                .log
+                .as_deref()
+                .context("the logger needs --log FILE")?;
+            let mut n = gaitmix_nodes::logger::LoggerNode::new(&opts, &robot, path)?;
+            let file = n.path().to_path_buf();
+            let messages = n.run()?;
+            eprintln!("[{name}] done: {} ({messages} messages)", file.display());
+        }
+    }
+    Ok(())
+}
+
+fn print_summary(s: &RobotSummary, sc: &Scenario, run: &RunArgs, dt: f64) {
+    super::sim::print_table(&[("scenario (processes)", &s.report)]);
+    super::sim::print_rejected(&s.report, sc, dt);
+    println!("steps: {}", s.report.kinds.join(" "));
+    println!(
+        "ended: {:?} after {} ticks; targets held {} (late {}), timer overruns {}, references missing {}, refused {}",
+        s.end, s.ticks, s.held, s.late, s.overruns, s.reference_missing, s.refused
+    );
+    if let Some(t) = s.balancer_lost_at {
+        println!("the balancer was lost at t = {t:.3} s: the servo held the last targets");
+    }
+    let l = &s.latency;
+    println!(
+        "sensors -> targets round trip{} over {} ticks: p50 {:.1} us, p99 {:.1} us, p99.9 {:.1} us, max {:.1} us",
+        if run.inprocess_balancer { " (controller in process)" } else { "" },
+        l.n,
+        l.p50_ns as f64 / 1e3,
+        l.p99_ns as f64 / 1e3,
+        l.p999_ns as f64 / 1e3,
+        l.max_ns as f64 / 1e3
+    );
+}
+
+/// The robot's summary as JSON (for tests and the latency benchmark).
+pub fn report_json(s: &RobotSummary) -> serde_json::Value {
+    let r = &s.report;
+    serde_json::json!({
+        "end": format!("{:?}", s.end),
+        "ticks": s.ticks,
+        "steps": r.steps,
+        "kinds": r.kinds,
+        "fell": r.fell,
+        "max_tilt_deg": r.max_tilt.to_degrees(),
+        "min_torso_height_m": r.min_torso_height,
+        "sim_s": r.sim_s,
+        "wall_s": r.wall_s,
+        "max_footprint_error_mm": r.max_footprint_error() * 1e3,
+        "zmp_error_avg_mm": r.zmp_error_avg * 1e3,
+        "rejected": r.rejected.len(),
+        "clamped": r.clamped.len(),
+        "ik_failures": r.ik_failures,
+        "held": s.held,
+        "late": s.late,
+        "overruns": s.overruns,
+        "reference_missing": s.reference_missing,
+        "refused": s.refused,
+        "balancer_lost_at": s.balancer_lost_at,
+        "frames": s.frames,
+        "events": s.events,
+        "latency": {
+            "n": s.latency.n,
+            "p50_us": s.latency.p50_ns as f64 / 1e3,
+            "p99_us": s.latency.p99_ns as f64 / 1e3,
+            "p999_us": s.latency.p999_ns as f64 / 1e3,
+            "max_us": s.latency.max_ns as f64 / 1e3,
+        },
+    })
+}
