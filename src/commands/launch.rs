@@ -69,10 +69,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             );
         }
         if !peers.dead.is_empty() {
-            eprintln!(
-                "[launch] cleaned up after a killed run: {:?}",
-                peers.dead
-            );
+            eprintln!("[launch] cleaned up after a killed run: {:?}", peers.dead);
         }
     }
     let exe = std::env::current_exe().context("finding the gaitmix binary")?;
@@ -197,12 +194,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // Every process of the run has ended: its files can go.
     let purged = ns.purge_files();
     if purged > 0 && !args.run.quiet {
-        eprintln!("[launch] removed {purged} shared-memory files of {}", ns.as_str());
+        eprintln!(
+            "[launch] removed {purged} shared-memory files of {}",
+            ns.as_str()
+        );
     }
     let failed: Vec<String> = children
         .iter()
         .filter(|c| !c.stopped && c.status.is_some_and(|s| !s.success()))
-        .map(|c| format!("{} ({})", c.module.name(), c.status.map(|s| describe(&s)).unwrap_or_default()))
+        .map(|c| {
+            format!(
+                "{} ({})",
+                c.module.name(),
+                c.status.map(|s| describe(&s)).unwrap_or_default()
+            )
+        })
         .collect();
     if !failed.is_empty() {
         anyhow::bail!("failed: {}", failed.join(", "));

@@ -123,7 +123,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
-    let mut opts = NodeOptions::new(namespace(args.run.ns.as_deref(), robot.model.name.as_str())?);
+    let mut opts = NodeOptions::new(namespace(
+        args.run.ns.as_deref(),
+        robot.model.name.as_str(),
+    )?);
     opts.timing = if args.run.realtime {
         Timing::RealTime
     } else {
@@ -139,11 +142,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     match args.module {
         Module::MainPlanner => {
             let c = gaitmix_nodes::main_planner::MainPlannerNode::new(&opts, sc.script())?.run()?;
-            eprintln!("[{name}] done: {} queries answered, {} refused", c.handled, c.refused);
+            eprintln!(
+                "[{name}] done: {} queries answered, {} refused",
+                c.handled, c.refused
+            );
         }
         Module::Generator => {
             let c = gaitmix_nodes::generator::GeneratorNode::new(&opts, &robot, &lib)?.run()?;
-            eprintln!("[{name}] done: {} requests answered, {} refused", c.handled, c.refused);
+            eprintln!(
+                "[{name}] done: {} requests answered, {} refused",
+                c.handled, c.refused
+            );
         }
         Module::SequenceManager => {
             let mut n = gaitmix_nodes::sequence::SequenceNode::new(&opts, &robot, &lib, sc.first)?;
@@ -182,7 +191,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     .with_context(|| format!("writing {}", p.display()))?;
             }
             if summary.end == End::Fell {
-                anyhow::bail!("the robot fell at t = {:.2} s", summary.report.fell_at.unwrap_or(0.0));
+                anyhow::bail!(
+                    "the robot fell at t = {:.2} s",
+                    summary.report.fell_at.unwrap_or(0.0)
+                );
             }
         }
         Module::Logger => {
@@ -214,7 +226,11 @@ fn print_summary(s: &RobotSummary, sc: &Scenario, run: &RunArgs, dt: f64) {
     let l = &s.latency;
     println!(
         "sensors -> targets round trip{} over {} ticks: p50 {:.1} us, p99 {:.1} us, p99.9 {:.1} us, max {:.1} us",
-        if run.inprocess_balancer { " (controller in process)" } else { "" },
+        if run.inprocess_balancer {
+            " (controller in process)"
+        } else {
+            ""
+        },
         l.n,
         l.p50_ns as f64 / 1e3,
         l.p99_ns as f64 / 1e3,

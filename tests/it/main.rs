@@ -4,6 +4,7 @@
 mod cli;
 mod demo;
 mod golden;
+mod ipc_faults;
 mod ipc_lockstep;
 mod plot;
 mod run_csv;

@@ -36,7 +36,9 @@ pub enum IpcError {
         detail: String,
     },
     /// Every lane of a topic is held (by live writers, or by writers killed in this run).
-    #[error("{0}: every lane is taken (another writer runs, or too many killed writers in this run)")]
+    #[error(
+        "{0}: every lane is taken (another writer runs, or too many killed writers in this run)"
+    )]
     NoFreeLane(String),
     /// A system call failed.
     #[error("{what}: {error}")]

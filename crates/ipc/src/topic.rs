@@ -227,7 +227,10 @@ impl<S: SlotType + Default> LatestWriter<S> {
         let writer = services.board.writer_builder().create().map_err(|e| {
             IpcError::op(
                 Op::CreatePort,
-                format!("{} writer: {e:?} (is another writer running?)", services.name),
+                format!(
+                    "{} writer: {e:?} (is another writer running?)",
+                    services.name
+                ),
             )
         })?;
         let mut entry = None;
@@ -275,11 +278,9 @@ impl<S: SlotType + Default> LatestReader<S> {
         let services = Services::open(ipc, topic, &latest_define::<S>)?;
         // Listener first: no update after it can go unnoticed.
         let listener = services.listener()?;
-        let reader = services
-            .board
-            .reader_builder()
-            .create()
-            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name)))?;
+        let reader = services.board.reader_builder().create().map_err(|e| {
+            IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name))
+        })?;
         let mut entries = Vec::with_capacity(LANES);
         for lane in 0..LANES as u64 {
             entries.push(reader.entry::<S>(&lane).map_err(|e| {
@@ -369,7 +370,10 @@ impl<S: SlotType + Default> StreamWriter<S> {
         let writer = services.board.writer_builder().create().map_err(|e| {
             IpcError::op(
                 Op::CreatePort,
-                format!("{} writer: {e:?} (is another writer running?)", services.name),
+                format!(
+                    "{} writer: {e:?} (is another writer running?)",
+                    services.name
+                ),
             )
         })?;
         let mut taken = None;
@@ -434,11 +438,9 @@ impl<S: SlotType + Default> StreamReader<S> {
     pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &stream_define::<S>)?;
         let listener = services.listener()?;
-        let reader = services
-            .board
-            .reader_builder()
-            .create()
-            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name)))?;
+        let reader = services.board.reader_builder().create().map_err(|e| {
+            IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name))
+        })?;
         let mut heads = Vec::with_capacity(LANES);
         let mut rings = Vec::with_capacity(LANES);
         let err = |e| IpcError::op(Op::CreatePort, format!("{} entry: {e:?}", services.name));
@@ -684,7 +686,12 @@ slot!(FrameSlot, FrameMsg, "gaitmix.Frame/v1");
 slot!(LoggerStatusSlot, LoggerStatusMsg, "gaitmix.LoggerStatus/v1");
 
 latest!(InputSlot, InputWriter, InputReader, InputMsg);
-latest!(FootprintSlot, FootprintWriter, FootprintReader, FootprintMsg);
+latest!(
+    FootprintSlot,
+    FootprintWriter,
+    FootprintReader,
+    FootprintMsg
+);
 latest!(
     CommandQuerySlot,
     CommandQueryWriter,

@@ -107,9 +107,7 @@ impl Report {
     pub fn record(&mut self, e: &BookEvent) {
         match e {
             BookEvent::Landed { record, .. } => self.footprints.push(*record),
-            BookEvent::Started {
-                step, stopping, ..
-            } => {
+            BookEvent::Started { step, stopping, .. } => {
                 self.steps += 1;
                 self.kinds.push(format!(
                     "{:?}{}",

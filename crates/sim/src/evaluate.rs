@@ -104,7 +104,8 @@ impl Evaluator {
         }
         let polygon = SupportPolygon::from_soles(&m.params.sole, &soles).ok();
         if let Some(z) = truth {
-            self.zmp_errors.push((z[0] - s.zmp[0]).hypot(z[1] - s.zmp[1]));
+            self.zmp_errors
+                .push((z[0] - s.zmp[0]).hypot(z[1] - s.zmp[1]));
         }
         // Inside the support polygon of the actual soles by the stated margin, in the world.
         if let (Some(z), Some(poly)) = (sensors.cop_world, polygon.as_ref()) {
@@ -132,7 +133,8 @@ impl Evaluator {
             report.sensed_error_rms = (self.sensed_sq / self.sensed_n as f64).sqrt();
         }
         if !self.zmp_errors.is_empty() {
-            report.zmp_error_avg = self.zmp_errors.iter().sum::<f64>() / self.zmp_errors.len() as f64;
+            report.zmp_error_avg =
+                self.zmp_errors.iter().sum::<f64>() / self.zmp_errors.len() as f64;
             report.zmp_error_p95 = percentile(&mut self.zmp_errors, 0.95);
         }
     }

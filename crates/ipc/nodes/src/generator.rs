@@ -13,7 +13,9 @@ use std::time::Duration;
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::GroundPose;
-use gaitmix_ipc::msg::{CommandQueryMsg, Header, MixedStepMsg, StepEventMsg, StepRequestMsg, event, outcome};
+use gaitmix_ipc::msg::{
+    CommandQueryMsg, Header, MixedStepMsg, StepEventMsg, StepRequestMsg, event, outcome,
+};
 use gaitmix_ipc::topic::{
     CommandQueryWriter, FootprintReader, InputReader, MixedStepWriter, SensorsReader,
     StepEventStreamWriter, StepRequestReader,
@@ -251,7 +253,8 @@ impl<'a> GeneratorNode<'a> {
             after: None,
         };
         let mut cursor = r.cursor as usize;
-        let (ipc, link, events, liveness) = (&self.ipc, &mut self.link, &mut self.events, self.liveness);
+        let (ipc, link, events, liveness) =
+            (&self.ipc, &mut self.link, &mut self.events, self.liveness);
         let stamp_ns = r.header.stamp_ns;
         let mut ask_error = None;
         let mut event_error = None;

@@ -12,7 +12,9 @@ use std::time::Duration;
 
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_ipc::msg::{FrameMsg, Header, LoggerStatusMsg, StepEventMsg, event};
-use gaitmix_ipc::topic::{FrameStreamReader, LoggerStatusWriter, SensorsReader, StepEventStreamReader};
+use gaitmix_ipc::topic::{
+    FrameStreamReader, LoggerStatusWriter, SensorsReader, StepEventStreamReader,
+};
 use gaitmix_ipc::{Ipc, topics, wire};
 use gaitmix_sim::book::write_step_event;
 use gaitmix_sim::evaluate::{FrameParts, write_frame};
@@ -37,6 +39,7 @@ pub struct LoggerNode<'r> {
     pending_event: Option<StepEventMsg>,
     pending_frame: Option<FrameMsg>,
     status_seq: u64,
+    written: u64,
     /// What it counted.
     pub counters: Counters,
 }
@@ -47,7 +50,9 @@ pub fn log_path(path: &Path, joined_at_ms: Option<u64>) -> PathBuf {
     match joined_at_ms {
         None => path.to_path_buf(),
         Some(ms) => {
-            let stem = path.file_stem().map_or("log".into(), |s| s.to_string_lossy().to_string());
+            let stem = path
+                .file_stem()
+                .map_or("log".into(), |s| s.to_string_lossy().to_string());
             path.with_file_name(format!("{stem}.t{ms}ms.mcap"))
         }
     }
@@ -85,6 +90,7 @@ impl<'r> LoggerNode<'r> {
             pending_event: None,
             pending_frame: None,
             status_seq: 0,
+            written: 0,
             counters: Counters::default(),
         })
     }
@@ -133,14 +139,21 @@ impl<'r> LoggerNode<'r> {
                 return Ok(());
             }
         };
-        let (Ok(Some(kind)), Ok(foot)) = (
-            wire::kind_of("kind", e.kind),
-            wire::side_of("foot", e.foot),
-        ) else {
+        let (Ok(Some(kind)), Ok(foot)) =
+            (wire::kind_of("kind", e.kind), wire::side_of("foot", e.foot))
+        else {
             self.counters.refused += 1;
             return Ok(());
         };
-        write_step_event(log, e.t, e.index as usize, kind, foot, e.commanded, achieved)?;
+        write_step_event(
+            log,
+            e.t,
+            e.index as usize,
+            kind,
+            foot,
+            e.commanded,
+            achieved,
+        )?;
         self.counters.handled += 1;
         Ok(())
     }
@@ -226,24 +239,17 @@ impl<'r> LoggerNode<'r> {
     /// Writes what is left, finishes the file (summary and footer) and says so.
     pub fn finish(&mut self) -> Result<u64, NodeError> {
         self.write_pending()?;
-        let n = match self.log.take() {
-            Some(l) => {
-                let n = l.message_count();
-                l.finish()?;
-                n
-            }
-            None => 0,
-        };
+        if let Some(l) = self.log.take() {
+            self.written = l.message_count();
+            l.finish()?;
+        }
         self.publish(true, 0)?;
-        Ok(n)
+        Ok(self.written)
     }
 
     /// Logs until the run ends or a signal arrives; returns the messages written.
     pub fn run(&mut self) -> Result<u64, NodeError> {
-        let mut n = 0;
-        while self.step(Duration::from_millis(100))? {
-            n = self.log.as_ref().map_or(n, |l| l.message_count());
-        }
-        Ok(n.max(self.counters.handled))
+        while self.step(Duration::from_millis(100))? {}
+        Ok(self.written)
     }
 }

@@ -20,7 +20,7 @@ use gaitmix_ipc::msg::{
     SensorsMsg, StepEventMsg, event, ref_flags, step_kind,
 };
 use gaitmix_ipc::topic::{
-    FrameStreamWriter, JointTargetsReader, LoggerStatusReader, ReferenceStreamReader, RING,
+    FrameStreamWriter, JointTargetsReader, LoggerStatusReader, RING, ReferenceStreamReader,
     SensorsWriter, StepEventStreamReader, StepEventStreamWriter,
 };
 use gaitmix_ipc::{Ipc, TimerFd, clock, topics, wire};
@@ -222,25 +222,36 @@ impl<'r> RobotNode<'r> {
 
     /// The reference of tick `k` from the stream (`None`: the sequence manager is gone; real
     /// time: not there yet).
-    fn reference(&mut self, k: u64, last: &mut Option<ReferenceMsg>) -> Result<Option<ReferenceMsg>, NodeError> {
+    fn reference(
+        &mut self,
+        k: u64,
+        last: &mut Option<ReferenceMsg>,
+    ) -> Result<Option<ReferenceMsg>, NodeError> {
         let dt_ns = self.dt_ns;
+        // Real time: a tick whose reference came late passes on its step start, so the
+        // bookkeeping sees every step.
+        let mut carried = 0u8;
         let mut find = |refs: &mut ReferenceStreamReader| {
             if let Some(l) = last
                 && l.header.seq == k
             {
                 return Some(*l);
             }
-            while let Some(r) = refs.next() {
+            while let Some(mut r) = refs.next() {
                 if wire::check_tick(&r.header, r.header.seq, dt_ns).is_err() {
                     continue;
                 }
+                if r.header.seq < k {
+                    carried |= r.flags & ref_flags::STEP_STARTED;
+                    *last = Some(r);
+                    continue;
+                }
+                r.flags |= carried;
                 *last = Some(r);
                 if r.header.seq == k {
                     return Some(r);
                 }
-                if r.header.seq > k {
-                    return None;
-                }
+                return None;
             }
             None
         };
@@ -274,7 +285,11 @@ impl<'r> RobotNode<'r> {
             if status.due() {
                 eprintln!(
                     "[robot] waiting for {}",
-                    if balancer { "the logger" } else { "the balancer" }
+                    if balancer {
+                        "the logger"
+                    } else {
+                        "the balancer"
+                    }
                 );
             }
             std::thread::sleep(Duration::from_millis(5));
@@ -303,6 +318,11 @@ impl<'r> RobotNode<'r> {
 
     /// Runs the robot until the run ends.
     pub fn run(&mut self) -> Result<RobotSummary, NodeError> {
+        self.run_with(&mut |_| {})
+    }
+
+    /// [`RobotNode::run`], calling `on_tick` with each tick's number before the tick.
+    pub fn run_with(&mut self, on_tick: &mut dyn FnMut(u64)) -> Result<RobotSummary, NodeError> {
         let m = &self.robot.model;
         let dt = self.dt;
         let params = ControllerParams::for_model(m, self.opts.cfg.balancer, dt);
@@ -317,7 +337,9 @@ impl<'r> RobotNode<'r> {
                 continue;
             }
             if gaitmix_ipc::signal::stop_requested() {
-                return Err(NodeError::PeerLost("sequence manager (stopped before it came)"));
+                return Err(NodeError::PeerLost(
+                    "sequence manager (stopped before it came)",
+                ));
             }
             if status.due() {
                 eprintln!("[robot] waiting for the sequence manager's first reference");
@@ -331,7 +353,13 @@ impl<'r> RobotNode<'r> {
             error,
         })?;
         let q0 = initial_posture(self.robot, &body0).map_err(NodeError::Posture)?;
-        let mut plant = Plant::new(self.robot, &self.opts.cfg, &body0, &q0, params.contact_threshold_n)?;
+        let mut plant = Plant::new(
+            self.robot,
+            &self.opts.cfg,
+            &body0,
+            &q0,
+            params.contact_threshold_n,
+        )?;
         let mut controller: Controller<{ gaitmix_core::DEFAULT_CAPACITY }> = Controller::new(&q0);
         let mut q = q0.clone();
         let mut rates = vec![0.0; q.len()];
@@ -351,7 +379,8 @@ impl<'r> RobotNode<'r> {
         let _ = &names;
         let mut rtt: Vec<u64> = Vec::with_capacity(max_ticks.min(1 << 22) as usize);
         let mut frame = FrameMsg::zeroed();
-        let (mut held, mut late, mut overruns, mut missing, mut refused) = (0u64, 0u64, 0u64, 0u64, 0u64);
+        let (mut held, mut late, mut overruns, mut missing, mut refused) =
+            (0u64, 0u64, 0u64, 0u64, 0u64);
         let mut balancer_lost_at = None;
         let mut stranded_ticks = 0u64;
         let mut end = End::Cut;
@@ -366,6 +395,7 @@ impl<'r> RobotNode<'r> {
         let wall0 = Instant::now();
         let mut k = 0u64;
         while k < max_ticks {
+            on_tick(k);
             let t = k as f64 * dt;
             // The clock: in real time the timerfd, in lockstep at once.
             if let (Some(timer), Some(p)) = (&timer, tick_poller.as_mut()) {
@@ -385,7 +415,8 @@ impl<'r> RobotNode<'r> {
                 if let Some(r) = r
                     && let Ok(body) = wire::body_of(&r.body)
                 {
-                    let status = controller.step(m, &params, &body, &plant.readings(), &mut q, &mut rates);
+                    let status =
+                        controller.step(m, &params, &body, &plant.readings(), &mut q, &mut rates);
                     if status.legs.is_err() {
                         report.ik_failures += 1;
                     }
@@ -393,9 +424,8 @@ impl<'r> RobotNode<'r> {
                 }
             } else {
                 let n_q = q.len();
-                let mut check = |targets: &mut JointTargetsReader| {
-                    targets.take().filter(|x| x.header.seq == k)
-                };
+                let mut check =
+                    |targets: &mut JointTargetsReader| targets.take().filter(|x| x.header.seq == k);
                 match self.timing {
                     Timing::Lockstep => {
                         match wait_for(
@@ -451,7 +481,9 @@ impl<'r> RobotNode<'r> {
                             && !alive(&self.ipc, &|| self.targets.writers(), false)
                         {
                             balancer_lost_at = Some(t);
-                            eprintln!("[robot] t = {t:.3} s: the balancer is gone: holding the last targets");
+                            eprintln!(
+                                "[robot] t = {t:.3} s: the balancer is gone: holding the last targets"
+                            );
                         }
                     }
                 }

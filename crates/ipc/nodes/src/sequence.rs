@@ -16,7 +16,9 @@ use gaitmix_core::pose::GroundPose;
 use gaitmix_ipc::msg::{
     Header, MixedStepMsg, ReferenceMsg, StepMsg, StepRequestMsg, outcome, ref_flags,
 };
-use gaitmix_ipc::topic::{MixedStepReader, ReferenceStreamWriter, SensorsReader, StepRequestWriter};
+use gaitmix_ipc::topic::{
+    MixedStepReader, ReferenceStreamWriter, SensorsReader, StepRequestWriter,
+};
 use gaitmix_ipc::{Ipc, WireError, topics, wire};
 use gaitmix_mixer::generator::{GenState, Generator};
 use gaitmix_mixer::mix::Patterns;
@@ -46,6 +48,8 @@ pub struct SequenceNode<'a> {
     done: bool,
     no_command: bool,
     request_seq: u64,
+    /// Real time: since when the last request has had no answer.
+    pending_since: Option<std::time::Instant>,
     next_tick: u64,
     dt_ns: u64,
     timing: Timing,
@@ -98,6 +102,7 @@ impl<'a> SequenceNode<'a> {
             done: false,
             no_command: false,
             request_seq: 0,
+            pending_since: None,
             next_tick: 0,
             dt_ns: period_ns(dt),
             timing: opts.timing,
@@ -139,10 +144,21 @@ impl<'a> SequenceNode<'a> {
         self.waiter.wait(timeout)?;
         self.sensors.drain_events()?;
         self.answers.drain_events()?;
-        if self.timing == Timing::RealTime
-            && let Some(a) = self.answers.take()
-        {
-            self.apply(&a);
+        if self.timing == Timing::RealTime {
+            if let Some(a) = self.answers.take() {
+                self.pending_since = None;
+                self.apply(&a);
+            } else if self
+                .pending_since
+                .is_some_and(|t| t.elapsed() > self.liveness)
+            {
+                // Unanswered: is there a generator at all? (a fault path: cleans dead nodes)
+                self.pending_since = None;
+                if !alive(&self.ipc, &|| self.answers.writers(), true) {
+                    self.no_command = true;
+                    self.unanswered += 1;
+                }
+            }
         }
         if let Some(s) = self.sensors.take() {
             if self.watch.ended(&s) {
@@ -188,7 +204,10 @@ impl<'a> SequenceNode<'a> {
                 cursor: self.cursor,
                 state: wire::gen_state(&self.basis_state),
             })?;
-            if self.timing == Timing::Lockstep {
+            if self.timing == Timing::RealTime {
+                self.pending_since
+                    .get_or_insert_with(std::time::Instant::now);
+            } else {
                 let got = wait_for(
                     &self.ipc,
                     &mut self.answer_waiter,
@@ -221,13 +240,13 @@ impl<'a> SequenceNode<'a> {
         if self.done && at_rest && self.seq.queued() == 0 {
             flags |= ref_flags::FINISHED;
         }
-        if at_rest
-            && (self.no_command
-                || (self.timing == Timing::RealTime && !alive(&self.ipc, &|| self.answers.writers(), false)))
-        {
+        if at_rest && (self.no_command || self.answers.writers() == 0) {
             flags |= ref_flags::STRANDED;
         }
-        let step = self.seq.current().map_or(StepMsg::default(), |s| wire::step(&s));
+        let step = self
+            .seq
+            .current()
+            .map_or(StepMsg::default(), |s| wire::step(&s));
         self.refs.push(&ReferenceMsg {
             header: Header { seq: j, stamp_ns },
             t: tick.t,

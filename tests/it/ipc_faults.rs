@@ -1,0 +1,275 @@
+//! Issue 9, faults as on a real robot: one node of a real-time `gaitmix launch` is SIGKILLed at a
+//! seeded random time. Main planner or generator killed: the robot reaches a stop step and
+//! stands (no fall, torso tilt under 2°). Logger killed: the walk completes. In every run the log
+//! is readable up to its last flushed step; a logger started again mid-run writes a new file.
+//!
+//! CI runs 7 kills per module (21); `GAITMIX_KILL_RUNS=100` (scripts/kill_test.sh) runs 100 in
+//! all, `GAITMIX_KILL_SEED` picks another seed.
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use gaitmix::core::rng::SplitMix64;
+use gaitmix::sim::log::read_messages_tolerant;
+
+use super::ipc_lockstep::{purge, scratch};
+
+/// A start, two turning steps, a straight one, the stop: about 5 s.
+const WALK: &str = "first = \"left\"
+[[step]]
+forward_mm = 100
+[[step]]
+forward_mm = 120
+turn_deg = 10
+[[step]]
+forward_mm = 120
+turn_deg = 10
+[[step]]
+forward_mm = 100
+";
+/// How long the walk lasts, s (the kill times fall inside it).
+const WALK_S: f64 = 5.0;
+
+fn runs_per_module() -> usize {
+    std::env::var("GAITMIX_KILL_RUNS")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+        .map_or(7, |n| n.div_ceil(3))
+}
+
+fn seed() -> u64 {
+    std::env::var("GAITMIX_KILL_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(9)
+}
+
+struct Run {
+    dir: PathBuf,
+    ns: String,
+    log: PathBuf,
+    report: PathBuf,
+    pids: PathBuf,
+    child: Child,
+}
+
+fn start(name: &str, scenario: &Path) -> Run {
+    let (dir, ns) = scratch(name);
+    let log = dir.join("walk.mcap");
+    let report = dir.join("report.json");
+    let pids = dir.join("pids");
+    let child = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .arg("launch")
+        .arg(scenario)
+        .args([
+            "--realtime",
+            "--quiet",
+            "--max-s",
+            "30",
+            "--ns",
+            &ns,
+            "--log",
+        ])
+        .arg(&log)
+        .arg("--report")
+        .arg(&report)
+        .arg("--pids")
+        .arg(&pids)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("gaitmix launch starts");
+    Run {
+        dir,
+        ns,
+        log,
+        report,
+        pids,
+        child,
+    }
+}
+
+fn pid_of(run: &Run, module: &str) -> i32 {
+    let t0 = Instant::now();
+    loop {
+        if let Ok(text) = std::fs::read_to_string(&run.pids)
+            && let Some(pid) = text
+                .lines()
+                .filter_map(|l| l.split_once(' '))
+                .find(|(m, _)| *m == module)
+                .and_then(|(_, p)| p.trim().parse().ok())
+        {
+            return pid;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(20), "no pid file");
+        std::thread::sleep(Duration::from_millis(10));
+    }
+}
+
+/// Waits for the first step event in the log (the walk has begun), at most 20 s.
+fn wait_until_walking(run: &Run) -> Instant {
+    let t0 = Instant::now();
+    loop {
+        if std::fs::metadata(&run.report).is_ok() {
+            break;
+        }
+        let started = std::fs::read(&run.log)
+            .ok()
+            .and_then(|b| read_messages_tolerant(&b).ok())
+            .is_some_and(|m| m.iter().any(|x| x.0 == "/step_events"));
+        if started || t0.elapsed() > Duration::from_secs(20) {
+            break;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    Instant::now()
+}
+
+fn sigkill(pid: i32) {
+    // SAFETY: kill(2) of a child of the launch this test started.
+    unsafe {
+        libc::kill(pid, libc::SIGKILL);
+    }
+}
+
+fn finish(mut run: Run) -> (serde_json::Value, Vec<(String, u64, Vec<u8>)>, Run) {
+    let t0 = Instant::now();
+    loop {
+        if run.child.try_wait().expect("wait").is_some() {
+            break;
+        }
+        if t0.elapsed() > Duration::from_secs(90) {
+            let _ = run.child.kill();
+            let _ = run.child.wait();
+            panic!("launch did not end");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    purge(&run.ns);
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&run.report).expect("the robot's report"))
+            .expect("JSON");
+    let bytes = std::fs::read(&run.log).expect("the log");
+    let msgs = read_messages_tolerant(&bytes).expect("the log reads up to its last flushed step");
+    assert_eq!(
+        msgs.first().map(|m| m.0.as_str()),
+        Some("/robot_description"),
+        "the log starts with the robot"
+    );
+    (report, msgs, run)
+}
+
+fn kills(module: &str) {
+    let n = runs_per_module();
+    let mut rng = SplitMix64::new(seed() ^ module.len() as u64);
+    let (dir, _) = scratch(&format!("walk-{module}"));
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).expect("scenario");
+    let mut lines = Vec::new();
+    for i in 0..n {
+        let at = Duration::from_secs_f64(0.2 + rng.unit() * (WALK_S - 0.2));
+        let run = start(&format!("{module}{i}"), &scenario);
+        let pid = pid_of(&run, module);
+        let began = wait_until_walking(&run);
+        while began.elapsed() < at {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+        sigkill(pid);
+        let (r, msgs, run) = finish(run);
+        let tilt = r["max_tilt_deg"].as_f64().expect("tilt");
+        let end = r["end"].as_str().expect("end").to_string();
+        let kinds: Vec<String> = r["kinds"]
+            .as_array()
+            .expect("kinds")
+            .iter()
+            .map(|k| k.as_str().unwrap_or("").to_string())
+            .collect();
+        lines.push(format!(
+            "{module} killed at {:.2} s: end {end}, steps {kinds:?}, max tilt {tilt:.2} deg, {} log messages",
+            at.as_secs_f64(),
+            msgs.len()
+        ));
+        assert_eq!(r["fell"], false, "{}", lines.join("\n"));
+        match module {
+            "logger" => assert_eq!(end, "Finished", "the walk completes: {}", lines.join("\n")),
+            _ => {
+                assert!(tilt < 2.0, "torso tilt: {}", lines.join("\n"));
+                assert!(
+                    end == "Finished" || end == "Stranded",
+                    "it comes to rest: {}",
+                    lines.join("\n")
+                );
+                assert!(
+                    kinds.last().is_none_or(|k| k.starts_with("Stop")),
+                    "the last step is a stop step: {}",
+                    lines.join("\n")
+                );
+            }
+        }
+        let _ = std::fs::remove_dir_all(&run.dir);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    println!("{}", lines.join("\n"));
+}
+
+#[test]
+fn killing_the_main_planner_brings_the_robot_to_rest_standing() {
+    kills("main-planner");
+}
+
+#[test]
+fn killing_the_generator_brings_the_robot_to_rest_standing() {
+    kills("generator");
+}
+
+#[test]
+fn killing_the_logger_leaves_the_walk_going_and_a_readable_log() {
+    kills("logger");
+}
+
+#[test]
+fn a_logger_started_again_writes_a_new_file() {
+    let (dir, _) = scratch("walk-restart");
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).expect("scenario");
+    let run = start("restart", &scenario);
+    let pid = pid_of(&run, "logger");
+    let began = wait_until_walking(&run);
+    while began.elapsed() < Duration::from_millis(1500) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    sigkill(pid);
+    std::thread::sleep(Duration::from_millis(200));
+    let mut again = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .args(["node", "logger"])
+        .arg(&scenario)
+        .args(["--realtime", "--quiet", "--ns", &run.ns, "--log"])
+        .arg(&run.log)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the logger starts again");
+    let (r, first, run) = finish(run);
+    let _ = again.wait();
+    assert_eq!(r["end"], "Finished", "the walk completes");
+    let second: Vec<PathBuf> = std::fs::read_dir(&run.dir)
+        .expect("dir")
+        .map(|e| e.expect("entry").path())
+        .filter(|p| {
+            p.file_name()
+                .is_some_and(|n| n.to_string_lossy().starts_with("walk.t"))
+        })
+        .collect();
+    assert_eq!(second.len(), 1, "one new file: {second:?}");
+    let bytes = std::fs::read(&second[0]).expect("the second log");
+    let msgs = read_messages_tolerant(&bytes).expect("readable");
+    let frames = msgs.iter().filter(|m| m.0 == "/tf").count();
+    assert!(
+        frames > 20,
+        "the second file has the rest of the walk: {frames} frames (first file {} messages)",
+        first.len()
+    );
+    let _ = std::fs::remove_dir_all(&run.dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
