@@ -25,7 +25,12 @@ const WARM_UP_TICKS: u64 = 500;
 const FORWARD: &str = include_str!("../../../../examples/forward.toml");
 const DEMO: &str = include_str!("../../../../examples/demo.toml");
 
-/// Runs `step` until it returns false; the allocations from the robot's tick `WARM_UP_TICKS` on.
+/// The robot's tick counter once its walk has ended.
+const ENDED: u64 = u64::MAX;
+
+/// Runs `step` until it returns false; the allocations from the robot's tick `WARM_UP_TICKS` to
+/// the end of its walk (what the nodes do after the run, dropping their ports, is not counted),
+/// and the steps counted.
 fn counted(tick: &AtomicU64, mut step: impl FnMut() -> bool) -> (u64, u64) {
     let mut steps = 0;
     while tick.load(Ordering::Relaxed) < WARM_UP_TICKS {
@@ -34,10 +39,17 @@ fn counted(tick: &AtomicU64, mut step: impl FnMut() -> bool) -> (u64, u64) {
         }
     }
     let before = thread_allocs();
-    while step() {
-        steps += 1;
+    let mut allocs = 0;
+    loop {
+        let go = step();
+        if tick.load(Ordering::Relaxed) != ENDED {
+            steps += 1;
+            allocs = thread_allocs() - before;
+        }
+        if !go {
+            return (allocs, steps);
+        }
     }
-    (thread_allocs() - before, steps)
 }
 
 fn walk(scenario_text: &'static str, tag: &str) {
