@@ -273,3 +273,23 @@ fn a_logger_started_again_writes_a_new_file() {
     let _ = std::fs::remove_dir_all(&run.dir);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn killing_the_balancer_makes_the_robot_hold_its_last_targets_and_say_so() {
+    let (dir, _) = scratch("walk-balancer");
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).expect("scenario");
+    let run = start("balancer", &scenario);
+    let pid = pid_of(&run, "balancer");
+    let began = wait_until_walking(&run);
+    while began.elapsed() < Duration::from_millis(1000) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    sigkill(pid);
+    let (r, _, run) = finish(run);
+    let lost = r["balancer_lost_at"].as_f64();
+    assert!(lost.is_some_and(|t| t > 0.5), "the robot says when the balancer went: {r}");
+    assert!(r["held"].as_u64().is_some_and(|h| h > 100), "held targets: {r}");
+    let _ = std::fs::remove_dir_all(&run.dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -383,6 +383,7 @@ impl<'r> RobotNode<'r> {
             (0u64, 0u64, 0u64, 0u64, 0u64);
         let mut balancer_lost_at = None;
         let mut stranded_ticks = 0u64;
+        let mut held_in_a_row = 0u64;
         let mut end = End::Cut;
         let timer = match self.timing {
             Timing::RealTime => Some(TimerFd::new(Duration::from_nanos(self.dt_ns))?),
@@ -467,6 +468,7 @@ impl<'r> RobotNode<'r> {
                         if x.legs_ok == 0 {
                             report.ik_failures += 1;
                         }
+                        held_in_a_row = 0;
                         if balancer_lost_at.take().is_some() {
                             eprintln!("[robot] t = {t:.3} s: the balancer is back");
                         }
@@ -476,10 +478,18 @@ impl<'r> RobotNode<'r> {
                             refused += 1;
                         }
                         held += 1;
-                        if self.timing == Timing::Lockstep
-                            && balancer_lost_at.is_none()
-                            && !alive(&self.ipc, &|| self.targets.writers(), false)
-                        {
+                        held_in_a_row += 1;
+                        // Gone, or only late? Lockstep waits end only when it is gone; in real
+                        // time ask after a liveness period of missed targets (cleaning up dead
+                        // nodes: a fault path).
+                        let gone = match self.timing {
+                            Timing::Lockstep => !alive(&self.ipc, &|| self.targets.writers(), false),
+                            Timing::RealTime => {
+                                held_in_a_row as f64 * dt >= self.liveness.as_secs_f64()
+                                    && !alive(&self.ipc, &|| self.targets.writers(), true)
+                            }
+                        };
+                        if gone && balancer_lost_at.is_none() {
                             balancer_lost_at = Some(t);
                             eprintln!(
                                 "[robot] t = {t:.3} s: the balancer is gone: holding the last targets"
