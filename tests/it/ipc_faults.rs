@@ -288,8 +288,14 @@ fn killing_the_balancer_makes_the_robot_hold_its_last_targets_and_say_so() {
     sigkill(pid);
     let (r, _, run) = finish(run);
     let lost = r["balancer_lost_at"].as_f64();
-    assert!(lost.is_some_and(|t| t > 0.5), "the robot says when the balancer went: {r}");
-    assert!(r["held"].as_u64().is_some_and(|h| h > 100), "held targets: {r}");
+    assert!(
+        lost.is_some_and(|t| t > 0.5),
+        "the robot says when the balancer went: {r}"
+    );
+    assert!(
+        r["held"].as_u64().is_some_and(|h| h > 100),
+        "held targets: {r}"
+    );
     let _ = std::fs::remove_dir_all(&run.dir);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -20,7 +20,8 @@
 //!
 //! | topic ([`topics`]) | message | from → to | kind | rate |
 //! |---|---|---|---|---|
-//! | `sensors` | [`msg::SensorsMsg`] | robot → balancer, sequence manager (its clock) | latest | 1 kHz |
+//! | `sensors` | [`msg::SensorsMsg`] | robot → balancer | latest | 1 kHz |
+//! | `tick` | [`msg::TickMsg`] | robot → sequence manager (its clock) | latest | 1 kHz |
 //! | `targets` | [`msg::JointTargetsMsg`] | balancer → robot | latest | 1 kHz |
 //! | `reference` | [`msg::ReferenceMsg`] | sequence manager → balancer, robot | stream (each reader needs every tick's, and the sequence manager runs one tick ahead) | 1 kHz |
 //! | `step_request` | [`msg::StepRequestMsg`] | sequence manager → generator | latest | from 100 ms before a step's end, every tick until answered |
@@ -56,8 +57,10 @@ pub(crate) type Svc = iceoryx2::prelude::ipc::Service;
 
 /// The topic names (the last part of `gaitmix/<ns>/<topic>`).
 pub mod topics {
-    /// Robot → balancer, sequence manager.
+    /// Robot → balancer.
     pub const SENSORS: &str = "sensors";
+    /// Robot → sequence manager (its clock).
+    pub const TICK: &str = "tick";
     /// Balancer → robot.
     pub const TARGETS: &str = "targets";
     /// Sequence manager → balancer, robot.

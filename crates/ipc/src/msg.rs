@@ -416,6 +416,23 @@ pub struct SensorsMsg {
     pub q: [f64; MAX_JOINTS],
 }
 
+/// Robot → sequence manager: the robot's clock. Written once the targets of a tick are in (or
+/// its deadline has passed), before the physics step: the sequence manager then computes the next
+/// tick's reference while the robot steps, off the sensors → balancer → targets path.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+#[type_name("gaitmix.Tick/v1")]
+pub struct TickMsg {
+    /// `seq`: the tick being stepped; `stamp_ns`: its time.
+    pub header: Header,
+    /// The run (as [`SensorsMsg::run`]).
+    pub run: u64,
+    /// 1: the run has ended (the last message of a run).
+    pub end: u8,
+    /// Zero.
+    pub _pad: [u8; 7],
+}
+
 /// Balancer → robot (servo): the joint targets of one tick and their rates.
 #[derive(Debug, Clone, Copy, PartialEq, ZeroCopySend)]
 #[repr(C)]
@@ -601,6 +618,7 @@ const _: () = assert!(size_of::<ReferenceMsg>() == 392);
 const _: () = assert!(size_of::<FootMsg>() == 136);
 const _: () = assert!(size_of::<SensorsMsg>() == 1136);
 const _: () = assert!(size_of::<JointTargetsMsg>() == 1592);
+const _: () = assert!(size_of::<TickMsg>() == 32);
 const _: () = assert!(size_of::<StepEventMsg>() == 208);
 const _: () = assert!(size_of::<FrameMsg>() == 7168);
 const _: () = assert!(size_of::<LoggerStatusMsg>() == 56);

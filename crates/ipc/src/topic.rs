@@ -269,15 +269,20 @@ pub(crate) struct LatestReader<S: SlotType> {
     services: Services,
     _reader: Reader<Svc, u64>,
     entries: Vec<EntryHandle<Svc, u64, S>>,
-    listener: Listener<Svc>,
+    listener: Option<Listener<Svc>>,
     seen: (u64, u64),
 }
 
 impl<S: SlotType + Default> LatestReader<S> {
-    pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+    /// `woken`: with a listener (a reader that waits for updates); without, it only looks.
+    pub(crate) fn open(ipc: &Ipc, topic: &str, woken: bool) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &latest_define::<S>)?;
         // Listener first: no update after it can go unnoticed.
-        let listener = services.listener()?;
+        let listener = if woken {
+            Some(services.listener()?)
+        } else {
+            None
+        };
         let reader = services.board.reader_builder().create().map_err(|e| {
             IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name))
         })?;
@@ -327,11 +332,14 @@ impl<S: SlotType + Default> LatestReader<S> {
     }
 
     pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
-        drain(&self.listener, &self.services.name)
+        match &self.listener {
+            Some(l) => drain(l, &self.services.name),
+            None => Ok(0),
+        }
     }
 
     pub(crate) fn fd(&self) -> i32 {
-        fd(&self.listener)
+        self.listener.as_ref().map_or(-1, fd)
     }
 
     pub(crate) fn writers(&self) -> usize {
@@ -427,7 +435,7 @@ pub(crate) struct StreamReader<S: SlotType> {
     _reader: Reader<Svc, u64>,
     heads: Vec<EntryHandle<Svc, u64, Head>>,
     rings: Vec<Vec<EntryHandle<Svc, u64, S>>>,
-    listener: Listener<Svc>,
+    listener: Option<Listener<Svc>>,
     writer: u64,
     lane: usize,
     next: u64,
@@ -435,9 +443,14 @@ pub(crate) struct StreamReader<S: SlotType> {
 }
 
 impl<S: SlotType + Default> StreamReader<S> {
-    pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+    /// `woken`: with a listener (a reader that waits for messages); without, it only looks.
+    pub(crate) fn open(ipc: &Ipc, topic: &str, woken: bool) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &stream_define::<S>)?;
-        let listener = services.listener()?;
+        let listener = if woken {
+            Some(services.listener()?)
+        } else {
+            None
+        };
         let reader = services.board.reader_builder().create().map_err(|e| {
             IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name))
         })?;
@@ -512,11 +525,14 @@ impl<S: SlotType + Default> StreamReader<S> {
     }
 
     pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
-        drain(&self.listener, &self.services.name)
+        match &self.listener {
+            Some(l) => drain(l, &self.services.name),
+            None => Ok(0),
+        }
     }
 
     pub(crate) fn fd(&self) -> i32 {
-        fd(&self.listener)
+        self.listener.as_ref().map_or(-1, fd)
     }
 
     pub(crate) fn writers(&self) -> usize {
@@ -583,9 +599,14 @@ macro_rules! latest {
         pub struct $reader(LatestReader<$slot>);
 
         impl $reader {
-            /// Opens the topic (creating it if needed).
+            /// Opens the topic (creating it if needed), woken by every write.
             pub fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
-                LatestReader::open(ipc, topic).map($reader)
+                LatestReader::open(ipc, topic, true).map($reader)
+            }
+            /// Opens the topic without a listener: the reader only looks ([`Self::take`],
+            /// [`Self::peek`]) and costs the writer no wake-up (`fd` is −1).
+            pub fn open_unwoken(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+                LatestReader::open(ipc, topic, false).map($reader)
             }
             /// The newest message, if it is new since the last call.
             pub fn take(&mut self) -> Option<$msg> {
@@ -639,9 +660,14 @@ macro_rules! stream {
         pub struct $reader(StreamReader<$slot>);
 
         impl $reader {
-            /// Opens the stream (creating it if needed).
+            /// Opens the stream (creating it if needed), woken by every push.
             pub fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
-                StreamReader::open(ipc, topic).map($reader)
+                StreamReader::open(ipc, topic, true).map($reader)
+            }
+            /// Opens the stream without a listener: the reader only looks ([`Self::next`]) and
+            /// costs the writer no wake-up (`fd` is −1).
+            pub fn open_unwoken(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
+                StreamReader::open(ipc, topic, false).map($reader)
             }
             /// The next message in order, if any.
             pub fn next(&mut self) -> Option<$msg> {
@@ -680,6 +706,7 @@ slot!(StepRequestSlot, StepRequestMsg, "gaitmix.StepRequest/v1");
 slot!(MixedStepSlot, MixedStepMsg, "gaitmix.MixedStep/v1");
 slot!(ReferenceSlot, ReferenceMsg, "gaitmix.Reference/v1");
 slot!(SensorsSlot, SensorsMsg, "gaitmix.Sensors/v1");
+slot!(TickSlot, TickMsg, "gaitmix.Tick/v1");
 slot!(JointTargetsSlot, JointTargetsMsg, "gaitmix.JointTargets/v1");
 slot!(StepEventSlot, StepEventMsg, "gaitmix.StepEvent/v1");
 slot!(FrameSlot, FrameMsg, "gaitmix.Frame/v1");
@@ -717,6 +744,7 @@ stream!(
     ReferenceMsg
 );
 latest!(SensorsSlot, SensorsWriter, SensorsReader, SensorsMsg);
+latest!(TickSlot, TickWriter, TickReader, TickMsg);
 latest!(
     JointTargetsSlot,
     JointTargetsWriter,

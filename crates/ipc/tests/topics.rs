@@ -50,7 +50,10 @@ fn a_latest_value_topic_gives_the_newest_message_once() {
         assert_eq!(r.take(), None, "only once");
         assert_eq!(r.peek().map(|m| m.q[0]), Some(2.0), "peek still sees it");
         assert_eq!(r.writers(), 1);
-        assert!(r.drain_events().expect("events") >= 1, "each write woke the reader");
+        assert!(
+            r.drain_events().expect("events") >= 1,
+            "each write woke the reader"
+        );
     }
     ns.purge_files();
 }
@@ -65,13 +68,17 @@ fn a_stream_gives_every_message_in_order_and_counts_what_was_overwritten() {
         for k in 0..10 {
             w.push(&reference(k)).expect("push");
         }
-        let got: Vec<u64> = std::iter::from_fn(|| r.next()).map(|m| m.header.seq).collect();
+        let got: Vec<u64> = std::iter::from_fn(|| r.next())
+            .map(|m| m.header.seq)
+            .collect();
         assert_eq!(got, (0..10).collect::<Vec<_>>());
         // More than a ring's worth before the reader looks: the oldest are lost, and counted.
         for k in 10..(10 + RING as u64 + 20) {
             w.push(&reference(k)).expect("push");
         }
-        let got: Vec<u64> = std::iter::from_fn(|| r.next()).map(|m| m.header.seq).collect();
+        let got: Vec<u64> = std::iter::from_fn(|| r.next())
+            .map(|m| m.header.seq)
+            .collect();
         assert_eq!(got.len() as u64 + r.lost(), RING as u64 + 20);
         assert_eq!(r.lost(), 20);
         assert_eq!(got.first(), Some(&30));
@@ -95,7 +102,11 @@ fn two_namespaces_never_mix() {
         wa.write(&sensors(7)).expect("write");
         assert_eq!(rb.take(), None);
         assert_eq!(rb.writers(), 0);
-        assert!(a.files().iter().all(|f| f.to_string_lossy().contains("gx_mix-a-")));
+        assert!(
+            a.files()
+                .iter()
+                .all(|f| f.to_string_lossy().contains("gx_mix-a-"))
+        );
     }
     a.purge_files();
     b.purge_files();
@@ -147,7 +158,11 @@ fn a_writer_killed_by_sigkill_is_replaced_on_another_lane() {
         let mut m = JointTargetsMsg::zeroed();
         m.header.seq = 2;
         w.write(&m).expect("write");
-        assert_eq!(r.take().map(|m| m.header.seq), Some(2), "the reader follows the new writer");
+        assert_eq!(
+            r.take().map(|m| m.header.seq),
+            Some(2),
+            "the reader follows the new writer"
+        );
         assert_eq!(r.writers(), 1);
     }
     ns.purge_files();

@@ -17,7 +17,12 @@ fn with_generator(f: impl FnOnce(&Generator)) {
     let bytes = gaitmix_robots::library(None).expect("library");
     let lib = PatternLibrary::parse_for(&bytes, robot.model.hash()).expect("parse");
     let patterns = Patterns::new(lib).expect("index");
-    let g = Generator::new(patterns, &robot.model.params, Side::Left, GroundPose::default());
+    let g = Generator::new(
+        patterns,
+        &robot.model.params,
+        Side::Left,
+        GroundPose::default(),
+    );
     f(&g);
 }
 
@@ -33,7 +38,10 @@ fn steps_states_and_references_cross_exactly() {
         assert_eq!(wire::step_of(&wire::step(&step), &g.patterns), Ok(step));
         assert_eq!(wire::gen_state_of(&wire::gen_state(&after)), Ok(after));
         let stopping = g.stopping_from(&after);
-        assert_eq!(wire::stopping_of(&wire::stopping(&stopping), &g.patterns), Ok(stopping));
+        assert_eq!(
+            wire::stopping_of(&wire::stopping(&stopping), &g.patterns),
+            Ok(stopping)
+        );
         let body = step.sample(&g.patterns, 300);
         assert_eq!(wire::body_of(&wire::body(&body)), Ok(body));
         let rest = rest_pose(g);
@@ -50,26 +58,49 @@ fn a_garbled_step_is_refused_with_a_typed_error() {
         m.kind = 42;
         assert_eq!(
             wire::step_of(&m, &g.patterns),
-            Err(WireError::BadCode { field: "step.kind", code: 42 })
+            Err(WireError::BadCode {
+                field: "step.kind",
+                code: 42
+            })
         );
         let mut m = good;
         m.kind = step_kind::NONE;
         assert!(wire::step_of(&m, &g.patterns).is_err());
         let mut m = good;
         m.x_mix.n = 5;
-        assert!(matches!(wire::step_of(&m, &g.patterns), Err(WireError::BadCode { field: "mix.n", .. })));
+        assert!(matches!(
+            wire::step_of(&m, &g.patterns),
+            Err(WireError::BadCode { field: "mix.n", .. })
+        ));
         let mut m = good;
         m.x_mix.idx[0] = u16::MAX;
-        assert_eq!(wire::step_of(&m, &g.patterns), Err(WireError::BadStep("mix.idx")));
+        assert_eq!(
+            wire::step_of(&m, &g.patterns),
+            Err(WireError::BadStep("mix.idx"))
+        );
         let mut m = good;
         m.samples += 1;
-        assert_eq!(wire::step_of(&m, &g.patterns), Err(WireError::BadStep("step.samples")));
+        assert_eq!(
+            wire::step_of(&m, &g.patterns),
+            Err(WireError::BadStep("step.samples"))
+        );
         let mut m = good;
         m.stance.x = f64::NAN;
-        assert_eq!(wire::step_of(&m, &g.patterns), Err(WireError::NotFinite { field: "step.stance" }));
+        assert_eq!(
+            wire::step_of(&m, &g.patterns),
+            Err(WireError::NotFinite {
+                field: "step.stance"
+            })
+        );
         let mut m = good;
         m.swing = 2;
-        assert!(matches!(wire::step_of(&m, &g.patterns), Err(WireError::BadCode { field: "step.swing", .. })));
+        assert!(matches!(
+            wire::step_of(&m, &g.patterns),
+            Err(WireError::BadCode {
+                field: "step.swing",
+                ..
+            })
+        ));
         let mut s = wire::gen_state(g.state());
         s.mode = 9;
         assert!(wire::gen_state_of(&s).is_err());
@@ -79,7 +110,10 @@ fn a_garbled_step_is_refused_with_a_typed_error() {
 #[test]
 fn garbled_sensors_are_refused_with_a_typed_error() {
     let q = [0.1; 12];
-    let r = SensorReadings { q: &q, ..SensorReadings::NONE };
+    let r = SensorReadings {
+        q: &q,
+        ..SensorReadings::NONE
+    };
     let mut m = SensorsMsg::zeroed();
     wire::sensors_into(&r, &mut m).expect("fits");
     let back = wire::sensors_of(&m, 12).expect("valid");
@@ -87,17 +121,33 @@ fn garbled_sensors_are_refused_with_a_typed_error() {
     assert_eq!(back.torso_rotation, r.torso_rotation);
     assert_eq!(
         wire::sensors_of(&m, 13).err(),
-        Some(WireError::Mismatch { field: "n_q", got: 12, expected: 13 })
+        Some(WireError::Mismatch {
+            field: "n_q",
+            got: 12,
+            expected: 13
+        })
     );
     let mut bad = m;
     bad.q[3] = f64::INFINITY;
-    assert_eq!(wire::sensors_of(&bad, 12).err(), Some(WireError::NotFinite { field: "q" }));
+    assert_eq!(
+        wire::sensors_of(&bad, 12).err(),
+        Some(WireError::NotFinite { field: "q" })
+    );
     let mut bad = m;
     bad.torso_rotation = [0.0, 0.0, 0.0, 2.0];
-    assert_eq!(wire::sensors_of(&bad, 12).err(), Some(WireError::NotUnit(2.0)));
+    assert_eq!(
+        wire::sensors_of(&bad, 12).err(),
+        Some(WireError::NotUnit(2.0))
+    );
     let mut bad = m;
     bad.feet[0].kind = 7;
-    assert!(matches!(wire::sensors_of(&bad, 12), Err(WireError::BadCode { field: "feet.kind", .. })));
+    assert!(matches!(
+        wire::sensors_of(&bad, 12),
+        Err(WireError::BadCode {
+            field: "feet.kind",
+            ..
+        })
+    ));
     let mut bad = m;
     bad.valid = 3;
     assert!(wire::sensors_of(&bad, 12).is_err());
@@ -108,15 +158,27 @@ fn garbled_sensors_are_refused_with_a_typed_error() {
 
 #[test]
 fn a_stale_or_mistimed_tick_is_refused() {
-    let h = Header { seq: 5, stamp_ns: 5_000_000 };
+    let h = Header {
+        seq: 5,
+        stamp_ns: 5_000_000,
+    };
     assert_eq!(wire::check_tick(&h, 5, 1_000_000), Ok(()));
     assert_eq!(
         wire::check_tick(&h, 6, 1_000_000),
-        Err(WireError::Sequence { got: 5, expected: 6 })
+        Err(WireError::Sequence {
+            got: 5,
+            expected: 6
+        })
     );
-    let late = Header { seq: 5, stamp_ns: 4_000_000 };
+    let late = Header {
+        seq: 5,
+        stamp_ns: 4_000_000,
+    };
     assert_eq!(
         wire::check_tick(&late, 5, 1_000_000),
-        Err(WireError::Stamp { got_ns: 4_000_000, expected_ns: 5_000_000 })
+        Err(WireError::Stamp {
+            got_ns: 4_000_000,
+            expected_ns: 5_000_000
+        })
     );
 }

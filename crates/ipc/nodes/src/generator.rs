@@ -194,7 +194,7 @@ impl<'a> GeneratorNode<'a> {
         let query = CommandQueryWriter::open(&ipc, topics::COMMAND_QUERY)?;
         let footprint = FootprintReader::open(&ipc, topics::FOOTPRINT)?;
         let input = InputReader::open(&ipc, topics::INPUT)?;
-        let sensors = SensorsReader::open(&ipc, topics::SENSORS)?;
+        let sensors = SensorsReader::open_unwoken(&ipc, topics::SENSORS)?;
         let link_waiter = Waiter::new(&[footprint.fd(), input.fd()])?;
         let waiter = Waiter::new(&[requests.fd()])?;
         Ok(GeneratorNode {

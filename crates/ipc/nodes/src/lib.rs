@@ -8,7 +8,7 @@
 //! |---|---|---|---|
 //! | [`main_planner`] | `Script` ([`gaitmix_mixer::main_planner`]) | a command query | an input vector or a footprint |
 //! | [`generator`] | `Generator` + `plan_step` | a step request | a mixed step (after querying the main planner) |
-//! | [`sequence`] | `SequenceManager` | the robot's sensors (its clock) | the next tick's body reference; step requests |
+//! | [`sequence`] | `SequenceManager` | the robot's tick (its clock) | the next tick's body reference; step requests |
 //! | [`balancer`] | `Controller` | sensors and the tick's reference | joint targets |
 //! | [`robot`] | `Plant` ([`gaitmix_sim::plant`]): servo, rapier, sensors | joint targets (lockstep) or its 1 ms timerfd (real time) | sensors, step events, log frames |
 //! | [`logger`] | `McapLog` | step events, frames | the MCAP file |
@@ -250,7 +250,7 @@ impl Status {
 
 /// Watches the robot's sensors for the end of the run this node takes part in.
 pub(crate) struct RunWatch {
-    run: Option<u64>,
+    pub(crate) run: Option<u64>,
 }
 
 impl RunWatch {

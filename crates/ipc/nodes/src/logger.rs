@@ -64,9 +64,9 @@ impl<'r> LoggerNode<'r> {
         let ipc = Ipc::new(&opts.ns, "logger")?;
         let frames = FrameStreamReader::open(&ipc, topics::FRAMES)?;
         let events = StepEventStreamReader::open(&ipc, topics::STEP_EVENTS)?;
-        let sensors = SensorsReader::open(&ipc, topics::SENSORS)?;
+        let sensors = SensorsReader::open_unwoken(&ipc, topics::SENSORS)?;
         let status_out = LoggerStatusWriter::open(&ipc, topics::LOGGER)?;
-        let waiter = Waiter::new(&[frames.fd(), events.fd(), sensors.fd()])?;
+        let waiter = Waiter::new(&[frames.fd(), events.fd()])?;
         let joined = sensors
             .peek()
             .filter(|s| s.end == 0 && s.header.seq > 0)

@@ -35,7 +35,7 @@ impl<'s> MainPlannerNode<'s> {
         let queries = CommandQueryReader::open(&ipc, topics::COMMAND_QUERY)?;
         let footprint = FootprintWriter::open(&ipc, topics::FOOTPRINT)?;
         let input = InputWriter::open(&ipc, topics::INPUT)?;
-        let sensors = SensorsReader::open(&ipc, topics::SENSORS)?;
+        let sensors = SensorsReader::open_unwoken(&ipc, topics::SENSORS)?;
         let waiter = Waiter::new(&[queries.fd()])?;
         Ok(MainPlannerNode {
             ipc,

@@ -17,11 +17,11 @@ use gaitmix_core::controller::{Controller, ControllerParams};
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_ipc::msg::{
     FrameMsg, Header, JointTargetsMsg, MAX_JOINTS, MAX_LINKS, MAX_POLYGON, ReferenceMsg,
-    SensorsMsg, StepEventMsg, event, ref_flags, step_kind,
+    SensorsMsg, StepEventMsg, TickMsg, event, ref_flags, step_kind,
 };
 use gaitmix_ipc::topic::{
     FrameStreamWriter, JointTargetsReader, LoggerStatusReader, RING, ReferenceStreamReader,
-    SensorsWriter, StepEventStreamReader, StepEventStreamWriter,
+    SensorsWriter, StepEventStreamReader, StepEventStreamWriter, TickWriter,
 };
 use gaitmix_ipc::{Ipc, TimerFd, clock, topics, wire};
 use gaitmix_mixer::footprint::Rejected;
@@ -150,6 +150,7 @@ pub struct RobotNode<'r> {
     timing: Timing,
     liveness: Duration,
     sensors: SensorsWriter,
+    clock: TickWriter,
     targets: JointTargetsReader,
     refs: ReferenceStreamReader,
     step_events: StepEventStreamWriter,
@@ -180,10 +181,11 @@ impl<'r> RobotNode<'r> {
         let dt = patterns.lib.sample_period;
         let ipc = Ipc::new(&node.ns, "robot")?;
         let sensors = SensorsWriter::open(&ipc, topics::SENSORS)?;
+        let clock = TickWriter::open(&ipc, topics::TICK)?;
         let targets = JointTargetsReader::open(&ipc, topics::TARGETS)?;
         let refs = ReferenceStreamReader::open(&ipc, topics::REFERENCE)?;
         let step_events = StepEventStreamWriter::open(&ipc, topics::STEP_EVENTS)?;
-        let planner_events = StepEventStreamReader::open(&ipc, topics::PLANNER_EVENTS)?;
+        let planner_events = StepEventStreamReader::open_unwoken(&ipc, topics::PLANNER_EVENTS)?;
         let frames = FrameStreamWriter::open(&ipc, topics::FRAMES)?;
         let logger = LoggerStatusReader::open(&ipc, topics::LOGGER)?;
         let targets_waiter = Waiter::new(&[targets.fd()])?;
@@ -204,6 +206,7 @@ impl<'r> RobotNode<'r> {
             timing: node.timing,
             liveness: node.liveness,
             sensors,
+            clock,
             targets,
             refs,
             step_events,
@@ -294,6 +297,20 @@ impl<'r> RobotNode<'r> {
             }
             std::thread::sleep(Duration::from_millis(5));
         }
+    }
+
+    /// The clock of the sequence manager: tick `k` is being stepped.
+    fn publish_tick(&mut self, k: u64, end: bool) -> Result<(), NodeError> {
+        self.clock.write(&TickMsg {
+            header: Header {
+                seq: k,
+                stamp_ns: k * self.dt_ns,
+            },
+            run: self.run_id,
+            end: u8::from(end),
+            _pad: [0; 7],
+        })?;
+        Ok(())
     }
 
     fn publish_sensors(&mut self, k: u64, plant: &Plant, end: bool) -> Result<u64, NodeError> {
@@ -483,7 +500,9 @@ impl<'r> RobotNode<'r> {
                         // time ask after a liveness period of missed targets (cleaning up dead
                         // nodes: a fault path).
                         let gone = match self.timing {
-                            Timing::Lockstep => !alive(&self.ipc, &|| self.targets.writers(), false),
+                            Timing::Lockstep => {
+                                !alive(&self.ipc, &|| self.targets.writers(), false)
+                            }
                             Timing::RealTime => {
                                 held_in_a_row as f64 * dt >= self.liveness.as_secs_f64()
                                     && !alive(&self.ipc, &|| self.targets.writers(), true)
@@ -498,6 +517,8 @@ impl<'r> RobotNode<'r> {
                     }
                 }
             }
+            // The sequence manager computes tick k + 1 while this one steps.
+            self.publish_tick(k, false)?;
             let use_rates = if got.is_some() || self.opts.inprocess_balancer {
                 &rates
             } else {
@@ -596,6 +617,7 @@ impl<'r> RobotNode<'r> {
         report.wall_s = wall0.elapsed().as_secs_f64();
         // The last message of the run: the others end with it.
         self.publish_sensors(k, &plant, true)?;
+        self.publish_tick(k, true)?;
         let frames = self.frames.count();
         let events = self.step_events.count();
         plant.finish(&mut report);
@@ -620,6 +642,7 @@ impl<'r> RobotNode<'r> {
         if self.timing != Timing::Lockstep {
             return Ok(());
         }
+        self.logger.drain_events()?;
         let pushed = self.frames.count();
         let half = RING as u64 / 2;
         let mut check = |l: &mut LoggerStatusReader| {

@@ -1,7 +1,8 @@
-//! The sequence manager node: [`SequenceManager`] on the robot's clock. It runs one tick ahead of
-//! the robot: when the sensors of tick `k` arrive it computes tick `k + 1` and appends its body
-//! reference to the `reference` stream, so the balancer finds the reference of a tick ready when
-//! that tick's sensors come (the robot → balancer → robot round trip has no third hop).
+//! The sequence manager node: [`SequenceManager`] on the robot's clock (the `tick` topic). It runs
+//! one tick ahead of the robot: when the robot steps tick `k` it computes tick `k + 1` and appends
+//! its body reference to the `reference` stream, so the balancer finds the reference of a tick
+//! ready when that tick's sensors come (the robot → balancer → robot round trip has no third hop,
+//! and the sequence manager works while the robot's physics step runs).
 //!
 //! From 100 ms before a step's end it requests the next step from the generator, with the state
 //! to plan from; in lockstep it waits for the answer before its next tick (a step answered at tick
@@ -16,9 +17,7 @@ use gaitmix_core::pose::GroundPose;
 use gaitmix_ipc::msg::{
     Header, MixedStepMsg, ReferenceMsg, StepMsg, StepRequestMsg, outcome, ref_flags,
 };
-use gaitmix_ipc::topic::{
-    MixedStepReader, ReferenceStreamWriter, SensorsReader, StepRequestWriter,
-};
+use gaitmix_ipc::topic::{MixedStepReader, ReferenceStreamWriter, StepRequestWriter, TickReader};
 use gaitmix_ipc::{Ipc, WireError, topics, wire};
 use gaitmix_mixer::generator::{GenState, Generator};
 use gaitmix_mixer::mix::Patterns;
@@ -35,7 +34,7 @@ pub struct SequenceNode<'a> {
     ipc: Ipc,
     generator: Generator<'a>,
     seq: SequenceManager,
-    sensors: SensorsReader,
+    clock: TickReader,
     requests: StepRequestWriter,
     answers: MixedStepReader,
     refs: ReferenceStreamWriter,
@@ -80,18 +79,18 @@ impl<'a> SequenceNode<'a> {
         let dt = generator.patterns.lib.sample_period;
         let seq = SequenceManager::new(rest_pose(&generator), generator.stopping(), dt, NOTICE_S);
         let ipc = Ipc::new(&opts.ns, "sequence-manager")?;
-        let sensors = SensorsReader::open(&ipc, topics::SENSORS)?;
+        let clock = TickReader::open(&ipc, topics::TICK)?;
         let requests = StepRequestWriter::open(&ipc, topics::STEP_REQUEST)?;
         let answers = MixedStepReader::open(&ipc, topics::MIXED_STEP)?;
         let refs = ReferenceStreamWriter::open(&ipc, topics::REFERENCE)?;
-        let waiter = Waiter::new(&[sensors.fd(), answers.fd()])?;
+        let waiter = Waiter::new(&[clock.fd(), answers.fd()])?;
         let answer_waiter = Waiter::new(&[answers.fd()])?;
         Ok(SequenceNode {
             basis_state: *generator.state(),
             ipc,
             generator,
             seq,
-            sensors,
+            clock,
             requests,
             answers,
             refs,
@@ -142,7 +141,7 @@ impl<'a> SequenceNode<'a> {
     /// ticks they call for. False once the run has ended or a signal arrived.
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
         self.waiter.wait(timeout)?;
-        self.sensors.drain_events()?;
+        self.clock.drain_events()?;
         self.answers.drain_events()?;
         if self.timing == Timing::RealTime {
             if let Some(a) = self.answers.take() {
@@ -160,9 +159,12 @@ impl<'a> SequenceNode<'a> {
                 }
             }
         }
-        if let Some(s) = self.sensors.take() {
-            if self.watch.ended(&s) {
+        if let Some(s) = self.clock.take() {
+            if s.end == 1 && self.watch.run == Some(s.run) {
                 return Ok(false);
+            }
+            if s.end == 0 {
+                self.watch.run = Some(s.run);
             }
             if s.header.stamp_ns != s.header.seq.saturating_mul(self.dt_ns) {
                 self.counters.refused += 1;

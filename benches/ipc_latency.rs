@@ -1,0 +1,108 @@
+//! The robot → balancer → robot round trip across processes, in real time (`cargo bench --bench
+//! ipc_latency`): `gaitmix launch --realtime` walks for 60 s at 1 ms, the robot node timing every
+//! tick from writing the sensors to reading the balancer's targets, beside the same loop with the
+//! controller called in the robot's own process (`--inprocess-balancer`). Prints p50, p99, p99.9,
+//! max, the deadline misses (targets later than the 500 µs deadline: the servo held the last
+//! ones) and the timer overruns, with the machine's load average. Not a test: nothing is
+//! asserted. `GAITMIX_BENCH_S=10` runs shorter walks.
+
+use std::process::Command;
+
+const WALK: &str = "first = \"left\"
+[[input]]
+t_s = 0.0
+forward = 0.6
+[[input]]
+t_s = 25.0
+turn = 0.5
+forward = 0.6
+[[input]]
+t_s = 32.0
+forward = -0.6
+[[input]]
+t_s = 100.0
+forward = 0.0
+";
+
+fn loadavg() -> String {
+    std::fs::read_to_string("/proc/loadavg")
+        .map(|s| s.split_whitespace().take(3).collect::<Vec<_>>().join(" "))
+        .unwrap_or_default()
+}
+
+fn run(label: &str, tag: &str, secs: f64, extra: &[&str]) -> Option<serde_json::Value> {
+    let dir = std::env::temp_dir().join(format!("gaitmix-bench-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).ok()?;
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).ok()?;
+    let report = dir.join(format!("{tag}.json"));
+    let ns = format!("bench-{}-{tag}", std::process::id());
+    let before = loadavg();
+    let status = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .arg("launch")
+        .arg(&scenario)
+        .args([
+            "--realtime",
+            "--quiet",
+            "--ns",
+            &ns,
+            "--max-s",
+            &secs.to_string(),
+            "--report",
+        ])
+        .arg(&report)
+        .args(extra)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .ok()?;
+    let after = loadavg();
+    let r: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).ok()?).ok()?;
+    let _ = std::fs::remove_dir_all(&dir);
+    if !status.success() {
+        eprintln!("{label}: launch ended with {status}");
+    }
+    let l = &r["latency"];
+    println!(
+        "{label:<28} {:>7} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>6} {:>5}  {before} -> {after}",
+        l["n"],
+        l["p50_us"].as_f64().unwrap_or(f64::NAN),
+        l["p99_us"].as_f64().unwrap_or(f64::NAN),
+        l["p999_us"].as_f64().unwrap_or(f64::NAN),
+        l["max_us"].as_f64().unwrap_or(f64::NAN),
+        r["late"],
+        r["overruns"],
+        r["held"],
+        r["fell"],
+    );
+    Some(r)
+}
+
+fn main() {
+    // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing: then just build.
+    if !std::env::args().any(|a| a == "--bench") {
+        return;
+    }
+    let secs: f64 = std::env::var("GAITMIX_BENCH_S")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(60.0);
+    println!(
+        "robot -> balancer -> robot round trip, {secs} s at 1 ms, real time (sensors written -> targets read), microseconds"
+    );
+    println!(
+        "{:<28} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>6} {:>5}  load average before -> after",
+        "loop", "ticks", "p50", "p99", "p99.9", "max", "missed", "overruns", "held", "fell"
+    );
+    run("processes (iceoryx2)", "procs", secs, &[]);
+    run(
+        "one process (direct call)",
+        "direct",
+        secs,
+        &["--inprocess-balancer"],
+    );
+    println!(
+        "missed: targets later than the 500 us deadline (the servo held the last ones); overruns: 1 ms timer expirations the robot's loop was late for"
+    );
+}
