@@ -133,7 +133,10 @@ fn sigkill(pid: i32) {
     }
 }
 
-fn finish(mut run: Run) -> (serde_json::Value, Vec<(String, u64, Vec<u8>)>, Run) {
+/// A log's messages: topic, log time, payload.
+type Messages = Vec<(String, u64, Vec<u8>)>;
+
+fn finish(mut run: Run) -> (serde_json::Value, Messages, Run) {
     let t0 = Instant::now();
     loop {
         if run.child.try_wait().expect("wait").is_some() {

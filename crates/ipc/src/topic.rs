@@ -657,7 +657,18 @@ macro_rules! stream {
         }
 
         #[doc = concat!("Reads [`", stringify!($msg), "`] from a stream, in order (no allocation).")]
+        ///
+        /// As an [`Iterator`], `next()` gives the next message that has come, and `None` until
+        /// another does (the iterator is not fused).
         pub struct $reader(StreamReader<$slot>);
+
+        impl Iterator for $reader {
+            type Item = $msg;
+            /// The next message in order, if one has come.
+            fn next(&mut self) -> Option<$msg> {
+                self.0.next()
+            }
+        }
 
         impl $reader {
             /// Opens the stream (creating it if needed), woken by every push.
@@ -668,10 +679,6 @@ macro_rules! stream {
             /// costs the writer no wake-up (`fd` is −1).
             pub fn open_unwoken(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
                 StreamReader::open(ipc, topic, false).map($reader)
-            }
-            /// The next message in order, if any.
-            pub fn next(&mut self) -> Option<$msg> {
-                self.0.next()
             }
             /// Messages overwritten before they were read.
             pub fn lost(&self) -> u64 {

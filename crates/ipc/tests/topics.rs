@@ -189,7 +189,7 @@ fn sending_receiving_and_waking_allocate_nothing() {
             rs.drain_events().expect("drain");
             rr.drain_events().expect("drain");
             n += rs.take().map_or(0, |m| m.header.seq);
-            while let Some(m) = rr.next() {
+            for m in rr.by_ref() {
                 n += m.header.seq;
             }
         };

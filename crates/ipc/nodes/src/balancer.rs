@@ -116,7 +116,7 @@ impl<'r> BalancerNode<'r> {
         self.waiter.wait(timeout)?;
         self.sensors.drain_events()?;
         self.refs.drain_events()?;
-        while let Some(r) = self.refs.next() {
+        for r in self.refs.by_ref() {
             if wire::check_tick(&r.header, r.header.seq, self.dt_ns).is_ok() {
                 self.kept[(r.header.seq % KEPT as u64) as usize] = Some(r);
             } else {

@@ -240,7 +240,7 @@ impl<'r> RobotNode<'r> {
             {
                 return Some(*l);
             }
-            while let Some(mut r) = refs.next() {
+            for mut r in refs.by_ref() {
                 if wire::check_tick(&r.header, r.header.seq, dt_ns).is_err() {
                     continue;
                 }
@@ -544,7 +544,7 @@ impl<'r> RobotNode<'r> {
                 }
             };
             // The generator's refusals and clamps, for the report.
-            while let Some(e) = self.planner_events.next() {
+            for e in self.planner_events.by_ref() {
                 planner_event(&e, &mut report);
             }
             let started = if r.step.kind != step_kind::NONE {
@@ -571,7 +571,7 @@ impl<'r> RobotNode<'r> {
             }
             plant.actuate(t, &q, use_rates);
             let eval = plant.sense(&body, &mut report);
-            if k % self.opts.cfg.log_every.max(1) as u64 == 0 {
+            if k.is_multiple_of(self.opts.cfg.log_every.max(1) as u64) {
                 let polygon = eval.polygon_points();
                 let parts = plant.frame_parts(t, &q, &body, &eval, &polygon);
                 fill_frame(&mut frame, k, k * self.dt_ns, &parts);
@@ -680,7 +680,7 @@ fn last_ref_for(
     {
         return Some(*l);
     }
-    while let Some(r) = refs.next() {
+    for r in refs.by_ref() {
         if wire::check_tick(&r.header, r.header.seq, dt_ns).is_err() {
             continue;
         }
