@@ -6,6 +6,7 @@ pub mod model;
 pub mod node;
 pub mod patterns;
 pub mod plot;
+pub mod robot;
 pub mod run;
 pub mod sim;
 pub mod verify;

@@ -13,6 +13,7 @@
 //! joints = ["LLEG_HIP_Y", "LLEG_HIP_R", "LLEG_HIP_P", "LLEG_KNEE_P", "LLEG_ANKLE_P", "LLEG_ANKLE_R"]
 //! toe_joint = "LLEG_TOE_P"      # optional
 //! sole_frame = "LLEG_SOLE"      # a frame fixed to the foot, at the sole centre on the sole plane
+//! # sole_origin_mm = [30, 0, -80] # or, without such a frame: its origin in the foot link frame
 //! sensor_frames = ["LLEG_FSENSOR0"]   # optional, frames fixed to the foot
 //!
 //! [sole]                        # rectangle about the sole frame
@@ -53,11 +54,28 @@
 //! kd_other = 50.0
 //! torque_scale = 1.0            # torque limits = URDF efforts × this
 //!
+//! [patterns]                    # how the pattern library is built (every key optional)
+//! forward_mm = 180.0            # corner X of the x-z patterns (default: max of limits.forward/backward)
+//! sideward_mm = 140.0           # corner Y of the y-z patterns (default: limits.sideward_mm)
+//! turn_stride_mm = 80.0         # stride of regular turning (default: forward_mm / 2)
+//! zmp_margin_mm = 5.0           # whole-body ZMP this far inside the support polygon (default 5)
+//! joint_margin_deg = 1.0        # every joint this far from its limits (default 1)
+//!
 //! [balancer]                    # online balancer (gaitmix_core::balancer)
 //! gain = 2.0                    # 1/s
 //! max_offset_mm = 30.0
 //! leak_s = 0.5
 //! zmp_filter_ms = 20.0          # optional: low-pass filter of the measured ZMP
+//! # optional, the foot compliance (gaitmix_core::compliance), off unless given:
+//! ankle_gain = 0.0              # ankle compliance, rad/(N·m·s); 0: off
+//! ankle_leak_ms = 100.0         # its leak time constant
+//! ankle_max_deg = 5.0           # its largest tilt per axis
+//! ankle_margin_mm = 20.0        # a foot's planned centre of pressure inside its sole by this
+//! landing_hold = false          # hold a swing sole loaded before its planned touchdown
+//! landing_release_ms = 50.0     # time constant of the return to the reference after touchdown
+//! force_gain = 0.0              # foot force difference control, m/(N·s); 0: off
+//! force_leak_ms = 200.0         # its leak time constant
+//! force_max_mm = 5.0            # its largest height difference between the soles
 //! ```
 //!
 //! Unknown keys are errors, so a typo never silently falls back to a default.
@@ -115,6 +133,9 @@ pub enum LoadError {
         /// Its URDF type.
         kind: String,
     },
+    /// A leg gives neither `sole_frame` nor `sole_origin_mm`, or both.
+    #[error("legs.{}: give exactly one of sole_frame and sole_origin_mm", if *.0 == Side::Left { "left" } else { "right" })]
+    SoleFrame(Side),
     /// A frame named in the config is not rigidly attached to its foot.
     #[error("frame `{frame}` is not fixed to the foot link `{foot}`")]
     NotOnFoot {
@@ -145,6 +166,36 @@ struct RobotToml {
     servo: Option<ServoToml>,
     #[serde(default)]
     balancer: Option<BalancerToml>,
+    #[serde(default)]
+    patterns: Option<PatternsToml>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PatternsToml {
+    forward_mm: Option<f64>,
+    sideward_mm: Option<f64>,
+    turn_stride_mm: Option<f64>,
+    zmp_margin_mm: Option<f64>,
+    joint_margin_deg: Option<f64>,
+}
+
+/// How a robot's pattern library is built (robot.toml `[patterns]`; every key optional). Not part
+/// of the model hash: the mixer reads the grid from the library itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PatternConfig {
+    /// Corner `X` of the x-z patterns (Eq. (11)), m; default: the larger of `limits.forward_mm`
+    /// and `limits.backward_mm`.
+    pub forward: f64,
+    /// Corner `Y` of the y-z patterns (Eq. (9)), m; default: `limits.sideward_mm`.
+    pub sideward: f64,
+    /// Forward stride of regular turning, m; default: half of `forward`.
+    pub turn_stride: f64,
+    /// The whole-body ZMP of every pattern stays this far inside the support polygon, m
+    /// (default 5 mm).
+    pub zmp_margin: f64,
+    /// Every joint of every pattern stays this far from its limits, rad (default 1 deg).
+    pub joint_margin: f64,
 }
 
 #[derive(Debug, Deserialize)]
@@ -172,10 +223,54 @@ struct BalancerToml {
     zmp_filter_ms: f64,
     #[serde(default = "yes")]
     enabled: bool,
+    #[serde(default)]
+    ankle_gain: f64,
+    #[serde(default = "ankle_leak_ms")]
+    ankle_leak_ms: f64,
+    #[serde(default = "ankle_max_deg")]
+    ankle_max_deg: f64,
+    #[serde(default = "ankle_margin_mm")]
+    ankle_margin_mm: f64,
+    #[serde(default)]
+    landing_hold: bool,
+    #[serde(default = "landing_release_ms")]
+    landing_release_ms: f64,
+    #[serde(default)]
+    force_gain: f64,
+    #[serde(default = "force_leak_ms")]
+    force_leak_ms: f64,
+    #[serde(default = "force_max_mm")]
+    force_max_mm: f64,
 }
 
 fn zmp_filter_ms() -> f64 {
     20.0
+}
+
+fn ankle_leak_ms() -> f64 {
+    crate::compliance::ComplianceParams::default().ankle_leak * 1e3
+}
+
+fn ankle_max_deg() -> f64 {
+    crate::compliance::ComplianceParams::default()
+        .ankle_max
+        .to_degrees()
+}
+
+fn ankle_margin_mm() -> f64 {
+    crate::compliance::ComplianceParams::default().ankle_margin * 1e3
+}
+
+fn landing_release_ms() -> f64 {
+    crate::compliance::ComplianceParams::default().landing_release * 1e3
+}
+
+fn force_leak_ms() -> f64 {
+    crate::compliance::ComplianceParams::default().force_leak * 1e3
+}
+
+fn force_max_mm() -> f64 {
+    crate::compliance::ComplianceParams::default().force_max * 1e3
 }
 
 fn yes() -> bool {
@@ -195,7 +290,10 @@ struct LegToml {
     joints: Vec<String>,
     #[serde(default)]
     toe_joint: Option<String>,
-    sole_frame: String,
+    #[serde(default)]
+    sole_frame: Option<String>,
+    #[serde(default)]
+    sole_origin_mm: Option<[f64; 3]>,
     #[serde(default)]
     sensor_frames: Vec<String>,
 }
@@ -258,6 +356,8 @@ pub struct LoadedRobot {
     pub servo: Option<crate::servo::ServoGains>,
     /// Balancer gains and limits (`[balancer]`), if the config gives them.
     pub balancer: Option<crate::balancer::BalancerParams>,
+    /// How the pattern library is built (`[patterns]`, defaults from `[limits]`).
+    pub patterns: PatternConfig,
     /// Collision geometry of every link, in its link frame.
     pub geometry: Vec<Geometry>,
 }
@@ -356,15 +456,24 @@ pub fn load_robot(config: &Path) -> Result<LoadedRobot, LoadError> {
 
 /// Loads a robot from a URDF text and a `robot.toml` text (for tests and embedding).
 pub fn load_robot_from_str(config_toml: &str, urdf: &str) -> Result<LoadedRobot, LoadError> {
+    load_robot_from_str_at(config_toml, urdf, Path::new("<string>"))
+}
+
+/// [`load_robot_from_str`] for a URDF read from `urdf_path` (kept in the robot and in errors).
+pub fn load_robot_from_str_at(
+    config_toml: &str,
+    urdf: &str,
+    urdf_path: &Path,
+) -> Result<LoadedRobot, LoadError> {
     let cfg: RobotToml = toml::from_str(config_toml).map_err(|e| LoadError::Config {
         path: PathBuf::from("<string>"),
         message: e.to_string(),
     })?;
     let robot = urdf_rs::read_from_string(urdf).map_err(|e| LoadError::Urdf {
-        path: PathBuf::from("<string>"),
+        path: urdf_path.to_path_buf(),
         message: e.to_string(),
     })?;
-    build(&cfg, &robot, PathBuf::from("<string>"), urdf.to_string())
+    build(&cfg, &robot, urdf_path.to_path_buf(), urdf.to_string())
 }
 
 fn params(cfg: &RobotToml) -> RobotParams {
@@ -545,7 +654,9 @@ fn build(
         }
     }
     check_gains(cfg)?;
+    let patterns = pattern_config(cfg)?;
     Ok(LoadedRobot {
+        patterns,
         model,
         urdf_path,
         urdf_text,
@@ -566,10 +677,58 @@ fn build(
                 leak: b.leak_s,
                 zmp_filter_s: b.zmp_filter_ms * 1e-3,
                 enabled: b.enabled,
+                compliance: crate::compliance::ComplianceParams {
+                    ankle_gain: b.ankle_gain,
+                    ankle_leak: b.ankle_leak_ms * 1e-3,
+                    ankle_max: b.ankle_max_deg.to_radians(),
+                    ankle_margin: b.ankle_margin_mm * 1e-3,
+                    landing_hold: b.landing_hold,
+                    landing_release: b.landing_release_ms * 1e-3,
+                    force_gain: b.force_gain,
+                    force_leak: b.force_leak_ms * 1e-3,
+                    force_max: b.force_max_mm * 1e-3,
+                },
             }),
         joint_names,
         effort,
         geometry,
+    })
+}
+
+/// The `[patterns]` section with its defaults, every value range-checked (a corner of at most
+/// 2 m, margins of at most 100 mm and 30 deg).
+fn pattern_config(cfg: &RobotToml) -> Result<PatternConfig, LoadError> {
+    let p = cfg.patterns.as_ref();
+    let get = |v: Option<f64>, default: f64| v.unwrap_or(default);
+    let forward = get(
+        p.and_then(|p| p.forward_mm),
+        cfg.limits.forward_mm.max(cfg.limits.backward_mm),
+    );
+    let sideward = get(p.and_then(|p| p.sideward_mm), cfg.limits.sideward_mm);
+    let turn_stride = get(p.and_then(|p| p.turn_stride_mm), forward / 2.0);
+    let zmp_margin = get(p.and_then(|p| p.zmp_margin_mm), 5.0);
+    let joint_margin = get(p.and_then(|p| p.joint_margin_deg), 1.0);
+    for (v, lo, hi, key) in [
+        (forward, 0.0, 2000.0, "patterns.forward_mm"),
+        (sideward, 0.0, 2000.0, "patterns.sideward_mm"),
+        (turn_stride, 0.0, 2000.0, "patterns.turn_stride_mm"),
+    ] {
+        if !(v > lo && v <= hi) {
+            return Err(ModelError::BadParam(key).into());
+        }
+    }
+    if !(0.0..=100.0).contains(&zmp_margin) {
+        return Err(ModelError::BadParam("patterns.zmp_margin_mm").into());
+    }
+    if !(0.0..=30.0).contains(&joint_margin) {
+        return Err(ModelError::BadParam("patterns.joint_margin_deg").into());
+    }
+    Ok(PatternConfig {
+        forward: forward * 1e-3,
+        sideward: sideward * 1e-3,
+        turn_stride: turn_stride * 1e-3,
+        zmp_margin: zmp_margin * 1e-3,
+        joint_margin: joint_margin.to_radians(),
     })
 }
 
@@ -606,6 +765,32 @@ fn check_gains(cfg: &RobotToml) -> Result<(), LoadError> {
         }
         if !at_least_zero(b.zmp_filter_ms) {
             return Err(ModelError::BadParam("balancer.zmp_filter_ms").into());
+        }
+        if !at_least_zero(b.ankle_gain) {
+            return Err(ModelError::BadParam("balancer.ankle_gain").into());
+        }
+        if !positive(b.ankle_leak_ms) {
+            return Err(ModelError::BadParam("balancer.ankle_leak_ms").into());
+        }
+        // A tilt of the sole beyond 45 degrees is no compliance any more.
+        if !(0.0..=45.0).contains(&b.ankle_max_deg) {
+            return Err(ModelError::BadParam("balancer.ankle_max_deg").into());
+        }
+        if !at_least_zero(b.ankle_margin_mm) {
+            return Err(ModelError::BadParam("balancer.ankle_margin_mm").into());
+        }
+        if !positive(b.landing_release_ms) {
+            return Err(ModelError::BadParam("balancer.landing_release_ms").into());
+        }
+        if !at_least_zero(b.force_gain) {
+            return Err(ModelError::BadParam("balancer.force_gain").into());
+        }
+        if !positive(b.force_leak_ms) {
+            return Err(ModelError::BadParam("balancer.force_leak_ms").into());
+        }
+        // More than a few centimetres between the soles is a step, not a correction.
+        if !(0.0..=50.0).contains(&b.force_max_mm) {
+            return Err(ModelError::BadParam("balancer.force_max_mm").into());
         }
     }
     Ok(())
@@ -659,7 +844,17 @@ fn build_leg(model: &RobotModel, side: Side, cfg: &LegToml) -> Result<Leg, LoadE
         Some(t) => Some(joint_link(model, t)?),
         None => None,
     };
-    let sole = frame_on_foot(model, foot, &cfg.sole_frame)?;
+    let sole = match (&cfg.sole_frame, cfg.sole_origin_mm) {
+        (Some(f), None) => frame_on_foot(model, foot, f)?,
+        (None, Some(o)) if o.iter().all(|v| v.is_finite() && v.abs() <= 2000.0) => {
+            Isometry3::from_parts(
+                Translation3::new(o[0] * 1e-3, o[1] * 1e-3, o[2] * 1e-3),
+                UnitQuaternion::identity(),
+            )
+        }
+        (None, Some(_)) => return Err(ModelError::BadParam("legs.*.sole_origin_mm").into()),
+        _ => return Err(LoadError::SoleFrame(side)),
+    };
     if cfg.sensor_frames.len() > MAX_SENSORS {
         return Err(ModelError::TooManySensors(side).into());
     }
