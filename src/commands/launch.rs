@@ -4,6 +4,7 @@
 //! exits non-zero when one of them failed. A node that dies does not stop the others: the robot
 //! comes to rest on its stopping step, as a real robot would.
 
+use std::os::unix::process::CommandExt;
 use std::path::PathBuf;
 use std::process::{Child, Command, ExitStatus};
 use std::time::{Duration, Instant};
@@ -106,6 +107,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         let mut cmd = Command::new(&exe);
         cmd.arg("node").arg(module.name()).args(&base);
+        // Its own process group: a terminal's Ctrl-C reaches launch only, which stops the nodes
+        // in order.
+        cmd.process_group(0);
         if let Some(log) = &args.common.log {
             cmd.arg("--log").arg(log);
         }
