@@ -4,7 +4,8 @@
 //! controller called in the robot's own process (`--inprocess-balancer`). Prints p50, p99, p99.9,
 //! max, the deadline misses (targets later than the 500 µs deadline: the servo held the last
 //! ones) and the timer overruns, with the machine's load average. Not a test: nothing is
-//! asserted. `GAITMIX_BENCH_S=10` runs shorter walks.
+//! asserted. `GAITMIX_BENCH_S=10` runs shorter walks; `GAITMIX_BENCH_FIFO=1` adds a run with
+//! every node under SCHED_FIFO (needs root).
 
 use std::process::Command;
 

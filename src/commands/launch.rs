@@ -96,6 +96,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             base.push(flag.into());
         }
     }
+    if let Some(p) = args.run.rt_priority {
+        base.extend(["--rt-priority".to_string(), p.to_string()]);
+    }
     base.extend(args.common.forwarded());
     let mut children: Vec<Running> = Vec::new();
     for module in Module::ALL {

@@ -86,6 +86,10 @@ pub struct RunArgs {
     /// No status lines.
     #[arg(long)]
     pub quiet: bool,
+    /// Run each node under SCHED_FIFO at this priority, memory locked (needs root or
+    /// CAP_SYS_NICE).
+    #[arg(long)]
+    pub rt_priority: Option<i32>,
 }
 
 /// Arguments of `gaitmix node`.
@@ -138,6 +142,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     let mut cfg = super::sim::config(&robot, &sc, &args.common);
     cfg.max_s = args.run.max_s;
+    if let Some(p) = args.run.rt_priority {
+        gaitmix_ipc::clock::realtime(p).context("real-time scheduling")?;
+    }
     let name = args.module.name();
     match args.module {
         Module::MainPlanner => {

@@ -37,3 +37,22 @@ pub(crate) fn writer_id() -> u64 {
         LAST.fetch_add(1, Ordering::Relaxed) + 1
     }
 }
+
+/// Puts the calling process under SCHED_FIFO at `priority` (1..=99) and locks its memory
+/// (`mlockall`), as a real-time module of a robot runs. Needs the privilege (root or
+/// CAP_SYS_NICE); returns what failed.
+pub fn realtime(priority: i32) -> Result<(), crate::IpcError> {
+    // SAFETY: plain system calls on the calling process.
+    unsafe {
+        let param = libc::sched_param {
+            sched_priority: priority,
+        };
+        if libc::sched_setscheduler(0, libc::SCHED_FIFO, &param) != 0 {
+            return Err(crate::IpcError::io("sched_setscheduler(SCHED_FIFO)"));
+        }
+        if libc::mlockall(libc::MCL_CURRENT | libc::MCL_FUTURE) != 0 {
+            return Err(crate::IpcError::io("mlockall"));
+        }
+    }
+    Ok(())
+}
