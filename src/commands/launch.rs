@@ -60,7 +60,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let ns = namespace(args.run.ns.as_deref(), robot.model.name.as_str())?;
     // A run of this namespace must not be alive; the files of a killed one are removed here.
     {
-        let ipc = Ipc::new(&ns, "launch")?;
+        let ipc = Ipc::inspector(&ns, "launch")?;
         let peers = ipc.peers()?;
         let others: Vec<&String> = peers.alive.iter().filter(|m| *m != "launch").collect();
         if !others.is_empty() {

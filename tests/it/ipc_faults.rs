@@ -136,11 +136,16 @@ fn sigkill(pid: i32) {
 /// A log's messages: topic, log time, payload.
 type Messages = Vec<(String, u64, Vec<u8>)>;
 
-fn finish(mut run: Run) -> (serde_json::Value, Messages, Run) {
+fn finish(run: Run) -> (serde_json::Value, Messages, Run) {
+    let (r, m, run, _) = finish_status(run);
+    (r, m, run)
+}
+
+fn finish_status(mut run: Run) -> (serde_json::Value, Messages, Run, std::process::ExitStatus) {
     let t0 = Instant::now();
-    loop {
-        if run.child.try_wait().expect("wait").is_some() {
-            break;
+    let status = loop {
+        if let Some(s) = run.child.try_wait().expect("wait") {
+            break s;
         }
         if t0.elapsed() > Duration::from_secs(90) {
             let _ = run.child.kill();
@@ -148,7 +153,7 @@ fn finish(mut run: Run) -> (serde_json::Value, Messages, Run) {
             panic!("launch did not end");
         }
         std::thread::sleep(Duration::from_millis(20));
-    }
+    };
     purge(&run.ns);
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(&run.report).expect("the robot's report"))
@@ -160,7 +165,7 @@ fn finish(mut run: Run) -> (serde_json::Value, Messages, Run) {
         Some("/robot_description"),
         "the log starts with the robot"
     );
-    (report, msgs, run)
+    (report, msgs, run, status)
 }
 
 fn kills(module: &str) {
@@ -179,7 +184,7 @@ fn kills(module: &str) {
             std::thread::sleep(Duration::from_millis(2));
         }
         sigkill(pid);
-        let (r, msgs, run) = finish(run);
+        let (r, msgs, run, status) = finish_status(run);
         let tilt = r["max_tilt_deg"].as_f64().expect("tilt");
         let end = r["end"].as_str().expect("end").to_string();
         let kinds: Vec<String> = r["kinds"]
@@ -197,6 +202,13 @@ fn kills(module: &str) {
         match module {
             "logger" => assert_eq!(end, "Finished", "the walk completes: {}", lines.join("\n")),
             _ => {
+                if end == "Stranded" {
+                    assert!(
+                        !status.success(),
+                        "launch reports the killed node: {}",
+                        lines.join("\n")
+                    );
+                }
                 assert!(tilt < 2.0, "torso tilt: {}", lines.join("\n"));
                 assert!(
                     end == "Finished" || end == "Stranded",
@@ -298,6 +310,54 @@ fn killing_the_balancer_makes_the_robot_hold_its_last_targets_and_say_so() {
     assert!(
         r["held"].as_u64().is_some_and(|h| h > 100),
         "held targets: {r}"
+    );
+    let _ = std::fs::remove_dir_all(&run.dir);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_next_start_cleans_up_after_a_whole_run_killed() {
+    let (dir, _) = scratch("walk-whole");
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).expect("scenario");
+    let mut run = start("whole", &scenario);
+    let modules = [
+        "robot",
+        "balancer",
+        "sequence-manager",
+        "generator",
+        "main-planner",
+        "logger",
+    ];
+    let pids: Vec<i32> = modules.iter().map(|m| pid_of(&run, m)).collect();
+    wait_until_walking(&run);
+    // Everything at once, launch too: nobody cleans up.
+    sigkill(run.child.id() as i32);
+    for pid in &pids {
+        sigkill(*pid);
+    }
+    let _ = run.child.wait();
+    std::thread::sleep(Duration::from_millis(200));
+    let ns = gaitmix_ipc::Namespace::new(&run.ns).expect("ns");
+    let left = ns.files().len();
+    assert!(left > 10, "a killed run leaves its files ({left})");
+    // The next launch in the same namespace starts, walks, and leaves nothing behind.
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .arg("launch")
+        .arg(&scenario)
+        .args(["--ns", &run.ns])
+        .output()
+        .expect("launch");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "the next start: {stderr}");
+    assert!(
+        stderr.contains("cleaned up after a killed run"),
+        "the start found the dead nodes and removed them: {stderr}"
+    );
+    assert_eq!(
+        ns.files(),
+        Vec::<PathBuf>::new(),
+        "no file of the namespace is left"
     );
     let _ = std::fs::remove_dir_all(&run.dir);
     let _ = std::fs::remove_dir_all(&dir);

@@ -135,8 +135,19 @@ impl Ipc {
     /// nodes of the namespace (a killed run's shared memory). iceoryx2 is told to leave SIGINT
     /// and SIGTERM to the application.
     pub fn new(ns: &Namespace, module: &str) -> Result<Self, IpcError> {
+        Self::with_config(ns, module, ns.config()?)
+    }
+
+    /// The node of `module` without the clean-up at creation: [`Ipc::peers`] then sees the dead
+    /// nodes of a killed run (and removes them), so a launcher can say what it found.
+    pub fn inspector(ns: &Namespace, module: &str) -> Result<Self, IpcError> {
+        let mut config = ns.config()?;
+        config.global.node.cleanup_dead_nodes_on_creation = false;
+        Self::with_config(ns, module, config)
+    }
+
+    fn with_config(ns: &Namespace, module: &str, config: Config) -> Result<Self, IpcError> {
         quiet();
-        let config = ns.config()?;
         let node = NodeBuilder::new()
             .name(&ns.node_name(module)?)
             .config(&config)
