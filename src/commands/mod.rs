@@ -25,8 +25,10 @@ macro_rules! outln {
 }
 
 pub mod build_patterns;
+pub mod launch;
 pub mod log;
 pub mod model;
+pub mod node;
 pub mod patterns;
 pub mod plot;
 pub mod robot;

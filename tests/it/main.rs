@@ -5,6 +5,8 @@ mod bad_input;
 mod cli;
 mod demo;
 mod golden;
+mod ipc_faults;
+mod ipc_lockstep;
 mod plot;
 mod run_csv;
 mod signals;
