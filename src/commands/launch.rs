@@ -221,5 +221,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !failed.is_empty() {
         anyhow::bail!("failed: {}", failed.join(", "));
     }
+    // Stopped by Ctrl-C or SIGTERM: the run did not end by itself, so the exit code says so
+    // (128 + the signal), as `sim` and `demo` do; the logger finished the log before it ended.
+    if let Some(sig) = gaitmix_ipc::signal::signal_received() {
+        let log = match (
+            &args.common.log,
+            children.iter().find(|c| c.module == Module::Logger),
+        ) {
+            (Some(l), Some(c)) if c.status.is_some_and(|s| s.success()) => {
+                format!("; the log {} is complete", l.display())
+            }
+            (Some(l), _) => format!("; the logger did not finish {}", l.display()),
+            (None, _) => String::new(),
+        };
+        return Err(super::sim::Interrupted::of_processes(sig, log).into());
+    }
     Ok(())
 }

@@ -55,19 +55,29 @@ const MAX_MAX_S: f64 = 86_400.0;
 /// A run stopped by SIGINT or SIGTERM: its log was finished; the process exits with
 /// 128 + the signal number, as a shell reports a process the signal ended.
 #[derive(Debug, thiserror::Error)]
-#[error("interrupted by {name} at t = {t:.3} s simulated{log}")]
+#[error("interrupted by {name}{at}{log}")]
 pub struct Interrupted {
     /// `SIGINT` or `SIGTERM`.
     name: &'static str,
     /// The signal number.
     signal: i32,
-    /// Simulated time reached, s.
-    t: f64,
+    /// Where the run was (the simulated time reached), as text.
+    at: String,
     /// What became of the log, as text (empty without a log).
     log: String,
 }
 
 impl Interrupted {
+    /// A run of processes (`gaitmix launch`) that `signal` stopped; `log` as in the message.
+    pub(crate) fn of_processes(signal: i32, log: String) -> Self {
+        Interrupted {
+            name: signal_name(signal),
+            signal,
+            at: ": the nodes were stopped in order".to_string(),
+            log,
+        }
+    }
+
     /// The exit code: 128 + the signal number (130 for SIGINT, 143 for SIGTERM).
     pub fn exit_code(&self) -> u8 {
         u8::try_from(128 + self.signal).unwrap_or(1)
@@ -92,17 +102,22 @@ fn stop_on_signals() -> anyhow::Result<(StopFlag, Arc<AtomicUsize>)> {
     Ok((stop, which))
 }
 
+/// `SIGTERM` or `SIGINT`.
+fn signal_name(signal: i32) -> &'static str {
+    if signal == signal_hook::consts::SIGTERM {
+        "SIGTERM"
+    } else {
+        "SIGINT"
+    }
+}
+
 /// The error of a run that `which` (a signal number) interrupted.
 fn interrupted(which: &AtomicUsize, r: &Report, log: Option<&Path>) -> Interrupted {
     let signal = which.load(Ordering::Relaxed) as i32;
     Interrupted {
-        name: if signal == signal_hook::consts::SIGTERM {
-            "SIGTERM"
-        } else {
-            "SIGINT"
-        },
+        name: signal_name(signal),
         signal,
-        t: r.sim_s,
+        at: format!(" at t = {:.3} s simulated", r.sim_s),
         log: log.map_or(String::new(), |l| {
             format!(
                 "; the log {} is complete ({} messages)",

@@ -1,4 +1,4 @@
-//! Regression tests of issue 12: Ctrl-C (SIGINT) and SIGTERM during `gaitmix demo` and `sim`
+//! Regression tests of issue 12: Ctrl-C (SIGINT) and SIGTERM during `gaitmix demo`, `sim` and `launch`
 //! finish the MCAP log (summary, index, footer) and exit with 128 + the signal; after SIGKILL,
 //! `gaitmix log recover` makes the log complete and indexed. "Indexed" is checked with the
 //! `mcap` crate's summary reader, which reads the footer, the summary and the chunk indexes, and
@@ -156,5 +156,43 @@ fn log_recover_makes_a_killed_log_complete_and_indexed() {
         .output()
         .expect("recover runs");
     assert_eq!(out.status.code(), Some(1));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn sigint_to_launch_stops_the_nodes_in_order_and_finishes_the_log() {
+    let dir = scratch("launch");
+    let log = dir.join("walk.mcap");
+    let ns = format!("gxsig{}", std::process::id());
+    // In real time, so that the walk is still going when the signal comes.
+    let child = start(&[
+        "launch",
+        "examples/demo.toml",
+        "--realtime",
+        "--quiet",
+        "--ns",
+        &ns,
+        "--log",
+        log.to_str().expect("utf-8"),
+    ]);
+    wait_for_steps(&log, 4);
+    signal(&child, libc::SIGINT);
+    let out = child.wait_with_output().expect("it ends");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(130), "{stderr}");
+    assert!(
+        stderr.contains("interrupted by SIGINT") && stderr.contains("is complete"),
+        "{stderr}"
+    );
+    let bytes = std::fs::read(&log).expect("the log");
+    let n = read_indexed(&bytes);
+    assert_eq!(n, read_messages_tolerant(&bytes).expect("readable").len());
+    // The walk was cut: fewer step events than the whole demo's (2 per footprint, 45 steps).
+    let events = read_messages_tolerant(&bytes)
+        .expect("readable")
+        .iter()
+        .filter(|(t, _, _)| t == "/step_events")
+        .count();
+    assert!((4..90).contains(&events), "{events} step events");
     let _ = std::fs::remove_dir_all(&dir);
 }
