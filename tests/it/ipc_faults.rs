@@ -199,6 +199,10 @@ fn kills(module: &str) {
             msgs.len()
         ));
         assert_eq!(r["fell"], false, "{}", lines.join("\n"));
+        // The whole walk is 5 steps in lockstep (4 footprints and the stop); a kill only cuts
+        // it short, with at most one more automatic stopping step. Each step is booked once,
+        // however late its reference came.
+        assert!(kinds.len() <= 6, "steps booked once: {}", lines.join("\n"));
         match module {
             "logger" => assert_eq!(end, "Finished", "the walk completes: {}", lines.join("\n")),
             _ => {

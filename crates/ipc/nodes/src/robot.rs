@@ -256,6 +256,13 @@ impl<'r> RobotNode<'r> {
                 }
                 return None;
             }
+            // Nothing for tick k yet: a step start among the skipped references waits in the
+            // last one, to be passed on when it is used.
+            if carried != 0
+                && let Some(l) = last.as_mut()
+            {
+                l.flags |= carried;
+            }
             None
         };
         if self.timing == Timing::RealTime {
@@ -345,6 +352,8 @@ impl<'r> RobotNode<'r> {
         let params = ControllerParams::for_model(m, self.opts.cfg.balancer, dt);
         // The first reference: the robot's first pose.
         let mut last_ref: Option<ReferenceMsg> = None;
+        // The tick (sequence number) of the reference whose step start was last booked.
+        let mut started_seq: Option<u64> = None;
         let mut status = Status::new(Some(Duration::from_secs(2)));
         let first = loop {
             if let Some(r) = self.refs.next() {
@@ -525,7 +534,7 @@ impl<'r> RobotNode<'r> {
                 &zero_rates
             };
             // The reference of tick k (bookkeeping, figures, the frame).
-            let r = match self.reference(k, &mut last_ref)? {
+            let mut r = match self.reference(k, &mut last_ref)? {
                 Some(r) => r,
                 None if self.timing == Timing::RealTime => {
                     missing += 1;
@@ -536,6 +545,15 @@ impl<'r> RobotNode<'r> {
                 }
                 None => return Err(NodeError::PeerLost("sequence manager")),
             };
+            // A step starts once: a reference used again (the sequence manager late, in real
+            // time) does not start its step again on every tick it is held.
+            if r.flags & ref_flags::STEP_STARTED != 0 {
+                if started_seq == Some(r.header.seq) {
+                    r.flags &= !ref_flags::STEP_STARTED;
+                } else {
+                    started_seq = Some(r.header.seq);
+                }
+            }
             let body = match wire::body_of(&r.body) {
                 Ok(b) => b,
                 Err(_) => {
