@@ -14,7 +14,9 @@
 //! - [`patterns`] (`gaitmix-patterns`): building pattern libraries, whole-body evaluation,
 //!   the paper's checks;
 //! - [`sim`] (`gaitmix-sim`): the closed loop on a rapier3d simulation, MCAP logs;
-//! - [`robots`] (`gaitmix-robots`): the built-in H6.
+//! - [`robots`] (`gaitmix-robots`): the built-in H6;
+//! - `live` (feature `live`, on by default): the Foxglove live view and the keyboard (and, with
+//!   feature `gamepad`, gamepad) teleop of `gaitmix sim --live` / `--teleop`.
 //!
 //! ```no_run
 //! let robot = gaitmix::robots::h6::robot().expect("the built-in H6 loads");
@@ -28,6 +30,8 @@ pub use gaitmix_robots as robots;
 pub use gaitmix_sim as sim;
 
 pub mod export;
+#[cfg(feature = "live")]
+pub mod live;
 pub mod output;
 pub mod plot;
 pub mod posture;

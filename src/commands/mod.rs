@@ -26,6 +26,7 @@ macro_rules! outln {
 
 pub mod build_patterns;
 pub mod launch;
+pub mod live;
 pub mod log;
 pub mod model;
 pub mod node;

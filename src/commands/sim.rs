@@ -9,7 +9,7 @@ use anyhow::{Context, bail};
 use gaitmix::core::load::LoadedRobot;
 use gaitmix::core::rng::SplitMix64;
 use gaitmix::mixer::scenario::Scenario;
-use gaitmix::sim::closed_loop::{LoopConfig, Push, StopFlag, run};
+use gaitmix::sim::closed_loop::{Live, LoopConfig, Push, StopFlag, run_live};
 use gaitmix::sim::report::Report;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -43,6 +43,17 @@ pub struct SimArgs {
     /// Standard deviation of the noise on each sole sensor force, N (0: none; at most 1e4).
     #[arg(long, default_value_t = 0.0)]
     noise_n: f64,
+    /// Serve a live view to Foxglove (its WebSocket protocol) on HOST:PORT, default
+    /// 127.0.0.1:8765 (`--live=0.0.0.0:9000`; port 0: any free one, printed); the run then keeps
+    /// to the wall clock. See the README, "Live view".
+    #[cfg(feature = "live")]
+    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, require_equals = true,
+          default_missing_value = gaitmix::live::DEFAULT_ADDR)]
+    pub(crate) live: Option<String>,
+    /// With --live: start the run once a Foxglove client has subscribed.
+    #[cfg(feature = "live")]
+    #[arg(long, requires = "live")]
+    pub(crate) wait_client: bool,
 }
 
 /// Largest `--noise-n`, N (a hundred times the robot's weight on one sensor is no sensor).
@@ -76,7 +87,7 @@ impl Interrupted {
 
 /// The stop flag of the closed loop, raised by SIGINT (Ctrl-C) and SIGTERM, and which of them
 /// came. A second signal while the run finishes its log ends the process at once (exit 130).
-fn stop_on_signals() -> anyhow::Result<(StopFlag, Arc<AtomicUsize>)> {
+pub(crate) fn stop_on_signals() -> anyhow::Result<(StopFlag, Arc<AtomicUsize>)> {
     use signal_hook::consts::{SIGINT, SIGTERM};
     let stop = StopFlag::new();
     let which = Arc::new(AtomicUsize::new(0));
@@ -93,7 +104,7 @@ fn stop_on_signals() -> anyhow::Result<(StopFlag, Arc<AtomicUsize>)> {
 }
 
 /// The error of a run that `which` (a signal number) interrupted.
-fn interrupted(which: &AtomicUsize, r: &Report, log: Option<&Path>) -> Interrupted {
+pub(crate) fn interrupted(which: &AtomicUsize, r: &Report, log: Option<&Path>) -> Interrupted {
     let signal = which.load(Ordering::Relaxed) as i32;
     Interrupted {
         name: if signal == signal_hook::consts::SIGTERM {
@@ -150,14 +161,26 @@ pub struct DemoArgs {
 /// Arguments of `gaitmix sim`.
 #[derive(clap::Args)]
 pub struct ScenarioArgs {
-    /// The scenario (the `gaitmix run` format).
-    scenario: PathBuf,
+    /// The scenario (the `gaitmix run` format); none with --teleop.
+    #[cfg_attr(feature = "live", arg(required_unless_present = "teleop"))]
+    pub(crate) scenario: Option<PathBuf>,
     #[command(flatten)]
-    common: SimArgs,
+    pub(crate) common: SimArgs,
     /// Longest simulated walk, s (at most a day). Default: 300 s, and a scenario that may be
     /// longer is refused; with --max-s a longer walk is cut there, with a warning.
     #[arg(long)]
-    max_s: Option<f64>,
+    pub(crate) max_s: Option<f64>,
+    /// Drive the robot by hand from the keyboard (arrows or W/A/S/D walk, Q/E turn, space
+    /// stops, Esc ends) in real time instead of a scenario, with the live view (--live, on its
+    /// default address unless given).
+    #[cfg(feature = "live")]
+    #[arg(long, conflicts_with = "scenario")]
+    pub(crate) teleop: bool,
+    /// With --teleop: drive from a gamepad (left stick walks, right stick turns, South stops,
+    /// Start ends) instead of the keyboard.
+    #[cfg(feature = "gamepad")]
+    #[arg(long, requires = "teleop")]
+    pub(crate) gamepad: bool,
 }
 
 pub(crate) fn library(args: &SimArgs) -> anyhow::Result<std::borrow::Cow<'static, [u8]>> {
@@ -171,6 +194,7 @@ fn simulate(
     cfg: &LoopConfig,
     log: Option<&Path>,
     label: &str,
+    live: Live<'_>,
 ) -> anyhow::Result<Report> {
     let end = sc.expected_duration();
     let bar = ProgressBar::new((end * 10.0) as u64);
@@ -180,7 +204,7 @@ fn simulate(
             .progress_chars("=> "),
     );
     bar.set_message(label.to_string());
-    let r = run(robot, lib, sc.script(), cfg, log, &mut |t| {
+    let r = run_live(robot, lib, sc.script(), cfg, log, live, &mut |t| {
         bar.set_position((t * 10.0) as u64)
     });
     bar.finish_and_clear();
@@ -315,7 +339,10 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
         .unwrap_or_else(|| PathBuf::from("demo.mcap"));
     let (stop, which) = stop_on_signals()?;
     let cfg = config(&robot, &sc, &args.common, &stop)?;
-    let main = simulate(&robot, &lib, &sc, &cfg, Some(&log), "demo walk")?;
+    let server = super::live::serve(&args.common, &robot)?;
+    let live = super::live::parts(server.as_ref());
+    let main = simulate(&robot, &lib, &sc, &cfg, Some(&log), "demo walk", live)?;
+    drop(server);
     if main.interrupted {
         return Err(interrupted(&which, &main, Some(&log)).into());
     }
@@ -336,7 +363,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
             },
             ..cfg.clone()
         };
-        let r = simulate(&robot, &lib, &sc, &off, None, "comparison")?;
+        let r = simulate(&robot, &lib, &sc, &off, None, "comparison", Live::default())?;
         if r.interrupted {
             return Err(interrupted(&which, &r, None).into());
         }
@@ -353,7 +380,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
             pushes: pushes(args.common.seed, main.sim_s),
             ..cfg.clone()
         };
-        let r = simulate(&robot, &lib, &sc, &pushed, None, "pushes")?;
+        let r = simulate(&robot, &lib, &sc, &pushed, None, "pushes", Live::default())?;
         if r.interrupted {
             return Err(interrupted(&which, &r, None).into());
         }
@@ -377,22 +404,39 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
 
 /// `gaitmix sim SCENARIO.toml`.
 pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
+    #[cfg(feature = "live")]
+    if args.teleop {
+        return super::live::teleop(args);
+    }
+    let Some(scenario) = args.scenario.as_deref() else {
+        bail!("sim: a scenario is needed");
+    };
     let robot = super::load_robot(args.common.robot.as_deref())?;
     let lib = library(&args.common)?;
-    let sc = Scenario::read(&args.scenario)
-        .with_context(|| format!("scenario {}", args.scenario.display()))?;
+    let sc =
+        Scenario::read(scenario).with_context(|| format!("scenario {}", scenario.display()))?;
     let (stop, which) = stop_on_signals()?;
     let mut cfg = config(&robot, &sc, &args.common, &stop)?;
     cfg.max_s = super::time_limit(
         &sc,
-        &args.scenario,
+        scenario,
         &robot.model.params,
         args.max_s,
         DEFAULT_MAX_S,
         MAX_MAX_S,
     )?;
     let log = args.common.log.as_deref();
-    let r = simulate(&robot, &lib, &sc, &cfg, log, "simulating")?;
+    let server = super::live::serve(&args.common, &robot)?;
+    let r = simulate(
+        &robot,
+        &lib,
+        &sc,
+        &cfg,
+        log,
+        "simulating",
+        super::live::parts(server.as_ref()),
+    )?;
+    drop(server);
     if r.interrupted {
         return Err(interrupted(&which, &r, log).into());
     }
@@ -422,15 +466,15 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
     }
     if let Some(l) = log {
         outln!("log: {} ({} messages)", l.display(), r.log_messages)?;
-        let title = format!("{}: {}", robot.model.name, args.scenario.display());
+        let title = format!("{}: {}", robot.model.name, scenario.display());
         picture(&robot, l, &title)?;
     }
     if r.steps == 0 && !r.rejected.is_empty() {
         bail!(
             "{}: no step played: the generator refused all {} footprint(s) (above)",
-            args.scenario.display(),
+            scenario.display(),
             r.rejected.len()
         );
     }
-    super::check_cut(r.cut, &args.scenario, cfg.max_s, args.max_s.is_some())
+    super::check_cut(r.cut, scenario, cfg.max_s, args.max_s.is_some())
 }

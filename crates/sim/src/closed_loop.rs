@@ -6,21 +6,26 @@
 //! through plain values (footprints, steps, body references, joint targets, sensor readings), so
 //! the boundaries can be cut into processes. The robot's side of each tick is [`crate::plant`],
 //! which the robot node of the process split (`gaitmix node robot`) runs too.
+//!
+//! Driven live ([`run_live`], [`Live`]): an [`InputSource`] (a keyboard, a gamepad, scripted
+//! events) takes the place of the script's timeline, the log's messages also go to a [`Tee`]
+//! (the live view), and the loop can keep to the wall clock.
 
 use std::path::Path;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use gaitmix_core::balancer::BalancerParams;
 use gaitmix_core::controller::{Controller, ControllerParams};
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
 use gaitmix_core::posture::LegsError;
-use gaitmix_mixer::main_planner::{MainPlanner, PlannerEvent, Script};
+use gaitmix_mixer::main_planner::{MainPlanner, PlannerEvent, Script, TimedInput};
+use gaitmix_mixer::planner::Input;
 use gaitmix_mixer::walker::Walker;
 
 use crate::book::log_book_event;
 use crate::evaluate::write_frame;
-use crate::log::McapLog;
+use crate::log::{McapLog, Tee};
 use crate::plant::{Plant, initial_posture};
 use crate::report::Report;
 pub use crate::stop::StopFlag;
@@ -99,6 +104,25 @@ pub enum LoopError {
     Posture(LegsError),
 }
 
+/// The joystick of a run driven live: the main planner's input vector, read every tick, in
+/// place of a script's timeline (what the paper's Figure 9 experiment does by hand).
+pub trait InputSource {
+    /// The input in force at sim time `t` (s), or `None` once the driver has ended the drive:
+    /// the walker then stops, and the run ends when the robot stands.
+    fn input(&mut self, t: f64) -> Option<Input>;
+}
+
+/// The live parts of a run ([`run_live`]); the default has none, as [`run`].
+#[derive(Default)]
+pub struct Live<'a> {
+    /// Every log message also goes here (the live view), with or without a log file.
+    pub tee: Option<Box<dyn Tee>>,
+    /// The main planner's input; with it the script is not played.
+    pub input: Option<&'a mut dyn InputSource>,
+    /// Keep to the wall clock: tick `k` does not end before `(k + 1) dt` of wall time.
+    pub real_time: bool,
+}
+
 /// Runs the closed loop of `script` on the simulated `robot` with the pattern library
 /// `library`. `log`: an MCAP file to write; `progress` is called every simulated second with
 /// the time.
@@ -110,19 +134,37 @@ pub fn run(
     log: Option<&Path>,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Report, LoopError> {
+    run_live(robot, library, script, cfg, log, Live::default(), progress)
+}
+
+/// [`run`] with its [`Live`] parts: a tee for the log's messages, an input source that drives
+/// the main planner instead of `script` (the run then ends when the source has ended and the
+/// robot stands, or at `cfg.max_s`), and real time.
+pub fn run_live(
+    robot: &LoadedRobot,
+    library: &[u8],
+    script: Script<'_>,
+    cfg: &LoopConfig,
+    log: Option<&Path>,
+    mut live: Live<'_>,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Report, LoopError> {
     let m = &robot.model;
     let mut walker = Walker::from_library(library, m, cfg.first)
         .map_err(|e| LoopError::Library(e.to_string()))?;
     let dt = walker.dt();
     let mut planner = MainPlanner::new(&script);
+    // Driven live: the input in force, and whether the source has ended the drive.
+    let mut held = Input::default();
+    let mut ended = false;
     // The robot starts in the walker's rest pose.
     let first = walker.tick();
     let mut q = initial_posture(robot, &first.sample).map_err(LoopError::Posture)?;
     let params = ControllerParams::for_model(m, cfg.balancer, dt);
     let mut plant = Plant::new(robot, cfg, &first.sample, &q, params.contact_threshold_n)?;
-    let mut logger = match log {
-        Some(p) => Some(McapLog::create(p, m.name.as_str(), &robot.urdf_text)?),
-        None => None,
+    let mut logger = match (log, live.tee.take()) {
+        (None, None) => None,
+        (path, tee) => Some(McapLog::for_robot(path, robot, tee)?),
     };
     let names: Vec<String> = m.links().map(|l| l.name.to_string()).collect();
     let mut controller: Controller<{ gaitmix_core::DEFAULT_CAPACITY }> = Controller::new(&q);
@@ -141,6 +183,24 @@ pub fn run(
             tick = walker.tick();
         }
         let t = k as f64 * dt;
+        // A live source's input as a timeline of one entry, in force from the start.
+        let now;
+        let script = match live.input.as_mut() {
+            Some(source) => {
+                if !ended {
+                    match source.input(t) {
+                        Some(input) => held = input,
+                        None => (ended, held) = (true, Input::default()),
+                    }
+                }
+                now = [TimedInput {
+                    t: 0.0,
+                    input: held,
+                }];
+                Script::Timeline(&now)
+            }
+            None => script,
+        };
         // Main planner + step planner + walking pattern generator, when the sequence manager asks.
         planner.on_tick(&script, &mut walker, &tick, k, &mut |e| match e {
             PlannerEvent::Rejected(r) => report.rejected.push(r),
@@ -198,17 +258,24 @@ pub fn run(
             report.cut = false;
             break;
         }
-        // Done: the script played, the walker at rest.
-        if planner.finished(&script, &walker, &tick) && !plant.in_step() {
+        // Done: the script played (a live source ended), the walker at rest.
+        let played = live.input.is_none() || ended;
+        if played && planner.finished(&script, &walker, &tick) && !plant.in_step() {
             report.cut = false;
             break;
+        }
+        if live.real_time {
+            let due = t0 + Duration::from_secs_f64(t + dt);
+            if let Some(ahead) = due.checked_duration_since(Instant::now()) {
+                std::thread::sleep(ahead);
+            }
         }
     }
     report.wall_s = t0.elapsed().as_secs_f64();
     plant.finish(&mut report);
     if let Some(lg) = logger {
         report.log_messages = lg.message_count();
-        lg.finish()?;
+        lg.close()?;
     }
     Ok(report)
 }

@@ -73,7 +73,7 @@ impl<'r> LoggerNode<'r> {
             .map(|s| s.header.stamp_ns / 1_000_000);
         let path = log_path(path, joined);
         let m = &robot.model;
-        let log = McapLog::create(&path, m.name.as_str(), &robot.urdf_text)?;
+        let log = McapLog::for_robot(Some(&path), robot, None)?;
         Ok(LoggerNode {
             _ipc: ipc,
             robot,

@@ -169,7 +169,7 @@ pub(crate) struct FrameTransformsMsg<'a> {
 }
 
 #[derive(Serialize)]
-pub(crate) struct JointStateMsg<'a> {
+pub(crate) struct GaitmixJointStateMsg<'a> {
     pub(crate) timestamp: Time,
     pub(crate) name: &'a [String],
     pub(crate) position: &'a [f64],
@@ -196,6 +196,35 @@ pub struct ZmpMsg {
     pub reference: Xy,
     /// Measured ZMP, world frame; `None` without ground contact.
     pub measured: Option<Xy>,
+}
+
+/// One joint of a `/joints` message (Foxglove `JointState`).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct JointStateMsg<'a> {
+    /// Joint name (URDF `<joint name>`).
+    pub name: Cow<'a, str>,
+    /// Measured angle, rad.
+    pub position: f64,
+}
+
+/// A `/joints` message (Foxglove `JointStates`).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct JointStatesMsg<'a> {
+    /// When.
+    pub timestamp: Time,
+    /// Every joint, in the robot's joint order.
+    pub joints: Vec<JointStateMsg<'a>>,
+}
+
+/// A `/zmp/reference` or `/zmp/measured` message (Foxglove `Point3InFrame`, z = 0).
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct Point3InFrameMsg<'a> {
+    /// When.
+    pub timestamp: Time,
+    /// The frame of the point ([`super::WORLD_FRAME`]).
+    pub frame_id: Cow<'a, str>,
+    /// The point, m.
+    pub point: Vec3,
 }
 
 /// A `/step_events` message.

@@ -13,13 +13,25 @@
 //! | Topic | Schema | Written by |
 //! |-------|--------|------------|
 //! | [`/robot_description`](TOPIC_ROBOT_DESCRIPTION) | `std_msgs/String` `{data}` (the URDF) | [`McapLog::new`], once, at t = 0 |
-//! | [`/tf`](TOPIC_TF) | `foxglove.FrameTransforms`: `world` → every link | [`McapLog::frame`] |
+//! | [`/tf`](TOPIC_TF) | `foxglove.FrameTransforms`: `world` → the root link (the torso) and each link's parent → the link, as the URDF's tree (`world` → every link for a log made without a robot, [`McapLog::new`]) | [`McapLog::frame`] |
 //! | [`/joint_states`](TOPIC_JOINT_STATES) | `gaitmix.JointState` `{timestamp, name[], position[], target[]}` | [`McapLog::frame`] |
 //! | [`/torso_pose`](TOPIC_TORSO_POSE) | `foxglove.PoseInFrame` (frame `world`) | [`McapLog::frame`] |
 //! | [`/zmp`](TOPIC_ZMP) | `gaitmix.Zmp` `{timestamp, reference {x, y}, measured {x, y} \| null}` | [`McapLog::frame`] |
 //! | [`/support_polygon`](TOPIC_SUPPORT_POLYGON) | `foxglove.SceneUpdate`: a line loop, plus a sphere per ZMP | [`McapLog::frame`] |
+//! | [`/joints`](TOPIC_JOINTS) | `foxglove.JointStates`: each joint's measured angle | [`McapLog::frame`] |
+//! | [`/zmp/reference`](TOPIC_ZMP_REFERENCE) | `foxglove.Point3InFrame` (frame `world`, z = 0) | [`McapLog::frame`] |
+//! | [`/zmp/measured`](TOPIC_ZMP_MEASURED) | `foxglove.Point3InFrame` (frame `world`, z = 0), only with ground contact | [`McapLog::frame`] |
 //! | [`/step_events`](TOPIC_STEP_EVENTS) | `gaitmix.StepEvent` `{timestamp, index, kind, foot, commanded, achieved}` | [`McapLog::step_event`] |
 //! | [`/footprints`](TOPIC_FOOTPRINTS) | `foxglove.SceneUpdate`: a cube per commanded (blue) and achieved (green) footprint | [`McapLog::step_event`] |
+//!
+//! The last three are the standard-schema twins of `/joint_states` and `/zmp` (which keep the
+//! project's own schemas for the tools that read them): Foxglove's Plot panel plots
+//! `/zmp/measured.point.x` and its 3D panel poses the URDF of `/robot_description` from `/tf`.
+//!
+//! **Live view.** A [`Tee`] given to [`McapLog::with_tee`] receives every message as it is
+//! written, as the same bytes on the same channel (`gaitmix sim --live` serves them to Foxglove
+//! over its WebSocket protocol), so a recorded run and a live one look the same; a log may have
+//! a tee and no file.
 //!
 //! A file-level MCAP metadata record [`METADATA_NAME`] holds `{"robot": robot_name}`.
 //!
@@ -47,13 +59,16 @@ mod recover;
 mod schema;
 mod writer;
 
-pub use messages::{PoseInFrameMsg, StepEventMsg, Time, Xy, XyYaw, ZmpMsg};
+pub use messages::{
+    JointStateMsg, JointStatesMsg, Point3InFrameMsg, PoseInFrameMsg, StepEventMsg, Time, Vec3, Xy,
+    XyYaw, ZmpMsg,
+};
 pub use reader::{
     ChannelRecord, LogEnd, LogRecords, MAX_RECORD_LEN, MessageRecord, SchemaRecord, read_log,
     read_messages_tolerant, read_topic,
 };
 pub use recover::{Recovered, recover};
-pub use writer::McapLog;
+pub use writer::{McapLog, Tee};
 
 /// Topic of the robot's URDF (`std_msgs/String`-like `{"data": urdf}`), written once at t = 0.
 pub const TOPIC_ROBOT_DESCRIPTION: &str = "/robot_description";
@@ -71,6 +86,12 @@ pub const TOPIC_SUPPORT_POLYGON: &str = "/support_polygon";
 pub const TOPIC_STEP_EVENTS: &str = "/step_events";
 /// Topic of the commanded and achieved footprints so far (`foxglove.SceneUpdate`).
 pub const TOPIC_FOOTPRINTS: &str = "/footprints";
+/// Topic of the measured joint angles in the standard schema (`foxglove.JointStates`).
+pub const TOPIC_JOINTS: &str = "/joints";
+/// Topic of the reference ZMP as a point (`foxglove.Point3InFrame`, frame [`WORLD_FRAME`]).
+pub const TOPIC_ZMP_REFERENCE: &str = "/zmp/reference";
+/// Topic of the measured ZMP as a point (`foxglove.Point3InFrame`), only with ground contact.
+pub const TOPIC_ZMP_MEASURED: &str = "/zmp/measured";
 /// The fixed frame: the parent of every link transform and the frame of every pose.
 pub const WORLD_FRAME: &str = "world";
 /// Name of the MCAP metadata record holding `{"robot": robot_name}`.
@@ -81,7 +102,7 @@ pub const MESSAGE_ENCODING: &str = "json";
 pub const SCHEMA_ENCODING: &str = "jsonschema";
 
 /// Every channel of the log as `(topic, schema name)`, in the order the channels are added.
-pub const CHANNELS: [(&str, &str); 8] = [
+pub const CHANNELS: [(&str, &str); 11] = [
     (TOPIC_ROBOT_DESCRIPTION, "std_msgs/String"),
     (TOPIC_TF, "foxglove.FrameTransforms"),
     (TOPIC_JOINT_STATES, "gaitmix.JointState"),
@@ -90,13 +111,32 @@ pub const CHANNELS: [(&str, &str); 8] = [
     (TOPIC_SUPPORT_POLYGON, "foxglove.SceneUpdate"),
     (TOPIC_STEP_EVENTS, "gaitmix.StepEvent"),
     (TOPIC_FOOTPRINTS, "foxglove.SceneUpdate"),
+    (TOPIC_JOINTS, "foxglove.JointStates"),
+    (TOPIC_ZMP_REFERENCE, "foxglove.Point3InFrame"),
+    (TOPIC_ZMP_MEASURED, "foxglove.Point3InFrame"),
 ];
+
+/// Every channel as `(topic, schema name, JSON schema bytes)`, in [`CHANNELS`] order: what a
+/// [`Tee`] advertises so its messages decode as the log's do.
+pub fn channel_schemas() -> Vec<(&'static str, &'static str, Vec<u8>)> {
+    CHANNELS
+        .iter()
+        .map(|(topic, name)| {
+            (
+                *topic,
+                *name,
+                schema::schema_for(name).to_string().into_bytes(),
+            )
+        })
+        .collect()
+}
 
 /// Default size of a footprint cube (length along the foot, width, height), m.
 pub const DEFAULT_FOOTPRINT_SIZE: [f64; 3] = [0.20, 0.10, 0.005];
 
-/// Number of messages [`McapLog::frame`] writes per call.
-pub const MESSAGES_PER_FRAME: u64 = 5;
+/// Number of messages [`McapLog::frame`] writes per call with a measured ZMP (one less, no
+/// [`TOPIC_ZMP_MEASURED`], without).
+pub const MESSAGES_PER_FRAME: u64 = 8;
 /// Number of messages [`McapLog::step_event`] writes per call.
 pub const MESSAGES_PER_STEP_EVENT: u64 = 2;
 
@@ -109,6 +149,9 @@ pub(crate) const CH_ZMP: usize = 4;
 pub(crate) const CH_SUPPORT: usize = 5;
 pub(crate) const CH_STEPS: usize = 6;
 pub(crate) const CH_FOOTPRINTS: usize = 7;
+pub(crate) const CH_JOINTS_STD: usize = 8;
+pub(crate) const CH_ZMP_REFERENCE: usize = 9;
+pub(crate) const CH_ZMP_MEASURED: usize = 10;
 
 /// Largest sim time accepted, s (Foxglove's `timestamp.sec` is a `u32`).
 pub(crate) const MAX_TIME_S: f64 = u32::MAX as f64;
@@ -140,6 +183,9 @@ pub enum LogError {
         /// Number of joint targets.
         targets: usize,
     },
+    /// [`McapLog::finish`] of a log that has no file (only a tee): use [`McapLog::close`].
+    #[error("this log has no file to finish")]
+    NoFile,
     /// The bytes do not start with the MCAP magic.
     #[error("not an MCAP file: bad start magic")]
     NotMcap,

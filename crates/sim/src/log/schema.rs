@@ -97,6 +97,39 @@ pub(crate) fn schema_for(name: &str) -> Value {
             },
             "required": ["timestamp", "index", "kind", "foot", "commanded", "achieved"]
         }),
+        "foxglove.JointStates" => json!({
+            "title": "foxglove.JointStates",
+            "description": "The state of a set of joints at a given time",
+            "type": "object",
+            "properties": {
+                "timestamp": time_schema("Timestamp of the joint states"),
+                "joints": {
+                    "type": "array",
+                    "items": {
+                        "title": "foxglove.JointState",
+                        "type": "object",
+                        "properties": {
+                            "name": { "type": "string", "description": "Joint name" },
+                            "position": number_schema("Joint position, rad")
+                        },
+                        "required": ["name", "position"]
+                    },
+                    "description": "Joint states"
+                }
+            },
+            "required": ["timestamp", "joints"]
+        }),
+        "foxglove.Point3InFrame" => json!({
+            "title": "foxglove.Point3InFrame",
+            "description": "A timestamped point for a position in 3D space",
+            "type": "object",
+            "properties": {
+                "timestamp": time_schema("Timestamp of point"),
+                "frame_id": { "type": "string", "description": "Frame of reference for point position" },
+                "point": xyz_schema("foxglove.Point3", "Point in 3D space")
+            },
+            "required": ["timestamp", "frame_id", "point"]
+        }),
         _ => json!({ "type": "object" }),
     }
 }

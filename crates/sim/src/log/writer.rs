@@ -6,8 +6,10 @@ use std::fs::File;
 use std::io::{BufWriter, Seek, Write};
 use std::path::Path;
 
+use gaitmix_core::load::LoadedRobot;
 use mcap::records::{MessageHeader, Metadata};
 use mcap::{WriteOptions, Writer};
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use serde::Serialize;
 
 use super::messages::*;
@@ -22,14 +24,25 @@ struct FootprintState {
     achieved: Option<[f64; 3]>,
 }
 
+/// Where the messages of a log go besides its file: the live view. Each call is one message as
+/// the log writes it (channel index into [`CHANNELS`], log time in ns, JSON bytes).
+pub trait Tee: Send {
+    /// One message on channel `channel` (an index into [`CHANNELS`]) at `log_time_ns`.
+    fn message(&mut self, channel: usize, log_time_ns: u64, data: &[u8]);
+}
+
 /// An MCAP log of a simulation run (see the [module docs](crate::log) for topics and schemas).
 pub struct McapLog<W: Write + Seek> {
-    writer: Writer<W>,
+    /// The MCAP file; `None` for a log that only feeds its tee.
+    writer: Option<Writer<W>>,
+    tee: Option<Box<dyn Tee>>,
     channels: [u16; CHANNELS.len()],
     sequences: [u32; CHANNELS.len()],
     message_count: u64,
     footprints: BTreeMap<usize, FootprintState>,
     footprint_size: [f64; 3],
+    /// Each link's parent index (the URDF tree), empty for `world` → every link.
+    parents: Vec<Option<usize>>,
 }
 
 impl McapLog<BufWriter<File>> {
@@ -42,6 +55,25 @@ impl McapLog<BufWriter<File>> {
         let file = File::create(path)?;
         McapLog::new(BufWriter::new(file), robot_name, urdf)
     }
+
+    /// The log of a run of `robot`: in a file created at `path` if given, through `tee` if given
+    /// (either may be absent), with [`TOPIC_TF`] as the robot's link tree
+    /// ([`McapLog::set_link_tree`]).
+    pub fn for_robot(
+        path: Option<&Path>,
+        robot: &LoadedRobot,
+        tee: Option<Box<dyn Tee>>,
+    ) -> Result<McapLog<BufWriter<File>>, LogError> {
+        let file = match path {
+            Some(p) => Some(BufWriter::new(File::create(p)?)),
+            None => None,
+        };
+        let m = &robot.model;
+        let mut log = McapLog::with_tee(file, m.name.as_str(), &robot.urdf_text, tee)?;
+        let parents: Vec<Option<usize>> = m.links().map(|l| l.parent).collect();
+        log.set_link_tree(&parents);
+        Ok(log)
+    }
 }
 
 impl<W: Write + Seek> McapLog<W> {
@@ -49,34 +81,59 @@ impl<W: Write + Seek> McapLog<W> {
     /// every schema and channel, and the URDF on [`TOPIC_ROBOT_DESCRIPTION`] at t = 0, then
     /// flushes, so even a run killed in its first step leaves the robot description.
     pub fn new(writer: W, robot_name: &str, urdf: &str) -> Result<Self, LogError> {
-        let mut writer = write_options().create(writer)?;
+        McapLog::with_tee(Some(writer), robot_name, urdf, None)
+    }
 
-        let mut metadata = BTreeMap::new();
-        metadata.insert("robot".to_string(), robot_name.to_string());
-        writer.write_metadata(&Metadata {
-            name: METADATA_NAME.to_string(),
-            metadata,
-        })?;
-
+    /// [`McapLog::new`] with every message also given to `tee`, or to `tee` only when `writer`
+    /// is `None`.
+    pub fn with_tee(
+        writer: Option<W>,
+        robot_name: &str,
+        urdf: &str,
+        tee: Option<Box<dyn Tee>>,
+    ) -> Result<Self, LogError> {
         let mut channels = [0u16; CHANNELS.len()];
-        for (i, (topic, schema_name)) in CHANNELS.iter().enumerate() {
-            let schema = serde_json::to_vec(&schema_for(schema_name))?;
-            let schema_id = writer.add_schema(schema_name, SCHEMA_ENCODING, &schema)?;
-            channels[i] =
-                writer.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?;
-        }
+        let writer = match writer {
+            Some(w) => {
+                let mut writer = write_options().create(w)?;
+                let mut metadata = BTreeMap::new();
+                metadata.insert("robot".to_string(), robot_name.to_string());
+                writer.write_metadata(&Metadata {
+                    name: METADATA_NAME.to_string(),
+                    metadata,
+                })?;
+                for (i, (topic, schema_name)) in CHANNELS.iter().enumerate() {
+                    let schema = serde_json::to_vec(&schema_for(schema_name))?;
+                    let schema_id = writer.add_schema(schema_name, SCHEMA_ENCODING, &schema)?;
+                    channels[i] =
+                        writer.add_channel(schema_id, topic, MESSAGE_ENCODING, &BTreeMap::new())?;
+                }
+                Some(writer)
+            }
+            None => None,
+        };
 
         let mut log = McapLog {
             writer,
+            tee,
             channels,
             sequences: [0; CHANNELS.len()],
             message_count: 0,
             footprints: BTreeMap::new(),
             footprint_size: DEFAULT_FOOTPRINT_SIZE,
+            parents: Vec::new(),
         };
         log.write_json(CH_ROBOT, 0, &RobotDescriptionMsg { data: urdf })?;
-        log.writer.flush()?;
+        log.flush_step()?;
         Ok(log)
+    }
+
+    /// Writes [`TOPIC_TF`] as the link tree `parents` (each link's parent index in the frames'
+    /// `links` order, `None` for the root): `world` → root and parent → child, the poses a
+    /// URDF viewer expects (Foxglove's 3D panel poses the URDF from them). Without it (or when a
+    /// frame has another number of links) every link is written in `world`.
+    pub fn set_link_tree(&mut self, parents: &[Option<usize>]) {
+        self.parents = parents.to_vec();
     }
 
     /// Sets the size of the footprint cubes on [`TOPIC_FOOTPRINTS`] (length, width, height, m;
@@ -104,22 +161,32 @@ impl<W: Write + Seek> McapLog<W> {
         }
         let timestamp = Time::from_ns(ns);
 
+        let tree = self.parents.len() == f.links.len();
         let tf = FrameTransformsMsg {
             transforms: f
                 .links
                 .iter()
-                .map(|(name, pose)| FrameTransformMsg {
-                    timestamp,
-                    parent_frame_id: WORLD_FRAME,
-                    child_frame_id: name,
-                    translation: Vec3::from(pose.position),
-                    rotation: Quat::from(pose.orientation),
+                .enumerate()
+                .map(|(i, (name, pose))| {
+                    let (parent, local) = match self.parents.get(i).copied().flatten() {
+                        Some(p) if tree && p < f.links.len() => {
+                            (f.links[p].0, relative(&f.links[p].1, pose))
+                        }
+                        _ => (WORLD_FRAME, *pose),
+                    };
+                    FrameTransformMsg {
+                        timestamp,
+                        parent_frame_id: parent,
+                        child_frame_id: name,
+                        translation: Vec3::from(local.position),
+                        rotation: Quat::from(local.orientation),
+                    }
                 })
                 .collect(),
         };
         self.write_json(CH_TF, ns, &tf)?;
 
-        let joints = JointStateMsg {
+        let joints = GaitmixJointStateMsg {
             timestamp,
             name: f.joint_names,
             position: f.joint_angles,
@@ -140,6 +207,27 @@ impl<W: Write + Seek> McapLog<W> {
             measured: f.zmp_measured.map(Xy::from),
         };
         self.write_json(CH_ZMP, ns, &zmp)?;
+        let joints = JointStatesMsg {
+            timestamp,
+            joints: f
+                .joint_names
+                .iter()
+                .zip(f.joint_angles)
+                .map(|(name, &position)| JointStateMsg {
+                    name: Cow::Borrowed(name.as_str()),
+                    position,
+                })
+                .collect(),
+        };
+        self.write_json(CH_JOINTS_STD, ns, &joints)?;
+        self.write_json(
+            CH_ZMP_REFERENCE,
+            ns,
+            &ground_point(timestamp, f.zmp_reference),
+        )?;
+        if let Some(m) = f.zmp_measured {
+            self.write_json(CH_ZMP_MEASURED, ns, &ground_point(timestamp, m))?;
+        }
 
         let mut lines = Vec::new();
         if f.support_polygon.len() >= 2 {
@@ -261,17 +349,31 @@ impl<W: Write + Seek> McapLog<W> {
     /// killed afterwards leaves every message logged so far readable with
     /// [`super::read_messages_tolerant`]. This does not `fsync`.
     pub fn flush_step(&mut self) -> Result<(), LogError> {
-        self.writer.flush()?;
+        if let Some(w) = self.writer.as_mut() {
+            w.flush()?;
+        }
         Ok(())
     }
 
     /// Ends the last chunk, writes the summary (schemas, channels, statistics, indexes) and the
-    /// footer, flushes, and returns the underlying writer.
-    pub fn finish(mut self) -> Result<W, LogError> {
-        self.writer.finish()?;
-        let mut inner = self.writer.into_inner();
+    /// footer, flushes, and returns the underlying writer. A log without a file has none to
+    /// return ([`LogError::NoFile`]): end it with [`McapLog::close`].
+    pub fn finish(self) -> Result<W, LogError> {
+        let Some(mut writer) = self.writer else {
+            return Err(LogError::NoFile);
+        };
+        writer.finish()?;
+        let mut inner = writer.into_inner();
         inner.flush()?;
         Ok(inner)
+    }
+
+    /// Ends the log: [`McapLog::finish`] for a log with a file, nothing more for one without.
+    pub fn close(self) -> Result<(), LogError> {
+        if self.writer.is_some() {
+            self.finish()?;
+        }
+        Ok(())
     }
 
     /// Number of messages written so far, on all topics (the URDF included).
@@ -285,13 +387,18 @@ impl<W: Write + Seek> McapLog<W> {
     }
 
     fn write_raw(&mut self, ch: usize, ns: u64, data: &[u8]) -> Result<(), LogError> {
-        let header = MessageHeader {
-            channel_id: self.channels[ch],
-            sequence: self.sequences[ch],
-            log_time: ns,
-            publish_time: ns,
-        };
-        self.writer.write_to_known_channel(&header, data)?;
+        if let Some(w) = self.writer.as_mut() {
+            let header = MessageHeader {
+                channel_id: self.channels[ch],
+                sequence: self.sequences[ch],
+                log_time: ns,
+                publish_time: ns,
+            };
+            w.write_to_known_channel(&header, data)?;
+        }
+        if let Some(tee) = self.tee.as_mut() {
+            tee.message(ch, ns, data);
+        }
         self.sequences[ch] = self.sequences[ch].wrapping_add(1);
         self.message_count += 1;
         Ok(())
@@ -316,6 +423,37 @@ fn time_ns(t: f64) -> Result<u64, LogError> {
     }
     // In range: at most ~4.3e18 < u64::MAX.
     Ok((t * 1e9).round() as u64)
+}
+
+/// The pose `child` (world) in the frame of `parent` (world): `parent⁻¹ · child`.
+fn relative(parent: &Pose3, child: &Pose3) -> Pose3 {
+    let iso = |p: &Pose3| {
+        let [x, y, z] = p.position;
+        let [qx, qy, qz, qw] = p.orientation;
+        Isometry3::from_parts(
+            Translation3::new(x, y, z),
+            UnitQuaternion::new_unchecked(Quaternion::new(qw, qx, qy, qz)),
+        )
+    };
+    let r = iso(parent).inverse() * iso(child);
+    let q = r.rotation.coords;
+    Pose3 {
+        position: [r.translation.x, r.translation.y, r.translation.z],
+        orientation: [q.x, q.y, q.z, q.w],
+    }
+}
+
+/// A point on the ground (z = 0) in [`WORLD_FRAME`].
+fn ground_point(timestamp: Time, p: [f64; 2]) -> Point3InFrameMsg<'static> {
+    Point3InFrameMsg {
+        timestamp,
+        frame_id: Cow::Borrowed(WORLD_FRAME),
+        point: Vec3 {
+            x: p[0],
+            y: p[1],
+            z: 0.0,
+        },
+    }
 }
 
 fn zmp_sphere(p: [f64; 2], color: Color) -> SpherePrimitive {
