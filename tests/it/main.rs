@@ -7,6 +7,10 @@ mod demo;
 mod golden;
 mod ipc_faults;
 mod ipc_lockstep;
+#[cfg(feature = "live")]
+mod live;
 mod plot;
 mod run_csv;
 mod signals;
+#[cfg(feature = "live")]
+mod teleop;
