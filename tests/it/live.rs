@@ -147,7 +147,11 @@ fn a_foxglove_client_receives_the_robot_its_transforms_and_zmps_in_standard_sche
     // The robot description: the URDF, on subscription (and again if the run's log wrote it
     // after the subscription).
     let urdf: Vec<_> = of("/robot_description").collect();
-    assert!(!urdf.is_empty() && urdf.len() <= 2, "{} descriptions", urdf.len());
+    assert!(
+        !urdf.is_empty() && urdf.len() <= 2,
+        "{} descriptions",
+        urdf.len()
+    );
     for (_, _, v) in urdf {
         assert_eq!(v["data"].as_str(), Some(robot.urdf_text.as_str()));
     }

@@ -9,8 +9,9 @@ use std::process::{Command, Stdio};
 
 use gaitmix_sim::log::{
     CHANNELS, Frame, MESSAGES_PER_FRAME, MESSAGES_PER_STEP_EVENT, METADATA_NAME, McapLog, Pose3,
-    StepEvent, TOPIC_FOOTPRINTS, TOPIC_JOINT_STATES, TOPIC_ROBOT_DESCRIPTION, TOPIC_STEP_EVENTS,
-    TOPIC_SUPPORT_POLYGON, TOPIC_TF, TOPIC_TORSO_POSE, TOPIC_ZMP, read_messages_tolerant,
+    StepEvent, TOPIC_FOOTPRINTS, TOPIC_JOINT_STATES, TOPIC_JOINTS, TOPIC_ROBOT_DESCRIPTION,
+    TOPIC_STEP_EVENTS, TOPIC_SUPPORT_POLYGON, TOPIC_TF, TOPIC_TORSO_POSE, TOPIC_ZMP,
+    TOPIC_ZMP_MEASURED, TOPIC_ZMP_REFERENCE, read_messages_tolerant,
 };
 use serde_json::Value;
 
@@ -177,6 +178,10 @@ fn expected_counts(steps: u64) -> BTreeMap<&'static str, u64> {
         (TOPIC_SUPPORT_POLYGON, frames),
         (TOPIC_STEP_EVENTS, events),
         (TOPIC_FOOTPRINTS, events),
+        (TOPIC_JOINTS, frames),
+        (TOPIC_ZMP_REFERENCE, frames),
+        // No measured ZMP while airborne.
+        (TOPIC_ZMP_MEASURED, frames - steps * AIRBORNE_FRAMES as u64),
     ])
 }
 
@@ -190,7 +195,8 @@ fn synthetic_log_reads_back_with_topics_schemas_and_counts() {
     let total = log.message_count();
     assert_eq!(
         total,
-        1 + 3 * FRAMES_PER_STEP as u64 * MESSAGES_PER_FRAME + 3 * 2 * MESSAGES_PER_STEP_EVENT
+        1 + 3 * FRAMES_PER_STEP as u64 * MESSAGES_PER_FRAME - 3 * AIRBORNE_FRAMES as u64
+            + 3 * 2 * MESSAGES_PER_STEP_EVENT
     );
     log.finish().expect("finish");
     let bytes = std::fs::read(&path).expect("read file");
