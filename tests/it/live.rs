@@ -21,6 +21,9 @@ use tungstenite::{Message, connect};
 /// centre of pressure lies inside the soles in contact; the polygon is written at the same tick.
 const ZMP_MARGIN_M: f64 = 0.005;
 
+/// How far the simulated torso may leave the posture's torso height range, m.
+const TORSO_SLACK_M: f64 = 0.010;
+
 /// The subprotocol offered: the Foxglove WebSocket protocol v1 under the name the `foxglove` crate
 /// (0.30) accepts; the current Foxglove app offers it too.
 const SUBPROTOCOL: &str = "foxglove.sdk.v1";
@@ -175,7 +178,15 @@ fn a_foxglove_client_receives_the_robot_its_transforms_and_zmps_in_standard_sche
             .expect("world -> root");
         assert_eq!(root["child_frame_id"], names[m.torso()]);
         let z = root["translation"]["z"].as_f64().expect("z");
-        assert!(z > 0.8 * h && z < 1.1 * h, "torso at {z} m, nominal {h} m");
+        // Inside the posture's torso height range (robot.toml), give or take the 10 mm the
+        // servo's compliance and the sole contact let it sink or rise.
+        assert!(
+            z > m.params.torso_height_min - TORSO_SLACK_M
+                && z < m.params.torso_height_max + TORSO_SLACK_M,
+            "torso at {z} m, range [{}, {}] m (nominal {h} m)",
+            m.params.torso_height_min,
+            m.params.torso_height_max
+        );
         let q = &root["rotation"];
         let norm: f64 = ["x", "y", "z", "w"]
             .iter()
@@ -272,4 +283,45 @@ fn a_bad_live_address_is_refused() {
     assert_eq!(out.status.code(), Some(1));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("HOST:PORT"), "{err}");
+}
+
+#[test]
+fn the_foxglove_layout_names_only_topics_the_log_has_and_follows_the_torso() {
+    let text = std::fs::read_to_string("docs/foxglove-layout.json").expect("the layout");
+    let layout: Value = serde_json::from_str(&text).expect("JSON");
+    let known: Vec<&str> = gaitmix::sim::log::CHANNELS.iter().map(|c| c.0).collect();
+    let cfg = &layout["configById"];
+    let three_d = &cfg["3D!gaitmix"];
+    let robot = gaitmix::robots::h6::robot().expect("H6");
+    let torso = robot.model.links().nth(robot.model.torso()).expect("torso");
+    assert_eq!(three_d["followTf"], torso.name.as_str());
+    let mut named: Vec<String> = three_d["topics"]
+        .as_object()
+        .expect("topics")
+        .keys()
+        .cloned()
+        .collect();
+    named.push(
+        three_d["layers"]["robot"]["topic"]
+            .as_str()
+            .expect("URDF topic")
+            .into(),
+    );
+    for (id, panel) in cfg.as_object().expect("panels") {
+        for p in panel["paths"].as_array().into_iter().flatten() {
+            let path = p["value"].as_str().expect("a path");
+            named.push(path.split('.').next().expect("topic").to_string());
+        }
+        if let Some(t) = panel["topicPath"].as_str() {
+            named.push(t.to_string());
+        }
+        assert!(
+            layout["layout"].to_string().contains(id.as_str()),
+            "{id} is placed"
+        );
+    }
+    assert!(named.len() >= 8, "{named:?}");
+    for t in &named {
+        assert!(known.contains(&t.as_str()), "{t} is not a log topic");
+    }
 }

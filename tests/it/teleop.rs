@@ -138,7 +138,7 @@ fn scripted_keys_drive_the_robot_sideways_into_a_left_turn_and_to_a_standing_sto
         assert!(s.4.abs() < 1e-9, "a sideways step turns {} rad", s.4);
     }
     // The left turn: the commanded yaw grows by at least the smaller library angle (10 deg).
-    let yaw_before = before(8.0).last().expect("a step before the turn").4;
+    let yaw_before = before(8.0).next_back().expect("a step before the turn").4;
     let turning: Vec<_> = within(8.0, 17.0).collect();
     assert!(turning.iter().any(|s| s.1.contains("Turn")), "{turning:?}");
     let yaw_after = turning.last().expect("turning steps").4;
