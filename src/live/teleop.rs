@@ -1,5 +1,5 @@
 //! Teleop by hand: input events (keys, pad axes) and the pure mapping from them to the main
-//! planner's joystick input vector ([`gaitmix::mixer::planner::Input`], each component in
+//! planner's joystick input vector ([`Input`], each component in
 //! [−1, 1], the paper's Figure 9 joystick).
 //!
 //! The readers (the terminal's keys in [`super::keyboard`], a gamepad in `super::gamepad`) only

@@ -250,6 +250,12 @@ fn a_foxglove_client_receives_the_robot_its_transforms_and_zmps_in_standard_sche
     let (first, last) = (rx(&reference[0].2), rx(&reference[reference.len() - 1].2));
     assert!(last - first > 0.3, "reference ZMP from {first} to {last} m");
 
+    println!(
+        "live: {} messages, {} /tf, {} measured ZMPs checked inside their polygons, reference ZMP x {first:.3} -> {last:.3} m",
+        got.len(),
+        tf.len(),
+        checked
+    );
     // The joints in Foxglove's JointStates.
     let joints = of("/joints").next().expect("a JointStates message");
     assert_eq!(

@@ -153,6 +153,14 @@ fn scripted_keys_drive_the_robot_sideways_into_a_left_turn_and_to_a_standing_sto
         within(17.1, f64::MAX).count() <= 1,
         "steps after Esc: {starts:?}"
     );
+    println!(
+        "teleop: {} steps, sideways {:+.3} m, turned {:+.1} deg, kinds {:?}, ended at {:.2} s",
+        starts.len(),
+        dy,
+        (yaw_after - yaw_before).to_degrees(),
+        starts.iter().map(|s| s.1.as_str()).collect::<Vec<_>>(),
+        r.sim_s
+    );
     let h = robot.model.params.torso_height;
     assert!(
         r.min_torso_height > 0.8 * h,
