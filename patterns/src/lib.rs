@@ -14,6 +14,7 @@
 //! - [`fit`]: the grid fitted to the robot: corners shrink until their patterns build and meet
 //!   the quality bounds;
 //! - [`library`]: the library writer, the compact form and the manifest;
+//! - [`figures`]: a library's quality figures measured from its own bytes (a compact one's too);
 //! - [`verify`]: the paper's mixture checks and the sweeps of the footprint domain.
 
 // `!(x > 0.0)` is deliberate: it is true for NaN, which must be rejected too.
@@ -24,6 +25,7 @@ pub mod cart;
 pub mod catalogue;
 pub mod constants;
 pub mod design;
+pub mod figures;
 pub mod fit;
 pub mod library;
 pub mod verify;

@@ -31,6 +31,7 @@ pub mod model;
 pub mod node;
 pub mod patterns;
 pub mod plot;
+pub mod progress;
 pub mod robot;
 pub mod run;
 pub mod sim;

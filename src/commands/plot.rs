@@ -3,7 +3,6 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
-use gaitmix::core::load::LoadedRobot;
 use gaitmix::sim::log::LogEnd;
 
 /// Arguments of `gaitmix plot`.
@@ -19,12 +18,6 @@ pub struct Args {
     robot: Option<PathBuf>,
 }
 
-/// Length and width of the robot's sole rectangle, m.
-pub fn sole_size(robot: &LoadedRobot) -> [f64; 2] {
-    let s = &robot.model.params.sole;
-    [s.front + s.back, s.inner + s.outer]
-}
-
 /// `gaitmix plot`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = super::load_robot(args.robot.as_deref())?;
@@ -33,7 +26,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| args.log.with_extension("svg"));
     let title = format!("{}: {}", robot.model.name, args.log.display());
-    let (trace, text) = gaitmix::plot::plot_log(&args.log, sole_size(&robot), &title)
+    let (trace, text) = gaitmix::plot::plot_log(&args.log, &robot.model, &title)
         .with_context(|| format!("plotting {}", args.log.display()))?;
     if trace.end == LogEnd::Truncated {
         eprintln!(

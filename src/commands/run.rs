@@ -35,6 +35,12 @@ pub struct Args {
     max_s: Option<f64>,
 }
 
+/// What the columns of the step table mean (printed under it).
+pub const RUN_LEGEND: &str = "\
+kind: the step's group (* an automatic stopping step); fwd mm / side mm / turn deg: its footprint, the swing sole
+  relative to the stance sole (forward, outward from the neutral stance, turn); weights: #pattern:weight of the mixture
+avg mm / max mm: mean and largest whole-body ZMP error of the step (Eq. (2) at 1 ms through IK, against its reference ZMP)";
+
 /// Default limit of a walk, s.
 const DEFAULT_MAX_S: f64 = 600.0;
 /// Largest `--max-s`, s.
@@ -72,18 +78,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let samples: Vec<BodyReference> = walk.ticks.iter().map(|t| t.sample).collect();
     let eval = evaluate(&robot.model, &samples, dt).context("whole-body evaluation of the walk")?;
     outln!(
-        "{:>3} {:<5} {:<11} {:>8} {:>8} {:>6}  {:<40} {:<32} {:>8} {:>8} {:>8}",
+        "{:>3} {:<5} {:<11} {:>8} {:>8} {:>8}  {:<40} {:<32} {:>8} {:>8}",
         "#",
         "foot",
         "kind",
         "fwd mm",
         "side mm",
-        "turn",
+        "turn deg",
         "x-z / turning weights",
         "y-z weights",
         "avg mm",
-        "max mm",
-        "mrg mm"
+        "max mm"
     )?;
     for (i, p) in walk.played.iter().enumerate() {
         let s = &p.step;
@@ -101,7 +106,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             weights(&s.y_mix)
         };
         outln!(
-            "{:>3} {:<5} {:<11} {:>8.1} {:>8.1} {:>6.1}  {:<40} {:<32} {:>8.4} {:>8.4} {:>8}",
+            "{:>3} {:<5} {:<11} {:>8.1} {:>8.1} {:>8.1}  {:<40} {:<32} {:>8.4} {:>8.4}",
             i + 1,
             format!("{:?}", s.swing),
             kind,
@@ -111,12 +116,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             weights(&s.x_mix),
             ym,
             avg * 1e3,
-            max * 1e3,
-            ""
+            max * 1e3
         )?;
     }
     print_refusals(&scenario, &walk, dt)?;
-    outln!("(* automatic stopping step)")?;
+    outln!("{RUN_LEGEND}")?;
     outln!(
         "walk: {} steps, {:.3} s; whole-body ZMP error over {} samples: average {:.6} mm (x {:.6}, y {:.6}), max {:.6} mm; min ZMP margin {:.1} mm",
         walk.played.len(),

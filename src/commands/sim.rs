@@ -5,15 +5,14 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use super::check_range;
+use super::progress::Progress;
 use anyhow::{Context, bail};
 use gaitmix::core::load::LoadedRobot;
 use gaitmix::core::rng::SplitMix64;
 use gaitmix::mixer::scenario::Scenario;
 use gaitmix::sim::closed_loop::{LoopConfig, Push, StopFlag, run};
 use gaitmix::sim::report::Report;
-use indicatif::{ProgressBar, ProgressStyle};
-
-use super::check_range;
 
 /// The demo walk (examples/demo.toml), built in.
 pub const DEMO: &str = include_str!("../../examples/demo.toml");
@@ -27,13 +26,16 @@ pub struct SimArgs {
     /// A pattern-library folder; the built-in H6 library when omitted.
     #[arg(long)]
     pub(crate) library: Option<PathBuf>,
-    /// MCAP log to write.
+    /// MCAP log to write, and its picture beside it (`walk.mcap` -> `walk.svg`). `demo`'s
+    /// default names the run: demo.mcap, or demo-no-balancer.mcap, demo-servo-all.mcap, ... for
+    /// the options that change it.
     #[arg(long)]
     pub(crate) log: Option<PathBuf>,
     /// Switch the online balancer off.
     #[arg(long)]
     no_balancer: bool,
-    /// Seed of the push times (demo comparison runs) and of the sensor noise.
+    /// Seed of the sensor noise (--noise-n) and, in `demo`, of the times and directions of the
+    /// pushes of its comparison run.
     #[arg(long, default_value_t = 7)]
     seed: u64,
     /// Servo every joint on its own PD motor (arms, head and toes too) instead of holding the
@@ -172,18 +174,9 @@ fn simulate(
     log: Option<&Path>,
     label: &str,
 ) -> anyhow::Result<Report> {
-    let end = sc.expected_duration();
-    let bar = ProgressBar::new((end * 10.0) as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} x0.1 s ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
-    );
-    bar.set_message(label.to_string());
-    let r = run(robot, lib, sc.script(), cfg, log, &mut |t| {
-        bar.set_position((t * 10.0) as u64)
-    });
-    bar.finish_and_clear();
+    let mut progress = Progress::new(label, sc.expected_duration());
+    let r = run(robot, lib, sc.script(), cfg, log, &mut |t| progress.at(t));
+    progress.finish(r.as_ref().map_or(0.0, |r| r.sim_s));
     Ok(r?)
 }
 
@@ -212,24 +205,26 @@ pub(crate) fn config(
 
 /// What the columns of the run table mean (printed under it, and in the README).
 pub const TABLE_LEGEND: &str = "\
-fp mm / fp deg: largest footprint error, the landed swing sole against its command, relative to the stance sole
-drift mm/deg:   largest distance of a landing from where it was planned in the world (the slip of all steps so far)
-ZMP mean/p95:   |centre of pressure - reference ZMP|, mm, unfiltered, each foot's exact centre of pressure on its planned sole
-in 10mm %:      share of the ticks in contact whose centre of pressure lies 10 mm or more inside the support polygon
-min h mm:       lowest torso height; tilt deg: largest torso tilt; fell: torso below 80 % of its height or tilted over 15 deg
-RTF:            simulated seconds per wall-clock second (logging included); * after a step kind: an automatic stop";
+steps:           steps played; fell: when the robot fell, s of simulated time (torso below 80 % of its height or tilted over 15 deg), or no
+fp mm / fp deg:  largest footprint error: the landed swing sole relative to the landed stance sole, against the commanded footprint
+drift mm/deg:    largest distance (and yaw) of a landing from where it was planned in the world: the slip of all steps so far
+ZMP mean/p95 mm: closed loop: |measured centre of pressure - reference ZMP| over the ticks in contact, mean and 95th percentile,
+                 each foot's exact centre of pressure on its planned sole (not `verify`'s whole-body error of the mixed pattern itself, 0.26 mm)
+in 10mm %:       share of the ticks in contact whose centre of pressure lies 10 mm or more inside the support polygon
+min h mm:        lowest torso height; tilt deg: largest torso tilt
+RTF:             real-time factor: simulated seconds per wall-clock second (logging included)";
 
 pub(crate) fn print_table(rows: &[(&str, &Report)]) -> anyhow::Result<()> {
     outln!(
-        "{:<26} {:>5} {:>5} {:>6} {:>6} {:>12} {:>8} {:>8} {:>9} {:>8} {:>8} {:>6}",
+        "{:<26} {:>5} {:>5} {:>6} {:>6} {:>12} {:>11} {:>10} {:>9} {:>8} {:>8} {:>6}",
         "run",
         "steps",
         "fell",
         "fp mm",
         "fp deg",
         "drift mm/deg",
-        "ZMP mean",
-        "ZMP p95",
+        "ZMP mean mm",
+        "ZMP p95 mm",
         "in 10mm %",
         "min h mm",
         "tilt deg",
@@ -241,7 +236,7 @@ pub(crate) fn print_table(rows: &[(&str, &Report)]) -> anyhow::Result<()> {
             _ => "no".to_string(),
         };
         outln!(
-            "{:<26} {:>5} {:>5} {:>6.1} {:>6.2} {:>12} {:>8.1} {:>8.1} {:>9.2} {:>8.0} {:>8.2} {:>6.1}",
+            "{:<26} {:>5} {:>5} {:>6.1} {:>6.2} {:>12} {:>11.1} {:>10.1} {:>9.2} {:>8.0} {:>8.2} {:>6.1}",
             name,
             r.steps,
             fell,
@@ -279,12 +274,51 @@ pub(crate) fn print_rejected(r: &Report, sc: &Scenario, dt: f64) -> anyhow::Resu
 /// Draws the log's picture beside it (`walk.mcap` -> `walk.svg`).
 fn picture(robot: &LoadedRobot, log: &Path, title: &str) -> anyhow::Result<()> {
     let out = log.with_extension("svg");
-    let (_, text) = gaitmix::plot::plot_log(log, super::plot::sole_size(robot), title)
+    let (_, text) = gaitmix::plot::plot_log(log, &robot.model, title)
         .with_context(|| format!("drawing {}", log.display()))?;
     gaitmix::output::write_file(&out, text.as_bytes())
         .with_context(|| format!("writing {}", out.display()))?;
     outln!("picture: {}", out.display())?;
     Ok(())
+}
+
+/// What ran and how it ended, for a picture's title: "balancer on, 45 steps, t = 47.5 s" or
+/// "balancer off, fell at step 12 / t = 11.8 s".
+fn outcome(cfg: &LoopConfig, r: &Report) -> String {
+    let balancer = if cfg.balancer.enabled {
+        "balancer on"
+    } else {
+        "balancer off"
+    };
+    match r.fell_at {
+        Some(t) if r.fell => format!("{balancer}, fell at step {} / t = {t:.1} s", r.steps),
+        _ => format!("{balancer}, {} steps, t = {:.1} s", r.steps, r.sim_s),
+    }
+}
+
+/// The default log of `demo`: `demo.mcap`, named after each option that changes the run
+/// (`demo-no-balancer.mcap`, `demo-tern-servo-all.mcap`), so that runs do not overwrite each
+/// other's files.
+fn demo_log_name(args: &SimArgs, robot: &str) -> PathBuf {
+    let mut name = String::from("demo");
+    if args.robot.is_some() {
+        name.push('-');
+        name.push_str(&robot.to_lowercase());
+    }
+    if let Some(lib) = args.library.as_ref().and_then(|l| l.file_name()) {
+        name.push('-');
+        name.push_str(&lib.to_string_lossy());
+    }
+    for (on, tag) in [
+        (args.no_balancer, "-no-balancer"),
+        (args.servo_all, "-servo-all"),
+        (args.noise_n > 0.0, "-noise"),
+    ] {
+        if on {
+            name.push_str(tag);
+        }
+    }
+    PathBuf::from(format!("{name}.mcap"))
 }
 
 /// Three push times, seeded, spread over the walk.
@@ -312,7 +346,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
         .common
         .log
         .clone()
-        .unwrap_or_else(|| PathBuf::from("demo.mcap"));
+        .unwrap_or_else(|| demo_log_name(&args.common, &robot.model.name));
     let (stop, which) = stop_on_signals()?;
     let cfg = config(&robot, &sc, &args.common, &stop)?;
     let main = simulate(&robot, &lib, &sc, &cfg, Some(&log), "demo walk")?;
@@ -362,15 +396,19 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
     let view: Vec<(&str, &Report)> = rows.iter().map(|(n, r)| (n.as_str(), r)).collect();
     print_table(&view)?;
     print_rejected(&main, &sc, cfg.sim.dt)?;
-    outln!("steps: {}", main.kinds.join(" "))?;
+    outln!(
+        "steps: {} (* an automatic stopping step)",
+        main.kinds.join(" ")
+    )?;
     outln!(
         "log: {} ({} messages); open it in Foxglove",
         log.display(),
         main.log_messages
     )?;
     let title = format!(
-        "{}: the demo walk on the simulated robot ({} steps)",
-        robot.model.name, main.steps
+        "{}: the demo walk on the simulated robot, {}",
+        robot.model.name,
+        outcome(&cfg, &main)
     );
     picture(&robot, &log, &title)
 }
@@ -405,24 +443,38 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
             r.sensed_error_rms * 1e3
         )?;
     }
-    for f in &r.footprints {
+    if !r.footprints.is_empty() {
         outln!(
-            "  step {:>3} {:<5} commanded ({:+.3}, {:+.3}, {:+6.1} deg) achieved ({:+.3}, {:+.3}, {:+6.1} deg)  error {:.1} mm {:.2} deg",
+            "each step: where the swing sole landed relative to the stance sole (x forward, y left, \
+             mm; yaw deg), commanded (to the planned stance sole) and achieved (to the simulated \
+             one), and the distance between the two"
+        )?;
+    }
+    for f in &r.footprints {
+        let c = f.stance_commanded.relative(&f.commanded);
+        let a = f.stance_achieved.relative(&f.achieved);
+        outln!(
+            "  step {:>3} {:<5} commanded ({:+7.1}, {:+7.1} mm, {:+6.1} deg) achieved ({:+7.1}, {:+7.1} mm, {:+6.1} deg)  error {:.1} mm {:.2} deg",
             f.index,
             format!("{:?}", f.foot),
-            f.commanded.x,
-            f.commanded.y,
-            f.commanded.yaw.to_degrees(),
-            f.achieved.x,
-            f.achieved.y,
-            f.achieved.yaw.to_degrees(),
+            c.x * 1e3,
+            c.y * 1e3,
+            c.yaw.to_degrees(),
+            a.x * 1e3,
+            a.y * 1e3,
+            a.yaw.to_degrees(),
             f.position_error() * 1e3,
             f.yaw_error().to_degrees()
         )?;
     }
     if let Some(l) = log {
         outln!("log: {} ({} messages)", l.display(), r.log_messages)?;
-        let title = format!("{}: {}", robot.model.name, args.scenario.display());
+        let title = format!(
+            "{}: {} on the simulated robot, {}",
+            robot.model.name,
+            args.scenario.display(),
+            outcome(&cfg, &r)
+        );
         picture(&robot, l, &title)?;
     }
     if r.steps == 0 && !r.rejected.is_empty() {

@@ -83,16 +83,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             if pass { "ok" } else { "FAIL" }
         )?;
     }
-    outln!("(the paper's figures are averages; it does not say how they were measured)\n")?;
+    outln!(
+        "(the paper's figures are averages; it does not say how they were measured)\n\
+         avg / max mm: mean and largest whole-body ZMP error of the mixed step (Eq. (2) at 1 ms \
+         through IK, against the mixed reference ZMP; avg x / y: per axis); margin mm: smallest \
+         distance of that ZMP inside the support polygon\n"
+    )?;
     let all = sweeps(&robot.model, &lib, args.grid, threads)?;
     outln!(
-        "{:<44} {:>6} {:>5} {:>9} {:>9} {:>9}  worst cell",
+        "{:<44} {:>6} {:>5} {:>9} {:>9} {:>9}  worst cell (its coordinates, mm)",
         "sweep",
         "cells",
         "skip",
         "avg mm",
         "max mm",
-        "margin"
+        "margin mm"
     )?;
     let mut worst: Option<(f64, String)> = None;
     for s in &all {
@@ -139,6 +144,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
         )?;
     }
+    outln!(
+        "(a sweep's coordinates: x1, x2 the swing sole's forward offset from the stance sole at \
+         lift-off and at landing; y1, y2 its outward offset from the neutral stance; skip: grid \
+         points outside the domain the patterns cover)"
+    )?;
     if let Some((v, name)) = worst {
         outln!("\nworst cell: {name}, average {:.4} mm", v * 1e3)?;
     }
