@@ -23,7 +23,7 @@ use gaitmix_core::model::RobotModel;
 use gaitmix_sim::log::LogError;
 use plotters::prelude::*;
 
-pub use sweep::{axis_title, sweep_svg};
+pub use sweep::{COLOUR_STEPS, axis_title, sweep_svg};
 pub use trace::{StepTrace, TorsoSample, WalkTrace};
 pub use viridis::viridis;
 pub use walk::{STEPS_PER_PANEL, panels, svg};
@@ -52,10 +52,14 @@ pub enum PlotError {
 /// than asking the plotting library for an axis it cannot tick.
 pub const MAX_SPAN: f64 = 1e6;
 
-/// Font size of tick labels, px (readable at the picture's own size).
-pub(crate) const TICK_PX: u32 = 13;
-/// Font size of axis titles and panel captions, px.
-pub(crate) const LABEL_PX: u32 = 15;
+/// Font size asked of plotters for tick labels and step numbers. Its SVG backend writes
+/// `font-size` as the size asked divided by 1.24, so this is 12.1 px in the picture: the
+/// smallest text of every picture, at least [`MIN_TEXT_PX`].
+pub(crate) const TICK_PX: u32 = 15;
+/// Font size asked for axis titles and panel captions (13.7 px in the picture).
+pub(crate) const LABEL_PX: u32 = 17;
+/// The smallest `font-size` any picture holds, px.
+pub const MIN_TEXT_PX: f64 = 12.0;
 
 fn check_span(lo: f64, hi: f64) -> Result<(), PlotError> {
     let span = hi - lo;

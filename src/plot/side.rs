@@ -150,7 +150,7 @@ pub(crate) fn draw(
         + 0.08;
     let (lo, hi) = (-0.05, top.min(super::MAX_SPAN));
     let parts = area.split_evenly((1, figures.len()));
-    let (margin, x_area, y_first, cap) = (6u32, 24u32, 48u32, 22u32);
+    let (margin, x_area, y_first, cap) = (6u32, 28u32, 56u32, 24u32);
     let (_, h) = parts[0].dim_in_pixel();
     let plot_h = f64::from(h.saturating_sub(2 * margin + x_area + cap)).max(1.0);
     let scale = (hi - lo) / plot_h;

@@ -16,9 +16,11 @@ use super::{LABEL_PX, PlotError, TICK_PX, draw_err};
 /// Panels per row.
 const COLS: usize = 6;
 /// Size of one panel, px.
-const PANEL: (u32, u32) = (270, 280);
+const PANEL: (u32, u32) = (280, 290);
 /// Height of the header (title and the key to the axes), px.
-const HEADER_H: u32 = 78;
+const HEADER_H: u32 = 84;
+/// Bands of the colour bar.
+pub const COLOUR_STEPS: usize = 64;
 /// Colour of a grid point outside the domain the patterns cover.
 const SKIPPED: RGBColor = RGBColor(215, 215, 215);
 
@@ -133,7 +135,7 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
         let (header, body) = root.split_vertically(HEADER_H);
         let text = |size: u32| TextStyle::from(("sans-serif", size).into_font());
         header
-            .draw_text(title, &text(19), (12, 8))
+            .draw_text(title, &text(22), (12, 8))
             .map_err(draw_err)?;
         header
             .draw_text(
@@ -141,7 +143,7 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
                  against the mixed reference), mm. Axes: the swing sole's forward offset from the stance \
                  sole,",
                 &text(LABEL_PX),
-                (12, 36),
+                (12, 38),
             )
             .map_err(draw_err)?;
         header
@@ -149,7 +151,7 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
                 "or its outward (sideward) offset from the neutral stance, at lift-off (x1, y1) or at \
                  landing (x2, y2). Grey: outside the domain the patterns cover.",
                 &text(LABEL_PX),
-                (12, 56),
+                (12, 60),
             )
             .map_err(draw_err)?;
         let row_areas = body.split_evenly((rows.len(), 1));
@@ -172,9 +174,9 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
                     lines.push(format!("{what}: {:.4} mm (one step)", avg * 1e3));
                 }
                 for (i, line) in lines.iter().enumerate() {
-                    let size = if i == 0 { 18 } else { LABEL_PX };
+                    let size = if i == 0 { 21 } else { LABEL_PX };
                     free[0]
-                        .draw_text(line, &text(size), (14, 40 + 28 * i as i32))
+                        .draw_text(line, &text(size), (14, 40 + 30 * i as i32))
                         .map_err(draw_err)?;
                 }
             }
@@ -205,8 +207,8 @@ fn heat_panel(
     let mut chart = ChartBuilder::on(area)
         .caption(caption, ("sans-serif", LABEL_PX))
         .margin(8)
-        .x_label_area_size(44)
-        .y_label_area_size(58)
+        .x_label_area_size(50)
+        .y_label_area_size(66)
         .build_cartesian_2d(
             (lo[0] - half[0])..(hi[0] + half[0]),
             (lo[1] - half[1])..(hi[1] + half[1]),
@@ -249,8 +251,8 @@ fn colour_bar(area: &DrawingArea<SVGBackend, Shift>, top: f64) -> Result<(), Plo
     let mut chart = ChartBuilder::on(area)
         .caption("colour scale", ("sans-serif", LABEL_PX))
         .margin(8)
-        .x_label_area_size(44)
-        .y_label_area_size(58)
+        .x_label_area_size(50)
+        .y_label_area_size(66)
         .build_cartesian_2d(0.0..1.0, 0.0..top * 1e3)
         .map_err(draw_err)?;
     chart
@@ -263,7 +265,7 @@ fn colour_bar(area: &DrawingArea<SVGBackend, Shift>, top: f64) -> Result<(), Plo
         .axis_desc_style(("sans-serif", TICK_PX))
         .draw()
         .map_err(draw_err)?;
-    let steps = 64;
+    let steps = COLOUR_STEPS;
     chart
         .draw_series((0..steps).map(|i| {
             let (a, b) = (i as f64 / steps as f64, (i + 1) as f64 / steps as f64);

@@ -40,17 +40,21 @@ pub(crate) fn foot_color(foot: Option<Side>) -> RGBColor {
 }
 
 /// The steps of each top-view panel: `n` steps cut into the fewest runs of consecutive steps
-/// of at most [`STEPS_PER_PANEL`], as even as can be (45 steps: 12, 12, 12, 9). One empty
-/// panel for a walk without steps.
+/// of at most [`STEPS_PER_PANEL`], their lengths within one of each other (45 steps: 12, 11,
+/// 11, 11). One empty panel for a walk without steps.
 pub fn panels(n: usize) -> Vec<Range<usize>> {
     if n == 0 {
         return vec![0..0];
     }
     let k = n.div_ceil(STEPS_PER_PANEL);
-    let size = n.div_ceil(k);
+    let (base, longer) = (n / k, n % k);
+    let mut start = 0;
     (0..k)
-        .map(|i| i * size..((i + 1) * size).min(n))
-        .filter(|r| !r.is_empty())
+        .map(|i| {
+            let len = base + usize::from(i < longer);
+            start += len;
+            start - len..start
+        })
         .collect()
 }
 
@@ -127,7 +131,7 @@ impl Extent {
 
 /// Label areas and margins of a top-view panel, px: (margin, x label area, y label area,
 /// caption).
-const TOP_FRAME: (u32, u32, u32, u32) = (10, 42, 62, 28);
+const TOP_FRAME: (u32, u32, u32, u32) = (10, 48, 70, 30);
 
 /// The plotting area of a top-view panel `w × h` px.
 fn top_plot_px(w: u32, h: u32) -> (f64, f64) {
@@ -215,7 +219,7 @@ pub fn svg(trace: &WalkTrace, model: &RobotModel, title: &str) -> Result<String,
             SVGBackend::with_string(&mut out, (WIDTH, title_h + top_h + side_h + 2 * TIME_H))
                 .into_drawing_area();
         root.fill(&WHITE).map_err(draw_err)?;
-        let root = root.titled(title, ("sans-serif", 20)).map_err(draw_err)?;
+        let root = root.titled(title, ("sans-serif", 24)).map_err(draw_err)?;
         let (top, rest) = root.split_vertically(top_h);
         let (side, time) = rest.split_vertically(side_h);
         let areas = top.split_evenly((rows as usize, cols));
@@ -420,8 +424,8 @@ fn time_panel(
     let (lo, hi) = (lo - 0.02, hi + 0.02 + 0.12 * (hi - lo));
     let mut chart = ChartBuilder::on(area)
         .margin(10)
-        .x_label_area_size(42)
-        .y_label_area_size(62)
+        .x_label_area_size(48)
+        .y_label_area_size(70)
         .build_cartesian_2d(0.0..t_end, lo..hi)
         .map_err(draw_err)?;
     chart

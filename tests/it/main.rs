@@ -8,5 +8,6 @@ mod golden;
 mod ipc_faults;
 mod ipc_lockstep;
 mod plot;
+mod reports;
 mod run_csv;
 mod signals;

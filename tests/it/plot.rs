@@ -1,13 +1,15 @@
 //! `gaitmix plot`: the picture of a simulated walk drawn from its MCAP log. The trace read back
-//! must be the run's own figures, the picture must hold one footprint per step, and a log that is
+//! must be the run's own figures, the picture must hold one footprint per step (numbered, in its
+//! foot's colour), a long walk split into panels, text no smaller than 12 px, and a log that is
 //! not one (garbage, a message without its schema's fields, a log with no walk) is a typed error.
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
 
+use gaitmix::core::model::Side;
 use gaitmix::mixer::footprint::Footprint;
 use gaitmix::mixer::main_planner::Script;
-use gaitmix::plot::{PlotError, WalkTrace, svg};
+use gaitmix::plot::{MIN_TEXT_PX, PlotError, STEPS_PER_PANEL, TorsoSample, WalkTrace, panels, svg};
 use gaitmix::robots::h6::LIBRARY as H6_LIBRARY;
 use gaitmix::sim::closed_loop::{LoopConfig, run};
 use gaitmix::sim::log::{LogEnd, LogError, TOPIC_ZMP};
@@ -43,9 +45,18 @@ fn the_picture_of_a_walk_holds_its_footprints_and_zmp() {
     assert_eq!(trace.steps.len(), r.steps);
     assert_eq!(trace.steps.len(), r.footprints.len());
     for (s, f) in trace.steps.iter().zip(&r.footprints) {
-        assert_eq!(s.0, [f.commanded.x, f.commanded.y, f.commanded.yaw]);
-        assert_eq!(s.1, Some([f.achieved.x, f.achieved.y, f.achieved.yaw]));
+        assert_eq!(s.index, f.index);
+        assert_eq!(s.foot, Some(f.foot));
+        assert_eq!(s.commanded, [f.commanded.x, f.commanded.y, f.commanded.yaw]);
+        assert_eq!(
+            s.achieved,
+            Some([f.achieved.x, f.achieved.y, f.achieved.yaw])
+        );
+        assert!(s.land_s.is_some_and(|t| t > s.start_s), "step {}", s.index);
     }
+    // Every frame's joint angles, one per joint of the robot.
+    assert_eq!(trace.joints.len(), trace.zmp.len());
+    assert_eq!(trace.joint_names, robot.joint_names);
     // A frame every `log_every` ticks, each with the ZMP and the torso.
     let cfg = LoopConfig::for_robot(&robot);
     let frames = (r.sim_s / (cfg.log_every as f64 * cfg.sim.dt)).round() as usize;
@@ -55,12 +66,33 @@ fn the_picture_of_a_walk_holds_its_footprints_and_zmp() {
         trace.zmp.len()
     );
     assert_eq!(trace.torso.len(), trace.zmp.len());
-    let text = svg(&trace, [0.2, 0.12], "test walk").expect("draws");
+    let text = svg(&trace, &robot.model, "test walk").expect("draws");
     assert!(text.starts_with("<svg") && text.trim_end().ends_with("</svg>"));
-    // A filled polygon per commanded footprint, nothing else drawn as a polygon.
+    // A filled polygon per commanded footprint, nothing else drawn as a polygon, each in the
+    // colour of its foot.
     assert_eq!(text.matches("<polygon").count(), r.steps);
+    let fill = |c: &str| {
+        text.matches(&format!("<polygon opacity=\"0.22\" fill=\"{c}\""))
+            .count()
+    };
+    let feet = |side| r.footprints.iter().filter(|f| f.foot == side).count();
+    assert_eq!(fill("#1F77B4"), feet(Side::Left));
+    assert_eq!(fill("#E67800"), feet(Side::Right));
+    // Each step's number, once, as a text of its own.
+    for f in &r.footprints {
+        assert_eq!(
+            text.matches(&format!(">\n{}\n</text>", f.index)).count(),
+            1,
+            "step number {}",
+            f.index
+        );
+    }
+    // One panel (a short walk), and the side view's figures, one caption each.
+    assert_eq!(text.matches("\nsteps 1-").count(), 1);
+    assert_eq!(text.matches("\nt = ").count(), 8, "8 stick figures");
+    assert_text_readable(&text);
     // The CLI path reads the file and draws the same picture; a finished run's log is complete.
-    let (read, drawn) = gaitmix::plot::plot_log(&log, [0.2, 0.12], "test walk").expect("plots");
+    let (read, drawn) = gaitmix::plot::plot_log(&log, &robot.model, "test walk").expect("plots");
     assert_eq!(read.steps.len(), r.steps);
     assert_eq!(read.end, LogEnd::Complete);
     assert_eq!(drawn, text);
@@ -76,7 +108,7 @@ fn a_file_that_is_not_a_walk_log_is_a_typed_error() {
     assert!(matches!(
         gaitmix::plot::plot_log(
             std::path::Path::new("/nonexistent/walk.mcap"),
-            [0.2, 0.1],
+            &gaitmix::robots::h6::robot().expect("H6").model,
             "x"
         ),
         Err(PlotError::Log(LogError::Io(_)))
@@ -124,32 +156,84 @@ fn a_file_that_is_not_a_walk_log_is_a_typed_error() {
 #[test]
 fn a_log_with_absurd_coordinates_is_refused_not_plotted_forever() {
     // Finite JSON numbers, far beyond any walk: the axis would span infinity.
+    let model = gaitmix::robots::h6::robot().expect("H6").model;
+    let torso = |t: f64, x: f64| TorsoSample {
+        t,
+        position: [x, 0.0, 0.5],
+        orientation: [0.0, 0.0, 0.0, 1.0],
+    };
     let trace = WalkTrace {
         zmp: vec![(0.0, [0.0, 0.0], None), (0.02, [0.0, 0.0], None)],
-        torso: vec![[-1.7e308, 0.0], [1.7e308, 0.0]],
+        torso: vec![torso(0.0, -1.7e308), torso(0.02, 1.7e308)],
         steps: Vec::new(),
+        joint_names: Vec::new(),
+        joints: Vec::new(),
         end: LogEnd::Complete,
     };
     assert!(matches!(
-        svg(&trace, [0.2, 0.1], "absurd"),
+        svg(&trace, &model, "absurd"),
         Err(PlotError::OutOfRange(_))
     ));
     let trace = WalkTrace {
         zmp: vec![(0.0, [0.0, 0.0], Some([1e300, 0.0]))],
-        torso: vec![[0.0, 0.0]],
+        torso: vec![torso(0.0, 0.0)],
         steps: Vec::new(),
+        joint_names: Vec::new(),
+        joints: Vec::new(),
         end: LogEnd::Complete,
     };
     assert!(matches!(
-        svg(&trace, [0.2, 0.1], "absurd"),
+        svg(&trace, &model, "absurd"),
         Err(PlotError::OutOfRange(_))
     ));
+}
+
+/// Every `font-size` of an SVG picture is at least [`MIN_TEXT_PX`].
+fn assert_text_readable(text: &str) {
+    let sizes: Vec<f64> = text
+        .split("font-size=\"")
+        .skip(1)
+        .map(|r| {
+            r.split('"')
+                .next()
+                .and_then(|v| v.parse().ok())
+                .expect("a size")
+        })
+        .collect();
+    assert!(!sizes.is_empty());
+    let smallest = sizes.iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(smallest >= MIN_TEXT_PX, "text of {smallest} px");
+}
+
+/// A long walk is cut into the fewest panels of consecutive steps, at most [`STEPS_PER_PANEL`]
+/// each, their lengths within one of each other, tiling every step once.
+#[test]
+fn a_long_walk_is_cut_into_even_panels() {
+    assert_eq!(panels(45), vec![0..12, 12..23, 23..34, 34..45]);
+    assert_eq!(panels(12), vec![0..12]);
+    assert_eq!(panels(13), vec![0..7, 7..13]);
+    assert_eq!(panels(0), vec![0..0]);
+    for n in 1..200 {
+        let p = panels(n);
+        assert_eq!(p.len(), n.div_ceil(STEPS_PER_PANEL), "{n} steps");
+        assert_eq!(p[0].start, 0);
+        assert_eq!(p.last().map(|r| r.end), Some(n));
+        for w in p.windows(2) {
+            assert_eq!(w[0].end, w[1].start);
+        }
+        let (lo, hi) = (
+            p.iter().map(|r| r.len()).min().unwrap_or(0),
+            p.iter().map(|r| r.len()).max().unwrap_or(0),
+        );
+        assert!(hi <= STEPS_PER_PANEL && hi - lo <= 1, "{n}: {p:?}");
+    }
 }
 
 #[test]
 fn the_sweep_heat_maps_draw_every_grid_point() {
     // `gaitmix verify --svg` on a 3 x 3 grid: one rectangle per grid point of every multi-cell
-    // sweep (evaluated or skipped), 50 for the colour bar, 1 for the background.
+    // sweep (evaluated or skipped), the colour bar's bands and its grey swatch, 1 for the
+    // background.
     let robot = gaitmix::robots::h6::robot().expect("H6");
     let all = gaitmix::patterns::verify::sweeps(&robot.model, H6_LIBRARY, 3, 2).expect("sweeps");
     let text = gaitmix::plot::sweep_svg(&all, "sweeps").expect("draws");
@@ -159,5 +243,25 @@ fn the_sweep_heat_maps_draw_every_grid_point() {
         .map(|s| s.grid.len())
         .sum();
     assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 9);
-    assert_eq!(text.matches("<rect").count(), grid_points + 50 + 1);
+    assert_eq!(
+        text.matches("<rect").count(),
+        grid_points + gaitmix::plot::COLOUR_STEPS + 1 + 1
+    );
+    assert_text_readable(&text);
+    // Every axis of every panel named in words, after the pattern catalogue's coordinates.
+    for sym in ["x1", "x2", "y1", "y2"] {
+        let title = gaitmix::plot::axis_title(sym).expect("a coordinate");
+        assert!(text.contains(title), "{sym}: {title}");
+    }
+    let named: usize = ["x1", "x2", "y1", "y2"]
+        .iter()
+        .filter_map(|s| gaitmix::plot::axis_title(s))
+        .map(|t| text.matches(&format!("\n{t}\n")).count())
+        .sum();
+    let panels = all.iter().filter(|s| s.grid.len() > 1).count();
+    assert_eq!(named, 2 * panels, "two named axes per panel");
+    // Each turning row named by its angle and direction.
+    for row in ["10° turns, walking forward", "20° turns, walking backward"] {
+        assert!(text.contains(row), "{row}");
+    }
 }
