@@ -92,6 +92,9 @@ fn describe(name: &str) -> (String, String, String) {
     )
 }
 
+/// One row of panels: its key, its label, and each sweep with its panel's title.
+type Row<'a> = (String, String, Vec<(&'a Sweep, String)>);
+
 /// Draws the footprint-domain sweeps of `gaitmix verify` as heat maps of each cell's mean
 /// whole-body ZMP error, one panel per sweep on one colour scale; the single-case sweeps
 /// (regular turning) are written beside their row. Grid points outside the domain are grey.
@@ -107,7 +110,7 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
         .fold(0.0, f64::max)
         .max(1e-6);
     // Rows: the sweeps grouped by row key in order of first appearance, at most COLS a row.
-    let mut rows: Vec<(String, String, Vec<(&Sweep, String)>)> = Vec::new();
+    let mut rows: Vec<Row> = Vec::new();
     for s in &grids {
         let (key, label, panel) = describe(&s.name);
         match rows.iter_mut().find(|r| r.0 == key && r.2.len() < COLS) {

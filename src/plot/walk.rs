@@ -44,7 +44,7 @@ pub(crate) fn foot_color(foot: Option<Side>) -> RGBColor {
 /// 11, 11). One empty panel for a walk without steps.
 pub fn panels(n: usize) -> Vec<Range<usize>> {
     if n == 0 {
-        return vec![0..0];
+        return std::iter::once(0..0).collect();
     }
     let k = n.div_ceil(STEPS_PER_PANEL);
     let (base, longer) = (n / k, n % k);

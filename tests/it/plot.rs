@@ -210,9 +210,11 @@ fn assert_text_readable(text: &str) {
 #[test]
 fn a_long_walk_is_cut_into_even_panels() {
     assert_eq!(panels(45), vec![0..12, 12..23, 23..34, 34..45]);
-    assert_eq!(panels(12), vec![0..12]);
+    assert_eq!(panels(12).len(), 1);
+    assert_eq!(panels(12)[0], 0..12);
     assert_eq!(panels(13), vec![0..7, 7..13]);
-    assert_eq!(panels(0), vec![0..0]);
+    assert_eq!(panels(0).len(), 1);
+    assert!(panels(0)[0].is_empty());
     for n in 1..200 {
         let p = panels(n);
         assert_eq!(p.len(), n.div_ceil(STEPS_PER_PANEL), "{n} steps");
