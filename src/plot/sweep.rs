@@ -9,6 +9,7 @@
 use gaitmix_patterns::verify::Sweep;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::viridis::viridis;
 use super::{LABEL_PX, PlotError, TICK_PX, draw_err};
@@ -45,7 +46,8 @@ fn axes_of(name: &str) -> [&str; 2] {
     [it.next().unwrap_or(""), it.next().unwrap_or("")]
 }
 
-/// Where a sweep goes and what its panel says: (row key, row label, panel title).
+/// Where a sweep goes and what its panel says: (row key, row label, panel title). The foot is
+/// named in the row label only.
 fn describe(name: &str) -> (String, String, String) {
     let (pre, rest) = match name.strip_prefix("right foot: ") {
         Some(r) => ("right foot: ", r),
@@ -88,7 +90,7 @@ fn describe(name: &str) -> (String, String, String) {
     (
         format!("{pre}straight"),
         format!("{pre}straight steps"),
-        format!("{pre}{title}"),
+        title,
     )
 }
 
@@ -287,8 +289,9 @@ fn colour_bar(area: &DrawingArea<SVGBackend, Shift>, top: f64) -> Result<(), Plo
     chart
         .draw_series(std::iter::once(Text::new(
             "grey: skipped",
-            (0.5, 0.12 * top * 1e3),
-            ("sans-serif", TICK_PX).into_font(),
+            (0.45, 0.1 * top * 1e3),
+            TextStyle::from(("sans-serif", TICK_PX).into_font())
+                .pos(Pos::new(HPos::Left, VPos::Bottom)),
         )))
         .map_err(draw_err)?;
     Ok(())
