@@ -10,6 +10,7 @@ mod ipc_lockstep;
 #[cfg(feature = "live")]
 mod live;
 mod plot;
+mod reports;
 mod run_csv;
 mod signals;
 #[cfg(feature = "live")]
