@@ -66,6 +66,7 @@ fn benches(c: &mut Criterion) {
         swing: Side::Left,
         stance: GroundPose::default(),
         start: GroundPose::new(-0.06, w0 + 0.05, 0.0),
+        torso: [0.0; 4],
     };
     let fp = Footprint {
         forward: 0.09,

@@ -130,6 +130,7 @@ fn state(foot: Side, mode: Mode, x1: f64, y1: f64, yaw1: f64, w0: f64) -> GenSta
             y: w0 + y1,
             yaw: yaw1,
         },
+        torso: [0.0; 4],
     }
 }
 
@@ -246,7 +247,7 @@ pub fn sweeps(
             &fx,
             &sy,
         ));
-        for (ai, &angle) in c.angles.iter().enumerate() {
+        for &angle in c.angles.iter() {
             for backward in [false, true] {
                 let dir = if backward { -1.0 } else { 1.0 };
                 let kind = if backward { "bwd" } else { "fwd" };
@@ -277,7 +278,7 @@ pub fn sweeps(
                             .map(|(_, after)| after)
                     };
                     let mode = Mode::Turning {
-                        angle: ai,
+                        angle,
                         backward,
                         left,
                     };
@@ -286,6 +287,7 @@ pub fn sweeps(
                         swing: foot,
                         stance: GroundPose::default(),
                         start: s.start,
+                        torso: [0.0; 4],
                     });
                     // After a start-turn step by this foot the other one is next; this foot's own
                     // turning start is the mirror image, which the regular step's start is.

@@ -89,18 +89,40 @@ pub struct FootprintValue {
     pub turn: f64,
 }
 
-/// A mixture of at most four patterns (`gaitmix_mixer::mix::Mix`).
+/// A mixture of at most [`MIX_TERMS`] patterns (`gaitmix_mixer::mix::Mix`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
 pub struct MixMsg {
     /// Pattern indices (the library's order); entries past `n` are ignored.
-    pub idx: [u16; 4],
-    /// Terms used, 1..=4.
+    pub idx: [u16; MIX_TERMS],
+    /// Terms used, 1..=[`MIX_TERMS`].
     pub n: u32,
     /// Zero.
     pub _pad: u32,
     /// Weights (sum 1).
-    pub w: [f64; 4],
+    pub w: [f64; MIX_TERMS],
+}
+
+/// Terms of a [`MixMsg`] (`gaitmix_mixer::mix::MIX_TERMS`).
+pub const MIX_TERMS: usize = gaitmix_mixer::mix::MIX_TERMS;
+
+/// The connection correction of a step (`gaitmix_mixer::step::Correction`), meaningful when
+/// [`StepMsg::has_correction`] is 1.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct CorrectionMsg {
+    /// Torso position offset at the start, m.
+    pub torso: [f64; 2],
+    /// Torso velocity offset at the start times the step's duration, m.
+    pub torso_vt: [f64; 2],
+    /// Swing sole offset at the start, m.
+    pub swing: [f64; 2],
+    /// `z_c / (g T²)`.
+    pub zmp_k: f64,
+    /// Last sample on the ground before lift-off.
+    pub lift: u32,
+    /// First sample on the ground after touchdown.
+    pub land: u32,
 }
 
 /// Step kind codes of [`StepMsg::kind`] (`gaitmix_mixer::StepKind`; 0 is "none" where a field
@@ -141,8 +163,8 @@ pub struct StepMsg {
     pub swing: u8,
     /// 1 when `base` holds the in-place pattern.
     pub has_base: u8,
-    /// Zero.
-    pub _pad: u8,
+    /// 1 when `correction` holds the step's connection correction.
+    pub has_correction: u8,
     /// The in-place pattern (see `Step::base`).
     pub base: u16,
     /// Zero.
@@ -163,6 +185,8 @@ pub struct StepMsg {
     pub end: GroundPoseMsg,
     /// The footprint the step realises.
     pub footprint: FootprintValue,
+    /// The connection correction (see `has_correction`).
+    pub correction: CorrectionMsg,
 }
 
 /// Generator mode codes of [`GenStateMsg::mode`].
@@ -181,8 +205,8 @@ pub mod mode {
 pub struct GenStateMsg {
     /// [`mode`] code.
     pub mode: u8,
-    /// Turning: index of the angle in the library (0 or 1).
-    pub angle: u8,
+    /// Zero (the angle's index in version 1 of the messages).
+    pub _pad0: u8,
     /// Turning: 1 for a backward turning walk.
     pub backward: u8,
     /// Turning: 1 when turning left.
@@ -195,6 +219,10 @@ pub struct GenStateMsg {
     pub stance: GroundPoseMsg,
     /// Start of the next swing relative to the stance sole.
     pub start: GroundPoseMsg,
+    /// Turning: the last step's turning angle, rad, in (0, the library's largest].
+    pub angle: f64,
+    /// The torso where the last step ended, in the next step's frame (x, y m; rates m/s).
+    pub torso: [f64; 4],
 }
 
 /// The stopping steps that follow a step (`gaitmix_mixer::Stopping`).
@@ -272,7 +300,7 @@ pub struct CommandQueryMsg {
 /// own between requests, so a restarted generator answers the next request as the old one would.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.StepRequest/v1")]
+#[type_name("gaitmix.StepRequest/v2")]
 pub struct StepRequestMsg {
     /// `seq`: the request counter (1, 2, …); `stamp_ns`: the tick's time.
     pub header: Header,
@@ -303,7 +331,7 @@ pub mod outcome {
 /// bytes), with the stopping steps that follow it, so the sequence manager always holds one.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.MixedStep/v1")]
+#[type_name("gaitmix.MixedStep/v2")]
 pub struct MixedStepMsg {
     /// `seq`: the request answered; `stamp_ns`: its time.
     pub header: Header,
@@ -343,7 +371,7 @@ pub mod ref_flags {
 /// flags (`gaitmix_mixer::Tick`), with the step being played.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.Reference/v1")]
+#[type_name("gaitmix.Reference/v2")]
 pub struct ReferenceMsg {
     /// `seq`: the tick; `stamp_ns`: its time.
     pub header: Header,
@@ -605,16 +633,17 @@ const _: () = assert!(size_of::<GroundPoseMsg>() == 24);
 const _: () = assert!(size_of::<LevelPoseMsg>() == 32);
 const _: () = assert!(size_of::<BodyReferenceMsg>() == 120);
 const _: () = assert!(size_of::<FootprintValue>() == 24);
-const _: () = assert!(size_of::<MixMsg>() == 48);
-const _: () = assert!(size_of::<StepMsg>() == 224);
-const _: () = assert!(size_of::<GenStateMsg>() == 56);
-const _: () = assert!(size_of::<StoppingMsg>() == 568);
+const _: () = assert!(size_of::<CorrectionMsg>() == 64);
+const _: () = assert!(size_of::<MixMsg>() == 168);
+const _: () = assert!(size_of::<StepMsg>() == 528);
+const _: () = assert!(size_of::<GenStateMsg>() == 96);
+const _: () = assert!(size_of::<StoppingMsg>() == 1256);
 const _: () = assert!(size_of::<InputMsg>() == 48);
 const _: () = assert!(size_of::<FootprintMsg>() == 56);
 const _: () = assert!(size_of::<CommandQueryMsg>() == 32);
-const _: () = assert!(size_of::<StepRequestMsg>() == 104);
-const _: () = assert!(size_of::<MixedStepMsg>() == 888);
-const _: () = assert!(size_of::<ReferenceMsg>() == 392);
+const _: () = assert!(size_of::<StepRequestMsg>() == 144);
+const _: () = assert!(size_of::<MixedStepMsg>() == 1920);
+const _: () = assert!(size_of::<ReferenceMsg>() == 696);
 const _: () = assert!(size_of::<FootMsg>() == 136);
 const _: () = assert!(size_of::<SensorsMsg>() == 1136);
 const _: () = assert!(size_of::<JointTargetsMsg>() == 1592);

@@ -10,7 +10,7 @@ use gaitmix_core::sole::FootSensing;
 use gaitmix_mixer::footprint::{Axis, Footprint, StepError};
 use gaitmix_mixer::generator::{GenState, Mode, Stopping};
 use gaitmix_mixer::mix::{Mix, Patterns};
-use gaitmix_mixer::step::{Step, StepKind};
+use gaitmix_mixer::step::{Correction, Step, StepKind};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 
 use crate::error::WireError;
@@ -168,7 +168,7 @@ fn mix(m: &Mix) -> MixMsg {
 
 fn mix_of(m: &MixMsg, p: &Patterns) -> Result<Mix, WireError> {
     let n = m.n as usize;
-    if n == 0 || n > 4 {
+    if n == 0 || n > MIX_TERMS {
         return Err(WireError::BadCode {
             field: "mix.n",
             code: m.n as u64,
@@ -191,7 +191,7 @@ pub fn step(s: &Step) -> StepMsg {
         kind: kind_code(s.kind),
         swing: side_code(s.swing),
         has_base: u8::from(s.base.is_some()),
-        _pad: 0,
+        has_correction: u8::from(s.correction.is_some()),
         base: s.base.unwrap_or(0),
         _pad2: 0,
         samples: s.samples as u64,
@@ -202,6 +202,16 @@ pub fn step(s: &Step) -> StepMsg {
         start: ground(&s.start),
         end: ground(&s.end),
         footprint: footprint(&s.footprint),
+        correction: s
+            .correction
+            .map_or(CorrectionMsg::default(), |c| CorrectionMsg {
+                torso: c.torso,
+                torso_vt: c.torso_vt,
+                swing: c.swing,
+                zmp_k: c.zmp_k,
+                lift: c.lift as u32,
+                land: c.land as u32,
+            }),
     }
 }
 
@@ -227,6 +237,26 @@ pub fn step_of(s: &StepMsg, p: &Patterns) -> Result<Step, WireError> {
         return Err(WireError::BadStep("step.samples"));
     }
     finite("step.stance_sc", &s.stance_sc)?;
+    let correction = if flag("step.has_correction", s.has_correction)? {
+        let c = &s.correction;
+        finite("step.correction", &c.torso)?;
+        finite("step.correction", &c.torso_vt)?;
+        finite("step.correction", &c.swing)?;
+        finite("step.correction", &[c.zmp_k])?;
+        if c.land as usize >= samples || c.lift > c.land {
+            return Err(WireError::BadStep("step.correction"));
+        }
+        Some(Correction {
+            torso: c.torso,
+            torso_vt: c.torso_vt,
+            swing: c.swing,
+            zmp_k: c.zmp_k,
+            lift: c.lift as usize,
+            land: c.land as usize,
+        })
+    } else {
+        None
+    };
     let f = &s.footprint;
     finite("step.footprint", &[f.forward, f.sideward, f.turn])?;
     Ok(Step {
@@ -241,29 +271,32 @@ pub fn step_of(s: &StepMsg, p: &Patterns) -> Result<Step, WireError> {
         start: ground_of("step.start", &s.start)?,
         end: ground_of("step.end", &s.end)?,
         footprint: footprint_of(f),
+        correction,
     })
 }
 
 /// The wire form of a generator state.
 pub fn gen_state(g: &GenState) -> GenStateMsg {
     let (code, angle, backward, left) = match g.mode {
-        Mode::Rest => (mode::REST, 0, false, false),
-        Mode::Walking => (mode::WALKING, 0, false, false),
+        Mode::Rest => (mode::REST, 0.0, false, false),
+        Mode::Walking => (mode::WALKING, 0.0, false, false),
         Mode::Turning {
             angle,
             backward,
             left,
-        } => (mode::TURNING, angle as u8, backward, left),
+        } => (mode::TURNING, angle, backward, left),
     };
     GenStateMsg {
         mode: code,
-        angle,
+        _pad0: 0,
         backward: u8::from(backward),
         left: u8::from(left),
         swing: side_code(g.swing),
         _pad: [0; 3],
         stance: ground(&g.stance),
         start: ground(&g.start),
+        angle,
+        torso: g.torso,
     }
 }
 
@@ -273,14 +306,14 @@ pub fn gen_state_of(g: &GenStateMsg) -> Result<GenState, WireError> {
         mode::REST => Mode::Rest,
         mode::WALKING => Mode::Walking,
         mode::TURNING => {
-            if g.angle > 1 {
-                return Err(WireError::BadCode {
+            // The generator refuses a step from an angle beyond its library's range.
+            if !(g.angle.is_finite() && g.angle > 0.0) {
+                return Err(WireError::NotFinite {
                     field: "state.angle",
-                    code: g.angle as u64,
                 });
             }
             Mode::Turning {
-                angle: g.angle as usize,
+                angle: g.angle,
                 backward: flag("state.backward", g.backward)?,
                 left: flag("state.left", g.left)?,
             }
@@ -297,6 +330,10 @@ pub fn gen_state_of(g: &GenStateMsg) -> Result<GenState, WireError> {
         swing: side_of("state.swing", g.swing)?,
         stance: ground_of("state.stance", &g.stance)?,
         start: ground_of("state.start", &g.start)?,
+        torso: {
+            finite("state.torso", &g.torso)?;
+            g.torso
+        },
     })
 }
 
@@ -450,7 +487,10 @@ pub fn step_error_code(e: &StepError) -> (u8, [f64; 3]) {
             ],
         ),
         StepError::CrossingFeet { requested_mm } => (3, [requested_mm, 0.0, 0.0]),
-        StepError::UnsupportedTurn { requested_deg } => (4, [requested_deg, 0.0, 0.0]),
+        StepError::UnsupportedTurn {
+            requested_deg,
+            limit_deg,
+        } => (4, [requested_deg, limit_deg, 0.0]),
         StepError::Reversal {
             start_mm,
             end_mm,
@@ -477,6 +517,7 @@ pub fn step_error_of(code: u8, v: [f64; 3]) -> Result<StepError, WireError> {
         3 => StepError::CrossingFeet { requested_mm: v[0] },
         4 => StepError::UnsupportedTurn {
             requested_deg: v[0],
+            limit_deg: v[1],
         },
         5 => StepError::Reversal {
             start_mm: v[0],

@@ -72,10 +72,12 @@ pub enum StepError {
         /// Requested outward offset, mm (negative).
         requested_mm: f64,
     },
-    /// A turn the pattern library has no turning segment for.
+    /// A turn beyond the library's largest turning angle (either way).
     UnsupportedTurn {
         /// Requested turn, degrees.
         requested_deg: f64,
+        /// The library's largest turning angle, degrees.
+        limit_deg: f64,
     },
     /// A step that starts and ends on the same side of the stance foot beyond the triangle the
     /// patterns cover (`|x₁| + |x₂| ≤ X`): first step back beside the stance foot.
@@ -134,10 +136,13 @@ impl fmt::Display for StepError {
                     "sideward offset {requested_mm:.1} mm would cross the feet (must be >= 0)"
                 )
             }
-            StepError::UnsupportedTurn { requested_deg } => {
+            StepError::UnsupportedTurn {
+                requested_deg,
+                limit_deg,
+            } => {
                 write!(
                     f,
-                    "turn {requested_deg:.1} deg has no turning segment (supported: 0 and ± the library's angles)"
+                    "turn {requested_deg:.1} deg is beyond the library's turning range (±{limit_deg:.1} deg)"
                 )
             }
             StepError::Reversal {

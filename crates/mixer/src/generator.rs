@@ -3,11 +3,13 @@
 //! always ready.
 //!
 //! State machine: `Rest` → (start step) → `Walking` ⇄ (normal steps) … A turn command while
-//! walking gives a start-of-turning step and `Turning`; the same turn again gives regular turning
-//! steps; anything else gives an end-of-turning step back to `Walking`. A stop step leads to
-//! `Rest`. A turn commanded at rest starts with a straight start step; turning begins on the next
-//! step. Turning steps land on the turning segment's own footprint (Section 6.2: discrete
-//! turning walks), which the returned [`Step`] reports.
+//! walking gives a start-of-turning step and `Turning`; a turn the same way again gives a turning
+//! step from the last angle to the new one (regular turning when they are equal); anything else
+//! gives an end-of-turning step back to `Walking`. A stop step leads to `Rest`. A turn commanded
+//! at rest starts with a straight start step; turning begins on the next step. Turning steps
+//! land on the turning walk's own footprint for their angle (Section 6.2), which the returned
+//! [`Step`] reports. Any angle up to the library's largest is mixed from the library's turning
+//! segments and the straight patterns ([`crate::turn`]).
 //!
 //! Every function here is allocation-free and panic-free; a rejected footprint leaves the state
 //! untouched ([`Generator::plan`] is pure, [`Generator::next_step`] commits only on success).
@@ -18,7 +20,8 @@ use gaitmix_core::pose::GroundPose;
 
 use crate::footprint::{Axis, Footprint, StepError};
 use crate::mix::{self, Mix, Patterns};
-use crate::step::{Step, StepKind};
+use crate::step::{Correction, Step, StepKind};
+use crate::turn::{self, Segments};
 
 /// What the robot is doing between steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -29,8 +32,8 @@ pub enum Mode {
     Walking,
     /// Inside a turning walk.
     Turning {
-        /// Turning type: index of the angle in the library.
-        angle: usize,
+        /// The turning angle of the last step, rad, in `(0, θ₂]` (θ₂ the library's largest).
+        angle: f64,
         /// Backward turning walk.
         backward: bool,
         /// Turning to the left (counter-clockwise).
@@ -49,6 +52,10 @@ pub struct GenState {
     pub stance: GroundPose,
     /// Start of the next swing relative to the stance sole, left-step frame (y outward).
     pub start: GroundPose,
+    /// The torso where the last step ended, in the next step's left-step frame: x, y (m) and
+    /// their rates (m/s). Set only after a turning step that ends between the library's angles
+    /// (the next step's [`crate::step::Correction`] needs it); zero otherwise.
+    pub torso: [f64; 4],
 }
 
 /// Step limits, m and rad, capped to what the library's grid covers.
@@ -69,7 +76,7 @@ pub struct Clamp {
     pub forward_from: Option<f64>,
     /// Sideward offset before clamping, m.
     pub sideward_from: Option<f64>,
-    /// Turn before clamping (snapped to a supported angle), rad.
+    /// Turn before clamping (into ± the library's largest angle), rad.
     pub turn_from: Option<f64>,
 }
 
@@ -140,6 +147,7 @@ impl<'a> Generator<'a> {
                 y: c.w0,
                 yaw: 0.0,
             },
+            torso: [0.0; 4],
         };
         Generator {
             patterns,
@@ -159,17 +167,25 @@ impl<'a> Generator<'a> {
         self.state = s;
     }
 
-    fn turn_index(&self, turn: f64) -> Result<Option<usize>, StepError> {
-        if turn.abs() < TURN_TOL {
+    /// The magnitude of a turn, rad: `None` for a straight step, a library angle when within
+    /// `1e-6` rad of one (snapped to it), any angle up to the largest.
+    fn turn_angle(&self, turn: f64) -> Result<Option<f64>, StepError> {
+        let t = turn.abs();
+        if t < TURN_TOL {
             return Ok(None);
         }
         let a = &self.patterns.corners.angles;
-        (0..2)
-            .find(|&k| (turn.abs() - a[k]).abs() < TURN_TOL)
-            .map(Some)
-            .ok_or(StepError::UnsupportedTurn {
+        if let Some(k) = (0..2).find(|&k| (t - a[k]).abs() < TURN_TOL) {
+            return Ok(Some(a[k]));
+        }
+        if t < a[1] {
+            Ok(Some(t))
+        } else {
+            Err(StepError::UnsupportedTurn {
                 requested_deg: turn.to_degrees(),
+                limit_deg: a[1].to_degrees(),
             })
+        }
     }
 
     /// Checks a footprint against the limits.
@@ -204,11 +220,11 @@ impl<'a> Generator<'a> {
                 limit_mm: l.sideward * 1e3,
             });
         }
-        self.turn_index(fp.turn).map(|_| ())
+        self.turn_angle(fp.turn).map(|_| ())
     }
 
-    /// Clamps a footprint into the limits (NaN becomes 0), snapping the turn to the nearest
-    /// supported angle, and reports what changed.
+    /// Clamps a footprint into the limits (NaN becomes 0), the turn into ± the library's
+    /// largest angle, and reports what changed.
     pub fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
         let l = &self.limits;
         let mut out = *fp;
@@ -224,18 +240,11 @@ impl<'a> Generator<'a> {
             c.sideward_from = Some(fp.sideward);
             out.sideward = s;
         }
-        let a = self.patterns.corners.angles;
-        let t = fin(fp.turn);
-        let choices = [0.0, a[0], -a[0], a[1], -a[1]];
-        let mut best = 0.0;
-        for ch in choices {
-            if (t - ch).abs() < (t - best).abs() {
-                best = ch;
-            }
-        }
-        if (best - fp.turn).abs() >= TURN_TOL || !fp.turn.is_finite() {
+        let a1 = self.patterns.corners.angles[1];
+        let t = fin(fp.turn).clamp(-a1, a1);
+        if (t - fp.turn).abs() >= TURN_TOL || !fp.turn.is_finite() {
             c.turn_from = Some(fp.turn);
-            out.turn = best;
+            out.turn = t;
         }
         (out, c)
     }
@@ -245,12 +254,17 @@ impl<'a> Generator<'a> {
         self.validate(fp)?;
         let c = self.patterns.corners_for(s.swing);
         let (x1, y1) = (s.start.x, s.start.y - c.w0);
-        let turn = self.turn_index(fp.turn)?;
+        let turn = self.turn_angle(fp.turn)?;
         let straight_end = GroundPose {
             x: fp.forward,
             y: c.w0 + fp.sideward,
             yaw: 0.0,
         };
+        let refused = StepError::UnsupportedTurn {
+            requested_deg: fp.turn.to_degrees(),
+            limit_deg: c.angles[1].to_degrees(),
+        };
+        let mut correct = false;
         let (kind, x_mix, y_mix, end, mode) = match (s.mode, turn) {
             (Mode::Rest, _) => {
                 let xm = mix::lin3(c.start_x, fp.forward, c.x);
@@ -266,22 +280,23 @@ impl<'a> Generator<'a> {
                 let ym = mix::bilinear(c.normal_y, y1 / c.y, fp.sideward / c.y);
                 (StepKind::Normal, xm, ym, straight_end, Mode::Walking)
             }
-            (Mode::Walking, Some(k)) => {
+            (Mode::Walking, Some(theta)) => {
                 let backward = fp.forward < 0.0 || (fp.forward == 0.0 && x1 > 0.0);
                 if (backward && x1 < -1e-12) || (!backward && x1 > 1e-12) {
                     return Err(StepError::TurnDirection);
                 }
                 let left = fp.turn > 0.0;
-                let set = self.turn_set(k, backward, left, s.swing);
-                let m = mix::bilinear(set.start, x1.abs() / c.x, y1 / c.y);
-                let end = self.pattern_end(set.start[0]);
+                let seg = self.segments(backward, left, s.swing);
+                // Section 6.2 at a library angle; between them, mixed (crate::turn).
+                let m = seg.start(x1, y1, theta).ok_or(refused)?;
+                let end = self.turn_footprint(&seg, theta, true);
                 (
                     StepKind::StartTurn,
                     m,
                     m,
                     end,
                     Mode::Turning {
-                        angle: k,
+                        angle: theta,
                         backward,
                         left,
                     },
@@ -295,31 +310,40 @@ impl<'a> Generator<'a> {
                 },
                 t,
             ) => {
-                let same = t == Some(angle) && (fp.turn > 0.0) == left;
-                let set = self.turn_set(angle, backward, left, s.swing);
-                if same {
-                    let m = Mix::single(set.regular);
-                    let end = self.pattern_end(set.regular);
-                    (StepKind::RegularTurn, m, m, end, s.mode)
-                } else {
-                    // End of turning into the end area; a new turn starts on the next step.
-                    let (fx, fy) = if t.is_none() {
-                        (fp.forward, fp.sideward)
-                    } else {
-                        (0.0, 0.0)
-                    };
-                    let x2 = if backward {
-                        fx.clamp(-c.x, 0.0)
-                    } else {
-                        fx.clamp(0.0, c.x)
-                    };
-                    let m = mix::bilinear(set.end, x2.abs() / c.x, fy / c.y);
-                    let end = GroundPose {
-                        x: x2,
-                        y: c.w0 + fy,
-                        yaw: 0.0,
-                    };
-                    (StepKind::EndTurn, m, m, end, Mode::Walking)
+                let seg = self.segments(backward, left, s.swing);
+                correct = !turn::is_corner(c, angle);
+                match t {
+                    Some(theta) if (fp.turn > 0.0) == left => {
+                        // Regular turning (theta = angle) or a change of angle on the way.
+                        let m = seg.turning(angle, theta).ok_or(refused)?;
+                        let end = self.turn_footprint(&seg, theta, true);
+                        let mode = Mode::Turning {
+                            angle: theta,
+                            backward,
+                            left,
+                        };
+                        (StepKind::RegularTurn, m, m, end, mode)
+                    }
+                    _ => {
+                        // End of turning into the end area; a new turn starts on the next step.
+                        let (fx, fy) = if t.is_none() {
+                            (fp.forward, fp.sideward)
+                        } else {
+                            (0.0, 0.0)
+                        };
+                        let x2 = if backward {
+                            fx.clamp(-c.x, 0.0)
+                        } else {
+                            fx.clamp(0.0, c.x)
+                        };
+                        let m = seg.end(angle, x2, fy).ok_or(refused)?;
+                        let end = GroundPose {
+                            x: x2,
+                            y: c.w0 + fy,
+                            yaw: 0.0,
+                        };
+                        (StepKind::EndTurn, m, m, end, Mode::Walking)
+                    }
                 }
             }
         };
@@ -328,20 +352,87 @@ impl<'a> Generator<'a> {
             StepKind::Normal => Some(c.normal_x[0]),
             _ => None,
         };
-        let step = self.make(kind, s, x_mix, y_mix, base, end);
+        let mut step = self.make(kind, s, x_mix, y_mix, base, end);
+        if correct {
+            step.correction = Some(self.correction(s, &step));
+        }
         Ok((step, self.after(s, &step, mode)))
     }
 
-    fn turn_set(&self, angle: usize, backward: bool, left: bool, swing: Side) -> mix::TurnSet {
+    fn segments(&self, backward: bool, left: bool, swing: Side) -> Segments<'_> {
         // The swing foot is the inner foot when it is on the side the robot turns to.
         let inner = (swing == Side::Left) == left;
-        self.patterns.corners_for(swing).turn[angle][usize::from(backward)][usize::from(!inner)]
+        let c = self.patterns.corners_for(swing);
+        let (b, o) = (usize::from(backward), usize::from(!inner));
+        Segments {
+            corners: c,
+            sets: [c.turn[0][b][o], c.turn[1][b][o]],
+            backward,
+        }
     }
 
-    fn pattern_end(&self, i: u16) -> GroundPose {
-        self.patterns
-            .info(i)
-            .map_or(GroundPose::default(), |p| p.end)
+    /// The regular footprint (`end`) or its start (`!end`) of a turning walk of angle `theta`,
+    /// mixed as [`turn::bracket`] mixes the patterns: at a library angle, the pattern's own.
+    fn turn_footprint(&self, seg: &Segments, theta: f64, end: bool) -> GroundPose {
+        let c = seg.corners;
+        let s = if seg.backward {
+            -c.turn_stride
+        } else {
+            c.turn_stride
+        };
+        let mut out = GroundPose::default();
+        let [(k0, w0), (k1, w1)] = turn::bracket(c, theta);
+        let at = |k: usize| -> GroundPose {
+            if k == 0 {
+                let x = if end { s } else { -s };
+                return GroundPose {
+                    x,
+                    y: c.w0,
+                    yaw: 0.0,
+                };
+            }
+            let p = self.patterns.info(seg.sets[k - 1].regular);
+            p.map_or(GroundPose::default(), |p| if end { p.end } else { p.start })
+        };
+        if w1 == 0.0 {
+            return at(k0);
+        }
+        let (a, b) = (at(k0), at(k1));
+        out.x = w0 * a.x + w1 * b.x;
+        out.y = w0 * a.y + w1 * b.y;
+        out.yaw = w0 * a.yaw + w1 * b.yaw;
+        out
+    }
+
+    /// The correction of a step from state `s` whose mixture starts off the exact inverse of
+    /// the previous landing (see [`Correction`]).
+    fn correction(&self, s: &GenState, step: &Step) -> Correction {
+        use gaitmix_core::library::channel as ch;
+        let p = &self.patterns;
+        let dt = p.lib.sample_period;
+        let n = step.samples;
+        let mut v = [[0.0; gaitmix_core::library::CHANNELS]; 3];
+        for (i, vi) in v.iter_mut().enumerate() {
+            p.accumulate(&step.x_mix, i, 1.0, vi);
+        }
+        // Second-order one-sided rate at the start (the previous step's is taken alike).
+        let rate = |c: usize| (-3.0 * v[0][c] + 4.0 * v[1][c] - v[2][c]) / (2.0 * dt);
+        let t = n.saturating_sub(1) as f64 * dt;
+        let [w0, w1] = p.swing_window;
+        Correction {
+            torso: [
+                s.torso[0] - v[0][ch::TORSO_X],
+                s.torso[1] - v[0][ch::TORSO_Y],
+            ],
+            torso_vt: [
+                (s.torso[2] - rate(ch::TORSO_X)) * t,
+                (s.torso[3] - rate(ch::TORSO_Y)) * t,
+            ],
+            swing: [s.start.x - v[0][ch::SWING_X], s.start.y - v[0][ch::SWING_Y]],
+            zmp_k: p.lib.constants.z_c / (gaitmix_core::GRAVITY * t * t),
+            lift: w0,
+            land: w1,
+        }
     }
 
     fn make(
@@ -374,6 +465,7 @@ impl<'a> Generator<'a> {
                 sideward: end.y - w0,
                 turn,
             },
+            correction: None,
         }
     }
 
@@ -383,12 +475,47 @@ impl<'a> Generator<'a> {
         } else {
             mode
         };
+        let torso = match mode {
+            Mode::Turning { angle, .. } if !turn::is_corner(&self.patterns.corners, angle) => {
+                self.torso_after(step)
+            }
+            _ => [0.0; 4],
+        };
         GenState {
             mode,
             swing: s.swing.other(),
             stance: step.landing(),
             start: next_start(step.end),
+            torso,
         }
+    }
+
+    /// The torso at the end of `step` (position, second-order one-sided rate), in the next
+    /// step's left-step frame: translated to the landed sole, turned by its yaw, mirrored.
+    fn torso_after(&self, step: &Step) -> [f64; 4] {
+        use gaitmix_core::library::channel as ch;
+        let p = &self.patterns;
+        let dt = p.lib.sample_period;
+        let n = step.samples;
+        if n < 3 {
+            return [0.0; 4];
+        }
+        let v = [
+            step.local(p, n - 1),
+            step.local(p, n - 2),
+            step.local(p, n - 3),
+        ];
+        let rate = |c: usize| (3.0 * v[0][c] - 4.0 * v[1][c] + v[2][c]) / (2.0 * dt);
+        let e = step.end;
+        let (sn, cs) = (libm::sin(e.yaw), libm::cos(e.yaw));
+        let (dx, dy) = (v[0][ch::TORSO_X] - e.x, v[0][ch::TORSO_Y] - e.y);
+        let (vx, vy) = (rate(ch::TORSO_X), rate(ch::TORSO_Y));
+        [
+            cs * dx + sn * dy,
+            -(-sn * dx + cs * dy),
+            cs * vx + sn * vy,
+            -(-sn * vx + cs * vy),
+        ]
     }
 
     /// The step for `fp` from the current state, and the state after it (state unchanged).

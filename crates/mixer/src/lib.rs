@@ -16,6 +16,8 @@
 //! - [`step`]: a mixed step; sampling it mixes the channels as the superposition
 //!   `x-z mix + y-z mix − in-place pattern` (the perpendicular mixture of Section 5.2, refined:
 //!   see [`Step::base`]), mirrors right-foot steps and places the step on the stance sole;
+//! - [`turn`]: turning by any angle up to the library's largest, mixed from the turning segments
+//!   and the straight patterns (beyond the paper's discrete turns);
 //! - [`walker`]: [`Walker`], generator and sequence manager in one value, the 1 ms path of a
 //!   one-process controller;
 //! - with feature `std`: [`scenario`] (scenario files) and [`play`] (a script played open loop).
@@ -38,6 +40,7 @@ pub mod mix;
 pub mod planner;
 pub mod sequence;
 pub mod step;
+pub mod turn;
 pub mod walker;
 
 #[cfg(feature = "std")]

@@ -9,47 +9,88 @@
 //! - Start and stop steps: linear over `x₂ ∈ {−X, 0, X}` (start) or `x₁` (stop), and over
 //!   `{0, Y}` sideward.
 //! - Turning: bilinear over the start area `(x₁, y₁)` (start of turning) or the end area
-//!   `(x₂, y₂)` (end of turning); regular turning is one pattern.
+//!   `(x₂, y₂)` (end of turning); regular turning is one pattern. Any turning angle between the
+//!   library's: see [`crate::turn`].
 //!
 //! Weights always sum to one, so the mixed motion satisfies Eqs. (3)–(6) whenever its corners do.
 
 use gaitmix_core::library::{Family, Group, PatternInfo, PatternLibrary};
 use gaitmix_core::model::Side;
+use gaitmix_core::pose::GroundPose;
 
 /// Largest number of patterns a library may hold for the mixer (H6: 93; a robot that needs
 /// right-foot patterns of its own: 186).
 pub const MAX_PATTERNS: usize = 256;
 
-/// A linear combination of at most four patterns.
+/// Most terms of a [`Mix`]: four for the paper's mixtures (Eqs. (9), (11)); up to fifteen for
+/// a turning step between the library's angles ([`crate::turn`]).
+pub const MIX_TERMS: usize = 16;
+
+/// A linear combination of at most [`MIX_TERMS`] patterns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mix {
     /// Number of terms used.
     pub n: usize,
     /// Pattern indices.
-    pub idx: [u16; 4],
-    /// Weights (sum 1).
-    pub w: [f64; 4],
+    pub idx: [u16; MIX_TERMS],
+    /// Weights (sum 1; a superposition may hold negative ones).
+    pub w: [f64; MIX_TERMS],
 }
 
 impl Mix {
     /// One pattern with weight 1.
     pub fn single(i: u16) -> Mix {
+        let mut m = Mix::empty();
+        m.idx[0] = i;
+        m.w[0] = 1.0;
+        m.n = 1;
+        m
+    }
+
+    /// No terms (weights sum to zero): the start of a sum built with [`Mix::add`].
+    pub fn empty() -> Mix {
         Mix {
-            n: 1,
-            idx: [i, 0, 0, 0],
-            w: [1.0, 0.0, 0.0, 0.0],
+            n: 0,
+            idx: [0; MIX_TERMS],
+            w: [0.0; MIX_TERMS],
         }
     }
 
+    /// Sum of the weights.
+    pub fn weight_sum(&self) -> f64 {
+        self.w[..self.n].iter().sum()
+    }
+
+    /// Adds `scale ×` every term of `other`, merging terms of the same pattern and dropping
+    /// terms of zero weight. `Err(())` when the sum would need more than [`MIX_TERMS`] terms
+    /// (`self` is then unchanged).
+    pub fn add(&mut self, other: &Mix, scale: f64) -> Result<(), MixFull> {
+        let mut out = *self;
+        for k in 0..other.n {
+            let w = scale * other.w[k];
+            if w == 0.0 {
+                continue;
+            }
+            let i = other.idx[k];
+            match out.idx[..out.n].iter().position(|&j| j == i) {
+                Some(p) => out.w[p] += w,
+                None if out.n < MIX_TERMS => {
+                    out.idx[out.n] = i;
+                    out.w[out.n] = w;
+                    out.n += 1;
+                }
+                None => return Err(MixFull),
+            }
+        }
+        *self = out;
+        Ok(())
+    }
+
     fn from(terms: &[(u16, f64)]) -> Mix {
-        let mut m = Mix {
-            n: 0,
-            idx: [0; 4],
-            w: [0.0; 4],
-        };
+        let mut m = Mix::empty();
         for &(i, w) in terms {
             // Drop zero terms: fewer reads per sample, same motion.
-            if w != 0.0 && m.n < 4 {
+            if w != 0.0 && m.n < MIX_TERMS {
                 m.idx[m.n] = i;
                 m.w[m.n] = w;
                 m.n += 1;
@@ -62,6 +103,10 @@ impl Mix {
         m
     }
 }
+
+/// A sum of mixtures that needs more than [`MIX_TERMS`] terms.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MixFull;
 
 /// Why a library cannot serve the mixer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -139,6 +184,10 @@ pub struct Corners {
     pub stop_y: [u16; 2],
     /// Turning: `[angle index][backward][outer]`.
     pub turn: [[[TurnSet; 2]; 2]; 2],
+    /// Stride of the turning walk along its path, m (robot.toml `[patterns] turn_stride_mm`),
+    /// recovered from the regular turning segment of the smaller angle: the straight walk
+    /// (`(−s, 0) → (s, 0)`) is the turning walk of angle 0 ([`crate::turn`]).
+    pub turn_stride: f64,
 }
 
 /// A library with its table read once and its corners indexed.
@@ -153,6 +202,10 @@ pub struct Patterns<'a> {
     /// Corner indices of the right-foot patterns, for a library that has them (a robot that is
     /// not its own mirror image).
     pub right: Option<Corners>,
+    /// The normal steps' last sample with the swing sole on the ground before lift-off and
+    /// first one after touchdown (from the in-place x-z pattern; every normal-timed pattern,
+    /// turning segments included, shares the timing of robot.toml `[walk]`).
+    pub swing_window: [usize; 2],
 }
 
 const TOL: f64 = 1e-9;
@@ -187,11 +240,15 @@ impl<'a> Patterns<'a> {
         } else {
             None
         };
+        let swing_window = infos[corners.normal_x[0] as usize]
+            .as_ref()
+            .map_or([0, 0], |p| swing_window(&lib, p));
         Ok(Patterns {
             lib,
             infos,
             corners,
             right,
+            swing_window,
         })
     }
 
@@ -233,6 +290,20 @@ impl<'a> Patterns<'a> {
     pub fn samples(&self, m: &Mix) -> usize {
         self.info(m.idx[0]).map_or(0, |p| p.samples)
     }
+}
+
+/// The last sample before the swing sole leaves the ground and the first after it lands.
+fn swing_window(lib: &PatternLibrary, p: &PatternInfo) -> [usize; 2] {
+    let z = |i: usize| {
+        lib.value(p, i, gaitmix_core::library::channel::SWING_Z)
+            .unwrap_or(0.0)
+    };
+    let first = (0..p.samples).find(|&i| z(i) > 0.0).unwrap_or(0);
+    let last = (0..p.samples).rev().find(|&i| z(i) > 0.0).unwrap_or(0);
+    [
+        first.saturating_sub(1),
+        (last + 1).min(p.samples.saturating_sub(1)),
+    ]
 }
 
 /// The corner indices of the patterns for one swing foot.
@@ -326,6 +397,11 @@ fn index(infos: &[Option<PatternInfo>; MAX_PATTERNS], foot: Side) -> Result<Corn
     if angles[0] > angles[1] {
         angles.swap(0, 1);
     }
+    if !(angles[0] > 0.0) {
+        return Err(IndexError::MissingPattern(
+            "turning segment of a positive angle",
+        ));
+    }
     let empty = TurnSet {
         start: [0; 4],
         regular: 0,
@@ -374,11 +450,25 @@ fn index(infos: &[Option<PatternInfo>; MAX_PATTERNS], foot: Side) -> Result<Corn
             }
         }
     }
+    // The regular footprint of the inner foot is ((R − w₀/2) sin θ, …) on a path of radius
+    // R = s/θ (`gaitmix_patterns::catalogue::turning`): s = θ (x / sin θ + w₀/2).
+    let e = infos
+        .get(turn[0][0][0].regular as usize)
+        .copied()
+        .flatten()
+        .map_or(GroundPose::default(), |p| p.end);
+    let turn_stride = angles[0] * (e.x / libm::sin(angles[0]) + w0 / 2.0);
+    if !(turn_stride > 0.0 && turn_stride < x) {
+        return Err(IndexError::MissingPattern(
+            "regular turning inside the grid",
+        ));
+    }
     Ok(Corners {
         x,
         y,
         w0,
         angles,
+        turn_stride,
         start_x,
         normal_x,
         stop_x,

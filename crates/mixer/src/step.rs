@@ -59,6 +59,84 @@ pub struct Step {
     pub end: GroundPose,
     /// The footprint this step realises, in the command's convention.
     pub footprint: Footprint,
+    /// The connection correction of a step that starts from a turning angle between the
+    /// library's ([`crate::turn`]); `None` for every other step.
+    pub correction: Option<Correction>,
+}
+
+/// What a step that starts from a turning angle between the library's adds to its mixture so
+/// that it starts exactly where the previous step ended (left-step frame of the step).
+///
+/// The torso gets `c(t) = δp·q(s) + δv·T·p(s)` with `s = t/T` over the step's duration `T`,
+/// `q(s) = 1 − 10s³ + 15s⁴ − 6s⁵` and `p(s) = s − 6s³ + 8s⁴ − 3s⁵` (quintic Hermite: `c(0) = δp`,
+/// `ċ(0) = δv`, `c̈(0) = 0`, and `c`, `ċ`, `c̈` zero at the end): the step ends as its mixture
+/// does. The reference ZMP gets `c − (z_c/g) c̈`, the cart-table ZMP of the added motion
+/// (ref. \[7\]), so the reference stays consistent with the torso. The swing sole keeps `δf`
+/// while it stands (the previous step put it there) and loses it as `q` between lift-off and
+/// touchdown, so it lands on the mixture's footprint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Correction {
+    /// Torso position offset at the start, m (x, y).
+    pub torso: [f64; 2],
+    /// Torso velocity offset at the start times the step's duration, m (x, y).
+    pub torso_vt: [f64; 2],
+    /// Swing sole position offset at the start, m (x, y).
+    pub swing: [f64; 2],
+    /// `z_c / (g T²)`, dimensionless per sample normalisation (see the type's docs).
+    pub zmp_k: f64,
+    /// Last sample with the swing sole on the ground before lift-off.
+    pub lift: usize,
+    /// First sample with the swing sole on the ground after touchdown.
+    pub land: usize,
+}
+
+/// The quintic fade `q(s)` of [`Correction`] and its second derivative.
+fn fade(s: f64) -> (f64, f64) {
+    let s = s.clamp(0.0, 1.0);
+    let s2 = s * s;
+    let s3 = s2 * s;
+    (
+        1.0 - 10.0 * s3 + 15.0 * s3 * s - 6.0 * s3 * s2,
+        -60.0 * s + 180.0 * s2 - 120.0 * s3,
+    )
+}
+
+/// The quintic `p(s)` of [`Correction`] and its second derivative.
+fn ramp(s: f64) -> (f64, f64) {
+    let s = s.clamp(0.0, 1.0);
+    let s2 = s * s;
+    let s3 = s2 * s;
+    (
+        s - 6.0 * s3 + 8.0 * s3 * s - 3.0 * s3 * s2,
+        -36.0 * s + 96.0 * s2 - 60.0 * s3,
+    )
+}
+
+impl Correction {
+    /// Adds the correction at sample `i` of a step of `samples` samples to its channels.
+    pub fn apply(&self, i: usize, samples: usize, v: &mut [f64; CHANNELS]) {
+        let n = samples.saturating_sub(1).max(1) as f64;
+        let s = i as f64 / n;
+        let (q, q2) = fade(s);
+        let (p, p2) = ramp(s);
+        let tx = [channel::TORSO_X, channel::TORSO_Y];
+        let zx = [channel::ZMP_X, channel::ZMP_Y];
+        let sx = [channel::SWING_X, channel::SWING_Y];
+        let f = if i <= self.lift {
+            1.0
+        } else if i >= self.land {
+            0.0
+        } else {
+            fade((i - self.lift) as f64 / (self.land - self.lift) as f64).0
+        };
+        for a in 0..2 {
+            let c = self.torso[a] * q + self.torso_vt[a] * p;
+            let c2 = self.torso[a] * q2 + self.torso_vt[a] * p2;
+            v[tx[a]] += c;
+            v[zx[a]] += c - self.zmp_k * c2;
+            v[sx[a]] += self.swing[a] * f;
+        }
+    }
 }
 
 impl Step {
@@ -69,6 +147,9 @@ impl Step {
         if let Some(b) = self.base {
             p.accumulate(&self.y_mix, i, 1.0, &mut v);
             p.accumulate(&Mix::single(b), i, -1.0, &mut v);
+        }
+        if let Some(c) = &self.correction {
+            c.apply(i, self.samples, &mut v);
         }
         v
     }

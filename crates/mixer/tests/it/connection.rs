@@ -1,6 +1,7 @@
 //! Connection of mixed steps (Section 5 of Nishiwaki et al.): a seeded random walk of at least 40
 //! accepted footprints (forward, backward, sideward, turning, a stop and a restart while walking
-//! straight and another while turning), played by the sequence manager at 1 ms. At every step
+//! straight and another while turning), played by the sequence manager at 1 ms; and the same
+//! with turns of any angle up to 20°, drawn anew every step (issue 14). At every step
 //! boundary the torso, both soles and the torso velocity must connect; across every tick the
 //! reference ZMP, the soles and the torso must move continuously.
 
@@ -59,11 +60,21 @@ struct TurnRun {
     left: usize,
 }
 
+/// Which turns a walk draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Turns {
+    /// The library's angles (±10°, ±20°), one per run.
+    Library,
+    /// Any angle in (0°, 20°], drawn anew for every step of a run (one sign per run).
+    Any,
+}
+
 fn random_footprint(
     w: &Walker,
     rng: &mut Rng,
     run: &mut Option<TurnRun>,
     accepted: usize,
+    turns_of: Turns,
 ) -> Footprint {
     // Force a turning run right before the second stop so that it stops from turning.
     let force = accepted + 3 >= STOP_AT[1] && accepted < STOP_AT[1];
@@ -85,6 +96,9 @@ fn random_footprint(
             left: if force { 3 } else { 1 + rng.below(4) as usize },
         });
     }
+    if let (Some(r), Turns::Any) = (run.as_mut(), turns_of) {
+        r.turn_deg = rng.range(0.5, 20.0).copysign(r.turn_deg);
+    }
     let forward = rng.range(-160.0, 160.0);
     let sideward = rng.range(0.0, 140.0);
     match run {
@@ -93,7 +107,7 @@ fn random_footprint(
     }
 }
 
-fn run_walk(seed: u64) -> (Walker<'static>, Record) {
+fn run_walk(seed: u64, turns: Turns) -> (Walker<'static>, Record) {
     let robot = default_robot().expect("H6 loads");
     let mut w = Walker::from_library(H6_LIBRARY, &robot.model, Side::Left).expect("walker");
     let mut rng = Rng(seed);
@@ -142,7 +156,7 @@ fn run_walk(seed: u64) -> (Walker<'static>, Record) {
                 // from a walking or turning state).
                 let mut ok = false;
                 for _ in 0..50 {
-                    let fp = random_footprint(&w, &mut rng, &mut run, rec.accepted);
+                    let fp = random_footprint(&w, &mut rng, &mut run, rec.accepted, turns);
                     let (fp, _) = w.generator().clamp(&fp);
                     match w.command(&fp) {
                         Ok(_) => {
@@ -230,13 +244,22 @@ fn bump(w: &mut (f64, usize), v: f64, at: usize) {
 
 #[test]
 fn random_walk_connects_every_step() {
+    check_walk(0x5EED_6A17_0001, Turns::Library);
+}
+
+#[test]
+fn random_walk_of_any_turning_angle_connects_every_step() {
+    check_walk(0x5EED_6A17_0014, Turns::Any);
+}
+
+fn check_walk(seed: u64, turns: Turns) {
     // Another seed can be tried with MIXER_CONNECTION_SEED=<u64>.
     let seed = std::env::var("MIXER_CONNECTION_SEED")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(0x5EED_6A17_0001);
-    println!("seed {seed}");
-    let (w, rec) = run_walk(seed);
+        .unwrap_or(seed);
+    println!("seed {seed}, turns {turns:?}");
+    let (w, rec) = run_walk(seed, turns);
     let p = &w.generator().patterns;
     let dt = p.lib.sample_period;
     let kinds = |k: StepKind| rec.played.iter().filter(|s| s.step.kind == k).count();

@@ -3,6 +3,7 @@
 //! scenario files. The allocation test is a binary of its own (`no_alloc.rs`): it counts the
 //! allocations of the whole process.
 
+mod any_angle;
 mod bad_input;
 mod both_feet;
 mod connection;

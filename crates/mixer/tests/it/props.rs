@@ -232,7 +232,7 @@ const LIM_TOL: f64 = 1e-9;
 /// An accepted step's footprint against the limits. Straight steps realise the commanded
 /// forward/sideward offsets; turning steps land on their segment's own footprint (Section 6.2),
 /// whose sideward offset may be negative (a turned foot), so for them only `|forward| ≤ X`,
-/// `|sideward| ≤ Y` and the turn angle are required.
+/// `|sideward| ≤ Y` and a turn angle in the library's range are required.
 fn check_footprint(g: &Generator, st: &Step) -> Result<(), TestCaseError> {
     let l = &g.limits;
     let c = &g.patterns.corners;
@@ -253,8 +253,9 @@ fn check_footprint(g: &Generator, st: &Step) -> Result<(), TestCaseError> {
                 "{:?} footprint {f:?}",
                 st.kind
             );
+            // Any angle up to the library's largest (issue 14), never a straight one.
             prop_assert!(
-                c.angles.iter().any(|a| (f.turn.abs() - a).abs() < 1e-9),
+                f.turn.abs() > 1e-6 && f.turn.abs() <= c.angles[1] + 1e-9,
                 "{:?} footprint {f:?}",
                 st.kind
             );

@@ -1,0 +1,230 @@
+//! Turning by any angle (issue 14, `gaitmix_mixer::turn`): chains of turning steps whose angle
+//! changes every step connect (torso, both soles: 1e-6 m; torso velocity 1e-4 m/s, the bounds
+//! of `connection.rs`), their weights sum to one, a library angle mixes exactly the Section 6.2
+//! segments, and a turn beyond the library's range is a typed refusal that changes nothing.
+
+use std::sync::OnceLock;
+
+use gaitmix_core::model::Side;
+use gaitmix_core::pose::{BodyReference, LevelPose as Pose};
+use gaitmix_mixer::footprint::{Footprint, StepError};
+use gaitmix_mixer::generator::{GenState, Generator, Mode};
+use gaitmix_mixer::mix::Mix;
+use gaitmix_mixer::step::{Step, StepKind};
+use gaitmix_mixer::walker::Walker;
+use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
+use gaitmix_robots::h6::robot as default_robot;
+use proptest::prelude::*;
+
+fn walker(first: Side) -> Walker<'static> {
+    static W: OnceLock<[Walker<'static>; 2]> = OnceLock::new();
+    let w = W.get_or_init(|| {
+        let robot = default_robot().expect("H6 loads");
+        [
+            Walker::from_library(H6_LIBRARY, &robot.model, Side::Left).expect("walker"),
+            Walker::from_library(H6_LIBRARY, &robot.model, Side::Right).expect("walker"),
+        ]
+    });
+    match first {
+        Side::Left => w[0].clone(),
+        Side::Right => w[1].clone(),
+    }
+}
+
+fn max_axis(a: &Pose, b: &Pose) -> f64 {
+    (a.x - b.x)
+        .abs()
+        .max((a.y - b.y).abs())
+        .max((a.z - b.z).abs())
+}
+
+/// Position jump (torso, soles, m) and torso velocity jump (m/s) from the end of `a` to the
+/// start of `b`, velocities as first differences on each side (as `connection.rs` takes them).
+fn joint(g: &Generator, a: &Step, b: &Step) -> (f64, f64) {
+    let p = &g.patterns;
+    let dt = p.lib.sample_period;
+    let n = a.samples - 1;
+    let (last, prev): (BodyReference, BodyReference) = (a.sample(p, n), a.sample(p, n - 1));
+    let (first, second) = (b.sample(p, 0), b.sample(p, 1));
+    let pos = max_axis(&last.torso, &first.torso)
+        .max(max_axis(&last.left, &first.left))
+        .max(max_axis(&last.right, &first.right));
+    let vel = (((last.torso.x - prev.torso.x) - (second.torso.x - first.torso.x)) / dt)
+        .abs()
+        .max((((last.torso.y - prev.torso.y) - (second.torso.y - first.torso.y)) / dt).abs());
+    (pos, vel)
+}
+
+fn sum(m: &Mix) -> f64 {
+    m.w[..m.n].iter().sum()
+}
+
+fn weights_sum_to_one(s: &Step) -> bool {
+    let total = match s.base {
+        Some(_) => sum(&s.x_mix) + sum(&s.y_mix) - 1.0,
+        None => sum(&s.x_mix),
+    };
+    (total - 1.0).abs() < 1e-12
+}
+
+/// The steps of `fps` from rest (a start step first), then the stopping steps.
+fn chain(first: Side, fps: &[Footprint]) -> Result<(Generator<'static>, Vec<Step>), StepError> {
+    let mut g = walker(first).generator().clone();
+    let mut steps = vec![g.next_step(&Footprint::from_mm_deg(0.0, 0.0, 0.0))?];
+    for fp in fps {
+        steps.push(g.next_step(fp)?);
+    }
+    let stop = g.stopping();
+    steps.extend(stop.steps.iter().flatten().copied());
+    Ok((g, steps))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(2000) })]
+
+    /// A forward or backward turning walk whose angle is drawn anew every step (one direction),
+    /// then the stopping steps: every boundary connects and every mixture sums to one.
+    #[test]
+    fn turning_walks_of_changing_angle_connect(
+        right_first in any::<bool>(),
+        left in any::<bool>(),
+        backward in any::<bool>(),
+        angles in prop::collection::vec(0.01f64..20.0, 1..6),
+        end_mm in 0.0f64..160.0,
+        side_mm in 0.0f64..140.0,
+    ) {
+        let first = if right_first { Side::Right } else { Side::Left };
+        let sign = if left { 1.0 } else { -1.0 };
+        let dir = if backward { -1.0 } else { 1.0 };
+        let mut fps: Vec<Footprint> = angles
+            .iter()
+            .map(|a| Footprint::from_mm_deg(dir * 50.0, 0.0, sign * a))
+            .collect();
+        fps.push(Footprint::from_mm_deg(dir * end_mm, side_mm, 0.0));
+        let (g, steps) = chain(first, &fps).map_err(|e| TestCaseError::fail(format!("{e}")))?;
+        for s in &steps {
+            prop_assert!(weights_sum_to_one(s), "{:?}: weights {:?}", s.kind, s.x_mix);
+        }
+        for (i, pair) in steps.windows(2).enumerate() {
+            let (pos, vel) = joint(&g, &pair[0], &pair[1]);
+            prop_assert!(pos <= 1e-6, "boundary {} {:?} -> {:?}: position {pos:.3e} m", i + 1, pair[0].kind, pair[1].kind);
+            prop_assert!(vel <= 1e-4, "boundary {} {:?} -> {:?}: velocity {vel:.3e} m/s", i + 1, pair[0].kind, pair[1].kind);
+        }
+        // Each turning step lands on the turn commanded.
+        for (s, a) in steps[1..].iter().zip(&angles) {
+            prop_assert!((s.footprint.turn.abs().to_degrees() - a).abs() < 1e-9, "{:?} turn {} vs {a}", s.kind, s.footprint.turn.to_degrees());
+        }
+    }
+}
+
+/// Every angle from 1° to 20° at 1° as a start of turning, three regular steps and an end of
+/// turning, on both feet and both ways: connected, and a library angle gives the Section 6.2
+/// mixture (the regular step is one pattern, the start and end ones four corners at most).
+#[test]
+fn every_degree_connects_and_library_angles_are_section_6_2() {
+    let mut worst = (0.0f64, 0.0f64);
+    for first in [Side::Left, Side::Right] {
+        for sign in [1.0, -1.0] {
+            for deg in 1..=20 {
+                let t = sign * deg as f64;
+                let fps = [
+                    Footprint::from_mm_deg(60.0, 0.0, t),
+                    Footprint::from_mm_deg(60.0, 0.0, t),
+                    Footprint::from_mm_deg(60.0, 0.0, t),
+                    Footprint::from_mm_deg(60.0, 0.0, t),
+                    Footprint::from_mm_deg(90.0, 40.0, 0.0),
+                ];
+                let (g, steps) = chain(first, &fps).expect("accepted");
+                let kinds: Vec<StepKind> = steps.iter().map(|s| s.kind).collect();
+                assert_eq!(
+                    &kinds[..7],
+                    [
+                        StepKind::Start,
+                        StepKind::StartTurn,
+                        StepKind::RegularTurn,
+                        StepKind::RegularTurn,
+                        StepKind::RegularTurn,
+                        StepKind::EndTurn,
+                        StepKind::Stop
+                    ]
+                );
+                for pair in steps.windows(2) {
+                    let (p, v) = joint(&g, &pair[0], &pair[1]);
+                    worst = (worst.0.max(p), worst.1.max(v));
+                }
+                if deg == 10 || deg == 20 {
+                    assert_eq!(
+                        steps[2].x_mix.n, 1,
+                        "{deg} deg: regular turning is one pattern"
+                    );
+                    assert!(steps[2].correction.is_none() && steps[5].correction.is_none());
+                    assert!(steps[1].x_mix.n <= 4 && steps[5].x_mix.n <= 4);
+                } else {
+                    // Between the library's angles every step after the first turning one
+                    // starts off the inverse of a mixed landing and carries its correction.
+                    assert!(steps[2..6].iter().all(|s| s.correction.is_some()));
+                }
+            }
+        }
+    }
+    println!(
+        "worst over 1..20 deg: position {:.3e} m, velocity {:.3e} m/s",
+        worst.0, worst.1
+    );
+    assert!(worst.0 <= 1e-6 && worst.1 <= 1e-4, "{worst:?}");
+}
+
+/// A turn commanded while turning the same way changes the angle on that step: no end of
+/// turning, no straight step in between.
+#[test]
+fn a_new_angle_while_turning_needs_no_straight_step() {
+    let fps = [
+        Footprint::from_mm_deg(60.0, 0.0, 10.0),
+        Footprint::from_mm_deg(60.0, 0.0, 20.0),
+        Footprint::from_mm_deg(60.0, 0.0, 4.5),
+    ];
+    let (_, steps) = chain(Side::Left, &fps).expect("accepted");
+    assert_eq!(steps[1].kind, StepKind::StartTurn);
+    for (s, deg) in steps[2..4].iter().zip([20.0, 4.5]) {
+        assert_eq!(s.kind, StepKind::RegularTurn);
+        assert!((s.footprint.turn.to_degrees() - deg).abs() < 1e-9);
+    }
+}
+
+/// A turn beyond ±20° or NaN is a typed refusal; the state and the stopping step are unchanged.
+#[test]
+fn turns_beyond_the_range_are_refused_and_change_nothing() {
+    let mut w = walker(Side::Left);
+    w.command(&Footprint::from_mm_deg(0.0, 0.0, 0.0))
+        .expect("start");
+    w.command(&Footprint::from_mm_deg(60.0, 0.0, 13.0))
+        .expect("13 deg");
+    let before: GenState = *w.state();
+    let stop_before = w.generator().stopping();
+    for t in [20.5, -25.0, 90.0] {
+        match w.command(&Footprint::from_mm_deg(60.0, 0.0, t)) {
+            Err(StepError::UnsupportedTurn {
+                requested_deg,
+                limit_deg,
+            }) => {
+                assert!((requested_deg - t).abs() < 1e-9);
+                assert!((limit_deg - 20.0).abs() < 1e-9);
+            }
+            other => panic!("{t} deg: {other:?}"),
+        }
+    }
+    let nan = Footprint {
+        forward: 0.06,
+        sideward: 0.0,
+        turn: f64::NAN,
+    };
+    assert_eq!(w.command(&nan), Err(StepError::NotFinite));
+    assert_eq!(*w.state(), before);
+    assert_eq!(w.generator().stopping(), stop_before);
+    assert!(matches!(before.mode, Mode::Turning { .. }));
+    // Clamping brings the turn into the range instead.
+    let (c, how) = w
+        .generator()
+        .clamp(&Footprint::from_mm_deg(60.0, 0.0, -35.0));
+    assert!((c.turn.to_degrees() + 20.0).abs() < 1e-12 && how.turn_from.is_some());
+}
