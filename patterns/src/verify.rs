@@ -73,9 +73,69 @@ pub struct Sweep {
     pub skipped: usize,
     /// Every grid point of the sweep, evaluated or skipped, m.
     pub grid: Vec<[f64; 2]>,
+    /// Which of the two grid coordinates are turning angles (the sweeps of [`angle_sweeps`]),
+    /// stored as degrees / 1000 so that a picture's millimetre axes read degrees.
+    pub angles: [bool; 2],
+}
+
+/// The bound of the turning-angle sweeps (issue 14): every cell's mean whole-body ZMP error at
+/// most this many times the worst cell at the library's angles (the mixture's corners).
+pub const ANGLE_RATIO: f64 = 2.0;
+
+/// A turning-angle sweep's cells at the library's angles against those between them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AngleFigures {
+    /// Cells whose every angle coordinate is a library angle (0 included).
+    pub corners: usize,
+    /// The worst mean error of those, m.
+    pub corner_worst: f64,
+    /// The other cells (at least one angle between the library's).
+    pub mixed: usize,
+    /// Their worst mean error, m.
+    pub mixed_worst: f64,
+}
+
+impl AngleFigures {
+    /// `mixed_worst / corner_worst`.
+    pub fn ratio(&self) -> f64 {
+        self.mixed_worst / self.corner_worst
+    }
 }
 
 impl Sweep {
+    /// For a turning-angle sweep, its corner and mixed cells (`library_deg`: the library's
+    /// angles, degrees; 0 is a corner too); `None` for a footprint sweep.
+    pub fn angle_figures(&self, library_deg: [f64; 2]) -> Option<AngleFigures> {
+        if !(self.angles[0] || self.angles[1]) {
+            return None;
+        }
+        let corner = |c: &Cell| {
+            (0..2).all(|k| {
+                let d = c.at[k] * 1e3;
+                !self.angles[k]
+                    || [0.0, library_deg[0], library_deg[1]]
+                        .iter()
+                        .any(|a| (d - a).abs() < 1e-6)
+            })
+        };
+        let mut f = AngleFigures {
+            corners: 0,
+            corner_worst: 0.0,
+            mixed: 0,
+            mixed_worst: 0.0,
+        };
+        for c in &self.cells {
+            if corner(c) {
+                f.corners += 1;
+                f.corner_worst = f.corner_worst.max(c.eval.avg);
+            } else {
+                f.mixed += 1;
+                f.mixed_worst = f.mixed_worst.max(c.eval.avg);
+            }
+        }
+        Some(f)
+    }
+
     /// The cell with the largest average error.
     pub fn worst(&self) -> Option<&Cell> {
         self.cells
@@ -319,6 +379,9 @@ pub fn sweeps(
         }
         feet.resize(defs.len(), foot);
     }
+    let footprint_sweeps = defs.len();
+    defs.extend(angle_sweeps(g, Side::Left));
+    feet.resize(defs.len(), Side::Left);
     // Evaluate every case on `threads` threads.
     let jobs: Vec<(usize, String, [f64; 2], Case)> = defs
         .iter()
@@ -347,6 +410,14 @@ pub fn sweeps(
                     } else {
                         evaluate_step(model, g, case.state, case.fp)
                     };
+                    // The figures only: the per-sample vectors of thousands of cells would
+                    // take gigabytes.
+                    let r = r.map(|mut e| {
+                        e.zmp = Vec::new();
+                        e.error = Vec::new();
+                        e.q = Vec::new();
+                        e
+                    });
                     if let Ok(mut all) = results.lock() {
                         all[i] = r;
                     }
@@ -358,12 +429,14 @@ pub fn sweeps(
     let mut out: Vec<Sweep> = defs
         .iter()
         .zip(&feet)
-        .map(|((name, cells), foot)| Sweep {
+        .enumerate()
+        .map(|(k, ((name, cells), foot))| Sweep {
             foot: *foot,
             name: name.clone(),
             cells: Vec::new(),
             skipped: cells.iter().filter(|(_, _, c)| c.is_none()).count(),
             grid: cells.iter().map(|(_, at, _)| *at).collect(),
+            angles: angle_axes(name, k >= footprint_sweeps),
         })
         .collect();
     for ((si, label, at, _), r) in jobs.into_iter().zip(results) {
@@ -381,4 +454,121 @@ pub fn sweeps(
         }
     }
     Ok(out)
+}
+
+/// The angle coordinates of a sweep of [`angle_sweeps`] (by its name), none for the others.
+fn angle_axes(name: &str, angle_sweep: bool) -> [bool; 2] {
+    if !angle_sweep {
+        [false, false]
+    } else if name.contains("change") {
+        [true, true]
+    } else {
+        [true, false]
+    }
+}
+
+/// The turning-angle sweeps of issue 14 for steps of `foot`, at 1° over `[0, θ₂]` (H6: 0..20°)
+/// for both walking directions and both turning directions:
+///
+/// - `change (θ1, θ2)`: a turning step from the angle `θ1` of the step before to `θ2` (regular
+///   turning on the diagonal); `θ1 = 0` is a start of turning from `(∓s, 0)` (`s` the turning
+///   stride), `θ2 = 0` an end of turning to `(±s, 0)`, and `(0, 0)` the straight step between;
+/// - `start (θ2, x1)`: start of turning from `(x1, 0)` over the start area to `θ2`;
+/// - `end (θ1, x2)`: end of turning from `θ1` to `(x2, 0)` over the end area.
+///
+/// Each cell's state is reached as on the robot (a start of turning by the other foot before a
+/// step from `θ1`), so a step from a mixed angle carries its correction.
+fn angle_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
+    let c = g.patterns.corners_for(foot);
+    let l = g.limits;
+    let w0 = c.w0;
+    let top = c.angles[1].to_degrees().round() as usize;
+    let degs: Vec<f64> = (0..=top).map(|d| d as f64).collect();
+    let n = degs.len();
+    let reach = c.x.min(l.forward.max(l.backward));
+    let mut out = Vec::new();
+    for backward in [false, true] {
+        let dir = if backward { -1.0 } else { 1.0 };
+        let kind = if backward { "bwd" } else { "fwd" };
+        let s = dir * c.turn_stride;
+        for left in [true, false] {
+            let sg = if left { 1.0 } else { -1.0 };
+            let way = if left { "left" } else { "right" };
+            let name = format!("turning angle {kind} {way}");
+            let walking = |swing: Side, x1: f64| GenState {
+                mode: Mode::Walking,
+                swing,
+                stance: GroundPose::default(),
+                start: GroundPose {
+                    x: x1,
+                    y: w0,
+                    yaw: 0.0,
+                },
+                torso: [0.0; 4],
+            };
+            // The state before a step from the angle `t1` (deg; 0: straight from (∓s, 0)).
+            let from = |t1: f64| -> Option<GenState> {
+                if t1 == 0.0 {
+                    return Some(walking(foot, -s));
+                }
+                let fp = Footprint::from_mm_deg(dir, 0.0, sg * t1);
+                let (_, after) = g.plan_from(&walking(foot.other(), -s), &fp).ok()?;
+                Some(GenState {
+                    stance: GroundPose::default(),
+                    ..after
+                })
+            };
+            let to = |t2: f64, x2: f64| {
+                if t2 == 0.0 {
+                    Footprint {
+                        forward: x2,
+                        sideward: 0.0,
+                        turn: 0.0,
+                    }
+                } else {
+                    Footprint::from_mm_deg(dir, 0.0, sg * t2)
+                }
+            };
+            let case = |st: Option<GenState>, fp: Footprint| -> Option<Case> {
+                let st = st?;
+                g.plan_from(&st, &fp).ok().map(|_| Case { state: st, fp })
+            };
+            let mut cells = Vec::new();
+            for &t1 in &degs {
+                for &t2 in &degs {
+                    cells.push((
+                        format!("({t1:.0} deg, {t2:.0} deg)"),
+                        [t1 * 1e-3, t2 * 1e-3],
+                        case(from(t1), to(t2, s)),
+                    ));
+                }
+            }
+            out.push((format!("{name}: change (θ1, θ2) deg"), cells));
+            let xs = linspace(0.0, -dir * reach, n);
+            let mut cells = Vec::new();
+            for &t2 in &degs {
+                for &x1 in &xs {
+                    cells.push((
+                        format!("({t2:.0} deg, {:+.0})", x1 * 1e3),
+                        [t2 * 1e-3, x1],
+                        case(Some(walking(foot, x1)), to(t2, s)),
+                    ));
+                }
+            }
+            out.push((format!("{name}: start (θ2 deg, x1)"), cells));
+            let xe = linspace(0.0, dir * reach, n);
+            let mut cells = Vec::new();
+            for &t1 in &degs {
+                for &x2 in &xe {
+                    cells.push((
+                        format!("({t1:.0} deg, {:+.0})", x2 * 1e3),
+                        [t1 * 1e-3, x2],
+                        case(from(t1), to(0.0, x2)),
+                    ));
+                }
+            }
+            out.push((format!("{name}: end (θ1 deg, x2)"), cells));
+        }
+    }
+    out
 }

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use gaitmix::core::model::Side;
 use gaitmix::patterns::verify::{
-    CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps,
 };
 
 /// Arguments of `gaitmix verify`.
@@ -146,7 +146,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let foot_figures = |foot: Side| {
         let cells: Vec<f64> = all
             .iter()
-            .filter(|s| s.foot == foot)
+            .filter(|s| s.foot == foot && s.angles == [false, false])
             .flat_map(|s| s.cells.iter().map(|c| c.eval.avg))
             .collect();
         let mean = cells.iter().sum::<f64>() / cells.len().max(1) as f64;
@@ -165,6 +165,46 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ratio,
         if feet_ok { "ok" } else { "FAIL (more than 2x)" }
     )?;
+    // Turning by any angle (issue 14): every cell within 2x of the worst at the library's angles.
+    let lib_deg = {
+        let w = gaitmix::mixer::Walker::from_library(&lib, &robot.model, Side::Left)?;
+        w.generator().patterns.corners.angles.map(f64::to_degrees)
+    };
+    outln!(
+        "\nturning angles at 1 deg (left foot; corners: 0, {:.0} and {:.0} deg)",
+        lib_deg[0],
+        lib_deg[1]
+    )?;
+    outln!(
+        "{:<46} {:>7} {:>14} {:>7} {:>14} {:>7}",
+        "sweep",
+        "corners",
+        "corner max avg",
+        "mixed",
+        "mixed max avg",
+        "ratio"
+    )?;
+    for s in &all {
+        let Some(f) = s.angle_figures(lib_deg) else {
+            continue;
+        };
+        let pass = f.corners > 0 && f.ratio() <= ANGLE_RATIO;
+        ok &= pass;
+        outln!(
+            "{:<46} {:>7} {:>11.4} mm {:>7} {:>11.4} mm {:>7.2} {}",
+            s.name,
+            f.corners,
+            f.corner_worst * 1e3,
+            f.mixed,
+            f.mixed_worst * 1e3,
+            f.ratio(),
+            if pass {
+                "ok".to_string()
+            } else {
+                format!("FAIL (more than {ANGLE_RATIO}x)")
+            }
+        )?;
+    }
     if let Some(path) = &args.svg {
         let title = format!(
             "{}: whole-body ZMP error of mixed steps over the footprint domain (gaitmix verify, {} x {} grid, mm)",
