@@ -5,8 +5,9 @@
 //! - forward `f` → `f · forward_limit` (or `· backward_limit` when negative);
 //! - sideward `s` (positive to the left) → the foot on that side steps out by `|s| · sideward_limit`,
 //!   the other foot steps back to neutral, so the robot moves sideways two steps at a time;
-//! - turn `r` → 0 for `|r| < 0.25`, the smaller library angle up to `0.75`, the larger beyond,
-//!   signed;
+//! - turn `r` → 0 for `|r| < 0.25`, otherwise `r · θ₂`, `θ₂` the library's largest turning
+//!   angle (H6: 20°), any angle between mixed by the generator ([`crate::turn`]); the library's
+//!   own angles at `|r| = θ₁/θ₂` and 1 (H6: 0.5 and 1);
 //! - a step that would start and end on one side of the stance foot beyond the covered triangle
 //!   is shortened; a turn against the current walking direction starts with the turn type the
 //!   swing foot's position allows;
@@ -30,7 +31,7 @@ pub struct Input {
 
 /// Dead zone of the horizontal components.
 pub const DEAD_ZONE: f64 = 0.05;
-/// Below this `|turn|` the planner plans no turn; up to `0.75` the smaller library angle.
+/// Below this `|turn|` the planner plans no turn; beyond it, `turn · θ₂`.
 pub const TURN_DEAD_ZONE: f64 = 0.25;
 
 /// A component of an [`Input`] that is NaN, infinite or outside [−1, 1].
@@ -92,11 +93,8 @@ pub fn plan_step(g: &Generator, s: &GenState, input: &Input) -> Option<Footprint
         clean(input.sideward),
         clean(input.turn),
     );
-    let angles = g.patterns.corners.angles;
-    let turn = if r.abs() >= 0.75 {
-        angles[1].copysign(r)
-    } else if r.abs() >= TURN_DEAD_ZONE {
-        angles[0].copysign(r)
+    let turn = if r.abs() >= TURN_DEAD_ZONE {
+        r * g.patterns.corners.angles[1]
     } else {
         0.0
     };

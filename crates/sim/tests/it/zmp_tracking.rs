@@ -6,7 +6,8 @@
 //! The bounds are the figures measured when the controller got its load-cell input (2026-12-16:
 //! mean 12.3 / 14.9 / 14.9 mm, 95th percentile 30.0 / 37.3 / 35.6 mm), plus 15 % for the
 //! simulation's sensitivity to its last bits across machines; a change that does worse fails.
-//! And the noise of the load cells reaches the balancer's input.
+//! And the noise of the load cells reaches the balancer's input; and a timeline of turns of any
+//! angle and changing strides (issue 14) walks without a fall.
 
 use gaitmix_mixer::scenario::Scenario;
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
@@ -76,6 +77,27 @@ fn the_whole_footprint_range_tracks_the_reference_zmp() {
 fn the_demo_timeline_tracks_the_reference_zmp() {
     let r = walk("demo.toml", |_| {});
     check("demo", &r, 14.9 * 1.15, 35.6 * 1.15);
+}
+
+/// Turning by any angle (issue 14): a timeline that changes the turn (6° to 19°, both ways,
+/// forward and backward) and the stride every three steps walks without a fall, its footprints
+/// within the bounds of `check`, its ZMP no worse than the walk of the library's angles
+/// (`full_range.toml`'s bounds; measured 2026-12-16: 15.7 / 33.1 mm).
+#[test]
+fn a_timeline_of_changing_angle_and_stride_walks_without_a_fall() {
+    let r = walk("turns_and_pace.toml", |_| {});
+    let mut angles: Vec<i64> = r
+        .commanded
+        .iter()
+        .map(|f| (f.turn.to_degrees() * 1e3).round() as i64)
+        .filter(|&a| a != 0 && a % 10_000 != 0)
+        .collect();
+    angles.sort_unstable();
+    angles.dedup();
+    println!("turns between the library's angles, mdeg: {angles:?}");
+    assert!(angles.len() >= 6, "{angles:?}");
+    assert!(r.steps >= 30, "{:?}", r.kinds);
+    check("turns and pace", &r, 14.9 * 1.15, 37.3 * 1.15);
 }
 
 #[test]
