@@ -73,7 +73,7 @@ pub struct Sweep {
     pub skipped: usize,
     /// Every grid point of the sweep, evaluated or skipped, m.
     pub grid: Vec<[f64; 2]>,
-    /// Which of the two grid coordinates are turning angles (the sweeps of [`angle_sweeps`]),
+    /// Which of the two grid coordinates are turning angles (the turning-angle sweeps of [`sweeps`]),
     /// stored as degrees / 1000 so that a picture's millimetre axes read degrees.
     pub angles: [bool; 2],
 }

@@ -161,6 +161,9 @@ pub enum Script<'a> {
 
 /// What the main planner did on one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
+// A `Step` (about 550 bytes since a turning mixture holds up to 16 terms) by value: no_std
+// without alloc cannot box it, and an event is made once per step.
+#[allow(clippy::large_enum_variant)]
 pub enum PlannerEvent {
     /// A step was queued.
     Queued(Step),

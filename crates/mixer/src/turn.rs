@@ -34,10 +34,8 @@ use crate::mix::{Corners, Mix, TurnSet, bilinear, normal_x};
 pub fn bracket(c: &Corners, theta: f64) -> [(usize, f64); 2] {
     let g = [0.0, c.angles[0], c.angles[1]];
     let t = theta.clamp(0.0, g[2]);
-    for k in 0..3 {
-        if t == g[k] {
-            return [(k, 1.0), (k, 0.0)];
-        }
+    if let Some(k) = g.iter().position(|&a| a == t) {
+        return [(k, 1.0), (k, 0.0)];
     }
     let k = if t < g[1] { 0 } else { 1 };
     let l = (t - g[k]) / (g[k + 1] - g[k]);

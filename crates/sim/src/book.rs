@@ -13,6 +13,8 @@ use crate::report::{FootprintRecord, Report};
 
 /// What the bookkeeping saw on one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
+// The `Step` by value (Copy, one per step started), as the mixer passes it.
+#[allow(clippy::large_enum_variant)]
 pub enum BookEvent {
     /// The step being played ended: where its swing sole landed.
     Landed {
