@@ -134,6 +134,9 @@ fn sixty_second_walk_does_not_allocate() {
     let mut rest_ticks = 0usize;
     let mut stopping_ticks = 0usize;
     let mut turning_ticks = 0usize;
+    // Steps from a turning angle between the library's (the planner's 0.6 and -0.3: 12 and -6
+    // degrees), which carry a connection correction.
+    let mut corrected = 0usize;
     let mut max_yaw = 0.0f64;
     let mut min_yaw = 0.0f64;
     let mut last = w.tick();
@@ -146,6 +149,9 @@ fn sixty_second_walk_does_not_allocate() {
         let tick = w.tick();
         if tick.step_started {
             steps += 1;
+            if w.current().is_some_and(|s| s.correction.is_some()) {
+                corrected += 1;
+            }
         }
         if tick.kind.is_none() {
             rest_ticks += 1;
@@ -250,6 +256,7 @@ fn sixty_second_walk_does_not_allocate() {
     assert!(rest_ticks > 500, "the zero input should stop the walk");
     assert!(stopping_ticks > 0, "automatic stopping steps played");
     assert!(turning_ticks > 0, "turned");
+    assert!(corrected > 0, "no step from a turning angle between the library's");
     assert_eq!(
         rejected, 0,
         "plan_step gave footprints the generator rejected"
