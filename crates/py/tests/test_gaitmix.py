@@ -82,7 +82,8 @@ def test_a_refused_footprint_changes_nothing():
         x.ticks(700)
         x.command(120.0, 40.0)
     before = (w.queued, w.mode, [repr(s) for s in w.stopping])
-    for bad in [(math.nan,), (900.0,), (100.0, -50.0), (100.0, 0.0, 7.0), (math.inf, 0.0)]:
+    # 27 deg: beyond the library's 20 (any angle up to it is mixed).
+    for bad in [(math.nan,), (900.0,), (100.0, -50.0), (100.0, 0.0, 27.0), (math.inf, 0.0)]:
         with pytest.raises(gaitmix.StepError):
             w.command(*bad)
         assert (w.queued, w.mode, [repr(s) for s in w.stopping]) == before
