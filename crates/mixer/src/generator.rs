@@ -289,7 +289,7 @@ impl<'a> Generator<'a> {
                 let seg = self.segments(backward, left, s.swing);
                 // Section 6.2 at a library angle; between them, mixed (crate::turn).
                 let m = seg.start(x1, y1, theta).ok_or(refused)?;
-                let end = self.turn_footprint(&seg, theta, true);
+                let end = self.turn_footprint(&seg, theta);
                 (
                     StepKind::StartTurn,
                     m,
@@ -316,7 +316,7 @@ impl<'a> Generator<'a> {
                     Some(theta) if (fp.turn > 0.0) == left => {
                         // Regular turning (theta = angle) or a change of angle on the way.
                         let m = seg.turning(angle, theta).ok_or(refused)?;
-                        let end = self.turn_footprint(&seg, theta, true);
+                        let end = self.turn_footprint(&seg, theta);
                         let mode = Mode::Turning {
                             angle: theta,
                             backward,
@@ -371,9 +371,9 @@ impl<'a> Generator<'a> {
         }
     }
 
-    /// The regular footprint (`end`) or its start (`!end`) of a turning walk of angle `theta`,
-    /// mixed as [`turn::bracket`] mixes the patterns: at a library angle, the pattern's own.
-    fn turn_footprint(&self, seg: &Segments, theta: f64, end: bool) -> GroundPose {
+    /// The regular footprint of a turning walk of angle `theta`, mixed as [`turn::bracket`]
+    /// mixes the patterns: at a library angle, the regular segment's own; at 0, `(s, 0)`.
+    fn turn_footprint(&self, seg: &Segments, theta: f64) -> GroundPose {
         let c = seg.corners;
         let s = if seg.backward {
             -c.turn_stride
@@ -384,15 +384,14 @@ impl<'a> Generator<'a> {
         let [(k0, w0), (k1, w1)] = turn::bracket(c, theta);
         let at = |k: usize| -> GroundPose {
             if k == 0 {
-                let x = if end { s } else { -s };
                 return GroundPose {
-                    x,
+                    x: s,
                     y: c.w0,
                     yaw: 0.0,
                 };
             }
             let p = self.patterns.info(seg.sets[k - 1].regular);
-            p.map_or(GroundPose::default(), |p| if end { p.end } else { p.start })
+            p.map_or(GroundPose::default(), |p| p.end)
         };
         if w1 == 0.0 {
             return at(k0);

@@ -256,7 +256,10 @@ fn sixty_second_walk_does_not_allocate() {
     assert!(rest_ticks > 500, "the zero input should stop the walk");
     assert!(stopping_ticks > 0, "automatic stopping steps played");
     assert!(turning_ticks > 0, "turned");
-    assert!(corrected > 0, "no step from a turning angle between the library's");
+    assert!(
+        corrected > 0,
+        "no step from a turning angle between the library's"
+    );
     assert_eq!(
         rejected, 0,
         "plan_step gave footprints the generator rejected"
