@@ -149,7 +149,8 @@ fn a_log_with_absurd_coordinates_is_refused_not_plotted_forever() {
 #[test]
 fn the_sweep_heat_maps_draw_every_grid_point() {
     // `gaitmix verify --svg` on a 3 x 3 grid: one rectangle per grid point of every multi-cell
-    // sweep (evaluated or skipped), 50 for the colour bar, 1 for the background.
+    // sweep (evaluated or skipped), 50 for the colour bar, 1 for the background. The twelve
+    // turning-angle sweeps (issue 14) are at 1 deg whatever the grid: 21 x 21 points each.
     let robot = gaitmix::robots::h6::robot().expect("H6");
     let all = gaitmix::patterns::verify::sweeps(&robot.model, H6_LIBRARY, 3, 2).expect("sweeps");
     let text = gaitmix::plot::sweep_svg(&all, "sweeps").expect("draws");
@@ -158,6 +159,6 @@ fn the_sweep_heat_maps_draw_every_grid_point() {
         .filter(|s| s.grid.len() > 1)
         .map(|s| s.grid.len())
         .sum();
-    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 9);
+    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 9 + 12 * 21 * 21);
     assert_eq!(text.matches("<rect").count(), grid_points + 50 + 1);
 }
