@@ -5,7 +5,7 @@ use gaitmix_core::controller::SensorReadings;
 use gaitmix_core::library::PatternLibrary;
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::GroundPose;
-use gaitmix_ipc::msg::{Header, SensorsMsg, step_kind};
+use gaitmix_ipc::msg::{Header, MIX_TERMS, SensorsMsg, step_kind};
 use gaitmix_ipc::{WireError, wire};
 use gaitmix_mixer::footprint::Footprint;
 use gaitmix_mixer::generator::Generator;
@@ -67,7 +67,7 @@ fn a_garbled_step_is_refused_with_a_typed_error() {
         m.kind = step_kind::NONE;
         assert!(wire::step_of(&m, &g.patterns).is_err());
         let mut m = good;
-        m.x_mix.n = 5;
+        m.x_mix.n = MIX_TERMS as u32 + 1;
         assert!(matches!(
             wire::step_of(&m, &g.patterns),
             Err(WireError::BadCode { field: "mix.n", .. })
