@@ -25,9 +25,12 @@ pub const COLOUR_STEPS: usize = 64;
 /// Colour of a grid point outside the domain the patterns cover.
 const SKIPPED: RGBColor = RGBColor(215, 215, 215);
 
-/// The axis title of a sweep coordinate (`x1`, `x2`, `y1`, `y2`), in words and mm.
+/// The axis title of a sweep coordinate (`x1`, `x2`, `y1`, `y2` in mm; the turning angles `θ1`,
+/// `θ2` of the turning-angle sweeps in degrees), in words.
 pub fn axis_title(symbol: &str) -> Option<&'static str> {
     Some(match symbol {
+        "θ1" => "turning angle of the step before, deg",
+        "θ2" => "turning angle of this step, deg",
         "x1" => "forward offset at lift-off, mm",
         "x2" => "forward offset at landing, mm",
         "y1" => "outward offset at lift-off, mm",
@@ -42,7 +45,9 @@ fn axes_of(name: &str) -> [&str; 2] {
         .split_once('(')
         .and_then(|(_, r)| r.split_once(')'))
         .map_or("", |(a, _)| a);
-    let mut it = inner.split(',').map(str::trim);
+    let mut it = inner
+        .split(',')
+        .map(|a| a.trim().trim_end_matches(" deg").trim());
     [it.next().unwrap_or(""), it.next().unwrap_or("")]
 }
 
@@ -53,6 +58,28 @@ fn describe(name: &str) -> (String, String, String) {
         Some(r) => ("right foot: ", r),
         None => ("", name),
     };
+    if let Some(any) = rest.strip_prefix("turning angle ") {
+        // The 1° sweeps of any turning angle: `turning angle fwd left: change (θ1, θ2) deg`.
+        let (head, phase) = any.split_once(": ").unwrap_or((any, ""));
+        let mut words = head.split_whitespace();
+        let walking = match words.next().unwrap_or("") {
+            "fwd" => "walking forward",
+            "bwd" => "walking backward",
+            d => d,
+        };
+        let way = words.next().unwrap_or("");
+        let title = match phase.split_once(" (").map_or(phase, |(p, _)| p) {
+            "change" => "from one angle to another",
+            "start" => "start of turning",
+            "end" => "end of turning",
+            p => p,
+        };
+        return (
+            format!("{pre}turning angle {head}"),
+            format!("{pre}any angle, turning {way}, {walking}"),
+            title.to_string(),
+        );
+    }
     if let Some(turn) = rest.strip_prefix("turn ") {
         let (head, phase) = turn.split_once(": ").unwrap_or((turn, ""));
         let words: Vec<&str> = head.split_whitespace().collect();
@@ -154,7 +181,8 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
         header
             .draw_text(
                 "or its outward (sideward) offset from the neutral stance, at lift-off (x1, y1) or at \
-                 landing (x2, y2). Grey: outside the domain the patterns cover.",
+                 landing (x2, y2); θ1, θ2 the turning angles of the step before and of this one, \
+                 deg. Grey: outside the domain the patterns cover.",
                 &text(LABEL_PX),
                 (12, 60),
             )
