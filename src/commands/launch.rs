@@ -87,8 +87,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "--liveness-ms".into(),
         args.run.liveness_ms.to_string(),
     ];
+    // A run watched live plays at the speed it walks (as `sim --live` does); the logger node
+    // serves the view.
+    let live = super::live::asked(&args.common);
     for (flag, on) in [
-        ("--realtime", args.run.realtime),
+        ("--realtime", args.run.realtime || live),
         ("--quiet", args.run.quiet),
         ("--inprocess-balancer", args.run.inprocess_balancer),
     ] {
@@ -102,7 +105,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     base.extend(args.common.forwarded());
     let mut children: Vec<Running> = Vec::new();
     for module in Module::ALL {
-        if module == Module::Logger && args.common.log.is_none() {
+        let logger = args.common.log.is_some() || live;
+        if module == Module::Logger && !logger {
             continue;
         }
         if module == Module::Balancer && args.run.inprocess_balancer {
@@ -116,8 +120,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if let Some(log) = &args.common.log {
             cmd.arg("--log").arg(log);
         }
+        if module == Module::Logger {
+            cmd.args(super::live::forwarded(&args.common));
+        }
         if module == Module::Robot {
-            if args.common.log.is_some() {
+            if logger {
                 cmd.arg("--wait-for-logger");
             }
             if let Some(r) = &args.run.report {

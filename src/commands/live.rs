@@ -48,6 +48,37 @@ fn serve_on(addr: &str, wait: bool, robot: &LoadedRobot) -> anyhow::Result<Serve
     Ok(server)
 }
 
+/// Whether `--live` was given.
+#[cfg(feature = "live")]
+pub(crate) fn asked(args: &SimArgs) -> bool {
+    args.live.is_some()
+}
+
+/// Without the `live` feature there is no `--live`.
+#[cfg(not(feature = "live"))]
+pub(crate) fn asked(_args: &SimArgs) -> bool {
+    false
+}
+
+/// The live view's options as `gaitmix launch` passes them to the logger node.
+#[cfg(feature = "live")]
+pub(crate) fn forwarded(args: &SimArgs) -> Vec<String> {
+    let mut v = Vec::new();
+    if let Some(addr) = &args.live {
+        v.push(format!("--live={addr}"));
+        if args.wait_client {
+            v.push("--wait-client".to_string());
+        }
+    }
+    v
+}
+
+/// Without the `live` feature there is nothing to pass.
+#[cfg(not(feature = "live"))]
+pub(crate) fn forwarded(_args: &SimArgs) -> Vec<String> {
+    Vec::new()
+}
+
 /// Without the `live` feature there is no `--live`.
 #[cfg(not(feature = "live"))]
 pub(crate) fn serve(_args: &SimArgs, _robot: &LoadedRobot) -> anyhow::Result<Option<Server>> {

@@ -211,15 +211,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
         }
         Module::Logger => {
-            let path = args
-                .common
-                .log
-                .as_deref()
-                .context("the logger needs --log FILE")?;
-            let mut n = gaitmix_nodes::logger::LoggerNode::new(&opts, &robot, path)?;
-            let file = n.path().to_path_buf();
+            // The live view, when asked for, is fed by the logger: it sees every message the log
+            // gets, in the same schemas.
+            let path = args.common.log.as_deref();
+            if path.is_none() && !super::live::asked(&args.common) {
+                anyhow::bail!("the logger needs --log FILE, --live or both");
+            }
+            let server = super::live::serve(&args.common, &robot)?;
+            let tee = super::live::parts(server.as_ref()).tee;
+            let mut n = gaitmix_nodes::logger::LoggerNode::with_tee(&opts, &robot, path, tee)?;
+            let file = n
+                .path()
+                .map_or("the live view".to_string(), |p| p.display().to_string());
             let messages = n.run()?;
-            eprintln!("[{name}] done: {} ({messages} messages)", file.display());
+            drop(server);
+            eprintln!("[{name}] done: {file} ({messages} messages)");
         }
     }
     Ok(())

@@ -214,7 +214,9 @@ fn simulate(
     live: Live<'_>,
 ) -> anyhow::Result<Report> {
     let mut progress = Progress::new(label, sc.expected_duration());
-    let r = run_live(robot, lib, sc.script(), cfg, log, live, &mut |t| progress.at(t));
+    let r = run_live(robot, lib, sc.script(), cfg, log, live, &mut |t| {
+        progress.at(t)
+    });
     progress.finish(r.as_ref().map_or(0.0, |r| r.sim_s));
     Ok(r?)
 }

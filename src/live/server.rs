@@ -8,6 +8,7 @@
 //! (the crate's channels drop messages without subscribers).
 
 use std::sync::{Arc, Condvar, Mutex};
+use std::time::{Duration, Instant};
 
 use foxglove::websocket::{ChannelView, Client, ServerListener};
 use foxglove::{
@@ -56,12 +57,18 @@ pub struct LiveServer {
     _context: Arc<Context>,
 }
 
-/// Whether a client has subscribed yet, for [`LiveServer::wait_for_subscriber`].
+/// When a client last subscribed to a channel, for [`LiveServer::wait_for_subscriber`].
 #[derive(Default)]
 struct Subscribed {
-    any: Mutex<bool>,
+    last: Mutex<Option<Instant>>,
     came: Condvar,
 }
+
+/// How long subscriptions must have been quiet before [`LiveServer::wait_for_subscriber`]
+/// returns. A client subscribes to all its channels in one message, which the server takes a
+/// channel at a time: the first subscription alone would start the run with the others not yet
+/// subscribed, and their first messages lost.
+const SUBSCRIBE_QUIET: Duration = Duration::from_millis(200);
 
 /// Sends the URDF to each new subscriber of the robot description and notes subscriptions.
 struct Listener {
@@ -79,8 +86,8 @@ impl ServerListener for Listener {
                 client.sink_id(),
             );
         }
-        if let Ok(mut any) = self.subscribed.any.lock() {
-            *any = true;
+        if let Ok(mut last) = self.subscribed.last.lock() {
+            *last = Some(Instant::now());
             self.subscribed.came.notify_all();
         }
     }
@@ -179,16 +186,30 @@ impl LiveServer {
         format!("ws://{host}:{}", self.port())
     }
 
-    /// Blocks until a client has subscribed to a channel.
+    /// Blocks until a client has subscribed, and its subscriptions have been quiet for
+    /// [`SUBSCRIBE_QUIET`] (so every channel it asked for gets the run from its start).
     pub fn wait_for_subscriber(&self) {
-        let Ok(mut any) = self.subscribed.any.lock() else {
+        let Ok(mut last) = self.subscribed.last.lock() else {
             return;
         };
-        while !*any {
-            match self.subscribed.came.wait(any) {
-                Ok(g) => any = g,
-                Err(_) => return,
-            }
+        loop {
+            let wait = match *last {
+                None => None,
+                Some(at) => match SUBSCRIBE_QUIET.checked_sub(at.elapsed()) {
+                    None | Some(Duration::ZERO) => return,
+                    Some(left) => Some(left),
+                },
+            };
+            last = match wait {
+                None => match self.subscribed.came.wait(last) {
+                    Ok(g) => g,
+                    Err(_) => return,
+                },
+                Some(left) => match self.subscribed.came.wait_timeout(last, left) {
+                    Ok((g, _)) => g,
+                    Err(_) => return,
+                },
+            };
         }
     }
 

@@ -8,7 +8,7 @@
 use std::collections::BTreeMap;
 use std::io::{BufRead, BufReader};
 use std::net::TcpListener;
-use std::process::{Command, Stdio};
+use std::process::{Child, Command, Stdio};
 use std::time::Duration;
 
 use serde_json::{Value, json};
@@ -58,91 +58,7 @@ fn a_foxglove_client_receives_the_robot_its_transforms_and_zmps_in_standard_sche
         .stderr(Stdio::null())
         .spawn()
         .expect("gaitmix sim starts");
-    let mut out = BufReader::new(child.stdout.take().expect("stdout"));
-    let mut line = String::new();
-    out.read_line(&mut line).expect("the first line");
-    let url = line
-        .split_whitespace()
-        .find(|w| w.starts_with("ws://"))
-        .unwrap_or_else(|| panic!("no ws:// address in {line:?}"))
-        .to_string();
-
-    let mut req = url.as_str().into_client_request().expect("request");
-    req.headers_mut().insert(
-        "Sec-WebSocket-Protocol",
-        HeaderValue::from_static(SUBPROTOCOL),
-    );
-    let (mut ws, resp) = connect(req).expect("connects");
-    assert_eq!(
-        resp.headers()
-            .get("Sec-WebSocket-Protocol")
-            .and_then(|v| v.to_str().ok()),
-        Some(SUBPROTOCOL)
-    );
-    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
-        // Only so a broken server cannot hang the test; nothing is timed.
-        s.set_read_timeout(Some(Duration::from_secs(120)))
-            .expect("timeout");
-    }
-
-    // The advertisement: channel id -> (topic, schema name).
-    let mut channels: BTreeMap<u64, (String, String)> = BTreeMap::new();
-    while channels.is_empty() {
-        let Message::Text(t) = ws.read().expect("a message") else {
-            continue;
-        };
-        let v: Value = serde_json::from_str(t.as_str()).expect("JSON");
-        if v["op"] == "advertise" {
-            for c in v["channels"].as_array().expect("channels") {
-                assert_eq!(c["encoding"], "json", "{c}");
-                assert_eq!(c["schemaEncoding"], "jsonschema", "{c}");
-                channels.insert(
-                    c["id"].as_u64().expect("id"),
-                    (
-                        c["topic"].as_str().expect("topic").to_string(),
-                        c["schemaName"].as_str().expect("schemaName").to_string(),
-                    ),
-                );
-            }
-        }
-    }
-    let schema_of = |topic: &str| {
-        channels
-            .values()
-            .find(|(t, _)| t == topic)
-            .map(|(_, s)| s.clone())
-    };
-    for (topic, schema) in SCHEMAS {
-        assert_eq!(schema_of(topic).as_deref(), Some(schema), "{topic}");
-    }
-    // Subscribe to everything, subscription id = channel id.
-    let subs: Vec<Value> = channels
-        .keys()
-        .map(|id| json!({ "id": id, "channelId": id }))
-        .collect();
-    ws.send(Message::Text(
-        json!({ "op": "subscribe", "subscriptions": subs })
-            .to_string()
-            .into(),
-    ))
-    .expect("subscribe");
-
-    // Every message until the run ends and the server goes: (topic, log time ns, JSON).
-    let mut got: Vec<(String, u64, Value)> = Vec::new();
-    loop {
-        match ws.read() {
-            Ok(Message::Binary(b)) => {
-                // MessageData: opcode 1, subscription id u32, log time u64, payload (LE).
-                assert_eq!(b[0], 1, "a MessageData frame");
-                let sub = u32::from_le_bytes(b[1..5].try_into().expect("4 bytes"));
-                let t = u64::from_le_bytes(b[5..13].try_into().expect("8 bytes"));
-                let topic = channels[&u64::from(sub)].0.clone();
-                got.push((topic, t, serde_json::from_slice(&b[13..]).expect("JSON")));
-            }
-            Ok(Message::Close(_)) | Err(_) => break,
-            Ok(_) => {}
-        }
-    }
+    let (_, got) = watch(&mut child);
     let status = child.wait().expect("the run ends");
     assert!(status.success(), "{status}");
     let of = |topic: &'static str| got.iter().filter(move |(t, _, _)| t == topic);
@@ -263,6 +179,154 @@ fn a_foxglove_client_receives_the_robot_its_transforms_and_zmps_in_standard_sche
         robot.joint_names.len()
     );
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A live view's channels: id -> (topic, schema name).
+type Channels = BTreeMap<u64, (String, String)>;
+
+/// A Foxglove client of the run `child` (its stdout piped): waits for the live view's address on
+/// stdout, connects, checks the advertised schemas, subscribes to every channel and collects
+/// every message until the server goes: the channels and the messages (topic, log time ns,
+/// JSON).
+fn watch(child: &mut Child) -> (Channels, Vec<(String, u64, Value)>) {
+    let mut out = BufReader::new(child.stdout.take().expect("stdout"));
+    // The address, on the first line that names one.
+    let mut url = None;
+    let mut lines = Vec::new();
+    while url.is_none() {
+        let mut line = String::new();
+        if out.read_line(&mut line).expect("a line") == 0 {
+            panic!("no ws:// address in {lines:?}");
+        }
+        url = line
+            .split_whitespace()
+            .find(|w| w.starts_with("ws://"))
+            .map(str::to_string);
+        lines.push(line);
+    }
+    let url = url.expect("an address");
+    // The rest of stdout, read on so the run never blocks on a full pipe.
+    let drain = std::thread::spawn(move || std::io::copy(&mut out, &mut std::io::sink()));
+
+    let mut req = url.as_str().into_client_request().expect("request");
+    req.headers_mut().insert(
+        "Sec-WebSocket-Protocol",
+        HeaderValue::from_static(SUBPROTOCOL),
+    );
+    let (mut ws, resp) = connect(req).expect("connects");
+    assert_eq!(
+        resp.headers()
+            .get("Sec-WebSocket-Protocol")
+            .and_then(|v| v.to_str().ok()),
+        Some(SUBPROTOCOL)
+    );
+    if let MaybeTlsStream::Plain(s) = ws.get_ref() {
+        // Only so a broken server cannot hang the test; nothing is timed.
+        s.set_read_timeout(Some(Duration::from_secs(120)))
+            .expect("timeout");
+    }
+
+    // The advertisement: channel id -> (topic, schema name).
+    let mut channels: BTreeMap<u64, (String, String)> = BTreeMap::new();
+    while channels.is_empty() {
+        let Message::Text(t) = ws.read().expect("a message") else {
+            continue;
+        };
+        let v: Value = serde_json::from_str(t.as_str()).expect("JSON");
+        if v["op"] == "advertise" {
+            for c in v["channels"].as_array().expect("channels") {
+                assert_eq!(c["encoding"], "json", "{c}");
+                assert_eq!(c["schemaEncoding"], "jsonschema", "{c}");
+                channels.insert(
+                    c["id"].as_u64().expect("id"),
+                    (
+                        c["topic"].as_str().expect("topic").to_string(),
+                        c["schemaName"].as_str().expect("schemaName").to_string(),
+                    ),
+                );
+            }
+        }
+    }
+    let schema_of = |topic: &str| {
+        channels
+            .values()
+            .find(|(t, _)| t == topic)
+            .map(|(_, s)| s.clone())
+    };
+    for (topic, schema) in SCHEMAS {
+        assert_eq!(schema_of(topic).as_deref(), Some(schema), "{topic}");
+    }
+    // Subscribe to everything, subscription id = channel id.
+    let subs: Vec<Value> = channels
+        .keys()
+        .map(|id| json!({ "id": id, "channelId": id }))
+        .collect();
+    ws.send(Message::Text(
+        json!({ "op": "subscribe", "subscriptions": subs })
+            .to_string()
+            .into(),
+    ))
+    .expect("subscribe");
+
+    // Every message until the run ends and the server goes: (topic, log time ns, JSON).
+    let mut got: Vec<(String, u64, Value)> = Vec::new();
+    loop {
+        match ws.read() {
+            Ok(Message::Binary(b)) => {
+                // MessageData: opcode 1, subscription id u32, log time u64, payload (LE).
+                assert_eq!(b[0], 1, "a MessageData frame");
+                let sub = u32::from_le_bytes(b[1..5].try_into().expect("4 bytes"));
+                let t = u64::from_le_bytes(b[5..13].try_into().expect("8 bytes"));
+                let topic = channels[&u64::from(sub)].0.clone();
+                got.push((topic, t, serde_json::from_slice(&b[13..]).expect("JSON")));
+            }
+            Ok(Message::Close(_)) | Err(_) => break,
+            Ok(_) => {}
+        }
+    }
+    let _ = drain.join();
+    (channels, got)
+}
+
+#[test]
+fn gaitmix_launch_serves_the_live_view_from_its_logger_node() {
+    // The processes of Figure 8 watched live: the logger node feeds the view with what it logs.
+    let ns = format!("live-launch-{}", std::process::id());
+    let mut child = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .args([
+            "launch",
+            "examples/forward.toml",
+            "--live=127.0.0.1:0",
+            "--wait-client",
+            "--quiet",
+            "--ns",
+            &ns,
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("gaitmix launch starts");
+    let (channels, got) = watch(&mut child);
+    let status = child.wait().expect("the run ends");
+    assert!(status.success(), "{status}");
+    assert!(channels.len() >= SCHEMAS.len());
+    let count = |topic: &str| got.iter().filter(|(t, _, _)| t == topic).count();
+    // 1 ms frames of a walk of several seconds, thinned or not by the view: many of each.
+    for topic in ["/tf", "/zmp/reference", "/zmp/measured", "/support_polygon"] {
+        assert!(count(topic) >= 50, "{topic}: {} messages", count(topic));
+    }
+    let rx: Vec<f64> = got
+        .iter()
+        .filter(|(t, _, _)| t == "/zmp/reference")
+        .map(|(_, _, v)| v["point"]["x"].as_f64().expect("x"))
+        .collect();
+    let (first, last) = (rx[0], rx[rx.len() - 1]);
+    assert!(last - first > 0.3, "reference ZMP from {first} to {last} m");
+    println!(
+        "launch --live: {} messages, {} /tf, reference ZMP x {first:.3} -> {last:.3} m",
+        got.len(),
+        count("/tf")
+    );
 }
 
 #[test]

@@ -251,12 +251,13 @@ fn the_sweep_heat_maps_draw_every_grid_point() {
         grid_points + gaitmix::plot::COLOUR_STEPS + 1 + 1
     );
     assert_text_readable(&text);
-    // Every axis of every panel named in words, after the pattern catalogue's coordinates.
-    for sym in ["x1", "x2", "y1", "y2"] {
+    // Every axis of every panel named in words, after the pattern catalogue's coordinates and
+    // the turning angles of the 1 deg sweeps.
+    for sym in ["x1", "x2", "y1", "y2", "θ1", "θ2"] {
         let title = gaitmix::plot::axis_title(sym).expect("a coordinate");
         assert!(text.contains(title), "{sym}: {title}");
     }
-    let named: usize = ["x1", "x2", "y1", "y2"]
+    let named: usize = ["x1", "x2", "y1", "y2", "θ1", "θ2"]
         .iter()
         .filter_map(|s| gaitmix::plot::axis_title(s))
         .map(|t| text.matches(&format!("\n{t}\n")).count())

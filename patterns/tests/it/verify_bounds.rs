@@ -3,7 +3,7 @@
 
 use gaitmix_core::model::Side;
 use gaitmix_patterns::verify::{
-    CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, Sweep, paper_checks, sweeps,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, Sweep, paper_checks, sweeps,
 };
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 
@@ -15,7 +15,9 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
         .filter(|s| s.grid.len() > 1)
         .map(|s| s.grid.len())
         .sum();
-    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 100);
+    // The footprint sweeps on the 10 x 10 grid, and the twelve turning-angle sweeps at 1 deg
+    // over 0..20 deg (21 x 21) whatever the grid.
+    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 100 + 12 * 21 * 21);
     for s in &all {
         assert_eq!(s.grid.len(), s.cells.len() + s.skipped, "{}", s.name);
     }
@@ -59,15 +61,34 @@ fn check(lib: &[u8]) -> Vec<Sweep> {
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let all = sweeps(&robot.model, lib, 10, threads).expect("sweeps run");
-    // Forward, sideward, combined, start, stop, and each turning type x foot x phase; both feet.
-    assert_eq!(all.len(), 2 * (5 + 4 * 2 * 3));
+    // Forward, sideward, combined, start, stop, and each turning type x foot x phase; both feet;
+    // and the turning-angle sweeps of issue 14 (change, start, end x walking direction x turning
+    // direction), of left-foot steps.
+    assert_eq!(all.len(), 2 * (5 + 4 * 2 * 3) + 12);
     assert_eq!(
         all.iter().filter(|s| s.foot == Side::Right).count(),
         5 + 4 * 2 * 3
     );
+    // The library's two turning angles (H6: 10 and 20 deg), the corners of the angle mixture.
+    let w = gaitmix_mixer::Walker::from_library(lib, &robot.model, Side::Left).expect("walker");
+    let lib_deg = w.generator().patterns.corners.angles.map(f64::to_degrees);
+    let mut angle_sweeps = 0;
     for s in &all {
         assert!(!s.cells.is_empty(), "{}: no cell", s.name);
-        if s.name.ends_with("regular") {
+        if let Some(f) = s.angle_figures(lib_deg) {
+            // Issue 14: every cell between the library's angles within 2x of the worst cell at
+            // them.
+            angle_sweeps += 1;
+            assert_eq!(s.foot, Side::Left);
+            assert!(f.corners > 0 && f.mixed > 0, "{}: {f:?}", s.name);
+            assert!(
+                f.ratio() <= ANGLE_RATIO,
+                "{}: mixed cells {:.4} mm, corners {:.4} mm",
+                s.name,
+                f.mixed_worst * 1e3,
+                f.corner_worst * 1e3
+            );
+        } else if s.name.ends_with("regular") {
             assert_eq!(s.cells.len(), 1);
         } else if s
             .name
@@ -102,5 +123,6 @@ fn check(lib: &[u8]) -> Vec<Sweep> {
             );
         }
     }
+    assert_eq!(angle_sweeps, 12);
     all
 }

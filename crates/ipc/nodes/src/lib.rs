@@ -106,6 +106,9 @@ pub enum NodeError {
     /// A file could not be written.
     #[error("{0}: {1}")]
     Io(String, std::io::Error),
+    /// A logger given neither a file nor a live view.
+    #[error("the logger has nothing to write to: give it a log file, a live view or both")]
+    NoOutput,
 }
 
 /// What a node counted.

@@ -18,7 +18,7 @@ use gaitmix_ipc::topic::{
 use gaitmix_ipc::{Ipc, topics, wire};
 use gaitmix_sim::book::write_step_event;
 use gaitmix_sim::evaluate::{FrameParts, write_frame};
-use gaitmix_sim::log::{McapLog, Pose3};
+use gaitmix_sim::log::{McapLog, Pose3, Tee};
 
 use crate::{Counters, NodeError, NodeOptions, RunWatch, Status, Waiter};
 
@@ -26,7 +26,8 @@ use crate::{Counters, NodeError, NodeOptions, RunWatch, Status, Waiter};
 pub struct LoggerNode<'r> {
     _ipc: Ipc,
     robot: &'r LoadedRobot,
-    path: PathBuf,
+    /// The file, if the log has one (a logger may feed only the live view).
+    path: Option<PathBuf>,
     log: Option<McapLog<BufWriter<File>>>,
     link_names: Vec<String>,
     frames: FrameStreamReader,
@@ -61,6 +62,20 @@ pub fn log_path(path: &Path, joined_at_ms: Option<u64>) -> PathBuf {
 impl<'r> LoggerNode<'r> {
     /// Opens the topics of `opts.ns` and creates the log for `robot` at `path` (see [`log_path`]).
     pub fn new(opts: &NodeOptions, robot: &'r LoadedRobot, path: &Path) -> Result<Self, NodeError> {
+        LoggerNode::with_tee(opts, robot, Some(path), None)
+    }
+
+    /// [`LoggerNode::new`] with every message also given to `tee` (the live view), or to `tee`
+    /// only when `path` is `None`. With neither there is nothing to log: [`NodeError::NoOutput`].
+    pub fn with_tee(
+        opts: &NodeOptions,
+        robot: &'r LoadedRobot,
+        path: Option<&Path>,
+        tee: Option<Box<dyn Tee>>,
+    ) -> Result<Self, NodeError> {
+        if path.is_none() && tee.is_none() {
+            return Err(NodeError::NoOutput);
+        }
         let ipc = Ipc::new(&opts.ns, "logger")?;
         let frames = FrameStreamReader::open(&ipc, topics::FRAMES)?;
         let events = StepEventStreamReader::open(&ipc, topics::STEP_EVENTS)?;
@@ -71,9 +86,9 @@ impl<'r> LoggerNode<'r> {
             .peek()
             .filter(|s| s.end == 0 && s.header.seq > 0)
             .map(|s| s.header.stamp_ns / 1_000_000);
-        let path = log_path(path, joined);
+        let path = path.map(|p| log_path(p, joined));
         let m = &robot.model;
-        let log = McapLog::for_robot(Some(&path), robot, None)?;
+        let log = McapLog::for_robot(path.as_deref(), robot, tee)?;
         Ok(LoggerNode {
             _ipc: ipc,
             robot,
@@ -95,9 +110,9 @@ impl<'r> LoggerNode<'r> {
         })
     }
 
-    /// The file being written.
-    pub fn path(&self) -> &Path {
-        &self.path
+    /// The file being written, if any.
+    pub fn path(&self) -> Option<&Path> {
+        self.path.as_deref()
     }
 
     /// Writes everything that has come, in tick order.
@@ -223,7 +238,9 @@ impl<'r> LoggerNode<'r> {
         if self.status.due() {
             eprintln!(
                 "[logger] {}: {} messages, {} lost, {} refused",
-                self.path.display(),
+                self.path
+                    .as_deref()
+                    .map_or("live view".into(), Path::to_string_lossy),
                 self.log.as_ref().map_or(0, |l| l.message_count()),
                 self.frames.lost() + self.events.lost(),
                 self.counters.refused
@@ -241,7 +258,7 @@ impl<'r> LoggerNode<'r> {
         self.write_pending()?;
         if let Some(l) = self.log.take() {
             self.written = l.message_count();
-            l.finish()?;
+            l.close()?;
         }
         self.publish(true, 0)?;
         Ok(self.written)

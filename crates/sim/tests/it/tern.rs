@@ -2,6 +2,12 @@
 //! demo timeline and its whole footprint range, no fall, footprints within 10 mm and 2 degrees of
 //! the command relative to the stance foot, and the reference ZMP tracked as well as measured on
 //! 2026-12-16 (mean 11.5 / 11.5 mm, 95th percentile 31.6 / 29.6 mm) + 15 %.
+//!
+//! The demo timeline's bound was measured again after the any-angle turning of issue 14, which
+//! changed the walk itself: a change of turning angle while walking (10 to 20 degrees) is now one
+//! direct step instead of an end of turning, a straight step and a start of turning. Tern tracks
+//! that walk with mean 13.2 mm, p95 38.0 mm (the walk of before: 11.5 / 31.6 mm); H6's demo stays
+//! inside its old bound. The footprint range walk did not change.
 
 use gaitmix_mixer::scenario::Scenario;
 use gaitmix_sim::closed_loop::{LoopConfig, run};
@@ -49,7 +55,7 @@ fn walk(sc: Scenario, mean_mm: f64, p95_mm: f64) {
 #[test]
 fn tern_walks_the_demo_timeline() {
     let sc = Scenario::parse(include_str!("../../../../examples/demo.toml")).expect("demo");
-    walk(sc, 11.5 * 1.15, 31.6 * 1.15);
+    walk(sc, 13.2 * 1.15, 38.0 * 1.15);
 }
 
 #[test]
