@@ -3,33 +3,15 @@
 //! of `connection.rs`), their weights sum to one, a library angle mixes exactly the Section 6.2
 //! segments, and a turn beyond the library's range is a typed refusal that changes nothing.
 
-use std::sync::OnceLock;
-
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::{BodyReference, LevelPose as Pose};
 use gaitmix_mixer::footprint::{Footprint, StepError};
 use gaitmix_mixer::generator::{GenState, Generator, Mode};
 use gaitmix_mixer::mix::Mix;
 use gaitmix_mixer::step::{Step, StepKind};
-use gaitmix_mixer::walker::Walker;
-use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
-use gaitmix_robots::h6::robot as default_robot;
 use proptest::prelude::*;
 
-fn walker(first: Side) -> Walker<'static> {
-    static W: OnceLock<[Walker<'static>; 2]> = OnceLock::new();
-    let w = W.get_or_init(|| {
-        let robot = default_robot().expect("H6 loads");
-        [
-            Walker::from_library(H6_LIBRARY, &robot.model, Side::Left).expect("walker"),
-            Walker::from_library(H6_LIBRARY, &robot.model, Side::Right).expect("walker"),
-        ]
-    });
-    match first {
-        Side::Left => w[0].clone(),
-        Side::Right => w[1].clone(),
-    }
-}
+use super::props::base_walker as walker;
 
 fn max_axis(a: &Pose, b: &Pose) -> f64 {
     (a.x - b.x)

@@ -36,7 +36,7 @@ fn config() -> ProptestConfig {
 }
 
 /// A fresh walker at rest (loaded once per side, then cloned).
-fn base_walker(first: Side) -> Walker<'static> {
+pub(crate) fn base_walker(first: Side) -> Walker<'static> {
     static W: OnceLock<[Walker<'static>; 2]> = OnceLock::new();
     let w = W.get_or_init(|| {
         let robot = default_robot().expect("H6 loads");
