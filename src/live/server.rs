@@ -187,7 +187,7 @@ impl LiveServer {
     }
 
     /// Blocks until a client has subscribed, and its subscriptions have been quiet for
-    /// [`SUBSCRIBE_QUIET`] (so every channel it asked for gets the run from its start).
+    /// 200 ms (so every channel it asked for gets the run from its start).
     pub fn wait_for_subscriber(&self) {
         let Ok(mut last) = self.subscribed.last.lock() else {
             return;

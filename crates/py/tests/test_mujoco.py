@@ -102,6 +102,31 @@ def test_the_forward_walk_holds_in_mujoco():
     assert r.max_torque_ratio <= 1.0
 
 
+@pytest.mark.parametrize("walk", ["full_range", "demo"])
+def test_side_steps_turns_and_the_demo_hold_in_mujoco(walk):
+    """The issue's other two walks on H6, balancer on: examples/full_range.toml (160 mm strides,
+    140 mm side steps while striding, 10 and 20 degree turns forward and backward) and the demo
+    timeline (since issue 14 its turns change angle directly). No fall, footprints within 10 mm
+    and 2 degrees of the command relative to the stance sole, mean ZMP error within the issue's
+    20 mm; the 95th percentile printed."""
+    sc = gaitmix.Scenario.read(ROOT / "examples" / f"{walk}.toml")
+    r = mujoco_h6.walk(sc)
+    print(
+        f"MuJoCo {walk}: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error * 1e3:.2f} mm "
+        f"/ {math.degrees(r.max_footprint_yaw_error):.3f} deg, ZMP mean {r.zmp_error_avg * 1e3:.1f} mm, "
+        f"p95 {r.zmp_error_p95 * 1e3:.1f} mm, torque {r.max_torque_ratio:.2f} of the effort, "
+        f"{r.wall_per_sim_s:.3f} s per simulated s"
+    )
+    assert not r.fell, f"fell at {r.fell_at} s"
+    assert not r.cut
+    assert r.rejected == []
+    assert r.ik_failures == 0
+    assert r.steps >= 30
+    assert r.max_footprint_error <= 0.010
+    assert r.max_footprint_yaw_error <= math.radians(2.0)
+    assert r.zmp_error_avg <= 0.020
+
+
 def test_narrow_feet_walk_in_mujoco():
     """Tern (models/tern/: 52 mm wide soles, +-15 deg of ankle roll, numerical IK, its CoM off
     the mid-plane, right-foot patterns of its own) in the same loop: its whole footprint range
