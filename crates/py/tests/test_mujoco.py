@@ -74,13 +74,10 @@ def test_the_foot_wrench_is_the_contacts_in_the_sole_frame():
         assert np.hypot(*(cop_wrench[:2] - cop_contacts)) < 1e-6
 
 
-def test_the_forward_walk_holds_in_mujoco():
-    """examples/forward.toml (five footprints and the stop, 6.4 s) with the controller and its
-    balancer in the loop."""
-    sc = gaitmix.Scenario.read(ROOT / "examples" / "forward.toml")
-    r = mujoco_h6.walk(sc)
+def held_up(name, r):
+    """Prints a MuJoCo walk's figures and checks it ended on its feet with nothing refused."""
     print(
-        f"MuJoCo forward: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error * 1e3:.2f} mm "
+        f"MuJoCo {name}: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error * 1e3:.2f} mm "
         f"/ {math.degrees(r.max_footprint_yaw_error):.3f} deg, ZMP mean {r.zmp_error_avg * 1e3:.1f} mm, "
         f"p95 {r.zmp_error_p95 * 1e3:.1f} mm, torque {r.max_torque_ratio:.2f} of the effort, "
         f"{r.wall_per_sim_s:.3f} s per simulated s"
@@ -89,6 +86,14 @@ def test_the_forward_walk_holds_in_mujoco():
     assert not r.cut
     assert r.rejected == []
     assert r.ik_failures == 0
+
+
+def test_the_forward_walk_holds_in_mujoco():
+    """examples/forward.toml (five footprints and the stop, 6.4 s) with the controller and its
+    balancer in the loop."""
+    sc = gaitmix.Scenario.read(ROOT / "examples" / "forward.toml")
+    r = mujoco_h6.walk(sc)
+    held_up("forward", r)
     assert r.kinds == ["Start", "Normal", "Normal", "Normal", "Normal", "Stop*"]
     assert len(r.footprints) == 6
     # Footprints within 10 mm and 2 degrees of the command, relative to the stance sole.
@@ -111,16 +116,7 @@ def test_side_steps_turns_and_the_demo_hold_in_mujoco(walk):
     20 mm; the 95th percentile printed."""
     sc = gaitmix.Scenario.read(ROOT / "examples" / f"{walk}.toml")
     r = mujoco_h6.walk(sc)
-    print(
-        f"MuJoCo {walk}: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error * 1e3:.2f} mm "
-        f"/ {math.degrees(r.max_footprint_yaw_error):.3f} deg, ZMP mean {r.zmp_error_avg * 1e3:.1f} mm, "
-        f"p95 {r.zmp_error_p95 * 1e3:.1f} mm, torque {r.max_torque_ratio:.2f} of the effort, "
-        f"{r.wall_per_sim_s:.3f} s per simulated s"
-    )
-    assert not r.fell, f"fell at {r.fell_at} s"
-    assert not r.cut
-    assert r.rejected == []
-    assert r.ik_failures == 0
+    held_up(walk, r)
     assert r.steps >= 30
     assert r.max_footprint_error <= 0.010
     assert r.max_footprint_yaw_error <= math.radians(2.0)
