@@ -103,6 +103,22 @@ fn main() {
         secs,
         &["--inprocess-balancer"],
     );
+    if std::env::var_os("GAITMIX_BENCH_FIFO").is_some_and(|v| v == "1") {
+        // Every node under SCHED_FIFO (priority 80) with its memory locked, as real-time modules
+        // run on a robot's computer: `launch --rt-priority` passes it to each node.
+        run(
+            "processes, SCHED_FIFO 80",
+            "procs-fifo",
+            secs,
+            &["--rt-priority", "80"],
+        );
+        run(
+            "one process, SCHED_FIFO 80",
+            "direct-fifo",
+            secs,
+            &["--inprocess-balancer", "--rt-priority", "80"],
+        );
+    }
     println!(
         "missed: targets later than the 500 us deadline (the servo held the last ones); overruns: 1 ms timer expirations the robot's loop was late for"
     );
