@@ -56,13 +56,23 @@ if grep -rn 'extern crate alloc' crates/core/src crates/mixer/src crates/robots/
     exit 1
 fi
 
-# The minimum supported Rust version (the workspace's `rust-version`) compiles everything, when
-# its toolchain is installed (.ci/run installs it).
+# The minimum supported Rust version (the workspace's `rust-version`). Every locked dependency
+# declares a `rust-version` no newer than it (read from `cargo metadata`; instant), clippy's
+# `incompatible_msrv` lint above refuses newer std APIs in our code, and the MSRV toolchain
+# (.ci/run installs it) compiles the crates an embedded controller builds: core, mixer, robots.
+# (Checking the whole workspace with it compiled every dependency a second time: ~10 min.)
 msrv=$(sed -n 's/^rust-version = "\(.*\)"/\1/p' Cargo.toml)
-step "MSRV $msrv: cargo check"
+step "MSRV $msrv: dependencies' rust-version, cargo check of core, mixer, robots"
+cargo metadata --format-version 1 --locked --all-features | python3 -c '
+import json, sys
+msrv = tuple(int(x) for x in sys.argv[1].split("."))
+newer = [f"{p['"'"'name'"'"']} {p['"'"'version'"'"']} needs Rust {p['"'"'rust_version'"'"']}"
+         for p in json.load(sys.stdin)["packages"]
+         if p.get("rust_version") and tuple(int(x) for x in p["rust_version"].split(".")[:3]) > msrv + (0,) * (3 - len(msrv))]
+print("\n".join(newer) or "every dependency builds with Rust " + sys.argv[1])
+sys.exit(1 if newer else 0)' "$msrv"
 if command -v rustup >/dev/null && rustup toolchain list | grep -q "^$msrv"; then
-    # The libraries and the CLI, as a user builds them (tests and benchmarks use newer tools).
-    CARGO_TARGET_DIR=target/msrv cargo "+$msrv" check --workspace --locked
+    CARGO_TARGET_DIR=target/msrv cargo "+$msrv" check -p gaitmix-core -p gaitmix-mixer -p gaitmix-robots --locked
 else
     echo "skipped: toolchain $msrv is not installed (rustup toolchain install $msrv --profile minimal)"
 fi
@@ -77,12 +87,11 @@ rm -rf target/wheels
 # The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
 (cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 
-# Fuzzing smoke: every cargo-fuzz target of fuzz/ (the scenario parser, robot.toml + URDF, the
-# pattern library, the MCAP reader behind plot, the walker) for a few seconds on its committed
-# seeds, in an unoptimised build; scripts/fuzz.sh installs nightly and cargo-fuzz when missing.
-# The long runs are `bash scripts/fuzz.sh 600`.
-step "fuzz smoke (5 s per target)"
-bash scripts/fuzz.sh --smoke 5
+# Fuzzing: `cargo test` above replays every committed seed and crash artifact of the five
+# cargo-fuzz targets through their checks (tests/it/fuzz_seeds.rs, fuzz/checks.rs) on stable
+# Rust. The fuzzing runs themselves (nightly, cargo-fuzz, AddressSanitizer) are
+# `bash scripts/fuzz.sh [SECONDS]`, outside this suite: the five-second smoke runs that were here
+# added little beyond the seeds and cost ~5 min (nightly, cargo-fuzz and a build of the workspace).
 
 step "all checks passed"
 printf '    (total: %d s)\n' $((SECONDS - started))

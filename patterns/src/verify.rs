@@ -227,11 +227,24 @@ pub fn paper_checks(
     ])
 }
 
-/// Sweeps of the whole footprint domain on an `n × n` grid each, on `threads` threads.
+/// Sweeps of the whole footprint domain on an `n × n` grid each, and the turning-angle sweeps at
+/// 1°, on `threads` threads.
 pub fn sweeps(
     model: &RobotModel,
     lib: &[u8],
     n: usize,
+    threads: usize,
+) -> Result<Vec<Sweep>, VerifyError> {
+    sweeps_at(model, lib, n, 1, threads)
+}
+
+/// [`sweeps`] with the turning-angle sweeps every `angle_step_deg` degrees (at least 1) from 0°
+/// to the library's largest angle, which is always included.
+pub fn sweeps_at(
+    model: &RobotModel,
+    lib: &[u8],
+    n: usize,
+    angle_step_deg: usize,
     threads: usize,
 ) -> Result<Vec<Sweep>, VerifyError> {
     let w = Walker::from_library(lib, model, Side::Left)?;
@@ -380,7 +393,7 @@ pub fn sweeps(
         feet.resize(defs.len(), foot);
     }
     let footprint_sweeps = defs.len();
-    defs.extend(angle_sweeps(g, Side::Left));
+    defs.extend(angle_sweeps(g, Side::Left, angle_step_deg));
     feet.resize(defs.len(), Side::Left);
     // Evaluate every case on `threads` threads.
     let jobs: Vec<(usize, String, [f64; 2], Case)> = defs
@@ -467,7 +480,8 @@ fn angle_axes(name: &str, angle_sweep: bool) -> [bool; 2] {
     }
 }
 
-/// The turning-angle sweeps of issue 14 for steps of `foot`, at 1° over `[0, θ₂]` (H6: 0..20°)
+/// The turning-angle sweeps of issue 14 for steps of `foot`, every `step_deg` (1° for the issue's
+/// acceptance) over `[0, θ₂]` (H6: 0..20°)
 /// for both walking directions and both turning directions:
 ///
 /// - `change (θ1, θ2)`: a turning step from the angle `θ1` of the step before to `θ2` (regular
@@ -478,12 +492,18 @@ fn angle_axes(name: &str, angle_sweep: bool) -> [bool; 2] {
 ///
 /// Each cell's state is reached as on the robot (a start of turning by the other foot before a
 /// step from `θ1`), so a step from a mixed angle carries its correction.
-fn angle_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
+fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
     let c = g.patterns.corners_for(foot);
     let l = g.limits;
     let w0 = c.w0;
     let top = c.angles[1].to_degrees().round() as usize;
-    let degs: Vec<f64> = (0..=top).map(|d| d as f64).collect();
+    let mut degs: Vec<f64> = (0..=top)
+        .step_by(step_deg.max(1))
+        .map(|d| d as f64)
+        .collect();
+    if degs.last() != Some(&(top as f64)) {
+        degs.push(top as f64);
+    }
     let n = degs.len();
     let reach = c.x.min(l.forward.max(l.backward));
     let mut out = Vec::new();

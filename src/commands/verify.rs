@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use gaitmix::core::model::Side;
 use gaitmix::patterns::verify::{
-    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps_at,
 };
 
 /// Arguments of `gaitmix verify`.
@@ -20,6 +20,10 @@ pub struct Args {
     /// Grid points per axis of each sweep (2 to 100).
     #[arg(long, default_value_t = 10)]
     grid: usize,
+    /// Degrees between the turning angles of the turning-angle sweeps (1 to 45; the library's
+    /// largest angle is always swept).
+    #[arg(long, default_value_t = 1)]
+    angle_step: usize,
     /// Also draw the sweeps as heat maps of each cell's mean error to this SVG.
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -28,6 +32,9 @@ pub struct Args {
 /// Largest `--grid`: 100 × 100 cells a sweep is minutes of whole-body evaluation already.
 const MAX_GRID: usize = 100;
 
+/// Largest `--angle-step`, degrees.
+const MAX_ANGLE_STEP: usize = 45;
+
 /// Runs the checks; fails when a bound is missed.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     if !(2..=MAX_GRID).contains(&args.grid) {
@@ -35,6 +42,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             "--grid {}: must be in [2, {MAX_GRID}] points per axis (a sweep needs both ends of \
              its range)",
             args.grid
+        );
+    }
+    if !(1..=MAX_ANGLE_STEP).contains(&args.angle_step) {
+        anyhow::bail!(
+            "--angle-step {}: must be in [1, {MAX_ANGLE_STEP}] degrees",
+            args.angle_step
         );
     }
     let robot = super::load_robot(args.robot.as_deref())?;
@@ -89,7 +102,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
          through IK, against the mixed reference ZMP; avg x / y: per axis); margin mm: smallest \
          distance of that ZMP inside the support polygon\n"
     )?;
-    let all = sweeps(&robot.model, &lib, args.grid, threads)?;
+    let all = sweeps_at(&robot.model, &lib, args.grid, args.angle_step, threads)?;
     outln!(
         "{:<44} {:>6} {:>5} {:>9} {:>9} {:>9}  worst cell (its coordinates, mm)",
         "sweep",
@@ -181,7 +194,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         w.generator().patterns.corners.angles.map(f64::to_degrees)
     };
     outln!(
-        "\nturning angles at 1 deg (left foot; corners: 0, {:.0} and {:.0} deg)",
+        "\nturning angles every {} deg (left foot; corners: 0, {:.0} and {:.0} deg)",
+        args.angle_step,
         lib_deg[0],
         lib_deg[1]
     )?;

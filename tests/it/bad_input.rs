@@ -147,6 +147,7 @@ fn numbers_out_of_range_are_refused_with_their_name() {
         (vec!["build-patterns", "--threads", "0"], "--threads 0"),
         (vec!["verify", "--grid", "0"], "--grid 0"),
         (vec!["verify", "--grid", "1"], "--grid 1"),
+        (vec!["verify", "--angle-step", "0"], "--angle-step 0"),
     ];
     for (args, name) in cases {
         let out = gaitmix(&args);
@@ -312,7 +313,15 @@ fn outputs_to_a_device_go_through_it_and_a_full_one_fails() {
     for args in [
         vec!["run", "examples/forward.toml", "--export", p(&null)],
         vec!["plot", p(&log), "-o", p(&null)],
-        vec!["verify", "--grid", "2", "--svg", p(&null)],
+        vec![
+            "verify",
+            "--grid",
+            "2",
+            "--angle-step",
+            "10",
+            "--svg",
+            p(&null),
+        ],
     ] {
         let out = gaitmix(&args);
         assert!(

@@ -1,9 +1,10 @@
 //! The `gaitmix` command line and facade, one binary: the CLI as a Unix tool, the behaviour
-//! goldens, a killed demo, the CSV export checked from its own columns, pictures.
+//! goldens, the fuzz seeds, a killed demo, the CSV export checked from its own columns, pictures.
 
 mod bad_input;
 mod cli;
 mod demo;
+mod fuzz_seeds;
 mod golden;
 mod ipc_faults;
 mod ipc_lockstep;

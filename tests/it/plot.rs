@@ -235,17 +235,18 @@ fn a_long_walk_is_cut_into_even_panels() {
 fn the_sweep_heat_maps_draw_every_grid_point() {
     // `gaitmix verify --svg` on a 3 x 3 grid: one rectangle per grid point of every multi-cell
     // sweep (evaluated or skipped), the colour bar's bands and its grey swatch, 1 for the
-    // background. The twelve turning-angle sweeps (issue 14) are at 1 deg whatever the grid:
-    // 21 x 21 points each.
+    // background. The twelve turning-angle sweeps (issue 14) here every 5 deg over 0..20 deg:
+    // 5 x 5 points each.
     let robot = gaitmix::robots::h6::robot().expect("H6");
-    let all = gaitmix::patterns::verify::sweeps(&robot.model, H6_LIBRARY, 3, 2).expect("sweeps");
+    let all =
+        gaitmix::patterns::verify::sweeps_at(&robot.model, H6_LIBRARY, 3, 5, 2).expect("sweeps");
     let text = gaitmix::plot::sweep_svg(&all, "sweeps").expect("draws");
     let grid_points: usize = all
         .iter()
         .filter(|s| s.grid.len() > 1)
         .map(|s| s.grid.len())
         .sum();
-    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 9 + 12 * 21 * 21);
+    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 9 + 12 * 5 * 5);
     assert_eq!(
         text.matches("<rect").count(),
         grid_points + gaitmix::plot::COLOUR_STEPS + 1 + 1

@@ -7,7 +7,7 @@ use gaitmix_core::model::Side;
 use gaitmix_patterns::build::Settings;
 use gaitmix_patterns::fit::{FitError, GridAxis, build_fitted};
 use gaitmix_patterns::verify::{
-    CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps,
+    CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps_at,
 };
 
 #[test]
@@ -68,7 +68,9 @@ fn terns_steps_pass_the_checks_on_both_feet() {
             assert!(e.min_zmp_margin > 0.0);
         }
     }
-    let all = sweeps(&robot.model, lib, 6, 2).expect("sweeps");
+    // The turning-angle sweeps every 5 deg (the 1 deg sweeps are H6's acceptance, in
+    // verify_bounds.rs).
+    let all = sweeps_at(&robot.model, lib, 6, 5, 2).expect("sweeps");
     let mut mean = [0.0; 2];
     let mut n = [0usize; 2];
     for s in &all {

@@ -3,13 +3,14 @@
 
 use gaitmix_core::model::Side;
 use gaitmix_patterns::verify::{
-    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, Sweep, paper_checks, sweeps,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, Sweep, paper_checks,
+    sweeps_at,
 };
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 
 #[test]
 fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
-    let all = check(H6_LIBRARY);
+    let all = check(H6_LIBRARY, 1);
     let grid_points: usize = all
         .iter()
         .filter(|s| s.grid.len() > 1)
@@ -23,15 +24,24 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
     }
 }
 
-/// The compact library (`gaitmix patterns compact`, stride 5) meets the same bounds.
+/// The compact library (`gaitmix patterns compact`, stride 5) meets the same bounds, its
+/// turning-angle sweeps every 5 deg (compacting thins the samples in time, not the angles the
+/// mixture is made of: the 1 deg sweeps of the full library above cover those).
 #[test]
 fn the_compact_library_passes_the_same_checks() {
     let compact = gaitmix_patterns::library::compact(H6_LIBRARY, 5).expect("compacts");
-    check(&compact);
+    let all = check(&compact, 5);
+    let angle_points: usize = all
+        .iter()
+        .filter(|s| s.angles != [false, false])
+        .map(|s| s.grid.len())
+        .sum();
+    assert_eq!(angle_points, 12 * 5 * 5);
 }
 
-/// The paper checks and the sweeps of `lib`, each against the issue's bounds.
-fn check(lib: &[u8]) -> Vec<Sweep> {
+/// The paper checks and the sweeps of `lib` (turning-angle sweeps every `angle_step_deg`),
+/// each against the issue's bounds.
+fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
     let robot = gaitmix_robots::h6::robot().expect("H6");
     let [fwd, perp] = paper_checks(&robot.model, lib, Side::Left).expect("checks run");
     // H6 is its own mirror image: its right-foot steps mirror the left-foot patterns exactly.
@@ -60,7 +70,7 @@ fn check(lib: &[u8]) -> Vec<Sweep> {
         assert!(e.min_zmp_margin > 0.0, "{name} leaves the support polygon");
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let all = sweeps(&robot.model, lib, 10, threads).expect("sweeps run");
+    let all = sweeps_at(&robot.model, lib, 10, angle_step_deg, threads).expect("sweeps run");
     // Forward, sideward, combined, start, stop, and each turning type x foot x phase; both feet;
     // and the turning-angle sweeps of issue 14 (change, start, end x walking direction x turning
     // direction), of left-foot steps.
