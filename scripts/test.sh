@@ -83,7 +83,8 @@ venv=$(bash scripts/py-env.sh)
 rm -rf target/wheels
 "$venv/bin/maturin" build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl
-"$venv/bin/python" -m pytest -q crates/py/tests
+# The CLI that `cargo test` above built, for the test that compares a Python walk with it.
+GAITMIX_EXE="$PWD/target/release/gaitmix" "$venv/bin/python" -m pytest -q crates/py/tests
 # The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
 (cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 

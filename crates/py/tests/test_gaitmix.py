@@ -5,6 +5,7 @@ Run by scripts/test.sh after the wheel is built and installed (maturin); `pytest
 
 import csv
 import math
+import os
 import pathlib
 import random
 import shutil
@@ -48,10 +49,13 @@ def test_the_built_in_robot_is_h6():
 def test_a_walk_matches_the_rust_runner_exactly(tmp_path):
     """examples/forward.toml walked here and by `gaitmix run --export`: the same torso and
     reference ZMP at every tick, to the last bit (the CSV holds shortest round-trip decimals)."""
-    # Build (or confirm up to date) the CLI of this checkout, so the comparison is never with a
-    # stale binary.
-    subprocess.run(["cargo", "build", "--release", "--locked", "-q", "-p", "gaitmix"], cwd=REPO, check=True)
-    exe = REPO / "target" / "release" / "gaitmix"
+    # The CLI of this checkout, never a stale binary: scripts/test.sh names the one its
+    # `cargo test --workspace --release` has just built (GAITMIX_EXE; building `-p gaitmix` alone
+    # would resolve other features and recompile much of the workspace); otherwise build it.
+    exe = os.environ.get("GAITMIX_EXE")
+    if exe is None:
+        subprocess.run(["cargo", "build", "--release", "--locked", "-q", "-p", "gaitmix"], cwd=REPO, check=True)
+        exe = REPO / "target" / "release" / "gaitmix"
     out = tmp_path / "walk.csv"
     subprocess.run(
         [str(exe), "run", "examples/forward.toml", "--export", str(out)],

@@ -6,6 +6,7 @@ Python `mcap` package's indexed path, `make_reader(f).iter_messages()`, which re
 the summary and the chunk indexes (pinned in requirements-dev.txt).
 """
 
+import os
 import pathlib
 import signal
 import subprocess
@@ -20,6 +21,10 @@ EXE = REPO / "target" / "release" / "gaitmix"
 
 @pytest.fixture(scope="module")
 def exe():
+    """The CLI of this checkout: the one scripts/test.sh's `cargo test` built (GAITMIX_EXE), or
+    built here."""
+    if "GAITMIX_EXE" in os.environ:
+        return pathlib.Path(os.environ["GAITMIX_EXE"])
     subprocess.run(["cargo", "build", "--release", "--locked", "-q", "-p", "gaitmix"], cwd=REPO, check=True)
     return EXE
 
