@@ -51,6 +51,12 @@ pub struct Settings {
     pub zmp_margin: f64,
     /// Every pattern's joints stay this far from their limits, rad.
     pub joint_margin: f64,
+    /// The normal step times of the pace families, s, ascending (robot.toml `[patterns]
+    /// step_times_ms`; the first `step_time_count` entries). Empty (count 0): the one family of
+    /// the model's `[walk]` timing.
+    pub step_times: [f64; gaitmix_core::library::MAX_PACES],
+    /// How many entries of `step_times` are used.
+    pub step_time_count: usize,
 }
 
 impl Default for Settings {
@@ -66,6 +72,8 @@ impl Default for Settings {
             },
             zmp_margin: 0.005,
             joint_margin: 1f64.to_radians(),
+            step_times: [0.0; gaitmix_core::library::MAX_PACES],
+            step_time_count: 0,
         }
     }
 }
@@ -82,8 +90,21 @@ impl Settings {
             },
             zmp_margin: p.zmp_margin,
             joint_margin: p.joint_margin,
+            step_times: p.step_times,
+            step_time_count: p.step_time_count,
             ..Settings::default()
         }
+    }
+
+    /// The pace families other than the model's own (`[walk]`): (normal step time s, factor
+    /// `T / T_walk`) each, ascending.
+    pub fn other_paces(&self, model: &RobotModel) -> Vec<(f64, f64)> {
+        let nominal = model.params.normal_step;
+        self.step_times[..self.step_time_count]
+            .iter()
+            .filter(|&&t| (t - nominal).abs() > 1e-9)
+            .map(|&t| (t, t / nominal))
+            .collect()
     }
 }
 
@@ -260,6 +281,23 @@ pub struct BuiltLibrary {
     pub constants: Constants,
     /// The patterns, in catalogue order.
     pub patterns: Vec<Built>,
+    /// The other pace families (robot.toml `[patterns] step_times_ms`), ascending: the same
+    /// catalogue on the same grid with the same constants, every phase scaled.
+    pub paces: Vec<PaceFamily>,
+}
+
+/// One pace family of a library other than the model's own timing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PaceFamily {
+    /// Its normal step time, s.
+    pub step_time: f64,
+    /// Its patterns, in catalogue order (names prefixed `<ms>ms.`).
+    pub patterns: Vec<Built>,
+}
+
+/// The file name of a pace family's library beside `library.gmp`: `pace-<ms>ms.gmp`.
+pub fn pace_file(step_time: f64) -> String {
+    format!("pace-{:.0}ms.gmp", step_time * 1e3)
 }
 
 /// The models the patterns are built on: the robot for its left-foot patterns and, when the
@@ -331,9 +369,19 @@ pub fn build_library(
     for r in results {
         patterns.push(r?);
     }
+    let mut paces = Vec::new();
+    for (t, f) in settings.other_paces(model) {
+        let paced = crate::catalogue::paced(&specs, f, t * 1e3);
+        let results = build_specs(&models, &constants, &paced, settings, threads, progress);
+        paces.push(PaceFamily {
+            step_time: t,
+            patterns: results.into_iter().collect::<Result<_, _>>()?,
+        });
+    }
     Ok(BuiltLibrary {
         constants,
         patterns,
+        paces,
     })
 }
 

@@ -268,6 +268,28 @@ pub fn turning(model: &RobotModel, grid: &Grid, theta: f64, backward: bool) -> V
     out
 }
 
+/// The catalogue of `specs` at another pace: every phase of every group scaled by `factor`
+/// (`T / T_walk`, a pace family of robot.toml `[patterns] step_times_ms`), each name prefixed
+/// with the family's normal step time (`800ms.`). The torso's boundary yaw rates stay as they
+/// are, like the boundary velocities of Eqs. (5)-(6), which do not depend on the step time: the
+/// families meet in position *and* rate at every boundary, so a mixture at equal phase
+/// ([`gaitmix_mixer::pace`]) connects to any other.
+pub fn paced(specs: &[crate::design::Spec], factor: f64, step_ms: f64) -> Vec<crate::design::Spec> {
+    specs
+        .iter()
+        .map(|s| {
+            let mut s = s.clone();
+            s.timing = Timing {
+                ds0: s.timing.ds0 * factor,
+                ss: s.timing.ss * factor,
+                ds1: s.timing.ds1 * factor,
+            };
+            s.name = format!("{step_ms:.0}ms.{}", s.name);
+            s
+        })
+        .collect()
+}
+
 /// The whole catalogue: Table 1's 21 patterns, then the 4 × 18 turning segments.
 pub fn catalogue(model: &RobotModel, grid: &Grid) -> Vec<Spec> {
     let mut out = table1(model, grid);

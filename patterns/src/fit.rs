@@ -242,7 +242,15 @@ pub fn build_fitted(
         attempt += 1;
         let s = Settings { grid, ..*settings };
         let constants = derive_constants(model, &grid)?;
-        let specs = models.catalogue(&grid);
+        // Every pace family on the same grid with the same constants (the mixer mixes them at
+        // equal phase): the nominal catalogue first, then each other pace's, in one build.
+        let nominal = models.catalogue(&grid);
+        let per_pace = nominal.len();
+        let paces = s.other_paces(model);
+        let mut specs = nominal.clone();
+        for &(t, f) in &paces {
+            specs.extend(crate::catalogue::paced(&nominal, f, t * 1e3));
+        }
         let results = build_specs(&models, &constants, &specs, &s, threads, &|d, n, name| {
             progress(attempt, d, n, name)
         });
@@ -287,10 +295,20 @@ pub fn build_fitted(
             }
         }
         if failed.is_empty() {
+            let rest = patterns.split_off(per_pace.min(patterns.len()));
+            let mut it = rest.into_iter();
+            let paces = paces
+                .iter()
+                .map(|&(step_time, _)| crate::build::PaceFamily {
+                    step_time,
+                    patterns: it.by_ref().take(per_pace).collect(),
+                })
+                .collect();
             return Ok(Fitted {
                 library: BuiltLibrary {
                     constants,
                     patterns,
+                    paces,
                 },
                 requested,
                 grid,

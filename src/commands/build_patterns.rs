@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use anyhow::{Context, bail};
 use gaitmix::output::write_file;
-use gaitmix_patterns::build::Settings;
+use gaitmix_patterns::build::{Settings, pace_file};
 use gaitmix_patterns::fit::build_fitted;
 use gaitmix_patterns::library::{LIBRARY_FILE, MANIFEST_FILE, encode, manifest};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -49,7 +49,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             model.name
         )?;
     }
-    let total = models.catalogue(&settings.grid).len();
+    let total = models.catalogue(&settings.grid).len() * (1 + settings.other_paces(model).len());
     let bar = ProgressBar::new(total as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -86,15 +86,40 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .with_context(|| format!("writing {}", args.out.display()))?;
     write_file(&args.out.join(MANIFEST_FILE), man_text.as_bytes())
         .with_context(|| format!("writing {}", args.out.display()))?;
-    let worst_avg = lib.patterns.iter().map(|b| b.eval.avg).fold(0.0, f64::max);
-    let worst_max = lib.patterns.iter().map(|b| b.eval.max).fold(0.0, f64::max);
-    let min_zmp = lib
+    // Each other pace family: its own library file and manifest beside the nominal one.
+    let mut pace_bytes = 0;
+    for pace in &lib.paces {
+        let file = pace_file(pace.step_time);
+        let bytes = encode(&pace.patterns, hash, dt, &lib.constants);
+        let man = manifest(
+            model.name.as_str(),
+            hash,
+            dt,
+            &lib.constants,
+            &pace.patterns,
+        );
+        let text = toml::to_string(&man).context("serialising the manifest")?;
+        write_file(&args.out.join(&file), &bytes)
+            .with_context(|| format!("writing {}", args.out.display()))?;
+        write_file(
+            &args.out.join(file.replace(".gmp", ".toml")),
+            text.as_bytes(),
+        )
+        .with_context(|| format!("writing {}", args.out.display()))?;
+        pace_bytes += bytes.len();
+    }
+    let all: Vec<&gaitmix_patterns::build::Built> = lib
         .patterns
+        .iter()
+        .chain(lib.paces.iter().flat_map(|p| p.patterns.iter()))
+        .collect();
+    let worst_avg = all.iter().map(|b| b.eval.avg).fold(0.0, f64::max);
+    let worst_max = all.iter().map(|b| b.eval.max).fold(0.0, f64::max);
+    let min_zmp = all
         .iter()
         .map(|b| b.eval.min_zmp_margin)
         .fold(f64::INFINITY, f64::min);
-    let min_joint = lib
-        .patterns
+    let min_joint = all
         .iter()
         .map(|b| b.eval.min_joint_margin)
         .fold(f64::INFINITY, f64::min);
@@ -107,6 +132,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         args.out.join(LIBRARY_FILE).display(),
         bytes.len() as f64 / 1e6
     )?;
+    if !lib.paces.is_empty() {
+        let times: Vec<String> = lib
+            .paces
+            .iter()
+            .map(|p| format!("{:.0}", p.step_time * 1e3))
+            .collect();
+        outln!(
+            "pace families at {} ms beside the {:.0} ms of [walk]: {} x {} patterns -> pace-<ms>ms.gmp ({:.1} MB)",
+            times.join(", "),
+            model.params.normal_step * 1e3,
+            lib.paces.len(),
+            lib.patterns.len(),
+            pace_bytes as f64 / 1e6
+        )?;
+    }
     outln!(
         "constants: x_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s, z_c {:.1} mm",
         k.x_t * 1e3,

@@ -72,6 +72,10 @@ pub const MAX_VALUE: f64 = 1e3;
 pub const MAX_MOMENT: f64 = 1e9;
 /// Largest stride of a compact library.
 pub const MAX_STRIDE: usize = 1000;
+/// Most pace families (normal step times) of one robot: one library file each, the same
+/// catalogue on the same grid with the same boundary constants (robot.toml `[patterns]
+/// step_times_ms`).
+pub const MAX_PACES: usize = 5;
 /// Header size, bytes.
 pub const HEADER_LEN: usize = 128;
 /// Table entry size, bytes.
@@ -625,6 +629,34 @@ impl<'a> PatternLibrary<'a> {
         let a = 1.0 - b;
         let h = k as f64 * self.sample_period;
         Some(y0 + b * (y1 - y0) + ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0)
+    }
+
+    /// Number of samples of pattern `index` (`None` past the end): read from its table entry
+    /// alone, without the rest of a [`PatternInfo`].
+    pub fn samples_of(&self, index: usize) -> Option<usize> {
+        if index >= self.n {
+            return None;
+        }
+        Some(u32_at(self.bytes, HEADER_LEN + index * ENTRY_LEN + 4) as usize)
+    }
+
+    /// All channels of `sample` of pattern `index` (`None` out of range): [`sample`](Self::sample)
+    /// without a [`PatternInfo`] at hand (two reads of its table entry, validated at parse).
+    pub fn sample_at(&self, index: usize, sample: usize) -> Option<[f64; CHANNELS]> {
+        let samples = self.samples_of(index)?;
+        let o = HEADER_LEN + index * ENTRY_LEN;
+        let offset = usize::try_from(u64_at(self.bytes, o + 64)).ok()?;
+        let info = PatternInfo {
+            family: Family::Sagittal,
+            group: Group::Normal,
+            turn_phase: 0,
+            foot: crate::leg::Side::Left,
+            samples,
+            start: GroundPose::default(),
+            end: GroundPose::default(),
+            offset,
+        };
+        self.sample(&info, sample)
     }
 
     /// All channels of `sample` of pattern `info` (`None` as for [`value`](Self::value)).

@@ -60,6 +60,7 @@
 //! turn_stride_mm = 80.0         # stride of regular turning (default: forward_mm / 2)
 //! zmp_margin_mm = 5.0           # whole-body ZMP this far inside the support polygon (default 5)
 //! joint_margin_deg = 1.0        # every joint this far from its limits (default 1)
+//! step_times_ms = [800.0, 1000.0, 1200.0]  # normal step times of the pace families (default: [walk.normal_step_ms])
 //!
 //! [balancer]                    # online balancer (gaitmix_core::balancer)
 //! gain = 2.0                    # 1/s
@@ -202,6 +203,7 @@ struct PatternsToml {
     turn_stride_mm: Option<f64>,
     zmp_margin_mm: Option<f64>,
     joint_margin_deg: Option<f64>,
+    step_times_ms: Option<Vec<f64>>,
 }
 
 /// How a robot's pattern library is built (robot.toml `[patterns]`; every key optional). Not part
@@ -220,6 +222,21 @@ pub struct PatternConfig {
     pub zmp_margin: f64,
     /// Every joint of every pattern stays this far from its limits, rad (default 1 deg).
     pub joint_margin: f64,
+    /// The normal step times of the pace families the library is built for, s, ascending, the
+    /// first [`step_time_count`](Self::step_time_count) entries used (the rest zero); one of
+    /// them is `walk.normal_step_ms` (the library's own file, `library.gmp`). Every phase of
+    /// every group is scaled by `T / T_walk` in a family (`[walk]` gives `T_walk`'s); default:
+    /// the one family of `[walk]`.
+    pub step_times: [f64; crate::library::MAX_PACES],
+    /// How many entries of [`step_times`](Self::step_times) are used (1 ..= `MAX_PACES`).
+    pub step_time_count: usize,
+}
+
+impl PatternConfig {
+    /// The normal step times of the pace families, s, ascending.
+    pub fn step_times(&self) -> &[f64] {
+        &self.step_times[..self.step_time_count]
+    }
 }
 
 #[derive(Debug, Deserialize)]
@@ -827,13 +844,71 @@ fn pattern_config(cfg: &RobotToml) -> Result<PatternConfig, LoadError> {
         }
         .into());
     }
+    let (step_times, step_time_count) =
+        step_times(cfg, p.and_then(|p| p.step_times_ms.as_deref()))?;
     Ok(PatternConfig {
         forward: forward * 1e-3,
         sideward: sideward * 1e-3,
         turn_stride: turn_stride * 1e-3,
         zmp_margin: zmp_margin * 1e-3,
         joint_margin: joint_margin.to_radians(),
+        step_times,
+        step_time_count,
     })
+}
+
+/// `[patterns] step_times_ms`: strictly ascending, at most `MAX_PACES`, `walk.normal_step_ms`
+/// among them, each in [100, 10000] ms and scaling every `[walk]` step time to whole samples.
+fn step_times(
+    cfg: &RobotToml,
+    given: Option<&[f64]>,
+) -> Result<([f64; crate::library::MAX_PACES], usize), LoadError> {
+    use crate::library::MAX_PACES;
+    const KEY: &str = "patterns.step_times_ms";
+    let w = &cfg.walk;
+    let nominal = [w.normal_step_ms];
+    let list = given.unwrap_or(&nominal);
+    let bad = |value: f64, expected: &'static str| -> LoadError {
+        ModelError::BadParam {
+            key: KEY,
+            value,
+            expected,
+        }
+        .into()
+    };
+    if list.is_empty() || list.len() > MAX_PACES {
+        return Err(bad(list.len() as f64, "must list 1 to 5 step times"));
+    }
+    let mut out = [0.0; MAX_PACES];
+    for (k, &t) in list.iter().enumerate() {
+        if !(100.0..=10_000.0).contains(&t) {
+            return Err(bad(t, "every step time must be in [100, 10000] ms"));
+        }
+        if k > 0 && !(t > list[k - 1]) {
+            return Err(bad(t, "step times must be strictly ascending"));
+        }
+        // Every phase of every group scales by t / normal: each must stay whole samples.
+        let f = t / w.normal_step_ms;
+        for d in [
+            w.start_step_ms,
+            w.normal_step_ms,
+            w.stop_step_ms,
+            w.double_support_ms / 2.0,
+        ] {
+            let samples = d * f / w.sample_ms;
+            if (samples - samples.round()).abs() > 1e-6 {
+                return Err(bad(
+                    t,
+                    "must scale every [walk] step time (and half the double support) to whole samples",
+                ));
+            }
+        }
+        out[k] = t * 1e-3;
+    }
+    if !list.contains(&w.normal_step_ms) {
+        return Err(bad(w.normal_step_ms, "must include walk.normal_step_ms"));
+    }
+    Ok((out, list.len()))
 }
 
 /// The `[servo]` and `[balancer]` numbers: gains and limits in `[0, 1e9]`, scales and time

@@ -272,6 +272,9 @@ pub fn step_of(s: &StepMsg, p: &Patterns) -> Result<Step, WireError> {
         end: ground_of("step.end", &s.end)?,
         footprint: footprint_of(f),
         correction,
+        // The wire carries steps of the nominal library's timing (a paced step's sample count
+        // differs from its patterns' and is refused above).
+        pace: None,
     })
 }
 
@@ -498,6 +501,11 @@ pub fn step_error_code(e: &StepError) -> (u8, [f64; 3]) {
         } => (5, [start_mm, end_mm, limit_mm]),
         StepError::TurnDirection => (6, [0.0; 3]),
         StepError::QueueFull => (7, [0.0; 3]),
+        StepError::UnsupportedPace {
+            requested_ms,
+            min_ms,
+            max_ms,
+        } => (8, [requested_ms, min_ms, max_ms]),
     }
 }
 
@@ -526,6 +534,11 @@ pub fn step_error_of(code: u8, v: [f64; 3]) -> Result<StepError, WireError> {
         },
         6 => StepError::TurnDirection,
         7 => StepError::QueueFull,
+        8 => StepError::UnsupportedPace {
+            requested_ms: v[0],
+            min_ms: v[1],
+            max_ms: v[2],
+        },
         c => {
             return Err(WireError::BadCode {
                 field: "error",

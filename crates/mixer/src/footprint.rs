@@ -94,6 +94,16 @@ pub enum StepError {
     TurnDirection,
     /// The step queue is full.
     QueueFull,
+    /// A normal step time outside the range of the library's pace families (robot.toml
+    /// `[patterns] step_times_ms`), or NaN.
+    UnsupportedPace {
+        /// Requested normal step time, ms.
+        requested_ms: f64,
+        /// The shortest family's, ms.
+        min_ms: f64,
+        /// The longest family's, ms.
+        max_ms: f64,
+    },
 }
 
 impl fmt::Display for Rejected {
@@ -158,6 +168,14 @@ impl fmt::Display for StepError {
                 "turning direction opposite to the walk; take a straight step first"
             ),
             StepError::QueueFull => write!(f, "the step queue is full"),
+            StepError::UnsupportedPace {
+                requested_ms,
+                min_ms,
+                max_ms,
+            } => write!(
+                f,
+                "step time {requested_ms:.1} ms is outside the pattern library's pace families ({min_ms:.0} to {max_ms:.0} ms)"
+            ),
         }
     }
 }

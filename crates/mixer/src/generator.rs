@@ -249,8 +249,91 @@ impl<'a> Generator<'a> {
         (out, c)
     }
 
+    /// The normal step time of the nominal library (robot.toml `[walk] normal_step_ms`), s.
+    pub fn nominal_step_time(&self) -> f64 {
+        let p = &self.patterns;
+        p.paces.step_samples[p.paces.nominal] as f64 * p.lib.sample_period
+    }
+
+    /// The normal step times the pace families cover, s: `(shortest, longest)`.
+    pub fn step_time_range(&self) -> (f64, f64) {
+        let (lo, hi) = self.patterns.paces.range();
+        let dt = self.patterns.lib.sample_period;
+        (lo as f64 * dt, hi as f64 * dt)
+    }
+
+    /// Checks a commanded normal step time, s, against the pace families' range.
+    pub fn validate_pace(&self, step_time: f64) -> Result<(), StepError> {
+        let (lo, hi) = self.step_time_range();
+        let tol = 1e-9;
+        if step_time.is_finite() && step_time >= lo - tol && step_time <= hi + tol {
+            Ok(())
+        } else {
+            Err(StepError::UnsupportedPace {
+                requested_ms: step_time * 1e3,
+                min_ms: lo * 1e3,
+                max_ms: hi * 1e3,
+            })
+        }
+    }
+
+    /// Sets a step's duration for the normal step time `step_time` (s): the two neighbouring
+    /// pace families and the weight that gives the step's group a whole number of samples whose
+    /// mixture of the families' durations is exact ([`crate::pace`]). At the nominal library's
+    /// own step time the step stays as it is.
+    fn apply_pace(&self, step: &mut Step, step_time: f64) -> Result<(), StepError> {
+        self.validate_pace(step_time)?;
+        let p = &self.patterns;
+        let dt = p.lib.sample_period;
+        let (lo, hi, a0) = p.paces.bracket(step_time / dt);
+        let n_lo = p.family_samples(lo, &step.x_mix).saturating_sub(1);
+        let n_hi = p.family_samples(hi, &step.x_mix).saturating_sub(1);
+        let (lo, hi, a, n) = if lo == hi || n_lo == n_hi {
+            (lo, lo, 0.0, n_lo)
+        } else {
+            // The step's whole number of samples, and the weight whose mixture of the two
+            // durations is exactly it (so the boundary velocities stay those of Eqs. (5)-(6)).
+            let n = libm::round((1.0 - a0) * n_lo as f64 + a0 * n_hi as f64) as usize;
+            let a = (n as f64 - n_lo as f64) / (n_hi as f64 - n_lo as f64);
+            if n == n_lo {
+                (lo, lo, 0.0, n)
+            } else if n == n_hi {
+                (hi, hi, 0.0, n)
+            } else {
+                (lo, hi, a, n)
+            }
+        };
+        if lo == p.paces.nominal && a == 0.0 {
+            return Ok(());
+        }
+        step.samples = n + 1;
+        step.pace = Some(crate::pace::PaceMix {
+            lo: lo as u8,
+            hi: hi as u8,
+            a,
+            zmp_k: p.lib.constants.z_c / (gaitmix_core::GRAVITY * dt * dt),
+        });
+        Ok(())
+    }
+
     /// The step the generator would make for `fp` from state `s`, and the state after it.
     pub fn plan_from(&self, s: &GenState, fp: &Footprint) -> Result<(Step, GenState), StepError> {
+        self.plan_paced_from(s, fp, None)
+    }
+
+    /// [`plan_from`](Self::plan_from) at normal step time `step_time` (s; `None`: the nominal
+    /// library's), mixed between the pace families ([`crate::pace`]); a start or stop step
+    /// keeps its group's share of it (robot.toml `[walk]`). A step time outside the families'
+    /// range, or NaN, is [`StepError::UnsupportedPace`].
+    pub fn plan_paced_from(
+        &self,
+        s: &GenState,
+        fp: &Footprint,
+        step_time: Option<f64>,
+    ) -> Result<(Step, GenState), StepError> {
+        if let Some(t) = step_time {
+            self.validate_pace(t)?;
+        }
         self.validate(fp)?;
         let c = self.patterns.corners_for(s.swing);
         let (x1, y1) = (s.start.x, s.start.y - c.w0);
@@ -353,6 +436,9 @@ impl<'a> Generator<'a> {
             _ => None,
         };
         let mut step = self.make(kind, s, x_mix, y_mix, base, end);
+        if let Some(t) = step_time {
+            self.apply_pace(&mut step, t)?;
+        }
         if correct {
             step.correction = Some(self.correction(s, &step));
         }
@@ -410,14 +496,20 @@ impl<'a> Generator<'a> {
         let p = &self.patterns;
         let dt = p.lib.sample_period;
         let n = step.samples;
-        let mut v = [[0.0; gaitmix_core::library::CHANNELS]; 3];
-        for (i, vi) in v.iter_mut().enumerate() {
-            p.accumulate(&step.x_mix, i, 1.0, vi);
-        }
+        // The mixture's own first samples (at its pace; the correction is not set yet).
+        let v = [step.local(p, 0), step.local(p, 1), step.local(p, 2)];
         // Second-order one-sided rate at the start (the previous step's is taken alike).
         let rate = |c: usize| (-3.0 * v[0][c] + 4.0 * v[1][c] - v[2][c]) / (2.0 * dt);
         let t = n.saturating_sub(1) as f64 * dt;
-        let [w0, w1] = p.swing_window;
+        // The swing window of the nominal normal step, scaled to this step's duration (every
+        // phase of a pace family is scaled alike).
+        let [mut w0, mut w1] = p.swing_window;
+        let s_nom = p.paces.step_samples[p.paces.nominal];
+        if step.pace.is_some() && s_nom > 0 {
+            let r = n.saturating_sub(1) as f64 / s_nom as f64;
+            w0 = libm::round(w0 as f64 * r) as usize;
+            w1 = (libm::round(w1 as f64 * r) as usize).min(n.saturating_sub(1));
+        }
         Correction {
             torso: [
                 s.torso[0] - v[0][ch::TORSO_X],
@@ -465,6 +557,7 @@ impl<'a> Generator<'a> {
                 turn,
             },
             correction: None,
+            pace: None,
         }
     }
 
@@ -524,7 +617,17 @@ impl<'a> Generator<'a> {
 
     /// Makes the next step and commits the state. A rejected footprint changes nothing.
     pub fn next_step(&mut self, fp: &Footprint) -> Result<Step, StepError> {
-        let (step, next) = self.plan(fp)?;
+        self.next_step_paced(fp, None)
+    }
+
+    /// [`next_step`](Self::next_step) at normal step time `step_time` (s; `None`: the nominal
+    /// library's). A rejected footprint or step time changes nothing.
+    pub fn next_step_paced(
+        &mut self,
+        fp: &Footprint,
+        step_time: Option<f64>,
+    ) -> Result<Step, StepError> {
+        let (step, next) = self.plan_paced_from(&self.state, fp, step_time)?;
         self.state = next;
         Ok(step)
     }

@@ -16,6 +16,7 @@
 //! - [`step`]: a mixed step; sampling it mixes the channels as the superposition
 //!   `x-z mix + y-z mix − in-place pattern` (the perpendicular mixture of Section 5.2, refined:
 //!   see [`Step::base`]), mirrors right-foot steps and places the step on the stance sole;
+//! - [`pace`]: a step time per step, the pace families mixed at equal phase (beyond the paper);
 //! - [`turn`]: turning by any angle up to the library's largest, mixed from the turning segments
 //!   and the straight patterns (beyond the paper's discrete turns);
 //! - [`walker`]: [`Walker`], generator and sequence manager in one value, the 1 ms path of a
@@ -37,6 +38,7 @@ pub mod footprint;
 pub mod generator;
 pub mod main_planner;
 pub mod mix;
+pub mod pace;
 pub mod planner;
 pub mod sequence;
 pub mod step;

@@ -18,6 +18,8 @@ use gaitmix_core::library::{Family, Group, PatternInfo, PatternLibrary};
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::GroundPose;
 
+use crate::pace::{PaceError, PaceSet};
+
 /// Largest number of patterns a library may hold for the mixer (H6: 93; a robot that needs
 /// right-foot patterns of its own: 186).
 pub const MAX_PATTERNS: usize = 256;
@@ -206,6 +208,9 @@ pub struct Patterns<'a> {
     /// first one after touchdown (from the in-place x-z pattern; every normal-timed pattern,
     /// turning segments included, shares the timing of robot.toml `[walk]`).
     pub swing_window: [usize; 2],
+    /// The pace families: this library (the nominal one) and any others added with
+    /// [`Patterns::add_pace`] ([`crate::pace`]).
+    pub paces: PaceSet<'a>,
 }
 
 const TOL: f64 = 1e-9;
@@ -243,13 +248,96 @@ impl<'a> Patterns<'a> {
         let swing_window = infos[corners.normal_x[0] as usize]
             .as_ref()
             .map_or([0, 0], |p| swing_window(&lib, p));
+        let step_samples = infos[corners.normal_x[0] as usize]
+            .as_ref()
+            .map_or(0, |p| p.samples.saturating_sub(1));
         Ok(Patterns {
             lib,
             infos,
             corners,
             right,
             swing_window,
+            paces: PaceSet::single(step_samples),
         })
+    }
+
+    /// Adds a pace family: the same catalogue as this library's on the same grid, with the same
+    /// model, sample period and boundary constants, every phase scaled to another normal step
+    /// time (`gaitmix build-patterns` writes them as `pace-<ms>ms.gmp`). Nothing changes on error.
+    pub fn add_pace(&mut self, lib: PatternLibrary<'a>) -> Result<(), PaceError> {
+        let nominal = &self.lib;
+        if lib.len() != nominal.len() {
+            return Err(PaceError::Differs("pattern count"));
+        }
+        if lib.model_hash != nominal.model_hash {
+            return Err(PaceError::Differs("model hash"));
+        }
+        if lib.sample_period != nominal.sample_period {
+            return Err(PaceError::Differs("sample period"));
+        }
+        if lib.constants != nominal.constants {
+            return Err(PaceError::Differs("boundary constants"));
+        }
+        let s_nom = self.paces.step_samples[self.paces.nominal];
+        let s = lib
+            .samples_of(self.corners.normal_x[0] as usize)
+            .ok_or(PaceError::Differs("pattern count"))?
+            .saturating_sub(1);
+        if s < 3 {
+            return Err(PaceError::Differs("step time"));
+        }
+        for (i, mine) in self.infos.iter().enumerate().take(nominal.len()) {
+            let (Some(a), Some(b)) = (mine, lib.info(i)) else {
+                return Err(PaceError::Differs("pattern table"));
+            };
+            let same = a.family == b.family
+                && a.group == b.group
+                && a.turn_phase == b.turn_phase
+                && a.foot == b.foot
+                && a.start == b.start
+                && a.end == b.end;
+            if !same {
+                return Err(PaceError::Differs("pattern table"));
+            }
+            // Every phase scaled by the same factor: (n_f − 1) / (n − 1) = s / s_nom exactly.
+            if (b.samples - 1) * s_nom != (a.samples - 1) * s {
+                return Err(PaceError::Differs("timing (not every phase scaled alike)"));
+            }
+        }
+        self.paces.insert(lib, s)
+    }
+
+    /// Samples of the patterns of mixture `m` in pace family `f`.
+    pub fn family_samples(&self, f: usize, m: &Mix) -> usize {
+        match self.paces.lib(f) {
+            None => self.samples(m),
+            Some(lib) => lib.samples_of(m.idx[0] as usize).unwrap_or(0),
+        }
+    }
+
+    /// [`accumulate`](Self::accumulate) from pace family `f` (the nominal one: this library).
+    pub fn accumulate_in(
+        &self,
+        f: usize,
+        m: &Mix,
+        sample: usize,
+        scale: f64,
+        out: &mut [f64; gaitmix_core::library::CHANNELS],
+    ) {
+        let Some(lib) = self.paces.lib(f) else {
+            return self.accumulate(m, sample, scale, out);
+        };
+        for k in 0..m.n {
+            let i = m.idx[k] as usize;
+            if let Some(n) = lib.samples_of(i)
+                && let Some(v) = lib.sample_at(i, sample.min(n.saturating_sub(1)))
+            {
+                let w = scale * m.w[k];
+                for (o, x) in out.iter_mut().zip(v) {
+                    *o += w * x;
+                }
+            }
+        }
     }
 
     /// The corner indices of the patterns a `swing`-foot step mixes.

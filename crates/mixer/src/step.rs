@@ -9,6 +9,7 @@ use gaitmix_core::pose::{BodyReference, GroundPose};
 
 use crate::footprint::Footprint;
 use crate::mix::{Mix, Patterns};
+use crate::pace::{PaceMix, add_interpolated, stencil};
 
 /// What a step is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,6 +63,9 @@ pub struct Step {
     /// The connection correction of a step that starts from a turning angle between the
     /// library's ([`crate::turn`]); `None` for every other step.
     pub correction: Option<Correction>,
+    /// The mixture of two pace families of a step at another step time than the nominal
+    /// library's ([`crate::pace`]); `None`: the nominal library's own timing.
+    pub pace: Option<PaceMix>,
 }
 
 /// What a step that starts from a turning angle between the library's adds to its mixture so
@@ -142,14 +146,57 @@ impl Correction {
 impl Step {
     /// The mixed channels of sample `i` in the step's own frame (stance sole, left-step frame).
     pub fn local(&self, p: &Patterns, i: usize) -> [f64; CHANNELS] {
-        let mut v = [0.0; CHANNELS];
-        p.accumulate(&self.x_mix, i, 1.0, &mut v);
-        if let Some(b) = self.base {
-            p.accumulate(&self.y_mix, i, 1.0, &mut v);
-            p.accumulate(&Mix::single(b), i, -1.0, &mut v);
-        }
+        let mut v = match &self.pace {
+            None => self.family(p, p.paces.nominal, i),
+            Some(m) => self.paced(p, m, i),
+        };
         if let Some(c) = &self.correction {
             c.apply(i, self.samples, &mut v);
+        }
+        v
+    }
+
+    /// The mixed channels of sample `i` of pace family `f`, without the correction.
+    fn family(&self, p: &Patterns, f: usize, i: usize) -> [f64; CHANNELS] {
+        let mut v = [0.0; CHANNELS];
+        p.accumulate_in(f, &self.x_mix, i, 1.0, &mut v);
+        if let Some(b) = self.base {
+            p.accumulate_in(f, &self.y_mix, i, 1.0, &mut v);
+            p.accumulate_in(f, &Mix::single(b), i, -1.0, &mut v);
+        }
+        v
+    }
+
+    /// Sample `i` of a step between two pace families: each at the same phase of its own
+    /// duration, mixed (see [`crate::pace`]).
+    fn paced(&self, p: &Patterns, m: &PaceMix, i: usize) -> [f64; CHANNELS] {
+        let mut v = [0.0; CHANNELS];
+        let n1 = self.samples.saturating_sub(1).max(1);
+        for (f, w) in [(m.lo, 1.0 - m.a), (m.hi, m.a)] {
+            let f = usize::from(f);
+            if w == 0.0 {
+                continue;
+            }
+            let nf = p.family_samples(f, &self.x_mix);
+            if nf == self.samples || nf < 4 {
+                // A family at the step's own duration: its samples as they are.
+                let x = self.family(p, f, i);
+                for (o, x) in v.iter_mut().zip(x) {
+                    *o += w * x;
+                }
+                continue;
+            }
+            // Phase i / (N − 1) of the step, in the family's samples (exact at both ends).
+            let u = (i * (nf - 1)) as f64 / n1 as f64;
+            let (b, t) = stencil(u, nf);
+            let raw = [
+                self.family(p, f, b),
+                self.family(p, f, b + 1),
+                self.family(p, f, b + 2),
+                self.family(p, f, b + 3),
+            ];
+            let r = (nf - 1) as f64 / n1 as f64;
+            add_interpolated(&raw, t, w, r * r, m.zmp_k, &mut v);
         }
         v
     }

@@ -23,6 +23,8 @@ pub enum WalkerError {
     Library(LibraryError),
     /// The library lacks what the mixer needs.
     Index(IndexError),
+    /// A pace family does not fit the nominal library.
+    Pace(crate::pace::PaceError),
 }
 
 impl core::fmt::Display for WalkerError {
@@ -30,6 +32,7 @@ impl core::fmt::Display for WalkerError {
         match self {
             WalkerError::Library(e) => write!(f, "pattern library: {e}"),
             WalkerError::Index(e) => write!(f, "pattern library: {e}"),
+            WalkerError::Pace(e) => write!(f, "pattern library: {e}"),
         }
     }
 }
@@ -77,6 +80,40 @@ impl<'a> Walker<'a> {
         let step = self.generator.next_step(fp)?;
         self.sequence.push(step, self.generator.stopping())?;
         Ok(step)
+    }
+
+    /// [`command`](Self::command) at normal step time `step_time` (s; `None`: the nominal
+    /// library's), mixed between the pace families ([`crate::pace`]). On error (a step time
+    /// outside the families', NaN) nothing changes.
+    pub fn command_paced(
+        &mut self,
+        fp: &Footprint,
+        step_time: Option<f64>,
+    ) -> Result<Step, StepError> {
+        if self.sequence.is_full() {
+            return Err(StepError::QueueFull);
+        }
+        let step = self.generator.next_step_paced(fp, step_time)?;
+        self.sequence.push(step, self.generator.stopping())?;
+        Ok(step)
+    }
+
+    /// A walker on the nominal library `bytes` and its pace families `paces` (each built for
+    /// `model` with it, [`Patterns::add_pace`]), otherwise as [`from_library`](Self::from_library).
+    pub fn from_paces<const N: usize>(
+        bytes: &'a [u8],
+        paces: &[&'a [u8]],
+        model: &Model<N>,
+        first: Side,
+    ) -> Result<Self, WalkerError> {
+        let lib = PatternLibrary::parse_for(bytes, model.hash()).map_err(WalkerError::Library)?;
+        let mut patterns = Patterns::new(lib).map_err(WalkerError::Index)?;
+        for b in paces {
+            let l = PatternLibrary::parse_for(b, model.hash()).map_err(WalkerError::Library)?;
+            patterns.add_pace(l).map_err(WalkerError::Pace)?;
+        }
+        let g = Generator::new(patterns, &model.params, first, GroundPose::default());
+        Ok(Walker::new(g, NOTICE_S))
     }
 
     /// The step planner (Section 6.3) after the last queued step: the footprint for a

@@ -25,6 +25,12 @@ pub mod h6 {
     pub const URDF: &str = include_str!("../../../models/h6/h6.urdf");
     /// Its pattern library (format version 1, 1 ms samples).
     pub static LIBRARY: &[u8] = include_bytes!("../../../patterns/h6/library.gmp");
+    /// Its other pace families (robot.toml `[patterns] step_times_ms`: 800 and 1100 ms beside
+    /// the 1000 ms of [`LIBRARY`]), ascending: `patterns/h6/pace-<ms>ms.gmp`.
+    pub static PACES: &[&[u8]] = &[
+        include_bytes!("../../../patterns/h6/pace-800ms.gmp"),
+        include_bytes!("../../../patterns/h6/pace-1100ms.gmp"),
+    ];
 
     /// The loaded and validated H6.
     #[cfg(feature = "load")]
@@ -64,6 +70,44 @@ pub fn load(
         Some(p) => gaitmix_core::load::load_robot(p),
         None => h6::robot(),
     }
+}
+
+/// The pace families beside the library at `path` (a folder's `pace-<ms>ms.gmp` files, by step
+/// time; none for a file), or the built-in H6's when `path` is `None`.
+#[cfg(feature = "load")]
+pub fn paces(
+    path: Option<&std::path::Path>,
+) -> std::io::Result<std::vec::Vec<std::borrow::Cow<'static, [u8]>>> {
+    use std::borrow::Cow;
+    let Some(dir) = path.filter(|p| p.is_dir()) else {
+        return Ok(match path {
+            None => h6::PACES.iter().map(|b| Cow::Borrowed(*b)).collect(),
+            Some(_) => std::vec::Vec::new(),
+        });
+    };
+    let err =
+        |e: std::io::Error| std::io::Error::new(e.kind(), std::format!("{}: {e}", dir.display()));
+    let mut found = std::vec::Vec::new();
+    for entry in std::fs::read_dir(dir).map_err(err)? {
+        let name = entry.map_err(err)?.file_name();
+        let Some(name) = name.to_str() else { continue };
+        let ms = name
+            .strip_prefix("pace-")
+            .and_then(|r| r.strip_suffix("ms.gmp"))
+            .and_then(|v| v.parse::<u32>().ok());
+        if let Some(ms) = ms {
+            found.push((ms, dir.join(name)));
+        }
+    }
+    found.sort();
+    found
+        .into_iter()
+        .map(|(_, f)| {
+            std::fs::read(&f)
+                .map(Cow::Owned)
+                .map_err(|e| std::io::Error::new(e.kind(), std::format!("{}: {e}", f.display())))
+        })
+        .collect()
 }
 
 /// The pattern library of the folder (its `library.gmp`) or file at `path`, or the built-in H6

@@ -7,6 +7,7 @@ mod any_angle;
 mod bad_input;
 mod both_feet;
 mod connection;
+mod pace;
 mod props;
 mod rejections;
 mod scenario;
