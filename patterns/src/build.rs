@@ -60,7 +60,8 @@ pub struct Settings {
 }
 
 impl Default for Settings {
-    /// H6's settings: a 180 / 140 mm grid with an 80 mm turning stride, margins 5 mm and 1 deg.
+    /// H6's settings: a 180 / 140 mm grid with an 80 mm turning stride, margins 5 mm and 1 deg,
+    /// pace families at 0.8, 1.0 and 1.1 s.
     fn default() -> Self {
         Settings {
             target_avg_error: 1e-6,
@@ -72,8 +73,8 @@ impl Default for Settings {
             },
             zmp_margin: 0.005,
             joint_margin: 1f64.to_radians(),
-            step_times: [0.0; gaitmix_core::library::MAX_PACES],
-            step_time_count: 0,
+            step_times: [0.8, 1.0, 1.1, 0.0, 0.0],
+            step_time_count: 3,
         }
     }
 }

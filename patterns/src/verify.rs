@@ -76,7 +76,17 @@ pub struct Sweep {
     /// Which of the two grid coordinates are turning angles (the turning-angle sweeps of [`sweeps`]),
     /// stored as degrees / 1000 so that a picture's millimetre axes read degrees.
     pub angles: [bool; 2],
+    /// True when the first coordinate is the normal step time, s (the step-time sweeps of
+    /// [`sweeps_paced`]; a picture's millimetre axes read ms).
+    pub pace: bool,
 }
+
+/// The bound of the step-time sweeps (issue 14): every cell between the pace families' step
+/// times at most this many times the worst cell at a family's own step time.
+pub const PACE_RATIO: f64 = 2.0;
+
+/// Resolution of the step-time sweeps, s (the issue asks for 0.1 s; every 0.1 s is a point).
+pub const PACE_STEP_S: f64 = 0.05;
 
 /// The bound of the turning-angle sweeps (issue 14): every cell's mean whole-body ZMP error at
 /// most this many times the worst cell at the library's angles (the mixture's corners).
@@ -106,7 +116,7 @@ impl Sweep {
     /// For a turning-angle sweep, its corner and mixed cells (`library_deg`: the library's
     /// angles, degrees; 0 is a corner too); `None` for a footprint sweep.
     pub fn angle_figures(&self, library_deg: [f64; 2]) -> Option<AngleFigures> {
-        if !(self.angles[0] || self.angles[1]) {
+        if self.pace || !(self.angles[0] || self.angles[1]) {
             return None;
         }
         let corner = |c: &Cell| {
@@ -136,6 +146,30 @@ impl Sweep {
         Some(f)
     }
 
+    /// For a step-time sweep, its cells at the pace families' own step times (`family_s`, s:
+    /// the corners) against those between them; `None` for any other sweep.
+    pub fn pace_figures(&self, family_s: &[f64]) -> Option<AngleFigures> {
+        if !self.pace {
+            return None;
+        }
+        let mut f = AngleFigures {
+            corners: 0,
+            corner_worst: 0.0,
+            mixed: 0,
+            mixed_worst: 0.0,
+        };
+        for c in &self.cells {
+            if family_s.iter().any(|t| (c.at[0] - t).abs() < 1e-9) {
+                f.corners += 1;
+                f.corner_worst = f.corner_worst.max(c.eval.avg);
+            } else {
+                f.mixed += 1;
+                f.mixed_worst = f.mixed_worst.max(c.eval.avg);
+            }
+        }
+        Some(f)
+    }
+
     /// The cell with the largest average error.
     pub fn worst(&self) -> Option<&Cell> {
         self.cells
@@ -148,11 +182,13 @@ impl Sweep {
 /// (`None`: outside the domain).
 type SweepDef = (String, Vec<(String, [f64; 2], Option<Case>)>);
 
-/// What a cell asks for: the state before the step and the footprint.
+/// What a cell asks for: the state before the step, the footprint and the normal step time
+/// (`None`: the nominal library's).
 #[derive(Clone, Copy, Debug)]
 struct Case {
     state: GenState,
     fp: Footprint,
+    pace: Option<f64>,
 }
 
 fn samples_of(g: &Generator, step: &Step) -> Vec<BodyReference> {
@@ -175,7 +211,18 @@ pub fn evaluate_step(
     state: GenState,
     fp: Footprint,
 ) -> Option<Evaluation> {
-    let (step, _) = g.plan_from(&state, &fp).ok()?;
+    evaluate_paced_step(model, g, state, fp, None)
+}
+
+/// [`evaluate_step`] at normal step time `pace` (s; `None`: the nominal library's).
+pub fn evaluate_paced_step(
+    model: &RobotModel,
+    g: &Generator,
+    state: GenState,
+    fp: Footprint,
+    pace: Option<f64>,
+) -> Option<Evaluation> {
+    let (step, _) = g.plan_paced_from(&state, &fp, pace).ok()?;
     let s = samples_of(g, &step);
     evaluate(model, &s, g.patterns.lib.sample_period).ok()
 }
@@ -234,7 +281,19 @@ pub fn sweeps(
     n: usize,
     threads: usize,
 ) -> Result<Vec<Sweep>, VerifyError> {
-    let w = Walker::from_library(lib, model, Side::Left)?;
+    sweeps_paced(model, lib, &[], n, threads)
+}
+
+/// [`sweeps`] on the library `lib` with its pace families `paces`, and, when there are any, the
+/// step-time sweeps of [`pace_sweeps`] after the others.
+pub fn sweeps_paced(
+    model: &RobotModel,
+    lib: &[u8],
+    paces: &[&[u8]],
+    n: usize,
+    threads: usize,
+) -> Result<Vec<Sweep>, VerifyError> {
+    let w = Walker::from_paces(lib, paces, model, Side::Left)?;
     let g = w.generator();
     let c = g.patterns.corners;
     let l = g.limits;
@@ -244,7 +303,11 @@ pub fn sweeps(
     let sy = linspace(0.0, l.sideward, n);
     let lbl = |a: f64, b: f64| format!("({:+.0}, {:+.0})", a * 1e3, b * 1e3);
     let case = |st: GenState, fp: Footprint| -> Option<Case> {
-        g.plan_from(&st, &fp).ok().map(|_| Case { state: st, fp })
+        g.plan_from(&st, &fp).ok().map(|_| Case {
+            state: st,
+            fp,
+            pace: None,
+        })
     };
     let fp = |x: f64, y: f64, t: f64| Footprint {
         forward: x,
@@ -302,6 +365,7 @@ pub fn sweeps(
                 g.stopping_from(&s).steps[0].map(|_| Case {
                     state: s,
                     fp: fp(f64::NAN, 0.0, 0.0),
+                    pace: None,
                 })
             },
             &fx,
@@ -381,7 +445,60 @@ pub fn sweeps(
     }
     let footprint_sweeps = defs.len();
     defs.extend(angle_sweeps(g, Side::Left));
+    let angle_end = defs.len();
+    defs.extend(pace_sweeps(g, Side::Left));
     feet.resize(defs.len(), Side::Left);
+    let kinds: Vec<SweepKind> = (0..defs.len())
+        .map(|k| {
+            if k < footprint_sweeps {
+                SweepKind::Footprint
+            } else if k < angle_end {
+                SweepKind::Angle
+            } else {
+                SweepKind::Pace
+            }
+        })
+        .collect();
+    Ok(evaluate_sweeps(model, g, &defs, &feet, &kinds, threads))
+}
+
+/// The step-time sweeps alone ([`pace_sweeps`], left foot) on the library `lib` with its pace
+/// families `paces`: none for a library of one family.
+pub fn step_time_sweeps(
+    model: &RobotModel,
+    lib: &[u8],
+    paces: &[&[u8]],
+    threads: usize,
+) -> Result<Vec<Sweep>, VerifyError> {
+    let w = Walker::from_paces(lib, paces, model, Side::Left)?;
+    let g = w.generator();
+    let defs = pace_sweeps(g, Side::Left);
+    let feet = vec![Side::Left; defs.len()];
+    let kinds = vec![SweepKind::Pace; defs.len()];
+    Ok(evaluate_sweeps(model, g, &defs, &feet, &kinds, threads))
+}
+
+/// What a sweep's coordinates are.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum SweepKind {
+    /// Footprint coordinates, m.
+    Footprint,
+    /// Turning angles (one or both), [`angle_sweeps`].
+    Angle,
+    /// The normal step time first, [`pace_sweeps`].
+    Pace,
+}
+
+/// Evaluates every case of `defs` (sweep `k` of foot `feet[k]`, coordinates `kinds[k]`) on
+/// `threads` threads.
+fn evaluate_sweeps(
+    model: &RobotModel,
+    g: &Generator,
+    defs: &[SweepDef],
+    feet: &[Side],
+    kinds: &[SweepKind],
+    threads: usize,
+) -> Vec<Sweep> {
     // Evaluate every case on `threads` threads.
     let jobs: Vec<(usize, String, [f64; 2], Case)> = defs
         .iter()
@@ -408,7 +525,7 @@ pub fn sweeps(
                             evaluate(model, &samples_of(g, &st), g.patterns.lib.sample_period).ok()
                         })
                     } else {
-                        evaluate_step(model, g, case.state, case.fp)
+                        evaluate_paced_step(model, g, case.state, case.fp, case.pace)
                     };
                     // The figures only: the per-sample vectors of thousands of cells would
                     // take gigabytes.
@@ -428,7 +545,7 @@ pub fn sweeps(
     let results = results.into_inner().unwrap_or_default();
     let mut out: Vec<Sweep> = defs
         .iter()
-        .zip(&feet)
+        .zip(feet)
         .enumerate()
         .map(|(k, ((name, cells), foot))| Sweep {
             foot: *foot,
@@ -436,7 +553,12 @@ pub fn sweeps(
             cells: Vec::new(),
             skipped: cells.iter().filter(|(_, _, c)| c.is_none()).count(),
             grid: cells.iter().map(|(_, at, _)| *at).collect(),
-            angles: angle_axes(name, k >= footprint_sweeps),
+            angles: match kinds[k] {
+                SweepKind::Footprint => [false, false],
+                SweepKind::Angle => angle_axes(name),
+                SweepKind::Pace => [false, name.contains("θ2")],
+            },
+            pace: kinds[k] == SweepKind::Pace,
         })
         .collect();
     for ((si, label, at, _), r) in jobs.into_iter().zip(results) {
@@ -453,14 +575,12 @@ pub fn sweeps(
             None => out[si].skipped += 1,
         }
     }
-    Ok(out)
+    out
 }
 
 /// The angle coordinates of a sweep of [`angle_sweeps`] (by its name), none for the others.
-fn angle_axes(name: &str, angle_sweep: bool) -> [bool; 2] {
-    if !angle_sweep {
-        [false, false]
-    } else if name.contains("change") {
+fn angle_axes(name: &str) -> [bool; 2] {
+    if name.contains("change") {
         [true, true]
     } else {
         [true, false]
@@ -531,7 +651,11 @@ fn angle_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
             };
             let case = |st: Option<GenState>, fp: Footprint| -> Option<Case> {
                 let st = st?;
-                g.plan_from(&st, &fp).ok().map(|_| Case { state: st, fp })
+                g.plan_from(&st, &fp).ok().map(|_| Case {
+                    state: st,
+                    fp,
+                    pace: None,
+                })
             };
             let mut cells = Vec::new();
             for &t1 in &degs {
@@ -571,4 +695,111 @@ fn angle_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
         }
     }
     out
+}
+
+/// The step-time sweeps of issue 14 for steps of `foot`, every [`PACE_STEP_S`] over the pace
+/// families' range (H6: 0.8 to 1.1 s) against one footprint coordinate at as many points (none
+/// for a library of one family):
+///
+/// - `pace: forward (T, x2)`: a normal step from `x1 = −x2` (steady walking) to `x2`;
+/// - `pace: sideward (T, y2)`: a normal step from the neutral stance out to `y2`;
+/// - `pace: start (T, x2)`: the start step from rest to `x2`;
+/// - `pace: turning (T, θ2)`: regular turning at `θ2` from `θ2` (any angle, forward; `θ2 = 0`
+///   the straight step between the turning strides).
+fn pace_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
+    let (lo, hi) = g.step_time_range();
+    if hi - lo < 1e-9 {
+        return Vec::new();
+    }
+    let steps = ((hi - lo) / PACE_STEP_S).round() as usize;
+    let times: Vec<f64> = (0..=steps)
+        .map(|k| ((lo + k as f64 * PACE_STEP_S) * 1e3).round() * 1e-3)
+        .filter(|t| *t <= hi + 1e-9)
+        .collect();
+    let n = times.len().max(2);
+    let c = g.patterns.corners_for(foot);
+    let l = g.limits;
+    let w0 = c.w0;
+    let walking = |x1: f64, y1: f64| state(foot, Mode::Walking, x1, y1, 0.0, w0);
+    let case = |st: Option<GenState>, fp: Footprint, t: f64| -> Option<Case> {
+        let st = st?;
+        g.plan_paced_from(&st, &fp, Some(t)).ok().map(|_| Case {
+            state: st,
+            fp,
+            pace: Some(t),
+        })
+    };
+    let fp = |x: f64, y: f64, turn: f64| Footprint {
+        forward: x,
+        sideward: y,
+        turn,
+    };
+    let grid = |name: &str, f: &dyn Fn(f64, f64) -> Option<Case>, ys: &[f64], deg: bool| {
+        let mut cells = Vec::new();
+        for &t in &times {
+            for &b in ys {
+                let label = if deg {
+                    format!("({:.0} ms, {:.1} deg)", t * 1e3, b * 1e3)
+                } else {
+                    format!("({:.0} ms, {:+.0})", t * 1e3, b * 1e3)
+                };
+                cells.push((label, [t, b], f(t, b)));
+            }
+        }
+        (name.to_string(), cells)
+    };
+    let ys = linspace(0.0, l.sideward, n);
+    let xf = linspace(0.0, l.forward, n);
+    let top = c.angles[1].to_degrees();
+    let degs = linspace(0.0, top, n);
+    let s = c.turn_stride;
+    // The state before a regular turning step at `deg` (0: straight from (−s, 0)).
+    let turning = |deg: f64| -> Option<GenState> {
+        if deg == 0.0 {
+            return Some(walking(-s, 0.0));
+        }
+        let fp = Footprint::from_mm_deg(1.0, 0.0, deg);
+        let before = state(foot.other(), Mode::Walking, -s, 0.0, 0.0, w0);
+        let (_, after) = g.plan_from(&before, &fp).ok()?;
+        Some(GenState {
+            stance: GroundPose::default(),
+            ..after
+        })
+    };
+    vec![
+        grid(
+            "pace: forward (T, x2)",
+            &|t, x| case(Some(walking(-x, 0.0)), fp(x, 0.0, 0.0), t),
+            &xf,
+            false,
+        ),
+        grid(
+            "pace: sideward (T, y2)",
+            &|t, y| case(Some(walking(0.0, 0.0)), fp(0.0, y, 0.0), t),
+            &ys,
+            false,
+        ),
+        grid(
+            "pace: start (T, x2)",
+            &|t, x| {
+                let rest = state(foot, Mode::Rest, 0.0, 0.0, 0.0, w0);
+                case(Some(rest), fp(x, 0.0, 0.0), t)
+            },
+            &xf,
+            false,
+        ),
+        grid(
+            "pace: turning (T, θ2 deg)",
+            &|t, d| {
+                let to = if d == 0.0 {
+                    fp(s, 0.0, 0.0)
+                } else {
+                    Footprint::from_mm_deg(1.0, 0.0, d * 1e3)
+                };
+                case(turning(d * 1e3), to, t)
+            },
+            &degs.iter().map(|d| d * 1e-3).collect::<Vec<_>>(),
+            true,
+        ),
+    ]
 }

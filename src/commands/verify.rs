@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use gaitmix::core::model::Side;
 use gaitmix::patterns::verify::{
-    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, PACE_RATIO, PACE_STEP_S,
+    paper_checks, sweeps_paced,
 };
 
 /// Arguments of `gaitmix verify`.
@@ -40,6 +41,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = super::load_robot(args.robot.as_deref())?;
     let lib =
         gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")?;
+    let paces = gaitmix::robots::paces(args.library.as_deref())
+        .context("reading the pattern library's pace families")?;
+    let paces: Vec<&[u8]> = paces.iter().map(|p| p.as_ref()).collect();
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let [fwd, perp] = paper_checks(&robot.model, &lib, Side::Left)?;
     let [fwd_r, perp_r] = paper_checks(&robot.model, &lib, Side::Right)?;
@@ -89,7 +93,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
          through IK, against the mixed reference ZMP; avg x / y: per axis); margin mm: smallest \
          distance of that ZMP inside the support polygon\n"
     )?;
-    let all = sweeps(&robot.model, &lib, args.grid, threads)?;
+    let all = sweeps_paced(&robot.model, &lib, &paces, args.grid, threads)?;
     outln!(
         "{:<44} {:>6} {:>5} {:>9} {:>9} {:>9}  worst cell (its coordinates, mm)",
         "sweep",
@@ -156,7 +160,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let foot_figures = |foot: Side| {
         let cells: Vec<f64> = all
             .iter()
-            .filter(|s| s.foot == foot && s.angles == [false, false])
+            .filter(|s| s.foot == foot && s.angles == [false, false] && !s.pace)
             .flat_map(|s| s.cells.iter().map(|c| c.eval.avg))
             .collect();
         let mean = cells.iter().sum::<f64>() / cells.len().max(1) as f64;
@@ -215,6 +219,82 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
         )?;
     }
+    // A step time per step (issue 14): every cell within 2x of the worst at a family's own.
+    let w = gaitmix::mixer::Walker::from_paces(&lib, &paces, &robot.model, Side::Left)?;
+    let p = &w.generator().patterns;
+    let family_s: Vec<f64> = p.paces.step_samples[..p.paces.count]
+        .iter()
+        .map(|&n| n as f64 * p.lib.sample_period)
+        .collect();
+    if family_s.len() > 1 {
+        let names: Vec<String> = family_s.iter().map(|t| format!("{:.0}", t * 1e3)).collect();
+        outln!(
+            "\nstep times every {:.0} ms (left foot; corners: the pace families at {} ms)",
+            PACE_STEP_S * 1e3,
+            names.join(", ")
+        )?;
+        outln!(
+            "{:<46} {:>7} {:>14} {:>7} {:>14} {:>7}",
+            "sweep",
+            "corners",
+            "corner max avg",
+            "mixed",
+            "mixed max avg",
+            "ratio"
+        )?;
+        for s in &all {
+            let Some(f) = s.pace_figures(&family_s) else {
+                continue;
+            };
+            let pass = f.corners > 0 && f.mixed > 0 && f.ratio() <= PACE_RATIO;
+            ok &= pass;
+            outln!(
+                "{:<46} {:>7} {:>11.4} mm {:>7} {:>11.4} mm {:>7.2} {}",
+                s.name,
+                f.corners,
+                f.corner_worst * 1e3,
+                f.mixed,
+                f.mixed_worst * 1e3,
+                f.ratio(),
+                if pass {
+                    "ok".to_string()
+                } else {
+                    format!("FAIL (more than {PACE_RATIO}x)")
+                }
+            )?;
+        }
+        // The cells of one sweep as a table: step time down, the footprint coordinate across.
+        for s in all.iter().filter(|s| s.pace) {
+            let mut cols: Vec<f64> = s.grid.iter().map(|g| g[1]).collect();
+            cols.sort_by(f64::total_cmp);
+            cols.dedup();
+            let deg = s.angles[1];
+            let unit = if deg { "deg" } else { "mm" };
+            let head: Vec<String> = cols.iter().map(|v| format!("{:>7.1}", v * 1e3)).collect();
+            outln!("\n{} (mean error, mm; columns {unit})", s.name)?;
+            outln!("{:>8} {}", "T ms", head.join(" "))?;
+            for t in &family_s_and_mixed(s) {
+                let row: Vec<String> = cols
+                    .iter()
+                    .map(|v| {
+                        s.cells
+                            .iter()
+                            .find(|c| c.at == [*t, *v])
+                            .map_or(format!("{:>7}", "-"), |c| {
+                                format!("{:>7.4}", c.eval.avg * 1e3)
+                            })
+                    })
+                    .collect();
+                let mark = if family_s.iter().any(|f| (f - t).abs() < 1e-9) {
+                    "*"
+                } else {
+                    " "
+                };
+                outln!("{:>7.0}{mark} {}", t * 1e3, row.join(" "))?;
+            }
+        }
+        outln!("(*: a pace family's own step time, a corner of the mixture)")?;
+    }
     if let Some(path) = &args.svg {
         let title = format!(
             "{}: whole-body ZMP error of mixed steps over the footprint domain (gaitmix verify, {} x {} grid, mm)",
@@ -230,4 +310,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     }
     outln!("all checks within bounds")?;
     Ok(())
+}
+
+/// The step times of a step-time sweep, ascending.
+fn family_s_and_mixed(s: &gaitmix::patterns::verify::Sweep) -> Vec<f64> {
+    let mut t: Vec<f64> = s.grid.iter().map(|g| g[0]).collect();
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
 }

@@ -26,9 +26,11 @@ pub const COLOUR_STEPS: usize = 64;
 const SKIPPED: RGBColor = RGBColor(215, 215, 215);
 
 /// The axis title of a sweep coordinate (`x1`, `x2`, `y1`, `y2` in mm; the turning angles `θ1`,
-/// `θ2` of the turning-angle sweeps in degrees), in words.
+/// `θ2` of the turning-angle sweeps in degrees; the normal step time `T` of the step-time
+/// sweeps in ms), in words.
 pub fn axis_title(symbol: &str) -> Option<&'static str> {
     Some(match symbol {
+        "T" => "normal step time, ms",
         "θ1" => "turning angle of the step before, deg",
         "θ2" => "turning angle of this step, deg",
         "x1" => "forward offset at lift-off, mm",
@@ -58,6 +60,22 @@ fn describe(name: &str) -> (String, String, String) {
         Some(r) => ("right foot: ", r),
         None => ("", name),
     };
+    if let Some(what) = rest.strip_prefix("pace: ") {
+        // The step-time sweeps: `pace: forward (T, x2)`.
+        let kind = what.split_once(" (").map_or(what, |(k, _)| k);
+        let title = match kind {
+            "forward" => "forward steps (x1 = -x2)",
+            "sideward" => "sideward steps (y1 = 0)",
+            "start" => "start step (from rest)",
+            "turning" => "regular turning at any angle",
+            k => k,
+        };
+        return (
+            format!("{pre}pace"),
+            format!("{pre}any step time"),
+            title.to_string(),
+        );
+    }
     if let Some(any) = rest.strip_prefix("turning angle ") {
         // The 1° sweeps of any turning angle: `turning angle fwd left: change (θ1, θ2) deg`.
         let (head, phase) = any.split_once(": ").unwrap_or((any, ""));
@@ -182,7 +200,7 @@ pub fn sweep_svg(sweeps: &[Sweep], title: &str) -> Result<String, PlotError> {
             .draw_text(
                 "or its outward (sideward) offset from the neutral stance, at lift-off (x1, y1) or at \
                  landing (x2, y2); θ1, θ2 the turning angles of the step before and of this one, \
-                 deg. Grey: outside the domain the patterns cover.",
+                 deg; T the normal step time, ms. Grey: outside the domain the patterns cover.",
                 &text(LABEL_PX),
                 (12, 60),
             )

@@ -550,4 +550,19 @@ fn rebuilding_the_h6_library_gives_identical_bytes() {
         std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("h6/manifest.toml"))
             .expect("manifest exists");
     assert_eq!(text, shipped_man);
+    // The pace families (robot.toml `[patterns] step_times_ms`) are the shipped ones too.
+    assert_eq!(lib.paces.len(), gaitmix_robots::h6::PACES.len());
+    for (pace, shipped) in lib.paces.iter().zip(gaitmix_robots::h6::PACES) {
+        let bytes = gaitmix_patterns::library::encode(
+            &pace.patterns,
+            m.hash(),
+            m.params.sample_period,
+            &lib.constants,
+        );
+        assert!(
+            bytes == *shipped,
+            "rebuilt {} differs from the shipped one; run `gaitmix build-patterns`",
+            gaitmix_patterns::build::pace_file(pace.step_time)
+        );
+    }
 }

@@ -3,7 +3,8 @@
 
 use gaitmix_core::model::Side;
 use gaitmix_patterns::verify::{
-    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, Sweep, paper_checks, sweeps,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, PACE_RATIO, Sweep,
+    paper_checks, step_time_sweeps, sweeps,
 };
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 
@@ -125,4 +126,53 @@ fn check(lib: &[u8]) -> Vec<Sweep> {
     }
     assert_eq!(angle_sweeps, 12);
     all
+}
+
+/// Issue 14, a step time per step: the step-time sweeps (every 50 ms over H6's pace families,
+/// 0.8 to 1.1 s: forward, sideward, start and turning steps) have every cell between the
+/// families within 2x of the worst cell at a family's own step time, and inside the bounds of
+/// every swept cell.
+#[test]
+fn step_time_sweeps_are_within_2x_of_the_pace_families() {
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let paces = gaitmix_robots::h6::PACES;
+    let all = step_time_sweeps(&robot.model, H6_LIBRARY, paces, threads).expect("sweeps run");
+    assert_eq!(all.len(), 4);
+    let family_s = [0.8, 1.0, 1.1];
+    for s in &all {
+        // 0.8 to 1.1 s every 50 ms: 7 step times x 7 footprint points.
+        assert_eq!(s.grid.len(), 49, "{}", s.name);
+        assert_eq!(s.skipped, 0, "{}: cells outside the domain", s.name);
+        let f = s.pace_figures(&family_s).expect("a step-time sweep");
+        println!(
+            "{}: corners {} worst {:.4} mm, mixed {} worst {:.4} mm, ratio {:.2}",
+            s.name,
+            f.corners,
+            f.corner_worst * 1e3,
+            f.mixed,
+            f.mixed_worst * 1e3,
+            f.ratio()
+        );
+        assert_eq!((f.corners, f.mixed), (21, 28), "{}", s.name);
+        assert!(
+            f.ratio() <= PACE_RATIO,
+            "{}: ratio {:.2}",
+            s.name,
+            f.ratio()
+        );
+        for c in &s.cells {
+            assert!(
+                c.eval.avg * 1e3 <= CELL_AVG_MM
+                    && c.eval.max * 1e3 <= CELL_MAX_MM
+                    && c.eval.min_zmp_margin > 0.0,
+                "{} {}: avg {:.4} max {:.4} mm, margin {:.1} mm",
+                s.name,
+                c.label,
+                c.eval.avg * 1e3,
+                c.eval.max * 1e3,
+                c.eval.min_zmp_margin * 1e3
+            );
+        }
+    }
 }
