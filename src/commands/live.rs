@@ -115,6 +115,7 @@ pub(crate) fn teleop(args: &ScenarioArgs) -> anyhow::Result<()> {
     let sc = Scenario {
         first: Side::Left,
         clamp: false,
+        cadence: gaitmix::mixer::Cadence::Fixed,
         commands: Commands::Timeline(Vec::new()),
     };
     let (stop, which) = super::sim::stop_on_signals()?;

@@ -68,7 +68,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     )?;
     let lib_bytes =
         gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")?;
-    let mut walker = Walker::from_library(&lib_bytes, &robot.model, scenario.first)?;
+    let paces = gaitmix::robots::paces(args.library.as_deref())
+        .context("reading the pattern library's pace families")?;
+    let paces: Vec<&[u8]> = paces.iter().map(|p| p.as_ref()).collect();
+    let mut walker = Walker::from_paces(&lib_bytes, &paces, &robot.model, scenario.first)?;
+    walker.set_cadence(scenario.cadence);
     let dt = walker.dt();
     let walk = play(&mut walker, scenario.script(), (max_s / dt) as usize);
     super::check_cut(walk.cut, &args.scenario, max_s, args.max_s.is_some())?;

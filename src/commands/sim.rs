@@ -231,6 +231,9 @@ pub(crate) fn config(
     let mut cfg = LoopConfig {
         first: sc.first,
         stop: stop.clone(),
+        paces: gaitmix::robots::paces(args.library.as_deref())
+            .context("reading the pattern library's pace families")?,
+        cadence: sc.cadence,
         ..LoopConfig::for_robot(robot)
     };
     cfg.balancer.enabled = !args.no_balancer;

@@ -106,6 +106,9 @@ pub struct Generator<'a> {
     pub patterns: Patterns<'a>,
     /// Step limits.
     pub limits: Limits,
+    /// How the step planner chooses the step time of a step for an input vector
+    /// ([`crate::planner::plan_pace`]); [`Cadence::Fixed`](crate::planner::Cadence) by default.
+    pub cadence: crate::planner::Cadence,
     state: GenState,
 }
 
@@ -152,6 +155,7 @@ impl<'a> Generator<'a> {
         Generator {
             patterns,
             limits,
+            cadence: crate::planner::Cadence::Fixed,
             state,
         }
     }

@@ -54,7 +54,7 @@ pub use footprint::{Footprint, Rejected, StepError};
 pub use generator::{GenState, Generator, Mode, Stopping};
 pub use main_planner::{Command, MainPlanner, PlannerEvent, Script, StepSink, TimedInput};
 pub use mix::Patterns;
-pub use planner::{Input, plan_step};
+pub use planner::{Cadence, Input, plan_pace, plan_step};
 pub use sequence::{NOTICE_S, SequenceManager, Tick};
 pub use step::{Step, StepKind};
 pub use walker::{Walker, WalkerError};

@@ -48,6 +48,11 @@ pub trait StepSink {
     fn plan(&self, input: &Input) -> Option<Footprint>;
     /// Makes (and queues) the step for `fp`.
     fn command(&mut self, fp: &Footprint) -> Result<Step, StepError>;
+    /// The step planner's step time for `input` (s; `None`: the nominal library's).
+    fn pace(&self, input: &Input) -> Option<f64>;
+    /// Makes (and queues) the step for `fp` at normal step time `step_time` (s; `None`: the
+    /// nominal library's).
+    fn command_paced(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError>;
 }
 
 impl StepSink for Walker<'_> {
@@ -59,6 +64,12 @@ impl StepSink for Walker<'_> {
     }
     fn command(&mut self, fp: &Footprint) -> Result<Step, StepError> {
         Walker::command(self, fp)
+    }
+    fn pace(&self, input: &Input) -> Option<f64> {
+        Walker::pace(self, input)
+    }
+    fn command_paced(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
+        Walker::command_paced(self, fp, step_time)
     }
 }
 
@@ -115,7 +126,9 @@ pub fn respond(
                 let Some(fp) = sink.plan(&input) else {
                     return Ok(None);
                 };
-                return match sink.command(&fp) {
+                // The step time with the stride, from the same input (the cadence's).
+                let pace = sink.pace(&input);
+                return match sink.command_paced(&fp, pace) {
                     Ok(step) => {
                         events(PlannerEvent::Queued(step));
                         Ok(Some(step))

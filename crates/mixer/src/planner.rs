@@ -12,6 +12,12 @@
 //!   is shortened; a turn against the current walking direction starts with the turn type the
 //!   swing foot's position allows;
 //! - an input inside the dead zone (all `|·| < 0.05`, no turn) plans no step: the walker stops.
+//!
+//! The step time ([`plan_pace`], beyond the paper, issue 14): with [`Cadence::Fixed`] (the
+//! default) every step takes the nominal library's; with [`Cadence::Natural`] the step planner
+//! chooses it with the stride, as a person walks faster by longer *and* quicker steps: with the
+//! input's speed `m = max(|f|, |s|)`, `T = T_max − (T_max − T_min) m` over the pace families'
+//! range (H6: 1.1 s at a standstill's edge, 0.8 s at full stride: 160 mm in 0.8 s).
 
 use gaitmix_core::model::Side;
 
@@ -83,6 +89,31 @@ fn clean(v: f64) -> f64 {
         v.clamp(-1.0, 1.0)
     } else {
         0.0
+    }
+}
+
+/// How the step planner chooses the step time (see the module docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Cadence {
+    /// Every step at the nominal library's step time (robot.toml `[walk] normal_step_ms`).
+    #[default]
+    Fixed,
+    /// The step time falls with the input's speed over the pace families' range: longer and
+    /// quicker steps together.
+    Natural,
+}
+
+/// The normal step time for `input` (s) under `cadence`; `None`: the nominal library's.
+pub fn plan_pace(g: &Generator, input: &Input, cadence: Cadence) -> Option<f64> {
+    match cadence {
+        Cadence::Fixed => None,
+        Cadence::Natural => {
+            let m = clean(input.forward).abs().max(clean(input.sideward).abs());
+            let (lo, hi) = g.step_time_range();
+            // Whole milliseconds: a step time that reads back as written in a log.
+            let t = hi - (hi - lo) * m;
+            Some((libm::round(t * 1e3) * 1e-3).clamp(lo, hi))
+        }
     }
 }
 

@@ -4,6 +4,9 @@
 //! ```toml
 //! first = "left"          # which foot swings first: "left" or "right"
 //! clamp = false           # optional: clamp out-of-range footprints instead of rejecting them
+//! cadence = "fixed"       # optional, timelines: "fixed" (every step at [walk]'s step time) or
+//!                         # "natural" (the step time falls with the input's speed, 1.1 to 0.8 s
+//!                         # for H6: longer and quicker steps; gaitmix_mixer::planner::plan_pace)
 //!
 //! [[step]]                # one footprint per step, feet alternate
 //! forward_mm = 90         # swing sole relative to the stance sole
@@ -50,6 +53,8 @@ pub struct Scenario {
     pub first: Side,
     /// Clamp out-of-range footprints instead of rejecting them (footprints only).
     pub clamp: bool,
+    /// How the step planner chooses step times (timelines; footprints take the nominal one).
+    pub cadence: crate::planner::Cadence,
     /// The footprints or the timeline.
     pub commands: Commands,
 }
@@ -105,9 +110,19 @@ struct ScenarioToml {
     #[serde(default)]
     clamp: bool,
     #[serde(default)]
+    cadence: CadenceToml,
+    #[serde(default)]
     step: Vec<StepToml>,
     #[serde(default)]
     input: Vec<InputToml>,
+}
+
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+enum CadenceToml {
+    #[default]
+    Fixed,
+    Natural,
 }
 
 #[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
@@ -162,6 +177,10 @@ impl Scenario {
         Ok(Scenario {
             first,
             clamp: s.clamp,
+            cadence: match s.cadence {
+                CadenceToml::Fixed => crate::planner::Cadence::Fixed,
+                CadenceToml::Natural => crate::planner::Cadence::Natural,
+            },
             commands,
         })
     }

@@ -122,6 +122,18 @@ impl<'a> Walker<'a> {
         plan_step(&self.generator, self.generator.state(), input)
     }
 
+    /// The step planner's step time for `input` (s; `None`: the nominal library's), by the
+    /// walker's cadence ([`crate::planner::plan_pace`]).
+    pub fn pace(&self, input: &Input) -> Option<f64> {
+        crate::planner::plan_pace(&self.generator, input, self.generator.cadence)
+    }
+
+    /// Sets how the step planner chooses step times for input vectors (the default:
+    /// [`Cadence::Fixed`](crate::planner::Cadence), the nominal library's).
+    pub fn set_cadence(&mut self, cadence: crate::planner::Cadence) {
+        self.generator.cadence = cadence;
+    }
+
     /// `fp` clamped into the generator's limits, and what was changed.
     pub fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
         self.generator.clamp(fp)

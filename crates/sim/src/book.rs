@@ -117,6 +117,7 @@ impl Report {
                     if *stopping { "*" } else { "" }
                 ));
                 self.commanded.push(step.footprint);
+                self.step_samples.push(step.samples);
             }
         }
     }

@@ -57,6 +57,11 @@ pub struct LoopConfig {
     pub max_s: f64,
     /// Which foot swings first.
     pub first: Side,
+    /// The pattern library's pace families (`gaitmix_robots::paces`), for steps at other step
+    /// times than the library's own; none by default.
+    pub paces: Vec<std::borrow::Cow<'static, [u8]>>,
+    /// How the step planner chooses step times (a scenario's `cadence`).
+    pub cadence: gaitmix_mixer::Cadence,
     /// Raised (by a signal handler, another thread) to end the run early: the loop checks it
     /// every tick, finishes the log and returns a [`Report`] with `interrupted` set.
     pub stop: StopFlag,
@@ -82,6 +87,8 @@ impl Default for LoopConfig {
             log_every: 20,
             max_s: 300.0,
             first: Side::Left,
+            paces: Vec::new(),
+            cadence: gaitmix_mixer::Cadence::Fixed,
             stop: StopFlag::default(),
         }
     }
@@ -150,8 +157,10 @@ pub fn run_live(
     progress: &mut dyn FnMut(f64),
 ) -> Result<Report, LoopError> {
     let m = &robot.model;
-    let mut walker = Walker::from_library(library, m, cfg.first)
+    let paces: Vec<&[u8]> = cfg.paces.iter().map(|p| p.as_ref()).collect();
+    let mut walker = Walker::from_paces(library, &paces, m, cfg.first)
         .map_err(|e| LoopError::Library(e.to_string()))?;
+    walker.set_cadence(cfg.cadence);
     let dt = walker.dt();
     let mut planner = MainPlanner::new(&script);
     // Driven live: the input in force, and whether the source has ended the drive.

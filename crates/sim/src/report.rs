@@ -73,6 +73,9 @@ pub struct Report {
     pub kinds: Vec<String>,
     /// The footprint of every step played (relative to its stance sole, as commanded).
     pub commanded: Vec<Footprint>,
+    /// The samples of every step played, both boundaries included (its duration: a step time
+    /// per step, `gaitmix_mixer::pace`).
+    pub step_samples: Vec<usize>,
     /// Footprints the walking pattern generator refused (the walk went on without them).
     pub rejected: Vec<Rejected>,
     /// Footprints clamped into the limits (scenario `clamp = true`): (script index, requested,

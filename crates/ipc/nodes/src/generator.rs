@@ -45,7 +45,13 @@ impl StepSink for Planning<'_, '_> {
         plan_step(self.g, &self.state, input)
     }
     fn command(&mut self, fp: &Footprint) -> Result<Step, StepError> {
-        let (step, after) = self.g.plan_from(&self.state, fp)?;
+        self.command_paced(fp, None)
+    }
+    fn pace(&self, input: &Input) -> Option<f64> {
+        gaitmix_mixer::planner::plan_pace(self.g, input, self.g.cadence)
+    }
+    fn command_paced(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
+        let (step, after) = self.g.plan_paced_from(&self.state, fp, step_time)?;
         self.after = Some(after);
         Ok(step)
     }

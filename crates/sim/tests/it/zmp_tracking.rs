@@ -9,6 +9,7 @@
 //! And the noise of the load cells reaches the balancer's input; and a timeline of turns of any
 //! angle and changing strides (issue 14) walks without a fall.
 
+use gaitmix_mixer::Cadence;
 use gaitmix_mixer::scenario::Scenario;
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 use gaitmix_sim::closed_loop::{LoopConfig, run};
@@ -21,6 +22,11 @@ fn walk(file: &str, cfg: impl FnOnce(&mut LoopConfig)) -> Report {
     let sc = Scenario::read(std::path::Path::new(&path)).expect("scenario");
     let mut c = LoopConfig {
         first: sc.first,
+        paces: gaitmix_robots::h6::PACES
+            .iter()
+            .map(|p| std::borrow::Cow::Borrowed(*p))
+            .collect(),
+        cadence: sc.cadence,
         ..LoopConfig::for_robot(&robot)
     };
     cfg(&mut c);
@@ -80,12 +86,12 @@ fn the_demo_timeline_tracks_the_reference_zmp() {
 }
 
 /// Turning by any angle (issue 14): a timeline that changes the turn (6° to 19°, both ways,
-/// forward and backward) and the stride every three steps walks without a fall, its footprints
-/// within the bounds of `check`, its ZMP no worse than the walk of the library's angles
-/// (`full_range.toml`'s bounds; measured 2026-12-16: 15.7 / 33.1 mm).
-#[test]
-fn a_timeline_of_changing_angle_and_stride_walks_without_a_fall() {
-    let r = walk("turns_and_pace.toml", |_| {});
+/// forward and backward) and the stride every three steps, at the fixed step time of `[walk]`,
+/// walks without a fall, its footprints within the bounds of `check`, its ZMP no worse than the
+/// walk of the library's angles (`full_range.toml`'s bounds; measured 2026-12-16: 15.7 / 33.1
+/// mm). Returns the report for the paced walk's comparison.
+fn turns_at_the_fixed_pace() -> Report {
+    let r = walk("turns_and_pace.toml", |c| c.cadence = Cadence::Fixed);
     let mut angles: Vec<i64> = r
         .commanded
         .iter()
@@ -98,6 +104,41 @@ fn a_timeline_of_changing_angle_and_stride_walks_without_a_fall() {
     assert!(angles.len() >= 6, "{angles:?}");
     assert!(r.steps >= 30, "{:?}", r.kinds);
     check("turns and pace", &r, 14.9 * 1.15, 37.3 * 1.15);
+    r
+}
+
+#[test]
+fn a_timeline_of_changing_angle_and_stride_walks_without_a_fall() {
+    turns_at_the_fixed_pace();
+}
+
+/// A step time per step (issue 14): the same timeline with `cadence = "natural"` (as the file
+/// says), the step time falling with the stride over H6's pace families (0.8 to 1.1 s), walks
+/// without a fall, its footprints within the bounds of `check`, with steps of at least five
+/// durations, some between the families; quicker steps are harder to track, so its ZMP is held
+/// to the fixed-pace walk's plus the 15 % of the simulation's sensitivity (measured 2026-12-16:
+/// 17.4 / 37.5 mm against 15.7 / 33.1 mm).
+#[test]
+fn a_timeline_of_changing_angle_and_pace_walks_without_a_fall() {
+    let fixed = turns_at_the_fixed_pace();
+    let r = walk("turns_and_pace.toml", |c| {
+        assert_eq!(c.cadence, Cadence::Natural)
+    });
+    let mut durations: Vec<usize> = r.step_samples.clone();
+    durations.sort_unstable();
+    durations.dedup();
+    println!("step samples: {durations:?}");
+    assert!(durations.len() >= 5, "{durations:?}");
+    assert!(
+        durations.iter().any(|&n| n > 801 && n < 1001),
+        "no step between the families: {durations:?}"
+    );
+    check(
+        "turns and pace, natural cadence",
+        &r,
+        fixed.zmp_error_avg * 1e3 * 1.15,
+        fixed.zmp_error_p95 * 1e3 * 1.15,
+    );
 }
 
 #[test]
