@@ -10,6 +10,10 @@
 //! | `sequence_tick_1ms` | one sequence-manager output in a continuous walk (commands included when asked) |
 //! | `sequence_tick_1ms_compact` | the same on the compact library |
 //! | `control_cycle_1ms` | the whole 1 ms controller cycle: `sequence_tick_1ms` + the balancer (filtered ZMP, offset law) + both legs' IK into the joint targets |
+//! | `generate_step_mixture_paced` | `generate_step_mixture` at a 0.9 s step time, between H6's 0.8 and 1.0 s pace families (issue 14) |
+//! | `sample_step_paced_901` | every 1 ms sample (901) of that 0.9 s step: both families at the same phase, four samples each (cubic interpolation), mixed |
+//! | `sequence_tick_1ms_paced` | `sequence_tick_1ms` with H6's pace families and the natural cadence (the step time falls with the stride, 0.8 to 1.1 s) |
+//! | `control_cycle_1ms_paced` | `control_cycle_1ms` on that walk |
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitmix::core::balancer::Balancer;
@@ -42,13 +46,15 @@ const INPUTS: [Input; 3] = [
     },
 ];
 
-/// One tick of a continuous walk: the sequence manager's output, and a command when it asks.
+/// One tick of a continuous walk: the sequence manager's output, and a command when it asks
+/// (at the step time of the walker's cadence: the nominal one unless it is set).
 fn walk_tick<'a>(w: &mut Walker<'a>, k: &mut usize) -> gaitmix::mixer::sequence::Tick {
     let t = w.tick();
     if t.request_next && w.queued() == 0 {
         *k += 1;
-        if let Some(fp) = w.plan(&INPUTS[(*k / 8) % INPUTS.len()]) {
-            let _ = w.command(&fp);
+        let input = &INPUTS[(*k / 8) % INPUTS.len()];
+        if let Some(fp) = w.plan(input) {
+            let _ = w.command_paced(&fp, w.pace(input));
         }
     }
     t
@@ -136,6 +142,47 @@ fn benches(c: &mut Criterion) {
     let dt = walk.dt();
     let mut k = 0usize;
     c.bench_function("control_cycle_1ms", |b| {
+        b.iter(|| {
+            let t = walk_tick(&mut walk, &mut k);
+            let z = t.sample.zmp;
+            balancer.measure(&params, Some([z[0] + 0.005, z[1] - 0.005]), dt);
+            black_box(balancer.step(m, &params, &t.sample, dt, &mut q))
+        })
+    });
+    // A step time per step (issue 14): the same on H6's pace families.
+    let wp = Walker::from_paces(h6::LIBRARY, h6::PACES, m, Side::Left).expect("library");
+    let gp = wp.generator();
+    c.bench_function("generate_step_mixture_paced", |b| {
+        b.iter(|| gp.plan_paced_from(black_box(&state), black_box(&fp), Some(0.9)))
+    });
+    let (paced, _) = gp
+        .plan_paced_from(&state, &fp, Some(0.9))
+        .expect("valid footprint");
+    let mut out_p = vec![BodyReference::default(); paced.samples];
+    c.bench_function("sample_step_paced_901", |b| {
+        b.iter(|| {
+            for (i, o) in out_p.iter_mut().enumerate() {
+                *o = paced.sample(&gp.patterns, i);
+            }
+            black_box(&out_p);
+        })
+    });
+    let natural = || {
+        let mut w = Walker::from_paces(h6::LIBRARY, h6::PACES, m, Side::Left).expect("library");
+        w.set_cadence(gaitmix::mixer::Cadence::Natural);
+        w
+    };
+    let mut walk = natural();
+    let mut k = 0usize;
+    c.bench_function("sequence_tick_1ms_paced", |b| {
+        b.iter(|| black_box(walk_tick(&mut walk, &mut k)))
+    });
+    let mut walk = natural();
+    let mut balancer = Balancer::default();
+    let mut q = vec![0.0; m.n_q()];
+    fill_nominal(m, &mut q);
+    let mut k = 0usize;
+    c.bench_function("control_cycle_1ms_paced", |b| {
         b.iter(|| {
             let t = walk_tick(&mut walk, &mut k);
             let z = t.sample.zmp;

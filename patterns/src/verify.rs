@@ -285,7 +285,7 @@ pub fn sweeps(
 }
 
 /// [`sweeps`] on the library `lib` with its pace families `paces`, and, when there are any, the
-/// step-time sweeps of [`pace_sweeps`] after the others.
+/// step-time sweeps of [`step_time_sweeps`] after the others.
 pub fn sweeps_paced(
     model: &RobotModel,
     lib: &[u8],
@@ -462,8 +462,12 @@ pub fn sweeps_paced(
     Ok(evaluate_sweeps(model, g, &defs, &feet, &kinds, threads))
 }
 
-/// The step-time sweeps alone ([`pace_sweeps`], left foot) on the library `lib` with its pace
-/// families `paces`: none for a library of one family.
+/// The step-time sweeps alone (left foot) on the library `lib` with its pace families `paces`:
+/// none for a library of one family. Every [`PACE_STEP_S`] over the families' range (H6: 0.8 to
+/// 1.1 s) against one footprint coordinate at as many points: `pace: forward (T, x2)` (a normal
+/// step from `x1 = −x2` to `x2`), `pace: sideward (T, y2)` (from the neutral stance out to
+/// `y2`), `pace: start (T, x2)` (the start step) and `pace: turning (T, θ2 deg)` (regular
+/// turning at `θ2` from `θ2`).
 pub fn step_time_sweeps(
     model: &RobotModel,
     lib: &[u8],

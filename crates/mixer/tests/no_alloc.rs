@@ -2,7 +2,9 @@
 //! a stop and a restart) through `Walker::tick`, `plan_step`, `Walker::command`, the online
 //! balancer with its leg IK (`Balancer::step`, fed a synthetic measured ZMP) and the whole
 //! controller call with every foot compliance on (`Controller::step`, fed synthetic foot
-//! wrenches) under a counting global allocator.
+//! wrenches) under a counting global allocator; then the same joystick walk with a step time
+//! per step (issue 14: the pace families of H6, the natural cadence, `Walker::pace` and
+//! `Walker::command_paced`), whose ticks mix two families at fractional phases.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -263,5 +265,69 @@ fn sixty_second_walk_does_not_allocate() {
     assert_eq!(
         rejected, 0,
         "plan_step gave footprints the generator rejected"
+    );
+    paced_walk_does_not_allocate(&robot);
+}
+
+/// The 60 s joystick walk with the natural cadence over H6's pace families: `Walker::tick`,
+/// `Walker::plan`, `Walker::pace` and `Walker::command_paced` allocate nothing (run after the
+/// first walk, in the same test: the counter is global).
+fn paced_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
+    let mut w = Walker::from_paces(
+        H6_LIBRARY,
+        gaitmix_robots::h6::PACES,
+        &robot.model,
+        Side::Left,
+    )
+    .expect("walker");
+    w.set_cadence(gaitmix_mixer::Cadence::Natural);
+    let (mut steps, mut mixed, mut rejected) = (0usize, 0usize, 0usize);
+    let mut durations = [0usize; 8];
+    let mut n_durations = 0usize;
+    let mut all_finite = true;
+    ALLOCS.store(0, Ordering::SeqCst);
+    ENABLED.store(true, Ordering::SeqCst);
+    for _ in 0..60_000 {
+        let tick = w.tick();
+        if tick.step_started {
+            steps += 1;
+            if let Some(s) = w.current() {
+                if s.pace.is_some_and(|p| p.a > 0.0) {
+                    mixed += 1;
+                }
+                if n_durations < durations.len() && !durations[..n_durations].contains(&s.samples) {
+                    durations[n_durations] = s.samples;
+                    n_durations += 1;
+                }
+            }
+        }
+        let s = &tick.sample;
+        all_finite &= s.torso.x.is_finite() && s.torso.y.is_finite() && s.zmp[0].is_finite();
+        if tick.request_next && w.queued() == 0 {
+            let input = input_at(tick.t);
+            if let Some(fp) = w.plan(&input) {
+                let pace = w.pace(&input);
+                if w.command_paced(&fp, pace).is_err() {
+                    rejected += 1;
+                }
+            }
+        }
+    }
+    ENABLED.store(false, Ordering::SeqCst);
+    let allocs = ALLOCS.load(Ordering::SeqCst);
+    println!(
+        "60 s paced walk: {steps} steps, {mixed} mixed between two pace families, durations \
+         {:?} samples; {allocs} allocations",
+        &durations[..n_durations]
+    );
+    assert_eq!(allocs, 0, "the paced 1 ms path allocated {allocs} times");
+    assert!(all_finite);
+    assert_eq!(rejected, 0, "the step planner's step times were refused");
+    assert!(steps >= 40, "only {steps} steps");
+    assert!(mixed >= 10, "only {mixed} steps between the families");
+    assert!(
+        n_durations >= 4,
+        "durations {:?}",
+        &durations[..n_durations]
     );
 }
