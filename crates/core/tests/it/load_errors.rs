@@ -309,3 +309,35 @@ fn non_finite_or_negative_servo_and_balancer_numbers_are_bad_params() {
         }
     }
 }
+
+/// `[patterns] step_times_ms` (issue 14, the pace families): H6's three, ascending; a list that
+/// is empty, too long, unordered, without `walk.normal_step_ms`, out of [100, 10000] ms, NaN, or
+/// that scales a `[walk]` time to a fraction of a sample is `BadParam`; without the key, the one
+/// family of `[walk]`.
+#[test]
+fn pace_family_step_times_are_checked() {
+    let key = "step_times_ms = [800.0, 1000.0, 1100.0]";
+    let r = load(H6_ROBOT_TOML, H6_URDF).expect("H6 loads");
+    assert_eq!(r.patterns.step_times(), &[0.8, 1.0, 1.1]);
+    let r = load(&edit(H6_ROBOT_TOML, key, ""), H6_URDF).expect("loads without the key");
+    assert_eq!(r.patterns.step_times(), &[1.0]);
+    for bad in [
+        "step_times_ms = []",
+        "step_times_ms = [600.0, 700.0, 800.0, 900.0, 1000.0, 1100.0]",
+        "step_times_ms = [1000.0, 800.0]",
+        "step_times_ms = [800.0, 1000.0, 1000.0]",
+        "step_times_ms = [800.0, 900.0]",
+        "step_times_ms = [50.0, 1000.0]",
+        "step_times_ms = [1000.0, 20000.0]",
+        "step_times_ms = [nan, 1000.0]",
+        "step_times_ms = [1000.0, 1000.5]",
+        "step_times_ms = [1000.0, 1001.0]",
+    ] {
+        match load(&edit(H6_ROBOT_TOML, key, bad), H6_URDF) {
+            Err(LoadError::Model(ModelError::BadParam { key, .. })) => {
+                assert_eq!(key, "patterns.step_times_ms", "{bad}")
+            }
+            other => panic!("{bad}: expected BadParam, got {other:?}"),
+        }
+    }
+}

@@ -66,3 +66,19 @@ fn bad_scenarios_are_refused_with_the_entry_named() {
         assert!(!matches!(e, ScenarioError::Io(..)));
     }
 }
+
+/// `cadence` (issue 14): "fixed" by default, "natural" on request; anything else is refused by
+/// the parser with the value named.
+#[test]
+fn the_cadence_is_fixed_unless_natural_is_asked_for() {
+    use gaitmix_mixer::Cadence;
+    let timeline = "[[input]]\nt_s = 0.0\nforward = 0.5\n";
+    let sc = Scenario::parse(timeline).expect("valid");
+    assert_eq!(sc.cadence, Cadence::Fixed);
+    let sc = Scenario::parse(&format!("cadence = \"natural\"\n{timeline}")).expect("valid");
+    assert_eq!(sc.cadence, Cadence::Natural);
+    match Scenario::parse(&format!("cadence = \"quick\"\n{timeline}")) {
+        Err(ScenarioError::Parse(e)) => assert!(e.contains("quick"), "{e}"),
+        other => panic!("expected a parse error, got {other:?}"),
+    }
+}
