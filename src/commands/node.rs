@@ -127,6 +127,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
+    // The wire's step message carries the nominal library's timing only (issue 14: the pace
+    // families run in one process): refuse rather than walk a natural cadence at a fixed one.
+    if sc.cadence != gaitmix::mixer::Cadence::Fixed {
+        anyhow::bail!(
+            "{}: cadence = \"natural\" needs the pace families in one process (`gaitmix sim` or \
+             `run`); the processes of `node` / `launch` walk at [walk]'s step time only",
+            args.scenario.display()
+        );
+    }
     let mut opts = NodeOptions::new(namespace(
         args.run.ns.as_deref(),
         robot.model.name.as_str(),

@@ -183,6 +183,12 @@ pub(crate) fn simulate(
         Some(sc) => sc.inner.first,
         None => first_foot(first)?,
     };
+    // A scenario's cadence, on the library's pace families (issue 14: a step time per step).
+    if let Some(sc) = scenario {
+        cfg.cadence = sc.inner.cadence;
+    }
+    cfg.paces = gaitmix_robots::paces(library.as_deref())
+        .map_err(|e| LibraryError::new_err(e.to_string()))?;
     cfg.balancer.enabled = balancer;
     cfg.sim.weld_upper_body = !servo_all;
     if noise_n > 0.0 {
