@@ -182,3 +182,42 @@ fn a_stale_or_mistimed_tick_is_refused() {
         })
     );
 }
+
+/// Every refusal of the generator crosses with its numbers, the step time of a step time per
+/// step (issue 14, code 8) included; an unknown code is a typed error.
+#[test]
+fn every_step_error_crosses_exactly() {
+    use gaitmix_mixer::footprint::{Axis, StepError};
+    for e in [
+        StepError::NotFinite,
+        StepError::OutOfReach {
+            axis: Axis::Sideward,
+            requested_mm: 150.0,
+            limit_mm: 140.0,
+        },
+        StepError::CrossingFeet { requested_mm: -3.0 },
+        StepError::UnsupportedTurn {
+            requested_deg: 25.0,
+            limit_deg: 20.0,
+        },
+        StepError::Reversal {
+            start_mm: -120.0,
+            end_mm: -100.0,
+            limit_mm: 180.0,
+        },
+        StepError::TurnDirection,
+        StepError::QueueFull,
+        StepError::UnsupportedPace {
+            requested_ms: 1250.0,
+            min_ms: 800.0,
+            max_ms: 1100.0,
+        },
+    ] {
+        let (code, v) = wire::step_error_code(&e);
+        assert_eq!(wire::step_error_of(code, v).expect("a known code"), e);
+    }
+    assert!(matches!(
+        wire::step_error_of(9, [0.0; 3]),
+        Err(WireError::BadCode { .. })
+    ));
+}
