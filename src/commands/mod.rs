@@ -106,3 +106,19 @@ pub fn check_cut(cut: bool, path: &Path, limit: f64, given: bool) -> anyhow::Res
         )
     }
 }
+
+/// Warns when a scenario asks for the natural cadence of a library without pace families: every
+/// step then takes the nominal step time (the walk is still valid, but not what was asked).
+pub(crate) fn warn_unpaced(
+    scenario: impl std::fmt::Display,
+    cadence: gaitmix::mixer::planner::Cadence,
+    paces: usize,
+) {
+    if cadence == gaitmix::mixer::planner::Cadence::Natural && paces == 0 {
+        eprintln!(
+            "warning: {}: cadence = \"natural\", but the pattern library has no pace families \
+             (robot.toml [patterns] step_times_ms): every step takes the nominal step time",
+            scenario
+        );
+    }
+}

@@ -71,6 +71,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let paces = gaitmix::robots::paces(args.library.as_deref())
         .context("reading the pattern library's pace families")?;
     let paces: Vec<&[u8]> = paces.iter().map(|p| p.as_ref()).collect();
+    super::warn_unpaced(args.scenario.display(), scenario.cadence, paces.len());
     let mut walker = Walker::from_paces(&lib_bytes, &paces, &robot.model, scenario.first)?;
     walker.set_cadence(scenario.cadence);
     let dt = walker.dt();

@@ -236,6 +236,7 @@ pub(crate) fn config(
         cadence: sc.cadence,
         ..LoopConfig::for_robot(robot)
     };
+    super::warn_unpaced("the scenario", sc.cadence, cfg.paces.len());
     cfg.balancer.enabled = !args.no_balancer;
     cfg.sim.weld_upper_body = !args.servo_all;
     if args.noise_n > 0.0 {

@@ -446,3 +446,42 @@ fn plot_warns_of_a_killed_log_and_refuses_a_corrupted_one() {
     assert!(!dir.join("corrupt.svg").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `cadence = "natural"` with a library that has no pace families (Tern's: one step time) is not
+/// refused, but it is not quiet either: every step takes the nominal step time, and a warning
+/// says so; H6's library (three families) walks it without the warning.
+#[test]
+fn a_natural_cadence_without_pace_families_is_warned_about() {
+    let dir = scratch("unpaced");
+    let sc = dir.join("natural.toml");
+    std::fs::write(
+        &sc,
+        "first = \"left\"\ncadence = \"natural\"\n[[input]]\nt_s = 0.0\nforward = 0.5\n[[input]]\nt_s = 2.5\nforward = 0.0\n",
+    )
+    .expect("writes");
+    let tern = gaitmix(&[
+        "run",
+        p(&sc),
+        "--robot",
+        "models/tern/robot.toml",
+        "--library",
+        "patterns/tern",
+    ]);
+    assert!(
+        tern.status.success(),
+        "{}",
+        String::from_utf8_lossy(&tern.stderr)
+    );
+    let err = String::from_utf8_lossy(&tern.stderr);
+    assert!(
+        err.contains("warning:") && err.contains("no pace families"),
+        "{err}"
+    );
+    let h6 = gaitmix(&["run", p(&sc)]);
+    assert!(h6.status.success());
+    assert!(
+        !String::from_utf8_lossy(&h6.stderr).contains("no pace families"),
+        "{}",
+        String::from_utf8_lossy(&h6.stderr)
+    );
+}
