@@ -128,6 +128,11 @@ impl Sweep {
                         .any(|a| (d - a).abs() < 1e-6)
             })
         };
+        Some(self.split_figures(corner))
+    }
+
+    /// The cells that `corner` calls corners against the others: how many, and the worst mean.
+    fn split_figures(&self, corner: impl Fn(&Cell) -> bool) -> AngleFigures {
         let mut f = AngleFigures {
             corners: 0,
             corner_worst: 0.0,
@@ -143,7 +148,7 @@ impl Sweep {
                 f.mixed_worst = f.mixed_worst.max(c.eval.avg);
             }
         }
-        Some(f)
+        f
     }
 
     /// For a step-time sweep, its cells at the pace families' own step times (`family_s`, s:
@@ -152,22 +157,7 @@ impl Sweep {
         if !self.pace {
             return None;
         }
-        let mut f = AngleFigures {
-            corners: 0,
-            corner_worst: 0.0,
-            mixed: 0,
-            mixed_worst: 0.0,
-        };
-        for c in &self.cells {
-            if family_s.iter().any(|t| (c.at[0] - t).abs() < 1e-9) {
-                f.corners += 1;
-                f.corner_worst = f.corner_worst.max(c.eval.avg);
-            } else {
-                f.mixed += 1;
-                f.mixed_worst = f.mixed_worst.max(c.eval.avg);
-            }
-        }
-        Some(f)
+        Some(self.split_figures(|c| family_s.iter().any(|t| (c.at[0] - t).abs() < 1e-9)))
     }
 
     /// The cell with the largest average error.

@@ -225,20 +225,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         };
         let pass = f.corners > 0 && f.ratio() <= ANGLE_RATIO;
         ok &= pass;
-        outln!(
-            "{:<46} {:>7} {:>11.4} mm {:>7} {:>11.4} mm {:>7.2} {}",
-            s.name,
-            f.corners,
-            f.corner_worst * 1e3,
-            f.mixed,
-            f.mixed_worst * 1e3,
-            f.ratio(),
-            if pass {
-                "ok".to_string()
-            } else {
-                format!("FAIL (more than {ANGLE_RATIO}x)")
-            }
-        )?;
+        ratio_row(&s.name, &f, pass, ANGLE_RATIO)?;
     }
     // A step time per step (issue 14): every cell within 2x of the worst at a family's own.
     let w = gaitmix::mixer::Walker::from_paces(&lib, &paces, &robot.model, Side::Left)?;
@@ -269,20 +256,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             };
             let pass = f.corners > 0 && f.mixed > 0 && f.ratio() <= PACE_RATIO;
             ok &= pass;
-            outln!(
-                "{:<46} {:>7} {:>11.4} mm {:>7} {:>11.4} mm {:>7.2} {}",
-                s.name,
-                f.corners,
-                f.corner_worst * 1e3,
-                f.mixed,
-                f.mixed_worst * 1e3,
-                f.ratio(),
-                if pass {
-                    "ok".to_string()
-                } else {
-                    format!("FAIL (more than {PACE_RATIO}x)")
-                }
-            )?;
+            ratio_row(&s.name, &f, pass, PACE_RATIO)?;
         }
         // The cells of one sweep as a table: step time down, the footprint coordinate across.
         for s in all.iter().filter(|s| s.pace) {
@@ -330,6 +304,33 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("some checks miss their bounds");
     }
     outln!("all checks within bounds")?;
+    Ok(())
+}
+
+/// One row of the 2x tables: a sweep's corner and mixed cells, their worst means, the ratio and
+/// whether it is within `bound`.
+fn ratio_row(
+    name: &str,
+    f: &gaitmix::patterns::verify::AngleFigures,
+    pass: bool,
+    bound: f64,
+) -> anyhow::Result<()> {
+    outln!(
+        "{:<46} {:>7} {:>11.4} mm {:>7} {:>11.4} mm {:>7.2} {}",
+        name,
+        f.corners,
+        f.corner_worst * 1e3,
+        f.mixed,
+        f.mixed_worst * 1e3,
+        f.ratio(),
+        if f.mixed == 0 {
+            "no cell between the corners at this step".to_string()
+        } else if pass {
+            "ok".to_string()
+        } else {
+            format!("FAIL (more than {bound}x)")
+        }
+    )?;
     Ok(())
 }
 

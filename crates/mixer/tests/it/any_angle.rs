@@ -22,7 +22,7 @@ fn max_axis(a: &Pose, b: &Pose) -> f64 {
 
 /// Position jump (torso, soles, m) and torso velocity jump (m/s) from the end of `a` to the
 /// start of `b`, velocities as first differences on each side (as `connection.rs` takes them).
-fn joint(g: &Generator, a: &Step, b: &Step) -> (f64, f64) {
+pub(crate) fn joint(g: &Generator, a: &Step, b: &Step) -> (f64, f64) {
     let p = &g.patterns;
     let dt = p.lib.sample_period;
     let n = a.samples - 1;

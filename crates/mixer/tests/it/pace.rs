@@ -7,13 +7,14 @@
 use std::sync::OnceLock;
 
 use gaitmix_core::model::Side;
-use gaitmix_core::pose::{BodyReference, LevelPose as Pose};
 use gaitmix_mixer::footprint::{Footprint, StepError};
 use gaitmix_mixer::generator::Generator;
 use gaitmix_mixer::step::Step;
 use gaitmix_mixer::walker::Walker;
 use gaitmix_robots::h6;
 use proptest::prelude::*;
+
+use super::any_angle::joint;
 
 /// A fresh H6 walker at rest with its pace families (loaded once per side, then cloned).
 pub(crate) fn paced_walker(first: Side) -> Walker<'static> {
@@ -30,30 +31,6 @@ pub(crate) fn paced_walker(first: Side) -> Walker<'static> {
         Side::Left => w[0].clone(),
         Side::Right => w[1].clone(),
     }
-}
-
-fn max_axis(a: &Pose, b: &Pose) -> f64 {
-    (a.x - b.x)
-        .abs()
-        .max((a.y - b.y).abs())
-        .max((a.z - b.z).abs())
-}
-
-/// Position jump (torso, soles, m) and torso velocity jump (m/s) from the end of `a` to the
-/// start of `b`, velocities as first differences on each side (as `connection.rs` takes them).
-fn joint(g: &Generator, a: &Step, b: &Step) -> (f64, f64) {
-    let p = &g.patterns;
-    let dt = p.lib.sample_period;
-    let n = a.samples - 1;
-    let (last, prev): (BodyReference, BodyReference) = (a.sample(p, n), a.sample(p, n - 1));
-    let (first, second) = (b.sample(p, 0), b.sample(p, 1));
-    let pos = max_axis(&last.torso, &first.torso)
-        .max(max_axis(&last.left, &first.left))
-        .max(max_axis(&last.right, &first.right));
-    let vel = (((last.torso.x - prev.torso.x) - (second.torso.x - first.torso.x)) / dt)
-        .abs()
-        .max((((last.torso.y - prev.torso.y) - (second.torso.y - first.torso.y)) / dt).abs());
-    (pos, vel)
 }
 
 /// The steps of `fps` (each with its step time, s) from rest, then the stopping steps.
