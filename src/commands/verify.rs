@@ -210,15 +210,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         lib_deg[0],
         lib_deg[1]
     )?;
-    outln!(
-        "{:<46} {:>7} {:>14} {:>7} {:>14} {:>7}",
-        "sweep",
-        "corners",
-        "corner max avg",
-        "mixed",
-        "mixed max avg",
-        "ratio"
-    )?;
+    ratio_header()?;
     for s in &all {
         let Some(f) = s.angle_figures(lib_deg) else {
             continue;
@@ -241,15 +233,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             PACE_STEP_S * 1e3,
             names.join(", ")
         )?;
-        outln!(
-            "{:<46} {:>7} {:>14} {:>7} {:>14} {:>7}",
-            "sweep",
-            "corners",
-            "corner max avg",
-            "mixed",
-            "mixed max avg",
-            "ratio"
-        )?;
+        ratio_header()?;
         for s in &all {
             let Some(f) = s.pace_figures(&family_s) else {
                 continue;
@@ -304,6 +288,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         anyhow::bail!("some checks miss their bounds");
     }
     outln!("all checks within bounds")?;
+    Ok(())
+}
+
+/// The header of the 2x tables (rows: [`ratio_row`]).
+fn ratio_header() -> anyhow::Result<()> {
+    outln!(
+        "{:<46} {:>7} {:>14} {:>7} {:>14} {:>7}",
+        "sweep",
+        "corners",
+        "corner max avg",
+        "mixed",
+        "mixed max avg",
+        "ratio"
+    )?;
     Ok(())
 }
 
