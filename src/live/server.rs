@@ -70,6 +70,14 @@ struct Subscribed {
 /// subscribed, and their first messages lost.
 const SUBSCRIBE_QUIET: Duration = Duration::from_millis(200);
 
+/// How long the server keeps serving a connected client after the run ends, before it closes
+/// the connection. The server queues each client's messages and sends them from its own task;
+/// stopping drops what is still queued (the crate sends only the close frame), so without this
+/// a client lost the run's last messages, some topics of the last frame and not others. The
+/// protocol has no acknowledgement to wait for: the queue of a client that keeps up with the
+/// 1 ms loop holds a frame or two, sent within milliseconds; a second covers a loaded machine.
+const DRAIN_ON_STOP: Duration = Duration::from_secs(1);
+
 /// Sends the URDF to each new subscriber of the robot description and notes subscriptions.
 struct Listener {
     robot: Arc<RawChannel>,
@@ -224,6 +232,9 @@ impl LiveServer {
 impl Drop for LiveServer {
     fn drop(&mut self) {
         if let Some(h) = self.handle.take() {
+            if h.client_count() > 0 {
+                std::thread::sleep(DRAIN_ON_STOP);
+            }
             h.stop().wait_blocking();
         }
     }
