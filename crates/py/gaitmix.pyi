@@ -290,6 +290,8 @@ class SimReport:
     rejected: list[tuple[int, tuple[float, float, float], str]]
     """Refused footprints: index or tick, (forward mm, sideward mm, turn deg), reason."""
     log_messages: int
+    captured: list[tuple[float, tuple[float, float, float], tuple[float, float, float]]]
+    """Steps moved to catch a push: time asked s, footprint as asked and as stepped (mm, mm, deg)."""
 
 def simulate(
     footprints: Optional[list[tuple[float, float, float]]] = None,
@@ -306,8 +308,18 @@ def simulate(
     seed: int = 7,
     pushes: Optional[list[tuple[float, float, float, float, float]]] = None,
     max_s: float = 300.0,
+    push_stepping: bool = False,
+    capture_gain: float = 1.0,
+    capture_threshold: float = 0.02,
+    capture_growth: float = 3.0,
+    capture_mid_step: bool = True,
 ) -> SimReport:
     """Runs footprints [(forward mm, sideward mm, turn deg), ...], a joystick timeline
     [(t s, forward, sideward, turn), ...] or a Scenario (its first foot) on the simulated robot in the closed loop (rapier3d, PD
     servo, sole sensors, online balancer); `log` writes an MCAP file for Foxglove; `pushes` are
-    (t s, duration s, fx, fy, fz N) on the torso. Releases the GIL while it runs."""
+    (t s, duration s, fx, fy, fz N) on the torso. `push_stepping` lets the step planner move
+    the next footprint by `capture_gain` times the capture point deviation (estimated from the
+    torso's tilt and rate) when it exceeds `capture_threshold` m, carried forward to touchdown
+    as the pendulum diverges by at most `capture_growth`, within the step limits, at the pace
+    families' shortest step time; with `capture_mid_step` the step being played moves too.
+    Releases the GIL while it runs."""

@@ -136,6 +136,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             args.scenario.display()
         );
     }
+    // The mid-step move needs the sequence manager and the robot's sensors in one process.
+    if args.common.push_stepping {
+        anyhow::bail!(
+            "--push-stepping runs in one process (`gaitmix sim`); the processes of `node` / \
+             `launch` do not move footprints for pushes"
+        );
+    }
     let mut opts = NodeOptions::new(namespace(
         args.run.ns.as_deref(),
         robot.model.name.as_str(),

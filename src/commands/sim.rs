@@ -34,6 +34,11 @@ pub struct SimArgs {
     /// Switch the online balancer off.
     #[arg(long)]
     no_balancer: bool,
+    /// Step to catch a push: when the capture point (from the torso's tilt and rate) leaves
+    /// the balancer's range, the step being played and the next ones move towards the fall,
+    /// within the step limits (beyond the paper, issue 14). One process only (not `launch`).
+    #[arg(long)]
+    pub(crate) push_stepping: bool,
     /// Seed of the sensor noise (--noise-n) and, in `demo`, of the times and directions of the
     /// pushes of its comparison run.
     #[arg(long, default_value_t = 7)]
@@ -238,6 +243,7 @@ pub(crate) fn config(
     };
     super::warn_unpaced("the scenario", sc.cadence, cfg.paces.len());
     cfg.balancer.enabled = !args.no_balancer;
+    cfg.capture.enabled = args.push_stepping;
     cfg.sim.weld_upper_body = !args.servo_all;
     if args.noise_n > 0.0 {
         cfg.sim.noise = Some(gaitmix::sim::sensors::SensorNoise {
@@ -356,6 +362,7 @@ fn demo_log_name(args: &SimArgs, robot: &str) -> PathBuf {
     }
     for (on, tag) in [
         (args.no_balancer, "-no-balancer"),
+        (args.push_stepping, "-push-stepping"),
         (args.servo_all, "-servo-all"),
         (args.noise_n > 0.0, "-noise"),
     ] {

@@ -501,6 +501,7 @@ pub fn step_error_code(e: &StepError) -> (u8, [f64; 3]) {
         } => (5, [start_mm, end_mm, limit_mm]),
         StepError::TurnDirection => (6, [0.0; 3]),
         StepError::QueueFull => (7, [0.0; 3]),
+        StepError::NotRetargetable => (9, [0.0; 3]),
         StepError::UnsupportedPace {
             requested_ms,
             min_ms,
@@ -534,6 +535,7 @@ pub fn step_error_of(code: u8, v: [f64; 3]) -> Result<StepError, WireError> {
         },
         6 => StepError::TurnDirection,
         7 => StepError::QueueFull,
+        9 => StepError::NotRetargetable,
         8 => StepError::UnsupportedPace {
             requested_ms: v[0],
             min_ms: v[1],

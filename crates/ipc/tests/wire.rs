@@ -207,6 +207,7 @@ fn every_step_error_crosses_exactly() {
         },
         StepError::TurnDirection,
         StepError::QueueFull,
+        StepError::NotRetargetable,
         StepError::UnsupportedPace {
             requested_ms: 1250.0,
             min_ms: 800.0,
@@ -217,7 +218,7 @@ fn every_step_error_crosses_exactly() {
         assert_eq!(wire::step_error_of(code, v).expect("a known code"), e);
     }
     assert!(matches!(
-        wire::step_error_of(9, [0.0; 3]),
+        wire::step_error_of(10, [0.0; 3]),
         Err(WireError::BadCode { .. })
     ));
 }

@@ -94,6 +94,10 @@ pub enum StepError {
     TurnDirection,
     /// The step queue is full.
     QueueFull,
+    /// The step being played cannot take another footprint mid-step: none is played, it is a
+    /// stopping step, its swing sole lands too soon, or the new step's duration differs
+    /// ([`crate::sequence::SequenceManager::retarget`]).
+    NotRetargetable,
     /// A normal step time outside the range of the library's pace families (robot.toml
     /// `[patterns] step_times_ms`), or NaN.
     UnsupportedPace {
@@ -168,6 +172,10 @@ impl fmt::Display for StepError {
                 "turning direction opposite to the walk; take a straight step first"
             ),
             StepError::QueueFull => write!(f, "the step queue is full"),
+            StepError::NotRetargetable => write!(
+                f,
+                "the step being played cannot take another footprint now (none played, a stopping step, or it lands too soon)"
+            ),
             StepError::UnsupportedPace {
                 requested_ms,
                 min_ms,

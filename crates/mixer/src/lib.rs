@@ -34,6 +34,7 @@
 #[cfg(feature = "std")]
 extern crate std;
 
+pub mod capture;
 pub mod footprint;
 pub mod generator;
 pub mod main_planner;

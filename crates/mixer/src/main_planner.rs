@@ -277,13 +277,27 @@ impl MainPlanner {
         if !(tick.request_next && walker.queued() == 0) {
             return;
         }
+        self.answer(script, walker, tick, tick_index, events);
+    }
+
+    /// The answer of [`on_tick`](Self::on_tick) given to another sink than the walker itself
+    /// (e.g. [`crate::capture::Capturing`], which moves the footprint to catch a push); the
+    /// caller has checked that the tick requests a footprint and nothing is queued.
+    pub fn answer(
+        &mut self,
+        script: &Script<'_>,
+        sink: &mut dyn StepSink,
+        tick: &Tick,
+        tick_index: usize,
+        events: &mut dyn FnMut(PlannerEvent),
+    ) {
         // In one process the main planner always answers.
         let _ = respond(
             &mut self.next,
             tick.t,
             tick_index,
             &mut |next, t| Some(script.command(next, t)),
-            walker,
+            sink,
             events,
         );
     }

@@ -14,7 +14,7 @@
 //! The queue is private; only [`SequenceManager::push`] fills it. No allocation, no lock, no
 //! panic.
 
-use gaitmix_core::pose::BodyReference;
+use gaitmix_core::pose::{BodyReference, LevelPose};
 
 use crate::footprint::StepError;
 use crate::generator::{GenState, Stopping};
@@ -61,6 +61,9 @@ pub struct SequenceManager {
     head: usize,
     len: usize,
     current: Option<(Step, bool)>,
+    /// A step taking the current one's place mid-step ([`SequenceManager::retarget`]): the
+    /// step, the index its blend started at, the blend's length in samples.
+    blend: Option<(Step, usize, usize)>,
     index: usize,
     ticks: u64,
     started: usize,
@@ -79,6 +82,7 @@ impl SequenceManager {
             head: 0,
             len: 0,
             current: None,
+            blend: None,
             index: 0,
             ticks: 0,
             started: 0,
@@ -111,9 +115,42 @@ impl SequenceManager {
         &self.fallback
     }
 
-    /// The step being played.
+    /// The step being played (the one taking its place, during a [`retarget`](Self::retarget)).
     pub fn current(&self) -> Option<Step> {
-        self.current.map(|(s, _)| s)
+        match self.blend {
+            Some((to, _, _)) => Some(to),
+            None => self.current.map(|(s, _)| s),
+        }
+    }
+
+    /// Replaces the step being played, from the next sample on, by `step` (planned from the
+    /// same start with another footprint and the same number of samples), blending from the one
+    /// to the other over `over` samples with a smoothstep `3s² − 2s³` (position continuous,
+    /// velocity continuous at both ends), then playing `step` alone to its end; `stopping` are
+    /// the stopping steps after it. Beyond the paper (issue 14 item 3: a footprint moved within
+    /// the step a push hits). Refused with [`StepError::QueueFull`] when a step is queued after
+    /// the current one (it was planned from the current step's end) or a blend is under way, and
+    /// with [`StepError::NotRetargetable`] when no step is played, the current one is a stopping
+    /// step, the sample counts differ or the blend would not end before the step does. Nothing
+    /// changes on error.
+    pub fn retarget(
+        &mut self,
+        step: Step,
+        stopping: Stopping,
+        over: usize,
+    ) -> Result<(), StepError> {
+        if self.len > 0 || self.blend.is_some() {
+            return Err(StepError::QueueFull);
+        }
+        let Some((cur, false)) = self.current else {
+            return Err(StepError::NotRetargetable);
+        };
+        if step.samples != cur.samples || over == 0 || self.index + over + 2 >= cur.samples {
+            return Err(StepError::NotRetargetable);
+        }
+        self.blend = Some((step, self.index, over));
+        self.fallback = stopping;
+        Ok(())
     }
 
     /// Steps queued after the current one.
@@ -158,6 +195,7 @@ impl SequenceManager {
             && self.index + 2 >= step.samples
         {
             self.current = None;
+            self.blend = None;
         }
         if self.current.is_none() {
             let next = match self.pop() {
@@ -182,11 +220,23 @@ impl SequenceManager {
         } else {
             self.index += 1;
         }
+        // A retarget's blend over: the new step alone from here on.
+        let blended = matches!(&self.blend, Some((_, from, over)) if self.index >= from + over);
+        if blended
+            && let Some((to, _, _)) = self.blend.take()
+            && let Some(cur) = self.current.as_mut()
+        {
+            cur.0 = to;
+        }
         let t = self.ticks as f64 * dt;
         self.ticks += 1;
         match &self.current {
             Some((step, stopping)) => {
-                let sample = step.sample(p, self.index);
+                let mut sample = step.sample(p, self.index);
+                if let Some((to, from, over)) = &self.blend {
+                    let s = self.index.saturating_sub(*from) as f64 / *over as f64;
+                    sample = blend(&sample, &to.sample(p, self.index), s.min(1.0));
+                }
                 // Keep the step's final sample for holding the pose at rest afterwards.
                 if self.index + 3 >= step.samples {
                     self.last = step.sample(p, step.samples - 1);
@@ -217,5 +267,25 @@ impl SequenceManager {
                 fallback: None,
             },
         }
+    }
+}
+
+/// `a` and `b` mixed by the smoothstep of `s` ∈ [0, 1] (`a` at 0, `b` at 1): every pose
+/// coordinate and the reference ZMP; single support while either is in single support.
+fn blend(a: &BodyReference, b: &BodyReference, s: f64) -> BodyReference {
+    let w = s * s * (3.0 - 2.0 * s);
+    let mix = |x: f64, y: f64| x + w * (y - x);
+    let pose = |p: &LevelPose, q: &LevelPose| LevelPose {
+        x: mix(p.x, q.x),
+        y: mix(p.y, q.y),
+        z: mix(p.z, q.z),
+        yaw: mix(p.yaw, q.yaw),
+    };
+    BodyReference {
+        torso: pose(&a.torso, &b.torso),
+        left: pose(&a.left, &b.left),
+        right: pose(&a.right, &b.right),
+        zmp: [mix(a.zmp[0], b.zmp[0]), mix(a.zmp[1], b.zmp[1])],
+        single_support: a.single_support || b.single_support,
     }
 }

@@ -242,6 +242,31 @@ impl Step {
         }
     }
 
+    /// The first sample at or after `from` where the swing sole is back on the ground after
+    /// being in the air (its height channel, read every `stride` samples, then sample by sample
+    /// back to the exact one); `None` when it does not touch down again before the step ends.
+    pub fn touchdown(&self, p: &Patterns, from: usize, stride: usize) -> Option<usize> {
+        let air = |i: usize| self.local(p, i)[channel::SWING_Z] > 0.0;
+        let last = self.samples.checked_sub(1)?;
+        let stride = stride.max(1);
+        let mut lifted = false;
+        let mut i = from;
+        while i <= last {
+            let up = air(i);
+            if lifted && !up {
+                // Back sample by sample to the first one on the ground.
+                let mut k = i;
+                while k > from && !air(k - 1) {
+                    k -= 1;
+                }
+                return Some(k);
+            }
+            lifted |= up;
+            i += stride;
+        }
+        None
+    }
+
     /// Duration, s.
     pub fn duration(&self, dt: f64) -> f64 {
         (self.samples - 1) as f64 * dt

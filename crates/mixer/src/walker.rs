@@ -44,6 +44,9 @@ impl core::error::Error for WalkerError {}
 pub struct Walker<'a> {
     generator: Generator<'a>,
     sequence: SequenceManager,
+    /// The generator state before the last commanded step and its step time, for
+    /// [`Walker::retarget`]; cleared when the sequence manager plays a stopping step itself.
+    before_last: Option<(GenState, Option<f64>)>,
 }
 
 impl<'a> Walker<'a> {
@@ -56,6 +59,7 @@ impl<'a> Walker<'a> {
         Walker {
             generator,
             sequence,
+            before_last: None,
         }
     }
 
@@ -77,8 +81,10 @@ impl<'a> Walker<'a> {
         if self.sequence.is_full() {
             return Err(StepError::QueueFull);
         }
+        let before = *self.generator.state();
         let step = self.generator.next_step(fp)?;
         self.sequence.push(step, self.generator.stopping())?;
+        self.before_last = Some((before, None));
         Ok(step)
     }
 
@@ -93,8 +99,31 @@ impl<'a> Walker<'a> {
         if self.sequence.is_full() {
             return Err(StepError::QueueFull);
         }
+        let before = *self.generator.state();
         let step = self.generator.next_step_paced(fp, step_time)?;
         self.sequence.push(step, self.generator.stopping())?;
+        self.before_last = Some((before, step_time));
+        Ok(step)
+    }
+
+    /// Gives the step being played another footprint, mid-step (beyond the paper, issue 14
+    /// item 3: stepping to catch a push within the step it hits): the step is planned again from
+    /// where it started with `fp` and the same step time, and the sequence manager blends the
+    /// played reference from the old step to the new one over the next `over` samples
+    /// ([`SequenceManager::retarget`]); the next steps and the stopping steps connect to the new
+    /// one as to any step (Eqs. (3)–(6) at its end). Only while nothing is queued after the
+    /// current step and it is not a stopping step. On error nothing changes.
+    pub fn retarget(&mut self, fp: &Footprint, over: usize) -> Result<Step, StepError> {
+        let Some((before, step_time)) = self.before_last else {
+            return Err(StepError::NotRetargetable);
+        };
+        if self.sequence.queued() > 0 {
+            return Err(StepError::QueueFull);
+        }
+        let (step, after) = self.generator.plan_paced_from(&before, fp, step_time)?;
+        let stopping = self.generator.stopping_from(&after);
+        self.sequence.retarget(step, stopping, over)?;
+        self.generator.set_state(after);
         Ok(step)
     }
 
@@ -144,6 +173,7 @@ impl<'a> Walker<'a> {
         let t = self.sequence.tick(&self.generator.patterns);
         if let Some(after) = t.fallback {
             self.generator.set_state(after);
+            self.before_last = None;
         }
         t
     }

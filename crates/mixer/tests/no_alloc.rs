@@ -267,6 +267,80 @@ fn sixty_second_walk_does_not_allocate() {
         "plan_step gave footprints the generator rejected"
     );
     paced_walk_does_not_allocate(&robot);
+    capture_walk_does_not_allocate(&robot);
+}
+
+/// Stepping in place for 60 s on H6's pace families with capture stepping on, fed a synthetic
+/// capture point deviation that jumps every 3 s (a push, alternately forward and to the left, for 1.1 s):
+/// `MidStep::on_tick` (mid-step `Walker::retarget`, the sequence manager's blend) and the moved
+/// next footprint through `Capturing` and `MainPlanner::answer` allocate nothing.
+fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
+    use gaitmix_mixer::capture::{CaptureParams, Capturing, MidStep, footprint_shift};
+    use gaitmix_mixer::footprint::Footprint;
+    use gaitmix_mixer::main_planner::{MainPlanner, Script};
+    let mut w = Walker::from_paces(
+        H6_LIBRARY,
+        gaitmix_robots::h6::PACES,
+        &robot.model,
+        Side::Left,
+    )
+    .expect("walker");
+    let p = CaptureParams {
+        enabled: true,
+        height: robot.model.params.torso_height,
+        ..CaptureParams::default()
+    };
+    let list = [Footprint::default(); 60];
+    let script = Script::Footprints {
+        list: &list,
+        clamp: false,
+    };
+    let mut planner = MainPlanner::new(&script);
+    let mut mid = MidStep::default();
+    let (mut steps, mut retargets, mut moved_next, mut events) = (0usize, 0usize, 0usize, 0usize);
+    let mut all_finite = true;
+    ALLOCS.store(0, Ordering::SeqCst);
+    ENABLED.store(true, Ordering::SeqCst);
+    for k in 0..60_000usize {
+        let tick = w.tick();
+        steps += usize::from(tick.step_started);
+        // A deviation of 60 mm for 1.1 s every 3 s (a request falls in each), forward then to
+        // the left.
+        let phase = k % 3000;
+        let dev = match (phase < 1100, (k / 3000) % 2) {
+            (true, 0) => [0.06, 0.0],
+            (true, _) => [0.0, 0.06],
+            _ => [0.0, 0.0],
+        };
+        if mid.on_tick(&p, &mut w, &tick, dev).is_some() {
+            retargets += 1;
+        }
+        let s = &tick.sample;
+        all_finite &= s.torso.x.is_finite() && s.torso.y.is_finite() && s.zmp[0].is_finite();
+        if tick.request_next && w.queued() == 0 {
+            let st = *w.state();
+            let mut on_event = |_e| events += 1;
+            match footprint_shift(&p, st.stance.yaw, st.swing, dev, 0.5) {
+                Some(shift) => {
+                    let mut sink = Capturing::new(&mut w, &p, shift);
+                    planner.answer(&script, &mut sink, &tick, k, &mut on_event);
+                    moved_next += usize::from(sink.moved.is_some());
+                }
+                None => planner.on_tick(&script, &mut w, &tick, k, &mut on_event),
+            }
+        }
+    }
+    ENABLED.store(false, Ordering::SeqCst);
+    let allocs = ALLOCS.load(Ordering::SeqCst);
+    println!(
+        "60 s capture walk: {steps} steps, {retargets} moved mid-step, {moved_next} next \
+         footprints moved, {events} planner events; {allocs} allocations"
+    );
+    assert_eq!(allocs, 0, "the capture 1 ms path allocated {allocs} times");
+    assert!(all_finite);
+    assert!(steps >= 40, "only {steps} steps");
+    assert!(retargets >= 5, "only {retargets} steps moved mid-step");
+    assert!(moved_next >= 2, "only {moved_next} next footprints moved");
 }
 
 /// The 60 s joystick walk with the natural cadence over H6's pace families: `Walker::tick`,

@@ -58,6 +58,9 @@ pub(crate) struct SimReport {
     rejected: Vec<(usize, (f64, f64, f64), String)>,
     /// Messages written to the log.
     log_messages: u64,
+    /// Steps moved to catch a push (`push_stepping`): (time asked s, (forward mm, sideward mm,
+    /// turn deg) as asked, as stepped).
+    captured: Vec<(f64, MmDeg, MmDeg)>,
 }
 
 #[pymethods]
@@ -82,7 +85,9 @@ const MAX_SIM_S: f64 = 3600.0;
 #[pyfunction]
 #[pyo3(signature = (
     footprints=None, inputs=None, *, scenario=None, robot=None, library=None, first="left", balancer=true,
-    log=None, servo_all=false, noise_n=0.0, seed=7, pushes=None, max_s=300.0
+    log=None, servo_all=false, noise_n=0.0, seed=7, pushes=None, max_s=300.0,
+    push_stepping=false, capture_gain=1.0, capture_threshold=0.02, capture_growth=3.0,
+    capture_mid_step=true
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate(
@@ -100,6 +105,11 @@ pub(crate) fn simulate(
     seed: u64,
     pushes: Option<Vec<PushArgs>>,
     max_s: f64,
+    push_stepping: bool,
+    capture_gain: f64,
+    capture_threshold: f64,
+    capture_growth: f64,
+    capture_mid_step: bool,
 ) -> PyResult<SimReport> {
     use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
     let (list, timeline): (Vec<Footprint>, Vec<TimedInput>) = match (footprints, inputs, scenario) {
@@ -199,6 +209,22 @@ pub(crate) fn simulate(
     }
     cfg.pushes = pushes;
     cfg.max_s = max_s;
+    if !(capture_gain.is_finite() && (0.0..=10.0).contains(&capture_gain)) {
+        return Err(PyValueError::new_err("capture_gain must be in [0, 10]"));
+    }
+    if !(capture_threshold.is_finite() && (0.0..=1.0).contains(&capture_threshold)) {
+        return Err(PyValueError::new_err(
+            "capture_threshold must be in [0, 1] m",
+        ));
+    }
+    cfg.capture.enabled = push_stepping;
+    cfg.capture.gain = capture_gain;
+    cfg.capture.threshold = capture_threshold;
+    if !(capture_growth.is_finite() && (1.0..=100.0).contains(&capture_growth)) {
+        return Err(PyValueError::new_err("capture_growth must be in [1, 100]"));
+    }
+    cfg.capture.max_growth = capture_growth;
+    cfg.capture.mid_step = capture_mid_step;
     let robot: &LoadedRobot = &robot;
     let result = py.detach(|| run(robot, lib, script, &cfg, log.as_deref(), &mut |_| {}));
     let r = result.map_err(|e| match e {
@@ -249,5 +275,18 @@ pub(crate) fn simulate(
             })
             .collect(),
         log_messages: r.log_messages,
+        captured: r
+            .captured
+            .iter()
+            .map(|(t, a, b)| (*t, mm_deg(a), mm_deg(b)))
+            .collect(),
     })
+}
+
+/// A footprint in the units of scenario files: (forward mm, sideward mm, turn deg).
+type MmDeg = (f64, f64, f64);
+
+/// A footprint as a [`MmDeg`].
+fn mm_deg(f: &Footprint) -> MmDeg {
+    (f.forward * 1e3, f.sideward * 1e3, f.turn.to_degrees())
 }

@@ -53,6 +53,13 @@ impl StepBook {
         step_started || (at_rest && self.current.is_some())
     }
 
+    /// The step being played now lands as `step` (moved mid-step).
+    pub fn retarget(&mut self, step: Step) {
+        if let Some((_, s)) = self.current.as_mut() {
+            *s = step;
+        }
+    }
+
     /// True while a step is being played.
     pub fn in_step(&self) -> bool {
         self.current.is_some()

@@ -19,6 +19,9 @@ use gaitmix_core::controller::{Controller, ControllerParams};
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
 use gaitmix_core::posture::LegsError;
+use gaitmix_mixer::capture::{
+    CaptureParams, Capturing, MidStep, capture_deviation, footprint_shift,
+};
 use gaitmix_mixer::main_planner::{MainPlanner, PlannerEvent, Script, TimedInput};
 use gaitmix_mixer::planner::Input;
 use gaitmix_mixer::walker::Walker;
@@ -51,6 +54,8 @@ pub struct LoopConfig {
     pub balancer: BalancerParams,
     /// Pushes on the torso.
     pub pushes: Vec<Push>,
+    /// Stepping to catch a push (off by default; [`gaitmix_mixer::capture`]).
+    pub capture: CaptureParams,
     /// Log a frame every this many ticks.
     pub log_every: usize,
     /// Longest run, s.
@@ -73,6 +78,10 @@ impl LoopConfig {
         LoopConfig {
             sim: SimConfig::for_robot(robot),
             balancer: robot.balancer.unwrap_or_default(),
+            capture: CaptureParams {
+                height: robot.model.params.torso_height,
+                ..CaptureParams::default()
+            },
             ..LoopConfig::default()
         }
     }
@@ -84,6 +93,7 @@ impl Default for LoopConfig {
             sim: SimConfig::default(),
             balancer: BalancerParams::default(),
             pushes: Vec::new(),
+            capture: CaptureParams::default(),
             log_every: 20,
             max_s: 300.0,
             first: Side::Left,
@@ -184,6 +194,10 @@ pub fn run_live(
         ..Report::default()
     };
     let nominal_h = m.params.torso_height;
+    // The pendulum's height for the capture point (the torso's by default, where most of the
+    // mass is).
+    let h_com = cfg.capture.height;
+    let mut mid_step = MidStep::default();
     let t0 = Instant::now();
     let max_ticks = (cfg.max_s / dt) as usize;
     let mut tick = first;
@@ -210,12 +224,55 @@ pub fn run_live(
             }
             None => script,
         };
-        // Main planner + step planner + walking pattern generator, when the sequence manager asks.
-        planner.on_tick(&script, &mut walker, &tick, k, &mut |e| match e {
+        // Main planner + step planner + walking pattern generator, when the sequence manager
+        // asks; the footprint moved to catch a push when the capture point says so.
+        let mut on_event = |e| match e {
             PlannerEvent::Rejected(r) => report.rejected.push(r),
             PlannerEvent::Clamped { at, from, to } => report.clamped.push((at, from, to)),
             PlannerEvent::Queued(_) => {}
-        });
+        };
+        let shift = if tick.request_next && walker.queued() == 0 {
+            // To the next step's touchdown: the rest of this step, then about the swing of
+            // the next (its step time less the double support: taken as 80 %).
+            let rest = walker.current().map_or(0.0, |c| {
+                c.samples.saturating_sub(tick.index + 1) as f64 * dt
+            });
+            let tau = rest + 0.8 * walker.generator().step_time_range().0;
+            let st = walker.state();
+            plant.last_sensors().and_then(|s| {
+                footprint_shift(
+                    &cfg.capture,
+                    st.stance.yaw,
+                    st.swing,
+                    deviation(s, h_com),
+                    tau,
+                )
+            })
+        } else {
+            None
+        };
+        match shift {
+            Some(shift) => {
+                let mut sink = Capturing::new(&mut walker, &cfg.capture, shift);
+                planner.answer(&script, &mut sink, &tick, k, &mut on_event);
+                if let Some((asked, made)) = sink.moved {
+                    report.captured.push((t, asked, made));
+                }
+            }
+            None => planner.on_tick(&script, &mut walker, &tick, k, &mut on_event),
+        }
+        // Stepping to catch a push, within the step it hits: the step being played moved.
+        if cfg.capture.enabled
+            && let Some(s) = plant.last_sensors()
+            && let Some((asked, made)) =
+                mid_step.on_tick(&cfg.capture, &mut walker, &tick, deviation(s, h_com))
+        {
+            report.captured.push((t, asked, made));
+            if let Some(c) = report.commanded.last_mut() {
+                *c = made;
+            }
+            plant.retarget(walker.current());
+        }
         // Step bookkeeping: footprints achieved at the end of each step, events in the log.
         let events = plant.book(
             tick.step_started,
@@ -287,4 +344,12 @@ pub fn run_live(
         lg.close()?;
     }
     Ok(report)
+}
+
+/// The capture point deviation (world x, y, m) that the torso's tilt and rate of `s` give, for
+/// a pendulum of height `h` ([`capture_deviation`]).
+fn deviation(s: &crate::sensors::Sensors, h: f64) -> [f64; 2] {
+    let up = s.torso_rotation * nalgebra::Vector3::z();
+    let rate = s.torso_rate.cross(&up);
+    capture_deviation([up.x, up.y], [rate.x, rate.y], h)
 }

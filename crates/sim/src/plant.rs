@@ -113,6 +113,14 @@ impl<'r> Plant<'r> {
         events
     }
 
+    /// The step being played took another footprint mid-step (`Walker::retarget`): its landing
+    /// is booked against the new one.
+    pub fn retarget(&mut self, step: Option<gaitmix_mixer::step::Step>) {
+        if let Some(s) = step {
+            self.book.retarget(s);
+        }
+    }
+
     /// What the controller reads this tick: the sensors after the last physics step.
     pub fn readings(&self) -> SensorReadings<'_> {
         match &self.readings {

@@ -81,6 +81,9 @@ pub struct Report {
     /// Footprints clamped into the limits (scenario `clamp = true`): (script index, requested,
     /// realised).
     pub clamped: Vec<(usize, Footprint, Footprint)>,
+    /// Steps moved to catch a push ([`LoopConfig::capture`](crate::closed_loop::LoopConfig)):
+    /// (time asked, s; the footprint as the script or the step planner gave it; as stepped).
+    pub captured: Vec<(f64, Footprint, Footprint)>,
     /// Balancer cycles whose legs had no IK solution (the targets kept their previous legs).
     pub ik_failures: u64,
     /// The first of them: time, s, and which leg and why.

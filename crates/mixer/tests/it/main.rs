@@ -6,6 +6,7 @@
 mod any_angle;
 mod bad_input;
 mod both_feet;
+mod capture;
 mod connection;
 mod pace;
 mod props;

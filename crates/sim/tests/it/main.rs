@@ -4,6 +4,7 @@
 mod bad_log;
 mod demo;
 mod log;
+mod push;
 mod rejections;
 mod sim;
 mod tern;

@@ -1,0 +1,258 @@
+//! Stepping to catch a push (beyond the paper, issue 14 item 3): when the robot's state says the
+//! balancer alone cannot hold it, the step planner moves the next footprint towards where the
+//! robot is falling, within the limits, and the step is mixed like any other.
+//!
+//! The estimate is the *capture point* of the linear inverted pendulum of height `h`
+//! (ω = √(g/h)): the point on the ground where the robot would have to step to come to rest,
+//! `ξ = c + ċ/ω`. Only its deviation from the planned motion matters here. On a robot whose servo
+//! holds the posture, a push first tips the whole body about the edge of the sole, so the centre
+//! of mass deviates by `h` times the torso's tilt and moves at `h` times its rate (the torso's
+//! orientation and rate are what the balancer's inertial sensor reads):
+//!
+//! - `e = h u` and `ė = h (ω × u)`, `u` the horizontal part of the torso's up axis (world
+//!   frame) and `ω` its angular rate, and
+//! - `Δξ = e + ė / ω` (ω = √(g/h) here).
+//!
+//! When `|Δξ|` exceeds [`CaptureParams::threshold`] (the balancer's own range: its largest torso
+//! offset is a few centimetres), the footprint asked of the generator is moved by
+//! `gain · Δξ`, expressed in the stance sole's frame (forward, outward), and clamped into the
+//! step limits; a sideward move towards the stance foot is not possible for this foot (the feet
+//! would cross) and waits for the next step, where the other foot steps out. With pace families
+//! the step is taken at the shortest step time they cover, so the foot lands sooner.
+//!
+//! Where it applies: [`Capturing`] wraps the [`Walker`] as the [`StepSink`] the main planner
+//! answers through ([`crate::MainPlanner::answer`]); the request for the next footprint comes,
+//! as every request, 100 ms before the current step ends (Section 6.3), so the reaction is
+//! within the step that the push hits. No allocation, no panic: the 1 ms path.
+
+use gaitmix_core::model::Side;
+
+use crate::footprint::{Footprint, StepError};
+use crate::generator::Clamp;
+use crate::main_planner::StepSink;
+use crate::planner::Input;
+use crate::sequence::Tick;
+use crate::step::Step;
+use crate::walker::Walker;
+
+/// Standard gravity, m/s².
+const G: f64 = 9.81;
+
+/// How the step planner answers a push (robot.toml could carry them; the closed loop's
+/// `LoopConfig::capture`). Off by default: the paper's walk keeps its footprints exactly.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaptureParams {
+    /// Switch.
+    pub enabled: bool,
+    /// The capture point deviation beyond which the next footprint is moved, m.
+    pub threshold: f64,
+    /// The footprint moves by `gain` times the capture point deviation.
+    pub gain: f64,
+    /// Take a moved step at the shortest step time of the pace families.
+    pub quick: bool,
+    /// Also move the step being played, mid-step ([`MidStep`]).
+    pub mid_step: bool,
+    /// Height of the pendulum (the centre of mass), m: `ω = √(g/h)`; set from the robot
+    /// (`LoopConfig::for_robot`: the torso height); 0 turns capture stepping off.
+    pub height: f64,
+    /// The deviation is carried forward to the touchdown of the moved step as the pendulum
+    /// diverges, `Δξ e^(ω τ)` (`τ` from now to touchdown), by at most this factor; 1: the
+    /// deviation as it is now.
+    pub max_growth: f64,
+    /// The shortest blend from the old footprint to the new one mid-step, s.
+    pub min_blend_s: f64,
+    /// The blend ends this long before the swing sole touches down, s.
+    pub land_margin_s: f64,
+}
+
+impl Default for CaptureParams {
+    fn default() -> Self {
+        CaptureParams {
+            enabled: false,
+            threshold: 0.02,
+            gain: 1.0,
+            quick: true,
+            mid_step: true,
+            height: 0.0,
+            max_growth: 3.0,
+            min_blend_s: 0.1,
+            land_margin_s: 0.02,
+        }
+    }
+}
+
+/// The capture point deviation, world frame (x, y), m, of a robot whose torso's up axis leans
+/// by `up` (its horizontal components, world frame: (sin of the forward lean, sin of the lean to
+/// the left) for an upright plan) and changes at `up_rate` (1/s), with its centre of mass `h` m
+/// above the ground: `h up + h up_rate / ω`. Not finite in, zero out.
+pub fn capture_deviation(up: [f64; 2], up_rate: [f64; 2], h: f64) -> [f64; 2] {
+    if !(h > 0.0 && h.is_finite()) {
+        return [0.0, 0.0];
+    }
+    let omega = libm::sqrt(G / h);
+    let out = [
+        h * up[0] + h * up_rate[0] / omega,
+        h * up[1] + h * up_rate[1] / omega,
+    ];
+    if out.iter().all(|v| v.is_finite()) {
+        out
+    } else {
+        [0.0, 0.0]
+    }
+}
+
+/// The move of a footprint for the capture point deviation `dev` (world, m), in the frame of a
+/// step of the `swing` foot from a stance sole of yaw `stance_yaw` (rad): `(forward, outward)`,
+/// m, carried forward `tau` s to the touchdown ([`CaptureParams::max_growth`]). `None` when the
+/// deviation is within the threshold or capture stepping is off.
+pub fn footprint_shift(
+    p: &CaptureParams,
+    stance_yaw: f64,
+    swing: Side,
+    dev: [f64; 2],
+    tau: f64,
+) -> Option<[f64; 2]> {
+    let usable = p.enabled
+        && p.gain.is_finite()
+        && p.threshold.is_finite()
+        && p.height > 0.0
+        && p.max_growth >= 1.0;
+    if !usable {
+        return None;
+    }
+    let norm = libm::hypot(dev[0], dev[1]);
+    if !(norm > p.threshold) {
+        return None;
+    }
+    let omega = libm::sqrt(G / p.height);
+    let growth = libm::exp(omega * tau.max(0.0)).min(p.max_growth);
+    let k = p.gain * growth;
+    let (c, sn) = (libm::cos(stance_yaw), libm::sin(stance_yaw));
+    // World → stance sole frame.
+    let fwd = c * dev[0] + sn * dev[1];
+    let left = -sn * dev[0] + c * dev[1];
+    let outward = match swing {
+        Side::Left => left,
+        Side::Right => -left,
+    };
+    Some([k * fwd, k * outward])
+}
+
+/// `fp` moved by `shift` (forward, outward, m) and clamped into the walker's limits.
+fn moved(walker: &Walker, fp: &Footprint, shift: [f64; 2], k: f64) -> Footprint {
+    let want = Footprint {
+        forward: fp.forward + k * shift[0],
+        sideward: fp.sideward + k * shift[1],
+        turn: fp.turn,
+    };
+    walker.clamp(&want).0
+}
+
+/// The mid-step half of stepping to catch a push: once per step, when the capture point
+/// deviation exceeds the threshold while the swing sole is still to land at least
+/// [`CaptureParams::min_blend_s`] from now, the step being played takes the moved footprint
+/// ([`Walker::retarget`]), blended in until just before touchdown. The other half moves the next
+/// footprint at the sequence manager's request ([`Capturing`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MidStep {
+    /// The step (count of steps started) last moved, so a step is moved once.
+    moved_step: usize,
+}
+
+impl MidStep {
+    /// One tick after the walker's: returns the footprint as it was and as it now is when the
+    /// step being played was moved.
+    pub fn on_tick(
+        &mut self,
+        p: &CaptureParams,
+        walker: &mut Walker,
+        tick: &Tick,
+        dev: [f64; 2],
+    ) -> Option<(Footprint, Footprint)> {
+        if !p.mid_step || tick.stopping || tick.steps_started == self.moved_step {
+            return None;
+        }
+        let step = walker.current()?;
+        let dt = walker.dt();
+        let margin = libm::round(p.land_margin_s / dt) as usize;
+        let min = libm::round(p.min_blend_s / dt) as usize;
+        let land = step.touchdown(walker.patterns(), tick.index, 10)?;
+        let over = land.checked_sub(tick.index + margin)?;
+        if over < min.max(1) {
+            return None;
+        }
+        let tau = (land - tick.index) as f64 * dt;
+        let shift = footprint_shift(p, step.stance.yaw, step.swing, dev, tau)?;
+        for k in [1.0, 0.5] {
+            let to = moved(walker, &step.footprint, shift, k);
+            if walker.retarget(&to, over).is_ok() {
+                self.moved_step = tick.steps_started;
+                return Some((step.footprint, to));
+            }
+        }
+        // Not this step (e.g. outside the covered domain): the next footprint still moves.
+        self.moved_step = tick.steps_started;
+        None
+    }
+}
+
+/// The walker as the step planner's sink with the next footprint moved by `shift` (forward,
+/// outward, m; [`footprint_shift`]), clamped into the limits. A moved footprint the generator
+/// refuses (a step outside the covered domain) falls back to half the move, then to the
+/// footprint as asked, so a push never costs the walk its step.
+pub struct Capturing<'w, 'a> {
+    /// The walker.
+    pub walker: &'w mut Walker<'a>,
+    /// The move, (forward, outward), m.
+    pub shift: [f64; 2],
+    /// The step time of a moved step (s; `None`: as asked).
+    pub step_time: Option<f64>,
+    /// Set when a step was made with a move: the footprint as asked and as made.
+    pub moved: Option<(Footprint, Footprint)>,
+}
+
+impl<'w, 'a> Capturing<'w, 'a> {
+    /// The sink for `walker` and the move `shift`; with `p.quick` a moved step takes the
+    /// shortest step time the walker's pace families cover.
+    pub fn new(walker: &'w mut Walker<'a>, p: &CaptureParams, shift: [f64; 2]) -> Self {
+        let (shortest, _) = walker.generator().step_time_range();
+        let step_time = (p.quick && shortest < walker.generator().nominal_step_time() - 1e-9)
+            .then_some(shortest);
+        Capturing {
+            walker,
+            shift,
+            step_time,
+            moved: None,
+        }
+    }
+
+    fn make(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
+        for k in [1.0, 0.5] {
+            let to = moved(self.walker, fp, self.shift, k);
+            if let Ok(step) = self.walker.command_paced(&to, self.step_time.or(step_time)) {
+                self.moved = Some((*fp, to));
+                return Ok(step);
+            }
+        }
+        self.walker.command_paced(fp, step_time)
+    }
+}
+
+impl StepSink for Capturing<'_, '_> {
+    fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
+        self.walker.clamp(fp)
+    }
+    fn plan(&self, input: &Input) -> Option<Footprint> {
+        // A push while the input says stop still gets its step.
+        Some(self.walker.plan(input).unwrap_or_default())
+    }
+    fn command(&mut self, fp: &Footprint) -> Result<Step, StepError> {
+        self.make(fp, None)
+    }
+    fn pace(&self, input: &Input) -> Option<f64> {
+        self.walker.pace(input)
+    }
+    fn command_paced(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
+        self.make(fp, step_time)
+    }
+}

@@ -1,0 +1,98 @@
+//! Stepping to catch a push, in the closed loop on the simulated H6 (issue 14 item 3): a 0.1 s
+//! push on the torso that the balancer alone does not survive while stepping in place is caught
+//! by moving the step it hits and the next ones; with capture stepping on and no push, the walk
+//! is the walk without it, footprint for footprint.
+
+use gaitmix_core::load::LoadedRobot;
+use gaitmix_mixer::footprint::Footprint;
+use gaitmix_mixer::main_planner::Script;
+use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
+use gaitmix_sim::report::Report;
+
+/// The push: 250 N forward for 0.1 s at 3.6 s, in the fourth step of stepping in place (the
+/// sweep of examples/push_sweep.py finds the balancer alone survives 200 N from this side).
+const PUSH: Push = Push {
+    t: 3.6,
+    duration: 0.1,
+    force: [250.0, 0.0, 0.0],
+};
+
+fn walk(robot: &LoadedRobot, stepping: bool, pushes: Vec<Push>, fps: &[Footprint]) -> Report {
+    let mut cfg = LoopConfig::for_robot(robot);
+    cfg.paces = gaitmix_robots::paces(None).expect("H6's pace families");
+    cfg.capture.enabled = stepping;
+    cfg.pushes = pushes;
+    cfg.max_s = 20.0;
+    run(
+        robot,
+        gaitmix_robots::h6::LIBRARY,
+        Script::Footprints {
+            list: fps,
+            clamp: false,
+        },
+        &cfg,
+        None,
+        &mut |_| {},
+    )
+    .expect("runs")
+}
+
+#[test]
+fn stepping_catches_a_push_the_balancer_alone_does_not() {
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let fps = [Footprint::default(); 10];
+    let alone = walk(&robot, false, vec![PUSH], &fps);
+    let stepping = walk(&robot, true, vec![PUSH], &fps);
+    println!(
+        "250 N forward push: balancer alone fell {} at {:?} s; stepping fell {} (tilt up to {:.1} deg), {} steps moved: {:?}",
+        alone.fell,
+        alone.fell_at,
+        stepping.fell,
+        stepping.max_tilt.to_degrees(),
+        stepping.captured.len(),
+        stepping
+            .captured
+            .iter()
+            .map(|(t, _, m)| (*t, (m.forward * 1e3).round(), (m.sideward * 1e3).round()))
+            .collect::<Vec<_>>()
+    );
+    assert!(
+        alone.fell,
+        "the balancer alone survives: not a test of stepping"
+    );
+    assert!(!stepping.fell, "fell at {:?} s", stepping.fell_at);
+    assert!(
+        stepping
+            .captured
+            .iter()
+            .any(|(t, _, m)| *t >= PUSH.t && *t < PUSH.t + 0.2 && m.forward > 0.05)
+    );
+    // Every step moved stays inside the step limits.
+    let lim = {
+        let w = gaitmix_mixer::walker::Walker::from_library(
+            gaitmix_robots::h6::LIBRARY,
+            &robot.model,
+            gaitmix_core::model::Side::Left,
+        )
+        .expect("walker");
+        w.generator().limits
+    };
+    for (_, _, m) in &stepping.captured {
+        assert!(m.forward <= lim.forward + 1e-12 && m.forward >= -lim.backward - 1e-12);
+        assert!(m.sideward >= 0.0 && m.sideward <= lim.sideward + 1e-12);
+    }
+    // The robot walked on from where it was caught: it ends ahead of where it stood.
+    let last = stepping.footprints.last().expect("steps");
+    assert!(last.achieved.x > 0.1, "ended at x = {} m", last.achieved.x);
+}
+
+#[test]
+fn without_a_push_capture_stepping_changes_nothing() {
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let fps = [Footprint::from_mm_deg(100.0, 0.0, 0.0); 6];
+    let off = walk(&robot, false, Vec::new(), &fps);
+    let on = walk(&robot, true, Vec::new(), &fps);
+    assert!(on.captured.is_empty(), "moved {:?}", on.captured);
+    assert_eq!(on.footprints, off.footprints);
+    assert_eq!(on.commanded, off.commanded);
+}
