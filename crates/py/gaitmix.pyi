@@ -292,6 +292,8 @@ class SimReport:
     log_messages: int
     captured: list[tuple[float, tuple[float, float, float], tuple[float, float, float]]]
     """Steps moved to catch a push: time asked s, footprint as asked and as stepped (mm, mm, deg)."""
+    max_capture_deviation: float
+    """Largest capture point deviation estimated from the torso's lean and rate, m."""
 
 def simulate(
     footprints: Optional[list[tuple[float, float, float]]] = None,
@@ -313,6 +315,8 @@ def simulate(
     capture_threshold: float = 0.02,
     capture_growth: float = 3.0,
     capture_mid_step: bool = True,
+    capture_quick: bool = True,
+    capture_lateral: float = 0.0,
 ) -> SimReport:
     """Runs footprints [(forward mm, sideward mm, turn deg), ...], a joystick timeline
     [(t s, forward, sideward, turn), ...] or a Scenario (its first foot) on the simulated robot in the closed loop (rapier3d, PD
@@ -320,6 +324,7 @@ def simulate(
     (t s, duration s, fx, fy, fz N) on the torso. `push_stepping` lets the step planner move
     the next footprint by `capture_gain` times the capture point deviation (estimated from the
     torso's tilt and rate) when it exceeds `capture_threshold` m, carried forward to touchdown
-    as the pendulum diverges by at most `capture_growth`, within the step limits, at the pace
-    families' shortest step time; with `capture_mid_step` the step being played moves too.
+    as the pendulum diverges by at most `capture_growth`, within the step limits (with
+    `capture_quick` at the pace families' shortest step time); with `capture_mid_step` the step
+    being played moves too; `capture_lateral` scales the move across the stance sole.
     Releases the GIL while it runs."""

@@ -35,6 +35,10 @@ use crate::sequence::Tick;
 use crate::step::Step;
 use crate::walker::Walker;
 
+/// How long the deviation must stay below half the threshold after an episode before a new
+/// one can start, s (half a step).
+pub const CALM_S: f64 = 0.5;
+
 /// Standard gravity, m/s².
 const G: f64 = 9.81;
 
@@ -50,7 +54,13 @@ pub struct CaptureParams {
     pub gain: f64,
     /// Take a moved step at the shortest step time of the pace families.
     pub quick: bool,
-    /// Also move the step being played, mid-step ([`MidStep`]).
+    /// The share of the move across the stance sole (outward) against along it; 0 by default:
+    /// a step out to the side first shifts the weight onto the stance foot, and on the simulated
+    /// H6 sideward moves made side pushes worse (README, *Stepping to catch a push*: of 72
+    /// pushes, stepping with the whole sideward move survived 27, without it 31, the balancer
+    /// alone 28).
+    pub lateral: f64,
+    /// Also move the step being played, mid-step ([`CaptureState::on_tick`]).
     pub mid_step: bool,
     /// Height of the pendulum (the centre of mass), m: `ω = √(g/h)`; set from the robot
     /// (`LoopConfig::for_robot`: the torso height); 0 turns capture stepping off.
@@ -59,6 +69,9 @@ pub struct CaptureParams {
     /// diverges, `Δξ e^(ω τ)` (`τ` from now to touchdown), by at most this factor; 1: the
     /// deviation as it is now.
     pub max_growth: f64,
+    /// How long after the deviation first exceeds the threshold footprints may move, s
+    /// ([`CaptureState`]).
+    pub episode_s: f64,
     /// The shortest blend from the old footprint to the new one mid-step, s.
     pub min_blend_s: f64,
     /// The blend ends this long before the swing sole touches down, s.
@@ -72,9 +85,11 @@ impl Default for CaptureParams {
             threshold: 0.02,
             gain: 1.0,
             quick: true,
+            lateral: 0.0,
             mid_step: true,
             height: 0.0,
             max_growth: 3.0,
+            episode_s: 1.5,
             min_blend_s: 0.1,
             land_margin_s: 0.02,
         }
@@ -116,7 +131,8 @@ pub fn footprint_shift(
         && p.gain.is_finite()
         && p.threshold.is_finite()
         && p.height > 0.0
-        && p.max_growth >= 1.0;
+        && p.max_growth >= 1.0
+        && p.lateral.is_finite();
     if !usable {
         return None;
     }
@@ -135,7 +151,7 @@ pub fn footprint_shift(
         Side::Left => left,
         Side::Right => -left,
     };
-    Some([k * fwd, k * outward])
+    Some([k * fwd, k * p.lateral * outward])
 }
 
 /// `fp` moved by `shift` (forward, outward, m) and clamped into the walker's limits.
@@ -148,20 +164,67 @@ fn moved(walker: &Walker, fp: &Footprint, shift: [f64; 2], k: f64) -> Footprint 
     walker.clamp(&want).0
 }
 
-/// The mid-step half of stepping to catch a push: once per step, when the capture point
-/// deviation exceeds the threshold while the swing sole is still to land at least
-/// [`CaptureParams::min_blend_s`] from now, the step being played takes the moved footprint
-/// ([`Walker::retarget`]), blended in until just before touchdown. The other half moves the next
-/// footprint at the sequence manager's request ([`Capturing`]).
+/// The state of stepping to catch a push: the push episode and the mid-step half.
+///
+/// An episode starts when the capture point deviation exceeds [`CaptureParams::threshold`] and
+/// lasts [`CaptureParams::episode_s`]; footprints move only within it, and a new one starts only
+/// once the deviation has stayed below half the threshold for [`CALM_S`] after it. Without it the loop feeds on itself:
+/// a robot stepping sideways leans into its steps, the lean reads as a deviation, the next step
+/// moves further out, and so on to the limit and a fall (seen in the sweep before it was added).
+///
+/// The mid-step half ([`CaptureState::on_tick`]): once per step, within an episode, while the
+/// swing sole is still to land at least [`CaptureParams::min_blend_s`] from now, the step being
+/// played takes the moved footprint ([`Walker::retarget`]), blended in until just before
+/// touchdown. The other half moves the next footprint at the sequence manager's request
+/// ([`Capturing`]) when [`CaptureState::active`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct MidStep {
+pub struct CaptureState {
     /// The step (count of steps started) last moved, so a step is moved once.
     moved_step: usize,
+    /// When the episode under way started, s.
+    since: Option<f64>,
+    /// True from the start of an episode until the deviation has stayed below half the
+    /// threshold for [`CALM_S`] after it.
+    spent: bool,
+    /// Since when the deviation has been below half the threshold, s.
+    calm_since: Option<f64>,
+    /// Whether the last observation was within an episode.
+    active: bool,
 }
 
-impl MidStep {
-    /// One tick after the walker's: returns the footprint as it was and as it now is when the
-    /// step being played was moved.
+impl CaptureState {
+    /// Takes the deviation `dev` (m) at time `t` (s): starts, continues or ends the episode;
+    /// returns whether footprints may move now.
+    pub fn observe(&mut self, p: &CaptureParams, t: f64, dev: [f64; 2]) -> bool {
+        let norm = libm::hypot(dev[0], dev[1]);
+        if !self.spent && norm > p.threshold {
+            self.since = Some(t);
+            self.spent = true;
+            self.calm_since = None;
+        } else if self.spent {
+            // Re-armed once the deviation has stayed below half the threshold for a while
+            // after the episode (the sway a caught push leaves crosses the threshold again).
+            let ended = self.since.is_none_or(|s| t - s > p.episode_s);
+            if !(norm >= 0.5 * p.threshold) {
+                let calm = *self.calm_since.get_or_insert(t);
+                if ended && t - calm >= CALM_S {
+                    self.spent = false;
+                }
+            } else {
+                self.calm_since = None;
+            }
+        }
+        self.active = p.enabled && self.since.is_some_and(|s| t >= s && t - s <= p.episode_s);
+        self.active
+    }
+
+    /// Whether the last observation was within an episode.
+    pub fn active(&self) -> bool {
+        self.active
+    }
+
+    /// One tick after the walker's: observes `dev` and returns the footprint as it was and as
+    /// it now is when the step being played was moved.
     pub fn on_tick(
         &mut self,
         p: &CaptureParams,
@@ -169,7 +232,11 @@ impl MidStep {
         tick: &Tick,
         dev: [f64; 2],
     ) -> Option<(Footprint, Footprint)> {
-        if !p.mid_step || tick.stopping || tick.steps_started == self.moved_step {
+        if !self.observe(p, tick.t, dev)
+            || !p.mid_step
+            || tick.stopping
+            || tick.steps_started == self.moved_step
+        {
             return None;
         }
         let step = walker.current()?;

@@ -272,10 +272,10 @@ fn sixty_second_walk_does_not_allocate() {
 
 /// Stepping in place for 60 s on H6's pace families with capture stepping on, fed a synthetic
 /// capture point deviation that jumps every 3 s (a push, alternately forward and to the left, for 1.1 s):
-/// `MidStep::on_tick` (mid-step `Walker::retarget`, the sequence manager's blend) and the moved
+/// `CaptureState::on_tick` (mid-step `Walker::retarget`, the sequence manager's blend) and the moved
 /// next footprint through `Capturing` and `MainPlanner::answer` allocate nothing.
 fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
-    use gaitmix_mixer::capture::{CaptureParams, Capturing, MidStep, footprint_shift};
+    use gaitmix_mixer::capture::{CaptureParams, CaptureState, Capturing, footprint_shift};
     use gaitmix_mixer::footprint::Footprint;
     use gaitmix_mixer::main_planner::{MainPlanner, Script};
     let mut w = Walker::from_paces(
@@ -296,7 +296,7 @@ fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
         clamp: false,
     };
     let mut planner = MainPlanner::new(&script);
-    let mut mid = MidStep::default();
+    let mut mid = CaptureState::default();
     let (mut steps, mut retargets, mut moved_next, mut events) = (0usize, 0usize, 0usize, 0usize);
     let mut all_finite = true;
     ALLOCS.store(0, Ordering::SeqCst);
@@ -320,7 +320,9 @@ fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
         if tick.request_next && w.queued() == 0 {
             let st = *w.state();
             let mut on_event = |_e| events += 1;
-            match footprint_shift(&p, st.stance.yaw, st.swing, dev, 0.5) {
+            let shift =
+                footprint_shift(&p, st.stance.yaw, st.swing, dev, 0.5).filter(|_| mid.active());
+            match shift {
                 Some(shift) => {
                     let mut sink = Capturing::new(&mut w, &p, shift);
                     planner.answer(&script, &mut sink, &tick, k, &mut on_event);

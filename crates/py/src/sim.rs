@@ -61,6 +61,8 @@ pub(crate) struct SimReport {
     /// Steps moved to catch a push (`push_stepping`): (time asked s, (forward mm, sideward mm,
     /// turn deg) as asked, as stepped).
     captured: Vec<(f64, MmDeg, MmDeg)>,
+    /// Largest capture point deviation estimated from the torso's lean and rate, m.
+    max_capture_deviation: f64,
 }
 
 #[pymethods]
@@ -87,7 +89,7 @@ const MAX_SIM_S: f64 = 3600.0;
     footprints=None, inputs=None, *, scenario=None, robot=None, library=None, first="left", balancer=true,
     log=None, servo_all=false, noise_n=0.0, seed=7, pushes=None, max_s=300.0,
     push_stepping=false, capture_gain=1.0, capture_threshold=0.02, capture_growth=3.0,
-    capture_mid_step=true
+    capture_mid_step=true, capture_quick=true, capture_lateral=0.0
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate(
@@ -110,6 +112,8 @@ pub(crate) fn simulate(
     capture_threshold: f64,
     capture_growth: f64,
     capture_mid_step: bool,
+    capture_quick: bool,
+    capture_lateral: f64,
 ) -> PyResult<SimReport> {
     use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
     let (list, timeline): (Vec<Footprint>, Vec<TimedInput>) = match (footprints, inputs, scenario) {
@@ -225,6 +229,11 @@ pub(crate) fn simulate(
     }
     cfg.capture.max_growth = capture_growth;
     cfg.capture.mid_step = capture_mid_step;
+    cfg.capture.quick = capture_quick;
+    if !(capture_lateral.is_finite() && (0.0..=1.0).contains(&capture_lateral)) {
+        return Err(PyValueError::new_err("capture_lateral must be in [0, 1]"));
+    }
+    cfg.capture.lateral = capture_lateral;
     let robot: &LoadedRobot = &robot;
     let result = py.detach(|| run(robot, lib, script, &cfg, log.as_deref(), &mut |_| {}));
     let r = result.map_err(|e| match e {
@@ -280,6 +289,7 @@ pub(crate) fn simulate(
             .iter()
             .map(|(t, a, b)| (*t, mm_deg(a), mm_deg(b)))
             .collect(),
+        max_capture_deviation: r.max_capture_deviation,
     })
 }
 

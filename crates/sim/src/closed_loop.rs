@@ -20,7 +20,7 @@ use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
 use gaitmix_core::posture::LegsError;
 use gaitmix_mixer::capture::{
-    CaptureParams, Capturing, MidStep, capture_deviation, footprint_shift,
+    CaptureParams, CaptureState, Capturing, capture_deviation, footprint_shift,
 };
 use gaitmix_mixer::main_planner::{MainPlanner, PlannerEvent, Script, TimedInput};
 use gaitmix_mixer::planner::Input;
@@ -197,7 +197,7 @@ pub fn run_live(
     // The pendulum's height for the capture point (the torso's by default, where most of the
     // mass is).
     let h_com = cfg.capture.height;
-    let mut mid_step = MidStep::default();
+    let mut capture = CaptureState::default();
     let t0 = Instant::now();
     let max_ticks = (cfg.max_s / dt) as usize;
     let mut tick = first;
@@ -231,7 +231,7 @@ pub fn run_live(
             PlannerEvent::Clamped { at, from, to } => report.clamped.push((at, from, to)),
             PlannerEvent::Queued(_) => {}
         };
-        let shift = if tick.request_next && walker.queued() == 0 {
+        let shift = if tick.request_next && walker.queued() == 0 && capture.active() {
             // To the next step's touchdown: the rest of this step, then about the swing of
             // the next (its step time less the double support: taken as 80 %).
             let rest = walker.current().map_or(0.0, |c| {
@@ -261,18 +261,6 @@ pub fn run_live(
             }
             None => planner.on_tick(&script, &mut walker, &tick, k, &mut on_event),
         }
-        // Stepping to catch a push, within the step it hits: the step being played moved.
-        if cfg.capture.enabled
-            && let Some(s) = plant.last_sensors()
-            && let Some((asked, made)) =
-                mid_step.on_tick(&cfg.capture, &mut walker, &tick, deviation(s, h_com))
-        {
-            report.captured.push((t, asked, made));
-            if let Some(c) = report.commanded.last_mut() {
-                *c = made;
-            }
-            plant.retarget(walker.current());
-        }
         // Step bookkeeping: footprints achieved at the end of each step, events in the log.
         let events = plant.book(
             tick.step_started,
@@ -285,6 +273,22 @@ pub fn run_live(
             for e in events.iter().flatten() {
                 log_book_event(lg, t, e)?;
             }
+        }
+        // Stepping to catch a push, within the step it hits: the step being played moved (after
+        // the bookkeeping, which has just booked a step that starts on this tick).
+        let dev = plant.last_sensors().map(|s| deviation(s, h_com));
+        if let Some(d) = dev {
+            report.max_capture_deviation = report.max_capture_deviation.max(d[0].hypot(d[1]));
+        }
+        if cfg.capture.enabled
+            && let Some(d) = dev
+            && let Some((asked, made)) = capture.on_tick(&cfg.capture, &mut walker, &tick, d)
+        {
+            report.captured.push((t, asked, made));
+            if let Some(c) = report.commanded.last_mut() {
+                *c = made;
+            }
+            plant.retarget(walker.current());
         }
         // The controller: the measured ZMP from the load cells read after the last step, the
         // balancer's torso correction, both legs' IK into the joint targets.

@@ -84,6 +84,10 @@ pub struct Report {
     /// Steps moved to catch a push ([`LoopConfig::capture`](crate::closed_loop::LoopConfig)):
     /// (time asked, s; the footprint as the script or the step planner gave it; as stepped).
     pub captured: Vec<(f64, Footprint, Footprint)>,
+    /// Largest capture point deviation estimated from the torso's lean and rate
+    /// ([`gaitmix_mixer::capture::capture_deviation`]), m, before a fall (with or without
+    /// capture stepping).
+    pub max_capture_deviation: f64,
     /// Balancer cycles whose legs had no IK solution (the targets kept their previous legs).
     pub ik_failures: u64,
     /// The first of them: time, s, and which leg and why.

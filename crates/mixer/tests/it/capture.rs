@@ -246,6 +246,7 @@ fn a_footprint_moves_towards_the_fall_in_the_stance_soles_frame() {
         threshold: 0.02,
         gain: 1.0,
         max_growth: 1.0,
+        lateral: 1.0,
         ..CaptureParams::default()
     };
     // Falling forward: the footprint moves forward, whichever foot swings.
@@ -267,6 +268,13 @@ fn a_footprint_moves_towards_the_fall_in_the_stance_soles_frame() {
     )
     .expect("moved");
     assert!((s[0] - 0.05).abs() < 1e-12 && s[1].abs() < 1e-12, "{s:?}");
+    // The default keeps only the move along the stance sole.
+    let along = CaptureParams {
+        lateral: CaptureParams::default().lateral,
+        ..p
+    };
+    let s = footprint_shift(&along, 0.0, Side::Left, [0.04, 0.05], 0.0).expect("moved");
+    assert!((s[0] - 0.04).abs() < 1e-12 && s[1] == 0.0, "{s:?}");
     // Within the threshold, or off: no move.
     assert_eq!(
         footprint_shift(&p, 0.0, Side::Left, [0.015, 0.0], 0.0),

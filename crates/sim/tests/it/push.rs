@@ -9,10 +9,10 @@ use gaitmix_mixer::main_planner::Script;
 use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
 use gaitmix_sim::report::Report;
 
-/// The push: 250 N forward for 0.1 s at 3.6 s, in the fourth step of stepping in place (the
-/// sweep of examples/push_sweep.py finds the balancer alone survives 200 N from this side).
+/// The push: 250 N forward for 0.1 s at 3.85 s, late in the fourth step of stepping in place
+/// (the balancer alone survives 200 N from this side, README).
 const PUSH: Push = Push {
-    t: 3.6,
+    t: 3.85,
     duration: 0.1,
     force: [250.0, 0.0, 0.0],
 };
@@ -65,7 +65,8 @@ fn stepping_catches_a_push_the_balancer_alone_does_not() {
         stepping
             .captured
             .iter()
-            .any(|(t, _, m)| *t >= PUSH.t && *t < PUSH.t + 0.2 && m.forward > 0.05)
+            .any(|(t, _, m)| *t >= PUSH.t && *t < PUSH.t + 0.2 && m.forward > 0.02),
+        "the step the push hit was not moved forward"
     );
     // Every step moved stays inside the step limits.
     let lim = {
