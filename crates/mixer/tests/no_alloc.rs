@@ -278,13 +278,7 @@ fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
     use gaitmix_mixer::capture::{CaptureParams, CaptureState, Capturing, footprint_shift};
     use gaitmix_mixer::footprint::Footprint;
     use gaitmix_mixer::main_planner::{MainPlanner, Script};
-    let mut w = Walker::from_paces(
-        H6_LIBRARY,
-        gaitmix_robots::h6::PACES,
-        &robot.model,
-        Side::Left,
-    )
-    .expect("walker");
+    let mut w = paced_walker(robot);
     let p = CaptureParams {
         enabled: true,
         height: robot.model.params.torso_height,
@@ -349,13 +343,7 @@ fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
 /// `Walker::plan`, `Walker::pace` and `Walker::command_paced` allocate nothing (run after the
 /// first walk, in the same test: the counter is global).
 fn paced_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
-    let mut w = Walker::from_paces(
-        H6_LIBRARY,
-        gaitmix_robots::h6::PACES,
-        &robot.model,
-        Side::Left,
-    )
-    .expect("walker");
+    let mut w = paced_walker(robot);
     w.set_cadence(gaitmix_mixer::Cadence::Natural);
     let (mut steps, mut mixed, mut rejected) = (0usize, 0usize, 0usize);
     let mut durations = [0usize; 8];
@@ -406,4 +394,15 @@ fn paced_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
         "durations {:?}",
         &durations[..n_durations]
     );
+}
+
+/// A walker on H6's library and its pace families, left foot first.
+fn paced_walker(robot: &gaitmix_core::load::LoadedRobot) -> Walker<'static> {
+    Walker::from_paces(
+        H6_LIBRARY,
+        gaitmix_robots::h6::PACES,
+        &robot.model,
+        Side::Left,
+    )
+    .expect("walker")
 }
