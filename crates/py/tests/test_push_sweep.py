@@ -1,0 +1,216 @@
+"""The push sweep of issue 14 (examples/push_sweep.py) on a tiny grid: pushes towards +x and +y
+of 50 N and 1500 N, one seed, on a local Ray of one CPU (a single-node Ray started by the
+script; Ray 2.61 has no in-process local_mode), in the balancer mode and, when the installed
+gaitmix.simulate takes `push_stepping`, in the stepping mode too.
+
+A 50 N push of 0.1 s (5 N s on H6's 55 kg) is far below what the balancer alone holds (the
+probe of the issue: 150 N from the side, 200 N forwards); 1500 N for 0.1 s moves the centre of
+mass at about 2.7 m/s, whose capture point lies over half a metre away: beyond any one step of
+H6's footprint range, so it falls in either mode. The files are read back and checked against
+each other: one CSV row per run, the table's largest survived force recomputed from the CSV,
+one SVG cell per (mode, direction, force) with the CSV's count.
+"""
+
+import csv
+import math
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[3]
+sys.path.insert(0, str(ROOT / "examples"))
+import push_sweep  # noqa: E402
+
+DIRECTIONS = (0.0, 90.0)
+FORCES = (50.0, 1500.0)
+SEEDS = 1
+STEPPING = push_sweep.has_push_stepping()
+MODES = ("balancer", "stepping") if STEPPING else ("balancer",)
+
+
+@pytest.fixture(scope="module")
+def sweep(tmp_path_factory):
+    """Runs the tiny sweep once; its output folder."""
+    out = tmp_path_factory.mktemp("push_sweep")
+    status = push_sweep.main([
+        "--out", str(out), "--workers", "1", "--modes", ",".join(MODES), "--seeds", str(SEEDS),
+        "--directions", ",".join(f"{d:g}" for d in DIRECTIONS), "--forces", ",".join(f"{f:g}" for f in FORCES),
+    ])
+    assert status == 0
+    return out
+
+
+def read_rows(out):
+    with open(out / "push_sweep.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_weak_push_is_survived_and_a_strong_one_is_not(sweep):
+    rows = read_rows(sweep)
+    for r in rows:
+        print(f"{r['mode']} {r['direction_deg']} deg {r['force_n']} N seed {r['seed']} at {r['push_t_s']} s: "
+              f"fell {r['fell']} {r['fell_at_s']}")
+        if float(r["force_n"]) == 50.0:
+            assert r["fell"] == "0", r
+            assert r["fell_at_s"] == ""
+            # The walk played out: the Start, 7 Normal steps and the walker's Stop.
+            assert int(r["steps"]) >= 9, r
+        else:
+            assert r["fell"] == "1", r
+            # It fell after the push started, within a second of it.
+            push = float(r["push_t_s"])
+            assert push < float(r["fell_at_s"]) < push + 1.0, r
+        # The push starts within the fourth step (Start 1.2 s, then 1 s steps).
+        assert 3.2 <= float(r["push_t_s"]) < 4.2
+
+
+def test_one_csv_row_per_run(sweep):
+    rows = read_rows(sweep)
+    assert len(rows) == len(DIRECTIONS) * len(FORCES) * SEEDS * len(MODES)
+    keys = {(r["mode"], float(r["direction_deg"]), float(r["force_n"]), int(r["seed"])) for r in rows}
+    assert keys == {(m, d, f, s) for m in MODES for d in DIRECTIONS for f in FORCES for s in range(SEEDS)}
+    assert list(rows[0]) == list(push_sweep.CSV_COLUMNS)
+
+
+def largest_from_csv(rows, mode, direction):
+    """The definition, recomputed: the largest force such that every seed stood there and at
+    every smaller force."""
+    best = None
+    for f in sorted({float(r["force_n"]) for r in rows}):
+        cell = [r for r in rows if r["mode"] == mode and float(r["direction_deg"]) == direction and float(r["force_n"]) == f]
+        assert cell
+        if any(r["fell"] == "1" for r in cell):
+            break
+        best = f
+    return best
+
+
+def test_the_table_agrees_with_the_csv(sweep):
+    rows = read_rows(sweep)
+    lines = (sweep / "push_sweep.md").read_text().splitlines()
+    header = next(l for l in lines if l.startswith("| direction | pushed |"))
+    columns = [c.strip() for c in header.strip("|").split("|")]
+    table = {}
+    for line in lines[lines.index(header) + 2:]:
+        if not line.startswith("|"):
+            break
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        table[float(cells[0].rstrip("°"))] = dict(zip(columns, cells))
+    assert set(table) == set(DIRECTIONS)
+    for d in DIRECTIONS:
+        for m in MODES:
+            best = largest_from_csv(rows, m, d)
+            assert best is not None and best == 50.0  # the weak push stood, the strong fell
+            assert table[d][f"{m} N"] == f"{best:g}"
+        if STEPPING:
+            ratio = largest_from_csv(rows, "stepping", d) / largest_from_csv(rows, "balancer", d)
+            assert float(table[d]["stepping / balancer"]) == pytest.approx(ratio, abs=0.005)
+
+
+def test_the_svg_has_one_cell_per_mode_direction_and_force(sweep):
+    rows = read_rows(sweep)
+    root = ET.parse(sweep / "push_sweep.svg").getroot()
+    assert root.tag == "{http://www.w3.org/2000/svg}svg"
+    cells = [e for e in root.iter("{http://www.w3.org/2000/svg}rect") if e.get("class") == "cell"]
+    assert len(cells) == len(MODES) * len(DIRECTIONS) * len(FORCES)
+    seen = set()
+    for c in cells:
+        key = (c.get("data-mode"), float(c.get("data-direction")), float(c.get("data-force")))
+        seen.add(key)
+        stood = sum(r["fell"] == "0" for r in rows
+                    if (r["mode"], float(r["direction_deg"]), float(r["force_n"])) == key)
+        assert int(c.get("data-survived")) == stood
+        assert int(c.get("data-seeds")) == SEEDS
+    assert seen == {(m, d, f) for m in MODES for d in DIRECTIONS for f in FORCES}
+    # No temporary file left beside the outputs.
+    assert sorted(p.name for p in sweep.iterdir()) == ["push_sweep.csv", "push_sweep.md", "push_sweep.svg"]
+
+
+@pytest.mark.skipif(not STEPPING, reason="the installed gaitmix.simulate has no push_stepping keyword (issue 14: "
+                                         "stepping from the capture point); the sweep ran the balancer mode only")
+def test_the_stepping_mode_ran(sweep):
+    rows = read_rows(sweep)
+    assert {r["mode"] for r in rows} == {"balancer", "stepping"}
+    assert "stepping / balancer" in (sweep / "push_sweep.md").read_text()
+
+
+@pytest.mark.skipif(STEPPING, reason="the installed gaitmix takes push_stepping")
+def test_the_stepping_mode_without_the_keyword_is_refused(capsys):
+    with pytest.raises(SystemExit) as e:
+        push_sweep.main(["--out", "unused", "--modes", "balancer,stepping"])
+    assert e.value.code == 2
+    assert "push_stepping" in capsys.readouterr().err
+    assert not Path("unused").exists()
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--forces", "100,-50"], "a force is a magnitude"),
+    (["--forces", ""], "an empty list"),
+    (["--forces", "600:50:50"], "ends before it starts"),
+    (["--forces", "50:600:0"], "must be positive"),
+    (["--directions", "0,north"], "is not a number"),
+    (["--directions", "inf"], "is not finite"),
+    (["--modes", ""], "an empty list"),
+    (["--modes", "balancer,hopping"], "is none of"),
+    (["--seeds", "0"], "at least 1"),
+    (["--workers", "two"], "is not an integer"),
+    (["--steps", "3"], "at least"),
+    (["--duration", "0"], "--duration must be in"),
+    (["--address", "auto", "--workers", "2"], "a cluster (--address) has its own"),
+])
+def test_bad_arguments_are_refused(args, message, capsys):
+    with pytest.raises(SystemExit) as e:
+        push_sweep.main(["--out", "unused", *args])
+    assert e.value.code == 2
+    assert message in capsys.readouterr().err
+
+
+def test_ranges_and_lists():
+    assert push_sweep.forces_arg("50:200:50") == [50.0, 100.0, 150.0, 200.0]
+    assert push_sweep.forces_arg("0.1:0.3:0.1") == [0.1, 0.2, 0.3]
+    assert push_sweep.forces_arg("300,100,100") == [100.0, 300.0]
+    assert push_sweep.directions_arg("0:315:45") == [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0]
+    assert push_sweep.directions_arg("360,-90,90") == [0.0, 90.0, 270.0]
+
+
+def test_the_seed_sets_the_push_time():
+    window = push_sweep.push_window()
+    start, length = window
+    assert start == pytest.approx(3.2) and length == pytest.approx(1.0)  # Start 1.2 s, Normal 1.0 s
+    times = [push_sweep.push_time(s, window) for s in range(20)]
+    assert times == [push_sweep.push_time(s, window) for s in range(20)]
+    assert all(start <= t < start + length for t in times)
+    assert len(set(times)) > 15
+    # Every cell and mode of a seed share its push time.
+    todo = push_sweep.cases(["balancer", "stepping"], [0.0, 90.0], [50.0, 100.0], [0, 1], 0.1, 8)
+    assert len(todo) == 16
+    for c in todo:
+        assert c.push_t == times[c.seed]
+
+
+def test_a_failed_write_leaves_no_file(tmp_path):
+    target = tmp_path / "push_sweep.csv"
+    with pytest.raises(TypeError):
+        push_sweep.write_whole(target, None)
+    assert list(tmp_path.iterdir()) == []
+    push_sweep.write_whole(target, "a\n")
+    push_sweep.write_whole(target, "b\n")
+    assert target.read_text() == "b\n"
+    assert list(tmp_path.iterdir()) == [target]
+
+
+def test_largest_survived_follows_its_definition():
+    """Stood at 100, fell in one seed at 200, stood at 300: the largest survived is 100 (a
+    survival above a fall does not count); every force stood: that force, flagged."""
+    rows = []
+    for f, fell in ((100.0, (False, False)), (200.0, (False, True)), (300.0, (False, False))):
+        for seed, x in enumerate(fell):
+            rows.append({"mode": "balancer", "direction_deg": 0.0, "force_n": f, "seed": seed, "fell": x})
+            rows.append({"mode": "balancer", "direction_deg": 90.0, "force_n": f, "seed": seed, "fell": False})
+    s = push_sweep.Sweep(["balancer"], [0.0, 90.0], [100.0, 200.0, 300.0], [0, 1], rows)
+    assert push_sweep.largest_survived(s, "balancer", 0.0) == (100.0, False)
+    assert push_sweep.largest_survived(s, "balancer", 90.0) == (300.0, True)
+    assert push_sweep.survived_text(*push_sweep.largest_survived(s, "balancer", 90.0)) == "≥ 300"
+    assert math.isclose(push_sweep.survived_counts(s)[("balancer", 0.0, 200.0)], 1)
