@@ -404,7 +404,7 @@ def svg(sweep: Sweep, meta: dict) -> str:
     the share of seeds that stood, the largest survived force outlined."""
     cw, ch, left, top, gap = 38, 24, 150, 70, 40
     panel_w = left + cw * len(sweep.forces)
-    width = panel_w * len(sweep.modes) + gap * (len(sweep.modes) - 1) + 20
+    width = max(panel_w * len(sweep.modes) + gap * (len(sweep.modes) - 1) + 20, 780)
     height = top + ch * len(sweep.directions) + 70
     n = survived_counts(sweep)
     k = len(sweep.seeds)

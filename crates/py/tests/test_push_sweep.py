@@ -26,6 +26,8 @@ import push_sweep  # noqa: E402
 DIRECTIONS = (0.0, 90.0)
 FORCES = (50.0, 1500.0)
 SEEDS = 1
+#: Footprints of the walk in place: the pushed step is the fourth; two more and the stop follow.
+STEPS = 6
 STEPPING = push_sweep.has_push_stepping()
 MODES = ("balancer", "stepping") if STEPPING else ("balancer",)
 
@@ -35,7 +37,7 @@ def sweep(tmp_path_factory):
     """Runs the tiny sweep once; its output folder."""
     out = tmp_path_factory.mktemp("push_sweep")
     status = push_sweep.main([
-        "--out", str(out), "--workers", "1", "--modes", ",".join(MODES), "--seeds", str(SEEDS),
+        "--out", str(out), "--workers", "1", "--steps", str(STEPS), "--modes", ",".join(MODES), "--seeds", str(SEEDS),
         "--directions", ",".join(f"{d:g}" for d in DIRECTIONS), "--forces", ",".join(f"{f:g}" for f in FORCES),
     ])
     assert status == 0
@@ -55,8 +57,8 @@ def test_a_weak_push_is_survived_and_a_strong_one_is_not(sweep):
         if float(r["force_n"]) == 50.0:
             assert r["fell"] == "0", r
             assert r["fell_at_s"] == ""
-            # The walk played out: the Start, 7 Normal steps and the walker's Stop.
-            assert int(r["steps"]) >= 9, r
+            # The walk played out: the Start, the Normal steps and the walker's Stop.
+            assert int(r["steps"]) >= STEPS + 1, r
         else:
             assert r["fell"] == "1", r
             # It fell after the push started, within a second of it.
