@@ -58,7 +58,7 @@ import random
 import sys
 import time
 from pathlib import Path
-from typing import NamedTuple, Optional
+from typing import Any, NamedTuple, Optional
 from xml.sax.saxutils import escape
 
 import gaitmix
@@ -117,7 +117,7 @@ def run_case(case: Case) -> dict:
     """One closed-loop run: its CSV row."""
     rad = math.radians(case.direction)
     fx, fy = case.force * math.cos(rad), case.force * math.sin(rad)
-    extra = {"push_stepping": True} if case.mode == "stepping" else {}
+    extra: dict[str, Any] = {"push_stepping": True} if case.mode == "stepping" else {}
     try:
         r = gaitmix.simulate(
             footprints=[(0.0, 0.0, 0.0)] * case.steps,
@@ -245,11 +245,13 @@ def parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", type=Path, required=True, help="folder for push_sweep.csv, .md and .svg (made if missing)")
-    ap.add_argument("--address", help="a running Ray cluster: auto, HOST:6379 or ray://HOST:10001 (default: start a local Ray)")
+    ap.add_argument("--address",
+                    help="a running Ray cluster: auto, HOST:6379 or ray://HOST:10001 (default: start a local Ray)")
     ap.add_argument("--workers", type=lambda t: positive_int(t, least=1),
                     help="CPUs of the local Ray, so runs at once (default 2; not with --address)")
     ap.add_argument("--directions", type=directions_arg, default=directions_arg("0:315:45"),
-                    help="push directions, degrees: 0 = +x (forwards), 90 = +y (left); a,b,c or start:stop:step (default 0:315:45)")
+                    help="push directions, degrees: 0 = +x (forwards), 90 = +y (left); a,b,c or start:stop:step "
+                         "(default 0:315:45)")
     ap.add_argument("--forces", type=forces_arg, default=forces_arg("50:600:50"),
                     help="push forces, N; a,b,c or start:stop:step (default 50:600:50)")
     ap.add_argument("--seeds", type=lambda t: positive_int(t, least=1), default=3,
@@ -315,7 +317,7 @@ def run_on_ray(todo: list[Case], *, progress=print) -> list[dict]:
 
 def survived_counts(sweep: Sweep) -> dict[tuple[str, float, float], int]:
     """(mode, direction, force) -> seeds in which the robot stood."""
-    n: dict[tuple[str, float, float], int] = {(m, d, f): 0 for m in sweep.modes for d in sweep.directions for f in sweep.forces}
+    n = {(m, d, f): 0 for m in sweep.modes for d in sweep.directions for f in sweep.forces}
     for r in sweep.rows:
         if not r["fell"]:
             n[(r["mode"], r["direction_deg"], r["force_n"])] += 1
@@ -366,7 +368,8 @@ def markdown(sweep: Sweep, meta: dict) -> str:
               f"{meta['duration']:g} s at the torso, starting within [{w[0]:g}, {w[0] + w[1]:g}) s as each seed "
               f"draws it; directions {axis_text(sweep.directions, 'deg')} (0 = towards +x, forwards; 90 = towards +y, "
               f"left); forces {axis_text(sweep.forces, 'N')}; seeds {', '.join(map(str, sweep.seeds))}. "
-              f"{len(sweep.rows)} runs in {meta['wall_s']:.1f} s of wall time on {plural(meta['workers'], 'Ray worker')} "
+              f"{len(sweep.rows)} runs in {meta['wall_s']:.1f} s of wall time on "
+              f"{plural(meta['workers'], 'Ray worker')} "
               f"({meta['where']}).\n\n")
     out.write("Largest survived, N: the largest force F of the sweep such that the robot stood in every seed at "
               "F and at every smaller force of the sweep (none: it fell at the smallest; ≥: it stood at every "
@@ -433,7 +436,8 @@ def svg(sweep: Sweep, meta: dict) -> str:
                 parts.append(
                     f'<rect class="cell" data-mode="{m}" data-direction="{d:g}" data-force="{f:g}" '
                     f'data-survived="{s}" data-seeds="{k}" x="{x}" y="{y}" width="{cw}" height="{ch}" '
-                    f'fill="{cell_colour(s / k)}" stroke="white"><title>{m}, {d:g}°, {f:g} N: stood in {s} of {k}</title></rect>'
+                    f'fill="{cell_colour(s / k)}" stroke="white">'
+                    f'<title>{m}, {d:g}°, {f:g} N: stood in {s} of {k}</title></rect>'
                 )
                 if k > 1:
                     parts.append(f'<text x="{x + cw / 2}" y="{y + ch / 2 + 4}" text-anchor="middle">{s}/{k}</text>')
@@ -446,9 +450,11 @@ def svg(sweep: Sweep, meta: dict) -> str:
         x = 10 + i * 170
         parts.append(f'<rect x="{x}" y="{y}" width="14" height="14" fill="{cell_colour(frac)}"/>')
         parts.append(f'<text x="{x + 20}" y="{y + 11}">{text}</text>')
-    parts.append(f'<rect x="{10 + 3 * 170}" y="{y}" width="14" height="14" fill="none" stroke="black" stroke-width="2"/>')
+    parts.append(f'<rect x="{10 + 3 * 170}" y="{y}" width="14" height="14" fill="none" stroke="black" '
+                 'stroke-width="2"/>')
     parts.append(f'<text x="{30 + 3 * 170}" y="{y + 11}">largest survived</text>')
-    parts.append(f'<text x="10" y="{y + 34}">direction: 0° pushes towards +x (forwards), 90° towards +y (left)</text>')
+    parts.append(f'<text x="10" y="{y + 34}">direction: 0° pushes towards +x (forwards), 90° towards +y (left), '
+                 '180° towards -x (backwards), 270° towards -y (right)</text>')
     parts.append("</svg>")
     return "\n".join(parts) + "\n"
 
@@ -503,7 +509,8 @@ def main(argv: Optional[list[str]] = None) -> int:
     started = time.monotonic() - t0
     where = f"a local Ray of {plural(workers, 'CPU')}" if a.address is None else f"the Ray cluster at {a.address}"
     print(f"{len(todo)} runs ({plural(len(a.modes), 'mode')} x {plural(len(a.directions), 'direction')} x "
-          f"{plural(len(a.forces), 'force')} x {plural(len(seeds), 'seed')}) on {where}; Ray started in {started:.1f} s",
+          f"{plural(len(a.forces), 'force')} x {plural(len(seeds), 'seed')}) on {where}; "
+          f"Ray started in {started:.1f} s",
           flush=True)
     try:
         t1 = time.monotonic()

@@ -81,7 +81,8 @@ def largest_from_csv(rows, mode, direction):
     every smaller force."""
     best = None
     for f in sorted({float(r["force_n"]) for r in rows}):
-        cell = [r for r in rows if r["mode"] == mode and float(r["direction_deg"]) == direction and float(r["force_n"]) == f]
+        cell = [r for r in rows
+                if r["mode"] == mode and float(r["direction_deg"]) == direction and float(r["force_n"]) == f]
         assert cell
         if any(r["fell"] == "1" for r in cell):
             break
