@@ -152,9 +152,9 @@ def push_window() -> tuple[float, float]:
 
 
 def push_time(seed: int, window: tuple[float, float]) -> float:
-    """Seed -> the push's start, uniform over the window, rounded to the 1 ms tick."""
+    """Seed -> the push's start, uniform over the window, on a 1 ms tick (so below its end)."""
     start, length = window
-    return round(start + random.Random(seed).random() * length, 3)
+    return round(start + math.floor(random.Random(seed).random() * length * 1000) / 1000, 3)
 
 
 def cases(modes: list[str], directions: list[float], forces: list[float], seeds: list[int],
