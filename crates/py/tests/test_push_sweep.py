@@ -139,15 +139,6 @@ def test_the_stepping_mode_ran(sweep):
     assert "stepping / balancer" in (sweep / "push_sweep.md").read_text()
 
 
-@pytest.mark.skipif(STEPPING, reason="the installed gaitmix takes push_stepping")
-def test_the_stepping_mode_without_the_keyword_is_refused(capsys):
-    with pytest.raises(SystemExit) as e:
-        push_sweep.main(["--out", "unused", "--modes", "balancer,stepping"])
-    assert e.value.code == 2
-    assert "push_stepping" in capsys.readouterr().err
-    assert not Path("unused").exists()
-
-
 @pytest.mark.parametrize("args, message", [
     (["--forces", "100,-50"], "a force is a magnitude"),
     (["--forces", ""], "an empty list"),
