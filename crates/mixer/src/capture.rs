@@ -243,11 +243,17 @@ impl CaptureState {
         let dt = walker.dt();
         let margin = libm::round(p.land_margin_s / dt) as usize;
         let min = libm::round(p.min_blend_s / dt) as usize;
-        let land = step.touchdown(walker.patterns(), tick.index, 10)?;
-        let over = land.checked_sub(tick.index + margin)?;
-        if over < min.max(1) {
+        // Too late for this step (landed, or landing within the shortest blend): it stays too
+        // late, so it is not looked at again (the search reads up to a tenth of its samples).
+        let over = step
+            .touchdown(walker.patterns(), tick.index, 10)
+            .and_then(|land| land.checked_sub(tick.index + margin))
+            .filter(|over| *over >= min.max(1));
+        let Some(over) = over else {
+            self.moved_step = tick.steps_started;
             return None;
-        }
+        };
+        let land = tick.index + margin + over;
         let tau = (land - tick.index) as f64 * dt;
         let shift = footprint_shift(p, step.stance.yaw, step.swing, dev, tau)?;
         for k in [1.0, 0.5] {
