@@ -33,8 +33,9 @@ push_sweep.csv one row per run. Each file is written whole or not at all (a temp
 ``--out``, then renamed).
 
 Ray: without ``--address`` the script starts a single-node Ray on this machine with
-``ray.init(num_cpus=WORKERS, include_dashboard=False)``, bound to 127.0.0.1, and stops it at the
-end; each task takes one CPU, so WORKERS runs go at once. That is what "Ray's local mode" means
+``ray.init(num_cpus=WORKERS, include_dashboard=False)`` and stops it at the end; each task takes
+one CPU, so WORKERS runs go at once. (Ray's processes listen on ports of their choosing on every
+interface and address each other by the machine's own IP: Ray turns 127.0.0.1 into it.) That is what "Ray's local mode" means
 for the tests (crates/py/tests/test_push_sweep.py, one CPU): the real scheduler, worker
 processes and object store, on one machine. Ray's old serial in-process mode
 (``ray.init(local_mode=True)``) no longer exists: Ray 2.61 raises RuntimeError for it. With
@@ -277,7 +278,7 @@ def start_ray(address: Optional[str], workers: int) -> int:
     if address is None:
         os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
         ray.init(num_cpus=workers, include_dashboard=False, logging_level=logging.WARNING,
-                 _node_ip_address="127.0.0.1", object_store_memory=100 * 1024 * 1024)
+                 object_store_memory=100 * 1024 * 1024)
         return workers
     ray.init(address=address, logging_level=logging.WARNING)
     return int(ray.cluster_resources().get("CPU", 0))
