@@ -231,6 +231,9 @@ pub fn run_live(
             PlannerEvent::Clamped { at, from, to } => report.clamped.push((at, from, to)),
             PlannerEvent::Queued(_) => {}
         };
+        // The capture point deviation from the last sensor reading, once per tick: for the next
+        // footprint here and for the step being played below.
+        let dev = plant.last_sensors().map(|s| deviation(s, h_com));
         let shift = if tick.request_next && walker.queued() == 0 && capture.active() {
             // To the next step's touchdown: the rest of this step, then about the swing of
             // the next (its step time less the double support: taken as 80 %).
@@ -239,15 +242,7 @@ pub fn run_live(
             });
             let tau = rest + 0.8 * walker.generator().step_time_range().0;
             let st = walker.state();
-            plant.last_sensors().and_then(|s| {
-                footprint_shift(
-                    &cfg.capture,
-                    st.stance.yaw,
-                    st.swing,
-                    deviation(s, h_com),
-                    tau,
-                )
-            })
+            dev.and_then(|d| footprint_shift(&cfg.capture, st.stance.yaw, st.swing, d, tau))
         } else {
             None
         };
@@ -276,7 +271,6 @@ pub fn run_live(
         }
         // Stepping to catch a push, within the step it hits: the step being played moved (after
         // the bookkeeping, which has just booked a step that starts on this tick).
-        let dev = plant.last_sensors().map(|s| deviation(s, h_com));
         if let Some(d) = dev {
             report.max_capture_deviation = report.max_capture_deviation.max(d[0].hypot(d[1]));
         }
