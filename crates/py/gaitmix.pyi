@@ -313,10 +313,11 @@ def simulate(
     push_stepping: bool = False,
     capture_gain: float = 1.0,
     capture_threshold: float = 0.02,
-    capture_growth: float = 3.0,
+    capture_growth: float = 12.0,
     capture_mid_step: bool = True,
     capture_quick: bool = True,
     capture_lateral: float = 0.0,
+    capture_lateral_mid_step: float = 1.0,
 ) -> SimReport:
     """Runs footprints [(forward mm, sideward mm, turn deg), ...], a joystick timeline
     [(t s, forward, sideward, turn), ...] or a Scenario (its first foot) on the simulated robot in the closed loop (rapier3d, PD
@@ -326,5 +327,7 @@ def simulate(
     torso's tilt and rate) when it exceeds `capture_threshold` m, carried forward to touchdown
     as the pendulum diverges by at most `capture_growth`, within the step limits (with
     `capture_quick` at the pace families' shortest step time); with `capture_mid_step` the step
-    being played moves too; `capture_lateral` scales the move across the stance sole.
+    being played moves too (a quicker step when `capture_quick`); `capture_lateral` scales the
+    move across the stance sole for the next footprints, `capture_lateral_mid_step` for the step
+    being played (outward only).
     Releases the GIL while it runs."""

@@ -54,12 +54,14 @@ pub struct CaptureParams {
     pub gain: f64,
     /// Take a moved step at the shortest step time of the pace families.
     pub quick: bool,
-    /// The share of the move across the stance sole (outward) against along it; 0 by default:
-    /// a step out to the side first shifts the weight onto the stance foot, and on the simulated
-    /// H6 sideward moves made side pushes worse (README, *Stepping to catch a push*: of 72
-    /// pushes, stepping with the whole sideward move survived 27, without it 31, the balancer
-    /// alone 28).
+    /// The share of the move across the stance sole (outward) against along it, for the next
+    /// footprints; 0 by default: the next step's foot is still on the ground, and to step out
+    /// with it the robot first puts its weight on the other foot, which speeds the fall towards
+    /// the first (README, *Stepping to catch a push*).
     pub lateral: f64,
+    /// The same share for the step being played while its swing foot is in the air (stepping
+    /// out then costs no weight shift; [`lateral`](Self::lateral) before it lifts); 1 by default.
+    pub lateral_mid_step: f64,
     /// Also move the step being played, mid-step ([`CaptureState::on_tick`]).
     pub mid_step: bool,
     /// Height of the pendulum (the centre of mass), m: `ω = √(g/h)`; set from the robot
@@ -86,9 +88,10 @@ impl Default for CaptureParams {
             gain: 1.0,
             quick: true,
             lateral: 0.0,
+            lateral_mid_step: 1.0,
             mid_step: true,
             height: 0.0,
-            max_growth: 3.0,
+            max_growth: 12.0,
             episode_s: 1.5,
             min_blend_s: 0.1,
             land_margin_s: 0.02,
@@ -132,7 +135,8 @@ pub fn footprint_shift(
         && p.threshold.is_finite()
         && p.height > 0.0
         && p.max_growth >= 1.0
-        && p.lateral.is_finite();
+        && p.lateral.is_finite()
+        && p.lateral_mid_step.is_finite();
     if !usable {
         return None;
     }
@@ -151,7 +155,9 @@ pub fn footprint_shift(
         Side::Left => left,
         Side::Right => -left,
     };
-    Some([k * fwd, k * p.lateral * outward])
+    // Outward only: a move towards the stance foot narrows the support where the robot falls
+    // (the other foot steps out at the next step).
+    Some([k * fwd, k * p.lateral * outward.max(0.0)])
 }
 
 /// `fp` moved by `shift` (forward, outward, m) and clamped into the walker's limits.
@@ -243,19 +249,46 @@ impl CaptureState {
         let dt = walker.dt();
         let margin = libm::round(p.land_margin_s / dt) as usize;
         let min = libm::round(p.min_blend_s / dt) as usize;
+        // The blend for a step `s` played from this tick: until `margin` before its touchdown,
+        // at least `min` long; `None` when it has landed or lands within that.
+        // Stepping out sideways costs no weight shift only while the swing foot is in the air.
+        let pm = CaptureParams {
+            lateral: if tick.sample.single_support {
+                p.lateral_mid_step
+            } else {
+                p.lateral
+            },
+            ..*p
+        };
+        let blend = |w: &Walker, s: &Step| {
+            s.touchdown(w.patterns(), tick.index, 10)
+                .and_then(|land| land.checked_sub(tick.index + margin))
+                .filter(|over| *over >= min.max(1))
+        };
+        // With `quick`, first the step again at the shortest step time, on the same clock from
+        // the step's start: its swing lands sooner, so the pendulum diverges less before it.
+        if let Some(t) = quick_time(p, walker, step.samples) {
+            let q = walker.replan(&step.footprint, Some(t)).ok();
+            if let Some(over) = q.as_ref().and_then(|s| blend(walker, s)) {
+                let tau = (margin + over) as f64 * dt;
+                let shift = footprint_shift(&pm, step.stance.yaw, step.swing, dev, tau)?;
+                for k in [1.0, 0.5] {
+                    let to = moved(walker, &step.footprint, shift, k);
+                    if walker.retarget_paced(&to, Some(t), over).is_ok() {
+                        self.moved_step = tick.steps_started;
+                        return Some((step.footprint, to));
+                    }
+                }
+            }
+        }
         // Too late for this step (landed, or landing within the shortest blend): it stays too
         // late, so it is not looked at again (the search reads up to a tenth of its samples).
-        let over = step
-            .touchdown(walker.patterns(), tick.index, 10)
-            .and_then(|land| land.checked_sub(tick.index + margin))
-            .filter(|over| *over >= min.max(1));
-        let Some(over) = over else {
+        let Some(over) = blend(walker, &step) else {
             self.moved_step = tick.steps_started;
             return None;
         };
-        let land = tick.index + margin + over;
-        let tau = (land - tick.index) as f64 * dt;
-        let shift = footprint_shift(p, step.stance.yaw, step.swing, dev, tau)?;
+        let tau = (margin + over) as f64 * dt;
+        let shift = footprint_shift(&pm, step.stance.yaw, step.swing, dev, tau)?;
         for k in [1.0, 0.5] {
             let to = moved(walker, &step.footprint, shift, k);
             if walker.retarget(&to, over).is_ok() {
@@ -267,6 +300,14 @@ impl CaptureState {
         self.moved_step = tick.steps_started;
         None
     }
+}
+
+/// The step time a moved step takes with `p.quick`: the pace families' shortest, when it is
+/// shorter than a step of `samples` samples (else `None`: as played).
+fn quick_time(p: &CaptureParams, walker: &Walker, samples: usize) -> Option<f64> {
+    let (shortest, _) = walker.generator().step_time_range();
+    let played = samples.saturating_sub(1) as f64 * walker.dt();
+    (p.quick && shortest < played - 1e-9).then_some(shortest)
 }
 
 /// The walker as the step planner's sink with the next footprint moved by `shift` (forward,

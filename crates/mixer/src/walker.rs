@@ -114,16 +114,44 @@ impl<'a> Walker<'a> {
     /// one as to any step (Eqs. (3)–(6) at its end). Only while nothing is queued after the
     /// current step and it is not a stopping step. On error nothing changes.
     pub fn retarget(&mut self, fp: &Footprint, over: usize) -> Result<Step, StepError> {
-        let Some((before, step_time)) = self.before_last else {
+        self.retarget_paced(fp, None, over)
+    }
+
+    /// The step that [`retarget_paced`](Self::retarget_paced) would play for `fp` and
+    /// `step_time`, without changing anything: to find where and when it lands before choosing
+    /// the blend.
+    pub fn replan(&self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
+        let Some((before, played)) = self.before_last else {
+            return Err(StepError::NotRetargetable);
+        };
+        let (step, _) = self
+            .generator
+            .plan_paced_from(&before, fp, step_time.or(played))?;
+        Ok(step)
+    }
+
+    /// [`retarget`](Self::retarget) at another normal step time `step_time` (s; `None`: the
+    /// played step's own), mixed between the pace families as [`command_paced`]
+    /// (Self::command_paced) does: a quicker step lands sooner. Not longer than the step being
+    /// played (the blend runs on the played step's clock). On error nothing changes.
+    pub fn retarget_paced(
+        &mut self,
+        fp: &Footprint,
+        step_time: Option<f64>,
+        over: usize,
+    ) -> Result<Step, StepError> {
+        let Some((before, played)) = self.before_last else {
             return Err(StepError::NotRetargetable);
         };
         if self.sequence.queued() > 0 {
             return Err(StepError::QueueFull);
         }
+        let step_time = step_time.or(played);
         let (step, after) = self.generator.plan_paced_from(&before, fp, step_time)?;
         let stopping = self.generator.stopping_from(&after);
         self.sequence.retarget(step, stopping, over)?;
         self.generator.set_state(after);
+        self.before_last = Some((before, step_time));
         Ok(step)
     }
 

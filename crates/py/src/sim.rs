@@ -88,8 +88,8 @@ const MAX_SIM_S: f64 = 3600.0;
 #[pyo3(signature = (
     footprints=None, inputs=None, *, scenario=None, robot=None, library=None, first="left", balancer=true,
     log=None, servo_all=false, noise_n=0.0, seed=7, pushes=None, max_s=300.0,
-    push_stepping=false, capture_gain=1.0, capture_threshold=0.02, capture_growth=3.0,
-    capture_mid_step=true, capture_quick=true, capture_lateral=0.0
+    push_stepping=false, capture_gain=1.0, capture_threshold=0.02, capture_growth=12.0,
+    capture_mid_step=true, capture_quick=true, capture_lateral=0.0, capture_lateral_mid_step=1.0
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate(
@@ -114,6 +114,7 @@ pub(crate) fn simulate(
     capture_mid_step: bool,
     capture_quick: bool,
     capture_lateral: f64,
+    capture_lateral_mid_step: f64,
 ) -> PyResult<SimReport> {
     use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
     let (list, timeline): (Vec<Footprint>, Vec<TimedInput>) = match (footprints, inputs, scenario) {
@@ -234,6 +235,12 @@ pub(crate) fn simulate(
         return Err(PyValueError::new_err("capture_lateral must be in [0, 1]"));
     }
     cfg.capture.lateral = capture_lateral;
+    if !(capture_lateral_mid_step.is_finite() && (0.0..=1.0).contains(&capture_lateral_mid_step)) {
+        return Err(PyValueError::new_err(
+            "capture_lateral_mid_step must be in [0, 1]",
+        ));
+    }
+    cfg.capture.lateral_mid_step = capture_lateral_mid_step;
     let robot: &LoadedRobot = &robot;
     let result = py.detach(|| run(robot, lib, script, &cfg, log.as_deref(), &mut |_| {}));
     let r = result.map_err(|e| match e {

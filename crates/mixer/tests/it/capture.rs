@@ -164,6 +164,117 @@ fn a_step_moved_mid_step_blends_into_the_new_step_lands_on_it_and_connects() {
 }
 
 #[test]
+fn a_quicker_step_mid_step_lands_sooner_without_a_jump_and_connects() {
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let mut w = Walker::from_paces(
+        H6_LIBRARY,
+        gaitmix_robots::h6::PACES,
+        &robot.model,
+        Side::Left,
+    )
+    .expect("walker");
+    let _ = walk_into(&mut w, 3, 150);
+    let old = w.current().expect("a step");
+    let p = w.patterns().clone();
+    let (quick, _) = w.generator().step_time_range();
+    let played = old.duration(w.dt());
+    assert!(
+        quick < played - 0.1,
+        "families down to {quick} s, step {played} s"
+    );
+    let fp = Footprint::from_mm_deg(90.0, 0.0, 0.0);
+    // Longer than the step being played: refused, nothing changes.
+    let (_, longest) = w.generator().step_time_range();
+    let mut same = w.clone();
+    assert_eq!(
+        w.retarget_paced(&fp, Some(longest), 100),
+        Err(StepError::NotRetargetable)
+    );
+    for _ in 0..50 {
+        assert_eq!(w.tick(), same.tick());
+    }
+    let at = w.tick();
+    same.tick();
+    // The quicker step, on the same clock from the step's start, lands sooner.
+    let new = w.replan(&fp, Some(quick)).expect("replan");
+    assert_eq!(w.state(), same.state(), "replan changes nothing");
+    assert_eq!(w.current(), same.current());
+    assert!(new.samples < old.samples);
+    let land_old = old.touchdown(&p, at.index, 10).expect("lands");
+    let land = new.touchdown(&p, at.index, 10).expect("lands");
+    let sooner = (old.samples - new.samples) as f64 * w.dt();
+    assert!(
+        land + 100 < land_old,
+        "touchdown at {land}, not sooner than {land_old}"
+    );
+    let over = land - at.index - 20;
+    let made = w.retarget_paced(&fp, Some(quick), over).expect("retarget");
+    assert_eq!(made, new, "the step replanned is the step played");
+    // Every tick moves by at most the larger motion of the two steps plus the smoothstep's
+    // steepest slope times their largest distance (as for a retarget at the same pace).
+    let (mut gap, mut speed) = (0.0f64, 0.0f64);
+    for i in at.index..=at.index + over + 1 {
+        let (a, b) = (old.sample(&p, i), new.sample(&p, i));
+        for (x, y) in poses(&a).iter().zip(poses(&b).iter()) {
+            gap = gap.max(dist(x, y));
+        }
+        let (a0, b0) = (old.sample(&p, i - 1), new.sample(&p, i - 1));
+        for (x, y) in poses(&a).iter().zip(poses(&a0).iter()) {
+            speed = speed.max(dist(x, y));
+        }
+        for (x, y) in poses(&b).iter().zip(poses(&b0).iter()) {
+            speed = speed.max(dist(x, y));
+        }
+    }
+    let bound = speed + 1.5 * gap / over as f64 + 1e-12;
+    let mut prev = old.sample(&p, at.index);
+    let (mut worst, mut ticks) = (0.0f64, 0usize);
+    let mut last = None;
+    loop {
+        let t = w.tick();
+        if t.steps_started != 3 {
+            break;
+        }
+        ticks += 1;
+        for (x, y) in poses(&t.sample).iter().zip(poses(&prev).iter()) {
+            worst = worst.max(dist(x, y));
+        }
+        if t.index >= at.index + over {
+            for (x, y) in poses(&t.sample)
+                .iter()
+                .zip(poses(&new.sample(&p, t.index)).iter())
+            {
+                assert!(dist(x, y) < 1e-12, "sample {} off the new step", t.index);
+            }
+        }
+        prev = t.sample;
+        last = Some(t);
+        if t.request_next && w.queued() == 0 {
+            w.command(&Footprint::default()).expect("next step");
+        }
+    }
+    assert!(worst <= bound, "a tick moved {worst} m, bound {bound} m");
+    // It ends on the quicker step's clock: its last sample is the new step's last.
+    let last = last.expect("ticks");
+    assert_eq!(
+        last.index + 2,
+        new.samples,
+        "ended at sample {}",
+        last.index
+    );
+    assert_eq!(ticks, new.samples - 2 - at.index);
+    assert!(sooner > 0.1);
+    let end = last.sample.sole(new.swing);
+    let landing = new.landing();
+    assert!((end.x - landing.x).hypot(end.y - landing.y) < 1e-9);
+    let next = w.current().expect("next");
+    assert_eq!(
+        next.stance, landing,
+        "the next step stands on the moved sole"
+    );
+}
+
+#[test]
 fn a_retarget_refused_changes_nothing() {
     let mut w = walker();
     // At rest: no step to move.
@@ -254,10 +365,15 @@ fn a_footprint_moves_towards_the_fall_in_the_stance_soles_frame() {
         let s = footprint_shift(&p, 0.0, side, [0.05, 0.0], 0.0).expect("moved");
         assert!((s[0] - 0.05).abs() < 1e-12 && s[1].abs() < 1e-12, "{s:?}");
     }
-    // Falling to the left: a left step steps out, a right step would cross (negative outward).
+    // Falling to the left: a left step steps out; a right step does not move towards the
+    // stance foot (that would narrow the support on the side of the fall).
     let l = footprint_shift(&p, 0.0, Side::Left, [0.0, 0.05], 0.0).expect("moved");
     let r = footprint_shift(&p, 0.0, Side::Right, [0.0, 0.05], 0.0).expect("moved");
-    assert!((l[1] - 0.05).abs() < 1e-12 && (r[1] + 0.05).abs() < 1e-12);
+    assert!((l[1] - 0.05).abs() < 1e-12 && r[1] == 0.0, "{l:?} {r:?}");
+    // Falling to the right: the mirror image.
+    let l = footprint_shift(&p, 0.0, Side::Left, [0.0, -0.05], 0.0).expect("moved");
+    let r = footprint_shift(&p, 0.0, Side::Right, [0.0, -0.05], 0.0).expect("moved");
+    assert!(l[1] == 0.0 && (r[1] - 0.05).abs() < 1e-12, "{l:?} {r:?}");
     // A stance sole turned 90° to the left: a fall towards world +y is forward for it.
     let s = footprint_shift(
         &p,

@@ -97,3 +97,62 @@ fn without_a_push_capture_stepping_changes_nothing() {
     assert_eq!(on.footprints, off.footprints);
     assert_eq!(on.commanded, off.commanded);
 }
+
+/// A push early in a step and one from the side: the step the push hits is taken again at the
+/// quickest pace (0.8 s on the same clock, so it lands 0.2 s sooner) and, its foot in the air,
+/// steps out sideways towards the fall.
+#[test]
+fn an_early_push_is_caught_by_a_quicker_step_and_a_side_push_by_a_step_out() {
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let fps = [Footprint::default(); 10];
+    // Forwards, 250 N at 3.4 s: the fourth step (3.2-4.2 s) has just lifted its foot.
+    let early = Push {
+        t: 3.4,
+        duration: 0.1,
+        force: [250.0, 0.0, 0.0],
+    };
+    // To the right, 300 N at 3.5 s, while the right foot swings.
+    let side = Push {
+        t: 3.5,
+        duration: 0.1,
+        force: [0.0, -300.0, 0.0],
+    };
+    for (name, push) in [("early forward", early), ("right", side)] {
+        let alone = walk(&robot, false, vec![push], &fps);
+        let stepping = walk(&robot, true, vec![push], &fps);
+        let moved: Vec<_> = stepping
+            .captured
+            .iter()
+            .map(|(t, _, m)| (*t, (m.forward * 1e3).round(), (m.sideward * 1e3).round()))
+            .collect();
+        println!(
+            "{name} push: balancer alone fell {} at {:?} s; stepping fell {} (tilt up to {:.1} deg), moved {moved:?}",
+            alone.fell,
+            alone.fell_at,
+            stepping.fell,
+            stepping.max_tilt.to_degrees(),
+        );
+        assert!(alone.fell, "{name}: the balancer alone survives");
+        assert!(!stepping.fell, "{name}: fell at {:?} s", stepping.fell_at);
+        // The step the push hit moved within 0.1 s of the push ...
+        let (_, _, hit) = stepping
+            .captured
+            .iter()
+            .find(|(t, _, _)| *t >= push.t && *t < push.t + 0.1)
+            .unwrap_or_else(|| panic!("{name}: the step the push hit was not moved: {moved:?}"));
+        // ... and ended sooner: the next step's footprint was asked for (100 ms before the
+        // step's end) before 4.05 s; at the 1.0 s pace it would have been at 4.1 s.
+        assert!(
+            stepping
+                .captured
+                .iter()
+                .any(|(t, _, _)| *t > push.t + 0.1 && *t < 4.05),
+            "{name}: the step the push hit did not end sooner: {moved:?}"
+        );
+        if push.force[1] != 0.0 {
+            assert!(hit.sideward > 0.05, "{name}: no step out: {moved:?}");
+        } else {
+            assert!(hit.forward > 0.05, "{name}: not moved forward: {moved:?}");
+        }
+    }
+}
