@@ -69,7 +69,9 @@ pub struct CaptureParams {
     pub height: f64,
     /// The deviation is carried forward to the touchdown of the moved step as the pendulum
     /// diverges, `Δξ e^(ω τ)` (`τ` from now to touchdown), by at most this factor; 1: the
-    /// deviation as it is now.
+    /// deviation as it is now. 12 by default (`e^(ω τ)` of a touchdown 0.55 s ahead on H6): the
+    /// deviation is first read while the push still acts, so it is an underestimate, and a step
+    /// is moved once (of 176 probe pushes on H6, README: 74 survived at 3, 82 at 12).
     pub max_growth: f64,
     /// How long after the deviation first exceeds the threshold footprints may move, s
     /// ([`CaptureState`]).
@@ -180,8 +182,9 @@ fn moved(walker: &Walker, fp: &Footprint, shift: [f64; 2], k: f64) -> Footprint 
 ///
 /// The mid-step half ([`CaptureState::on_tick`]): once per step, within an episode, while the
 /// swing sole is still to land at least [`CaptureParams::min_blend_s`] from now, the step being
-/// played takes the moved footprint ([`Walker::retarget`]), blended in until just before
-/// touchdown. The other half moves the next footprint at the sequence manager's request
+/// played takes the moved footprint, with [`CaptureParams::quick`] at the shortest pace when
+/// that still lands after the shortest blend ([`Walker::retarget_paced`], else
+/// [`Walker::retarget`] at its own pace), blended in until just before touchdown. The other half moves the next footprint at the sequence manager's request
 /// ([`Capturing`]) when [`CaptureState::active`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CaptureState {

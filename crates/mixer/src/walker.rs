@@ -131,9 +131,10 @@ impl<'a> Walker<'a> {
     }
 
     /// [`retarget`](Self::retarget) at another normal step time `step_time` (s; `None`: the
-    /// played step's own), mixed between the pace families as [`command_paced`]
-    /// (Self::command_paced) does: a quicker step lands sooner. Not longer than the step being
-    /// played (the blend runs on the played step's clock). On error nothing changes.
+    /// played step's own), mixed between the pace families as
+    /// [`command_paced`](Self::command_paced) does: a quicker step lands sooner. Not longer than
+    /// the step being played (the blend runs on the played step's clock). On error nothing
+    /// changes.
     pub fn retarget_paced(
         &mut self,
         fp: &Footprint,

@@ -199,6 +199,17 @@ def test_simulate_refuses_bad_arguments():
         gaitmix.simulate(footprints=[(90, 0, 0)], pushes=[(1.0, 0.1, math.nan, 0.0, 0.0)])
     with pytest.raises(gaitmix.SimError):
         gaitmix.simulate(footprints=[(90, 0, 0)], log="/nonexistent/dir/walk.mcap")
+    # Push stepping's parameters: out of range or NaN is refused before anything runs.
+    for name, bad in [
+        ("capture_gain", -1.0),
+        ("capture_threshold", math.nan),
+        ("capture_growth", 0.5),
+        ("capture_lateral", 1.5),
+        ("capture_lateral_mid_step", math.nan),
+        ("capture_lateral_mid_step", -0.1),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            gaitmix.simulate(footprints=[(90, 0, 0)], push_stepping=True, **{name: bad})
     # Standing still: nothing to do, an empty timeline ends at once.
     r = gaitmix.simulate(inputs=[(0.0, 0.0, 0.0, 0.0)])
     assert r.steps == 0 and not r.fell
