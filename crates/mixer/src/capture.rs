@@ -252,8 +252,6 @@ impl CaptureState {
         let dt = walker.dt();
         let margin = libm::round(p.land_margin_s / dt) as usize;
         let min = libm::round(p.min_blend_s / dt) as usize;
-        // The blend for a step `s` played from this tick: until `margin` before its touchdown,
-        // at least `min` long; `None` when it has landed or lands within that.
         // Stepping out sideways costs no weight shift only while the swing foot is in the air.
         let pm = CaptureParams {
             lateral: if tick.sample.single_support {
@@ -263,6 +261,8 @@ impl CaptureState {
             },
             ..*p
         };
+        // The blend for a step `s` played from this tick: until `margin` before its touchdown,
+        // at least `min` long; `None` when it has landed or lands within that.
         let blend = |w: &Walker, s: &Step| {
             s.touchdown(w.patterns(), tick.index, 10)
                 .and_then(|land| land.checked_sub(tick.index + margin))
@@ -270,36 +270,27 @@ impl CaptureState {
         };
         // With `quick`, first the step again at the shortest step time, on the same clock from
         // the step's start: its swing lands sooner, so the pendulum diverges less before it.
-        if let Some(t) = quick_time(p, walker, step.samples) {
-            let q = walker.replan(&step.footprint, Some(t)).ok();
-            if let Some(over) = q.as_ref().and_then(|s| blend(walker, s)) {
-                let tau = (margin + over) as f64 * dt;
-                let shift = footprint_shift(&pm, step.stance.yaw, step.swing, dev, tau)?;
-                for k in [1.0, 0.5] {
-                    let to = moved(walker, &step.footprint, shift, k);
-                    if walker.retarget_paced(&to, Some(t), over).is_ok() {
-                        self.moved_step = tick.steps_started;
-                        return Some((step.footprint, to));
-                    }
+        // Then at its own pace. A step too late for both (landed, or landing within the
+        // shortest blend) stays too late, so it is not looked at again (the touchdown search
+        // reads up to a tenth of its samples).
+        let quick = quick_time(p, walker, step.samples).and_then(|t| {
+            let q = walker.replan(&step.footprint, Some(t)).ok()?;
+            Some((Some(t), blend(walker, &q)?))
+        });
+        let own = blend(walker, &step).map(|over| (None, over));
+        for (step_time, over) in [quick, own].into_iter().flatten() {
+            let tau = (margin + over) as f64 * dt;
+            let shift = footprint_shift(&pm, step.stance.yaw, step.swing, dev, tau)?;
+            for k in [1.0, 0.5] {
+                let to = moved(walker, &step.footprint, shift, k);
+                if walker.retarget_paced(&to, step_time, over).is_ok() {
+                    self.moved_step = tick.steps_started;
+                    return Some((step.footprint, to));
                 }
             }
         }
-        // Too late for this step (landed, or landing within the shortest blend): it stays too
-        // late, so it is not looked at again (the search reads up to a tenth of its samples).
-        let Some(over) = blend(walker, &step) else {
-            self.moved_step = tick.steps_started;
-            return None;
-        };
-        let tau = (margin + over) as f64 * dt;
-        let shift = footprint_shift(&pm, step.stance.yaw, step.swing, dev, tau)?;
-        for k in [1.0, 0.5] {
-            let to = moved(walker, &step.footprint, shift, k);
-            if walker.retarget(&to, over).is_ok() {
-                self.moved_step = tick.steps_started;
-                return Some((step.footprint, to));
-            }
-        }
-        // Not this step (e.g. outside the covered domain): the next footprint still moves.
+        // Not this step (too late, or refused at both paces, e.g. outside the covered domain):
+        // the next footprint still moves.
         self.moved_step = tick.steps_started;
         None
     }
