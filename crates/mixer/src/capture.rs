@@ -184,8 +184,9 @@ fn moved(walker: &Walker, fp: &Footprint, shift: [f64; 2], k: f64) -> Footprint 
 /// swing sole is still to land at least [`CaptureParams::min_blend_s`] from now, the step being
 /// played takes the moved footprint, with [`CaptureParams::quick`] at the shortest pace when
 /// that still lands after the shortest blend ([`Walker::retarget_paced`], else
-/// [`Walker::retarget`] at its own pace), blended in until just before touchdown. The other half moves the next footprint at the sequence manager's request
-/// ([`Capturing`]) when [`CaptureState::active`].
+/// [`Walker::retarget`] at its own pace), blended in until just before touchdown. The other
+/// half moves the next footprint at the sequence manager's request ([`Capturing`]) when
+/// [`CaptureState::active`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct CaptureState {
     /// The step (count of steps started) last moved, so a step is moved once.

@@ -125,15 +125,15 @@ impl SequenceManager {
 
     /// Replaces the step being played, from the next sample on, by `step` (planned from the
     /// same start with another footprint, and the same number of samples or fewer: a quicker
-    /// step, on the same clock from the step's start), blending from the one
-    /// to the other over `over` samples with a smoothstep `3s² − 2s³` (position continuous,
-    /// velocity continuous at both ends), then playing `step` alone to its end; `stopping` are
-    /// the stopping steps after it. Beyond the paper (issue 14 item 3: a footprint moved within
-    /// the step a push hits). Refused with [`StepError::QueueFull`] when a step is queued after
-    /// the current one (it was planned from the current step's end) or a blend is under way, and
-    /// with [`StepError::NotRetargetable`] when no step is played, the current one is a stopping
-    /// step, `step` is longer than the current one or the blend would not end before `step` does. Nothing
-    /// changes on error.
+    /// step, on the same clock from the step's start), blending from the one to the other over
+    /// `over` samples with a smoothstep `3s² − 2s³` (position continuous, velocity continuous at
+    /// both ends), then playing `step` alone to its end; `stopping` are the stopping steps after
+    /// it. Beyond the paper (issue 14 item 3: a footprint moved within the step a push hits).
+    /// Refused with [`StepError::QueueFull`] when a step is queued after the current one (it was
+    /// planned from the current step's end) or a blend is under way, and with
+    /// [`StepError::NotRetargetable`] when no step is played, the current one is a stopping step,
+    /// `step` is longer than the current one or the blend would not end before `step` does.
+    /// Nothing changes on error.
     pub fn retarget(
         &mut self,
         step: Step,
