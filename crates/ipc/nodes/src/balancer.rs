@@ -112,8 +112,17 @@ impl<'r> BalancerNode<'r> {
 
     /// Waits up to `timeout` for sensors or references and answers every tick it can. False
     /// once the run has ended or a signal arrived.
+    ///
+    /// The sensors are read, and answered when their tick's reference is kept, before the
+    /// wake-ups are drained and the references read: the sequence manager runs one tick ahead,
+    /// so the reference is normally kept since its own wake-up, and the two listeners' system
+    /// calls stay off the robot → balancer → robot round trip (issue 9's latency).
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
         self.waiter.wait(timeout)?;
+        if !self.take_sensors() {
+            return Ok(false);
+        }
+        self.try_answer()?;
         self.sensors.drain_events()?;
         self.refs.drain_events()?;
         for r in self.refs.by_ref() {
@@ -123,9 +132,26 @@ impl<'r> BalancerNode<'r> {
                 self.counters.refused += 1;
             }
         }
+        // Sensors that came while the references were read, or before their reference.
+        if !self.take_sensors() {
+            return Ok(false);
+        }
+        self.try_answer()?;
+        if self.status.due() {
+            eprintln!(
+                "[balancer] {} ticks answered, {} refused, {} IK failures",
+                self.counters.handled, self.counters.refused, self.ik_failures
+            );
+        }
+        Ok(!gaitmix_ipc::signal::stop_requested())
+    }
+
+    /// Keeps new sensors as pending (a stale or garbled tick is counted and dropped). False
+    /// when they mark the end of the run.
+    fn take_sensors(&mut self) -> bool {
         if let Some(s) = self.sensors.take() {
             if self.watch.ended(&s) {
-                return Ok(false);
+                return false;
             }
             let fresh = self.answered.is_none_or(|a| s.header.seq > a);
             if fresh && wire::check_tick(&s.header, s.header.seq, self.dt_ns).is_ok() {
@@ -134,6 +160,11 @@ impl<'r> BalancerNode<'r> {
                 self.counters.refused += 1;
             }
         }
+        true
+    }
+
+    /// Answers the pending sensors when their tick's reference is kept.
+    fn try_answer(&mut self) -> Result<(), NodeError> {
         if let Some(s) = self.pending {
             let k = s.header.seq;
             let r = self.kept[(k % KEPT as u64) as usize].filter(|r| r.header.seq == k);
@@ -142,13 +173,7 @@ impl<'r> BalancerNode<'r> {
                 self.answer(&s, &r)?;
             }
         }
-        if self.status.due() {
-            eprintln!(
-                "[balancer] {} ticks answered, {} refused, {} IK failures",
-                self.counters.handled, self.counters.refused, self.ik_failures
-            );
-        }
-        Ok(!gaitmix_ipc::signal::stop_requested())
+        Ok(())
     }
 
     fn answer(&mut self, s: &SensorsMsg, r: &ReferenceMsg) -> Result<(), NodeError> {

@@ -467,6 +467,10 @@ impl<'r> RobotNode<'r> {
                             Wait::Gone | Wait::Stopped => {}
                         }
                     }
+                    // Woken, read the targets first and consume the wake-ups after the round
+                    // trip: draining the listener is two system calls on the critical path
+                    // (issue 9's latency). Level-triggered, so a wake-up not yet drained
+                    // only makes the next wait return at once.
                     Timing::RealTime => loop {
                         if let Some(x) = check(&mut self.targets) {
                             got = Some(x);
@@ -477,8 +481,13 @@ impl<'r> RobotNode<'r> {
                             late += 1;
                             break;
                         }
-                        self.targets_waiter.wait(left)?;
-                        self.targets.drain_events()?;
+                        if self.targets_waiter.wait(left)? {
+                            if let Some(x) = check(&mut self.targets) {
+                                got = Some(x);
+                                break;
+                            }
+                            self.targets.drain_events()?;
+                        }
                     },
                 }
                 match got {
@@ -528,6 +537,10 @@ impl<'r> RobotNode<'r> {
             }
             // The sequence manager computes tick k + 1 while this one steps.
             self.publish_tick(k, false)?;
+            if self.timing == Timing::RealTime && !self.opts.inprocess_balancer {
+                // The wake-ups of this tick's targets, off the round trip.
+                self.targets.drain_events()?;
+            }
             let use_rates = if got.is_some() || self.opts.inprocess_balancer {
                 &rates
             } else {
