@@ -498,6 +498,9 @@ pub mod event {
     pub const REJECTED: u8 = 4;
     /// The generator clamped a footprint (`from`, `footprint`).
     pub const CLAMPED: u8 = 5;
+    /// The step being played took another footprint mid-step, stepping to catch a push
+    /// (`commanded` and `footprint` the moved ones).
+    pub const MOVED: u8 = 6;
 }
 
 /// Step events, for the log and the operator: the robot's (a step started, a step landed, with

@@ -32,6 +32,14 @@ pub enum BookEvent {
         /// An automatic stopping step of the sequence manager.
         stopping: bool,
     },
+    /// The step being played took another footprint mid-step (stepping to catch a push): the
+    /// step as it now lands.
+    Moved {
+        /// Its index (that of its `Started`).
+        index: usize,
+        /// The step, moved.
+        step: Step,
+    },
 }
 
 /// The step being played and the count of steps started.
@@ -53,11 +61,15 @@ impl StepBook {
         step_started || (at_rest && self.current.is_some())
     }
 
-    /// The step being played now lands as `step` (moved mid-step).
-    pub fn retarget(&mut self, step: Step) {
-        if let Some((_, s)) = self.current.as_mut() {
-            *s = step;
-        }
+    /// The step being played now lands as `step` (moved mid-step); the event to log, none
+    /// when no step is being played.
+    pub fn retarget(&mut self, step: Step) -> Option<BookEvent> {
+        let (index, s) = self.current.as_mut()?;
+        *s = step;
+        Some(BookEvent::Moved {
+            index: *index,
+            step,
+        })
     }
 
     /// True while a step is being played.
@@ -126,6 +138,11 @@ impl Report {
                 self.commanded.push(step.footprint);
                 self.step_samples.push(step.samples);
             }
+            BookEvent::Moved { step, .. } => {
+                if let Some(c) = self.commanded.last_mut() {
+                    *c = step.footprint;
+                }
+            }
         }
     }
 }
@@ -181,7 +198,7 @@ pub fn log_book_event<W: std::io::Write + std::io::Seek>(
                 Some([a.x, a.y, a.yaw]),
             )
         }
-        BookEvent::Started { index, step, .. } => {
+        BookEvent::Started { index, step, .. } | BookEvent::Moved { index, step } => {
             let c = step.landing();
             write_step_event(
                 lg,

@@ -279,10 +279,13 @@ pub fn run_live(
             && let Some((asked, made)) = capture.on_tick(&cfg.capture, &mut walker, &tick, d)
         {
             report.captured.push((t, asked, made));
-            if let Some(c) = report.commanded.last_mut() {
-                *c = made;
+            // The log's step event again, with the footprint it now lands on.
+            if let Some(e) = plant.retarget(walker.current()) {
+                report.record(&e);
+                if let Some(lg) = logger.as_mut() {
+                    log_book_event(lg, t, &e)?;
+                }
             }
-            plant.retarget(walker.current());
         }
         // The controller: the measured ZMP from the load cells read after the last step, the
         // balancer's torso correction, both legs' IK into the joint targets.

@@ -114,11 +114,10 @@ impl<'r> Plant<'r> {
     }
 
     /// The step being played took another footprint mid-step (`Walker::retarget`): its landing
-    /// is booked against the new one.
-    pub fn retarget(&mut self, step: Option<gaitmix_mixer::step::Step>) {
-        if let Some(s) = step {
-            self.book.retarget(s);
-        }
+    /// is booked against the new one. Returns the event to log and record
+    /// ([`BookEvent::Moved`]).
+    pub fn retarget(&mut self, step: Option<Step>) -> Option<BookEvent> {
+        self.book.retarget(step?)
     }
 
     /// What the controller reads this tick: the sensors after the last physics step.

@@ -147,7 +147,7 @@ impl<'r> LoggerNode<'r> {
             return Ok(());
         };
         let achieved = match e.event {
-            event::STARTED => None,
+            event::STARTED | event::MOVED => None,
             event::LANDED => Some(e.achieved),
             _ => {
                 self.counters.refused += 1;

@@ -763,16 +763,15 @@ fn book_event(e: &BookEvent, seq: u64, stamp_ns: u64, t: f64) -> StepEventMsg {
             m.stance_commanded = g(&record.stance_commanded);
             m.stance_achieved = g(&record.stance_achieved);
         }
-        BookEvent::Started {
-            index,
-            step,
-            stopping,
-        } => {
-            m.event = event::STARTED;
+        BookEvent::Started { index, step, .. } | BookEvent::Moved { index, step } => {
+            m.event = match e {
+                BookEvent::Moved { .. } => event::MOVED,
+                _ => event::STARTED,
+            };
             m.index = *index as u64;
             m.kind = wire::kind_code(step.kind);
             m.foot = wire::side_code(step.swing);
-            m.stopping = u8::from(*stopping);
+            m.stopping = u8::from(matches!(e, BookEvent::Started { stopping: true, .. }));
             let c = step.landing();
             m.commanded = [c.x, c.y, c.yaw];
             m.footprint = wire::footprint(&step.footprint);

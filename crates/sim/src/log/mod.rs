@@ -255,6 +255,9 @@ pub struct StepEvent<'a> {
     /// Sim time, s.
     pub t: f64,
     /// Step index; the footprint cubes of a step are replaced by later events of the same index.
+    /// A step logs one event as it starts and one as it lands, and one more, between them, each
+    /// time it is moved mid-step (stepping to catch a push: the moved `commanded`, no
+    /// `achieved`).
     pub index: usize,
     /// Kind of event, e.g. `"liftoff"` or `"touchdown"`.
     pub kind: &'a str,

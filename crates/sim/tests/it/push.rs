@@ -156,3 +156,95 @@ fn an_early_push_is_caught_by_a_quicker_step_and_a_side_push_by_a_step_out() {
         }
     }
 }
+
+/// A step moved mid-step is logged again with the footprint it now lands on: each step's last
+/// event before it lands commands exactly where its landing event says it was commanded to,
+/// and the step the push hit has a second, moved, event (the foot as first commanded would
+/// otherwise stay on the operator's screen while the foot lands 150 mm away).
+#[test]
+fn a_step_moved_mid_step_is_logged_again_with_its_moved_footprint() {
+    use gaitmix_sim::log::{StepEventMsg, TOPIC_STEP_EVENTS, read_log, read_topic};
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let fps = [Footprint::default(); 10];
+    let push = Push {
+        t: 3.4,
+        duration: 0.1,
+        force: [250.0, 0.0, 0.0],
+    };
+    let dir = std::env::temp_dir().join(format!("gaitmix-moved-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("moved.mcap");
+    let mut cfg = LoopConfig::for_robot(&robot);
+    cfg.paces = gaitmix_robots::paces(None).expect("H6's pace families");
+    cfg.capture.enabled = true;
+    cfg.pushes = vec![push];
+    cfg.max_s = 20.0;
+    let r = run(
+        &robot,
+        gaitmix_robots::h6::LIBRARY,
+        Script::Footprints {
+            list: &fps,
+            clamp: false,
+        },
+        &cfg,
+        Some(&path),
+        &mut |_| {},
+    )
+    .expect("runs");
+    let bytes = std::fs::read(&path).expect("log");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(!r.fell, "fell at {:?} s", r.fell_at);
+    let log = read_log(&bytes).expect("readable log");
+    let messages: Vec<(String, u64, Vec<u8>)> = log
+        .messages
+        .iter()
+        .map(|m| (log.topic(m).to_string(), m.log_time, m.data.clone()))
+        .collect();
+    let events: Vec<(u64, StepEventMsg)> =
+        read_topic(&messages, TOPIC_STEP_EVENTS).expect("step events");
+    let xy = |e: &StepEventMsg| [e.commanded.x, e.commanded.y, e.commanded.yaw];
+    let mut moves = 0;
+    let mut hit = None;
+    for index in 1..=r.steps {
+        let of: Vec<&(u64, StepEventMsg)> =
+            events.iter().filter(|(_, e)| e.index == index).collect();
+        let before: Vec<_> = of.iter().filter(|(_, e)| e.achieved.is_none()).collect();
+        let landed: Vec<_> = of.iter().filter(|(_, e)| e.achieved.is_some()).collect();
+        assert!(!before.is_empty(), "step {index}: no start event");
+        assert!(landed.len() <= 1, "step {index}: {} landings", landed.len());
+        if let (Some((_, last)), Some((_, land))) = (before.last(), landed.first()) {
+            assert_eq!(
+                xy(last),
+                xy(land),
+                "step {index}: the footprint logged before landing is not the one landed on"
+            );
+        }
+        moves += before.len() - 1;
+        if before.len() > 1 {
+            let (ns, first) = before[0];
+            let (moved_ns, moved) = before[1];
+            // A step may move on the tick it starts (after the start is booked).
+            assert!(
+                *moved_ns >= *ns,
+                "step {index}: the move is logged before the start"
+            );
+            let t = *moved_ns as f64 * 1e-9;
+            let shift = (moved.commanded.x - first.commanded.x)
+                .hypot(moved.commanded.y - first.commanded.y);
+            if (push.t..push.t + 0.1).contains(&t) {
+                hit = Some(shift);
+            }
+        }
+    }
+    assert_eq!(
+        events.len(),
+        2 * r.steps + moves,
+        "events: two per step and one per mid-step move"
+    );
+    let shift = hit.expect("the step the push hit has no moved event");
+    println!(
+        "{moves} moved events; the step the push hit moved {:.0} mm",
+        shift * 1e3
+    );
+    assert!(shift > 0.05, "the logged move is only {shift} m");
+}
