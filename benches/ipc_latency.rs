@@ -7,10 +7,10 @@
 //! asserted. `GAITMIX_BENCH_S=10` runs shorter walks; `GAITMIX_BENCH_FIFO=1` adds a run with
 //! every node under SCHED_FIFO (needs root).
 //!
-//! The machine's floor beside them: two processes that do nothing but wake each other through
-//! a futex in shared memory, on the same 1 ms timer (no iceoryx2, no controller, no physics).
-//! A round trip of the walk pays the same two wake-ups of a sleeping process, so its p99 cannot
-//! be under the floor's p99 plus the controller's.
+//! The machine's floor beside them: two processes that do nothing but wake each other on the
+//! same 1 ms timer (no iceoryx2, no controller, no physics), through a futex in shared memory
+//! and through a Unix datagram socket pair waited on in epoll (the wake-up path of an iceoryx2
+//! event). A round trip of the walk pays two such wake-ups of a sleeping process.
 
 use std::process::Command;
 
@@ -85,30 +85,75 @@ fn run(label: &str, tag: &str, secs: f64, extra: &[&str]) -> Option<serde_json::
     Some(r)
 }
 
-/// The floor: a parent and a forked child wake each other through a futex in shared memory,
-/// once per 1 ms timerfd tick, for `secs`. Returns the round trips, ns, sorted.
-fn futex_floor(secs: f64) -> Vec<u64> {
+/// How the two processes of a floor run wake each other.
+#[derive(Clone, Copy, PartialEq)]
+enum Wake {
+    /// A futex word each way in a shared page.
+    Futex,
+    /// A Unix datagram socket pair, each side sleeping in epoll and draining its socket after
+    /// a wake-up: the path of an iceoryx2 0.10 event on Linux (the notifier sends a datagram,
+    /// the listener's fd is in the node's epoll set, `try_wait` drains it).
+    Datagram,
+}
+
+fn futex_wait(a: &std::sync::atomic::AtomicU32, seen: u32) {
+    // SAFETY: `a` is a live u32 in the shared mapping; FUTEX_WAIT only reads it.
+    unsafe {
+        libc::syscall(
+            libc::SYS_futex,
+            a.as_ptr(),
+            libc::FUTEX_WAIT,
+            seen,
+            core::ptr::null::<libc::timespec>(),
+        )
+    };
+}
+
+fn futex_wake(a: &std::sync::atomic::AtomicU32) {
+    // SAFETY: as above; FUTEX_WAKE does not touch the memory.
+    unsafe { libc::syscall(libc::SYS_futex, a.as_ptr(), libc::FUTEX_WAKE, 1) };
+}
+
+/// An epoll set holding `fd`.
+fn epoll_of(fd: i32) -> i32 {
+    let mut ev = libc::epoll_event {
+        events: libc::EPOLLIN as u32,
+        u64: 0,
+    };
+    // SAFETY: plain system calls on fds this process owns.
+    unsafe {
+        let ep = libc::epoll_create1(libc::EPOLL_CLOEXEC);
+        libc::epoll_ctl(ep, libc::EPOLL_CTL_ADD, fd, &mut ev);
+        ep
+    }
+}
+
+/// Sleeps in epoll until `fd` is readable, then drains it.
+fn datagram_wait(ep: i32, fd: i32) {
+    let mut evs = [libc::epoll_event { events: 0, u64: 0 }; 4];
+    let mut buf = [0u8; 8];
+    // SAFETY: the buffers are ours and as long as passed.
+    unsafe {
+        libc::epoll_wait(ep, evs.as_mut_ptr(), 4, -1);
+        while libc::recv(fd, buf.as_mut_ptr().cast(), 8, libc::MSG_DONTWAIT) > 0 {}
+    }
+}
+
+fn datagram_send(fd: i32, v: u32) {
+    let b = v.to_ne_bytes();
+    // SAFETY: `b` is 4 bytes long.
+    unsafe { libc::send(fd, b.as_ptr().cast(), 4, 0) };
+}
+
+/// The floor: a parent and a forked child wake each other (`wake`), once per 1 ms timerfd
+/// tick, for `secs`, and do nothing else. Returns the round trips, ns, sorted.
+fn floor(secs: f64, wake: Wake) -> Vec<u64> {
     use std::sync::atomic::{AtomicU32, Ordering};
-    fn wait(a: &AtomicU32, seen: u32) {
-        // SAFETY: `a` is a live u32 in the shared mapping; FUTEX_WAIT only reads it.
-        unsafe {
-            libc::syscall(
-                libc::SYS_futex,
-                a.as_ptr(),
-                libc::FUTEX_WAIT,
-                seen,
-                core::ptr::null::<libc::timespec>(),
-            )
-        };
-    }
-    fn wake(a: &AtomicU32) {
-        // SAFETY: as above; FUTEX_WAKE does not touch the memory.
-        unsafe { libc::syscall(libc::SYS_futex, a.as_ptr(), libc::FUTEX_WAKE, 1) };
-    }
     let n = (secs * 1000.0) as u32;
     let mut out = Vec::with_capacity(n as usize);
-    // SAFETY: an anonymous shared page holding two AtomicU32 (suitably aligned), mapped before
-    // the fork so both processes see it; the child only touches it, a timer and _exit.
+    // SAFETY: an anonymous shared page holding two AtomicU32 (suitably aligned) and a socket
+    // pair, made before the fork so both processes have them; the child only touches them and
+    // _exits (the parent kills it at the end).
     unsafe {
         let page = libc::mmap(
             core::ptr::null_mut(),
@@ -121,6 +166,11 @@ fn futex_floor(secs: f64) -> Vec<u64> {
         if page == libc::MAP_FAILED {
             return out;
         }
+        let mut sp = [0i32; 2];
+        if libc::socketpair(libc::AF_UNIX, libc::SOCK_DGRAM, 0, sp.as_mut_ptr()) < 0 {
+            libc::munmap(page, 4096);
+            return out;
+        }
         let ping = &*(page as *const AtomicU32);
         let pong = &*((page as *const AtomicU32).add(16));
         let pid = libc::fork();
@@ -128,21 +178,28 @@ fn futex_floor(secs: f64) -> Vec<u64> {
             return out;
         }
         if pid == 0 {
+            let ep = epoll_of(sp[1]);
             let mut seen = 0;
             loop {
-                let v = ping.load(Ordering::Acquire);
-                if v == seen {
-                    wait(ping, seen);
-                    continue;
+                match wake {
+                    Wake::Futex => {
+                        let v = ping.load(Ordering::Acquire);
+                        if v == seen {
+                            futex_wait(ping, seen);
+                            continue;
+                        }
+                        seen = v;
+                        pong.store(v, Ordering::Release);
+                        futex_wake(pong);
+                    }
+                    Wake::Datagram => {
+                        datagram_wait(ep, sp[1]);
+                        datagram_send(sp[1], 0);
+                    }
                 }
-                seen = v;
-                if v == u32::MAX {
-                    libc::_exit(0);
-                }
-                pong.store(v, Ordering::Release);
-                wake(pong);
             }
         }
+        let ep = epoll_of(sp[0]);
         let tfd = libc::timerfd_create(libc::CLOCK_MONOTONIC, libc::TFD_CLOEXEC);
         let period = libc::timespec {
             tv_sec: 0,
@@ -157,21 +214,30 @@ fn futex_floor(secs: f64) -> Vec<u64> {
         for i in 1..=n {
             libc::read(tfd, buf.as_mut_ptr().cast(), 8);
             let start = std::time::Instant::now();
-            ping.store(i, Ordering::Release);
-            wake(ping);
-            loop {
-                let v = pong.load(Ordering::Acquire);
-                if v == i {
-                    break;
+            match wake {
+                Wake::Futex => {
+                    ping.store(i, Ordering::Release);
+                    futex_wake(ping);
+                    loop {
+                        let v = pong.load(Ordering::Acquire);
+                        if v == i {
+                            break;
+                        }
+                        futex_wait(pong, v);
+                    }
                 }
-                wait(pong, v);
+                Wake::Datagram => {
+                    datagram_send(sp[0], i);
+                    datagram_wait(ep, sp[0]);
+                }
             }
             out.push(start.elapsed().as_nanos() as u64);
         }
-        ping.store(u32::MAX, Ordering::Release);
-        wake(ping);
+        libc::kill(pid, libc::SIGKILL);
         libc::waitpid(pid, core::ptr::null_mut(), 0);
-        libc::close(tfd);
+        for fd in [tfd, ep, sp[0], sp[1]] {
+            libc::close(fd);
+        }
         libc::munmap(page, 4096);
     }
     out.sort_unstable();
@@ -201,15 +267,19 @@ fn main() {
         secs,
         &["--inprocess-balancer"],
     );
-    let before = loadavg();
-    let floor = futex_floor(secs);
-    if !floor.is_empty() {
-        let q =
-            |f: f64| floor[((floor.len() as f64 * f) as usize).min(floor.len() - 1)] as f64 / 1e3;
+    for (label, wake) in [
+        ("floor: futex, no work", Wake::Futex),
+        ("floor: datagram+epoll", Wake::Datagram),
+    ] {
+        let before = loadavg();
+        let f = floor(secs, wake);
+        if f.is_empty() {
+            continue;
+        }
+        let q = |p: f64| f[((f.len() as f64 * p) as usize).min(f.len() - 1)] as f64 / 1e3;
         println!(
-            "{:<28} {:>7} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>6} {:>5}  {before} -> {}",
-            "floor: futex, no work",
-            floor.len(),
+            "{label:<28} {:>7} {:>9.1} {:>9.1} {:>9.1} {:>9.1} {:>8} {:>9} {:>6} {:>5}  {before} -> {}",
+            f.len(),
             q(0.5),
             q(0.99),
             q(0.999),
