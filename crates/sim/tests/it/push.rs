@@ -17,7 +17,26 @@ const PUSH: Push = Push {
     force: [250.0, 0.0, 0.0],
 };
 
+/// 250 N forwards at 3.4 s: the fourth step of stepping in place (3.2-4.2 s) has just lifted its
+/// foot.
+const EARLY: Push = Push {
+    t: 3.4,
+    duration: 0.1,
+    force: [250.0, 0.0, 0.0],
+};
+
 fn walk(robot: &LoadedRobot, stepping: bool, pushes: Vec<Push>, fps: &[Footprint]) -> Report {
+    walk_logged(robot, stepping, pushes, fps, None)
+}
+
+/// [`walk`], writing an MCAP log to `log`.
+fn walk_logged(
+    robot: &LoadedRobot,
+    stepping: bool,
+    pushes: Vec<Push>,
+    fps: &[Footprint],
+    log: Option<&std::path::Path>,
+) -> Report {
     let mut cfg = LoopConfig::for_robot(robot);
     cfg.paces = gaitmix_robots::paces(None).expect("H6's pace families");
     cfg.capture.enabled = stepping;
@@ -31,7 +50,7 @@ fn walk(robot: &LoadedRobot, stepping: bool, pushes: Vec<Push>, fps: &[Footprint
             clamp: false,
         },
         &cfg,
-        None,
+        log,
         &mut |_| {},
     )
     .expect("runs")
@@ -105,12 +124,7 @@ fn without_a_push_capture_stepping_changes_nothing() {
 fn an_early_push_is_caught_by_a_quicker_step_and_a_side_push_by_a_step_out() {
     let robot = gaitmix_robots::h6::robot().expect("H6");
     let fps = [Footprint::default(); 10];
-    // Forwards, 250 N at 3.4 s: the fourth step (3.2-4.2 s) has just lifted its foot.
-    let early = Push {
-        t: 3.4,
-        duration: 0.1,
-        force: [250.0, 0.0, 0.0],
-    };
+    let early = EARLY;
     // To the right, 300 N at 3.5 s, while the right foot swings.
     let side = Push {
         t: 3.5,
@@ -166,31 +180,11 @@ fn a_step_moved_mid_step_is_logged_again_with_its_moved_footprint() {
     use gaitmix_sim::log::{StepEventMsg, TOPIC_STEP_EVENTS, read_log, read_topic};
     let robot = gaitmix_robots::h6::robot().expect("H6");
     let fps = [Footprint::default(); 10];
-    let push = Push {
-        t: 3.4,
-        duration: 0.1,
-        force: [250.0, 0.0, 0.0],
-    };
+    let push = EARLY;
     let dir = std::env::temp_dir().join(format!("gaitmix-moved-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let path = dir.join("moved.mcap");
-    let mut cfg = LoopConfig::for_robot(&robot);
-    cfg.paces = gaitmix_robots::paces(None).expect("H6's pace families");
-    cfg.capture.enabled = true;
-    cfg.pushes = vec![push];
-    cfg.max_s = 20.0;
-    let r = run(
-        &robot,
-        gaitmix_robots::h6::LIBRARY,
-        Script::Footprints {
-            list: &fps,
-            clamp: false,
-        },
-        &cfg,
-        Some(&path),
-        &mut |_| {},
-    )
-    .expect("runs");
+    let r = walk_logged(&robot, true, vec![push], &fps, Some(&path));
     let bytes = std::fs::read(&path).expect("log");
     let _ = std::fs::remove_dir_all(&dir);
     assert!(!r.fell, "fell at {:?} s", r.fell_at);
