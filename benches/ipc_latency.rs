@@ -10,7 +10,10 @@
 //! The machine's floor beside them: two processes that do nothing but wake each other on the
 //! same 1 ms timer (no iceoryx2, no controller, no physics), through a futex in shared memory
 //! and through a Unix datagram socket pair waited on in epoll (the wake-up path of an iceoryx2
-//! event). A round trip of the walk pays two such wake-ups of a sleeping process.
+//! event). A round trip of the walk pays two such wake-ups of a sleeping process. And the same
+//! ping-pong through iceoryx2 events themselves: the `ipc::Service` the nodes use (its event is
+//! a Unix datagram) against a service type whose event is iceoryx2's semaphore (futex) concept,
+//! each side in the listener's own `timed_wait`.
 
 use std::process::Command;
 
@@ -244,7 +247,180 @@ fn floor(secs: f64, wake: Wake) -> Vec<u64> {
     out
 }
 
+/// An iceoryx2 service type like `ipc::Service`, except for its event: iceoryx2's semaphore
+/// (futex in shared memory) concept instead of a Unix datagram (the lever README's *Latency*
+/// points to; here only to measure it).
+mod bell {
+    use core::fmt::Debug;
+    use core::time::Duration;
+
+    use iceoryx2::prelude::*;
+    use iceoryx2_bb_elementary_traits::testing::abandonable::Abandonable;
+    use iceoryx2_bb_elementary_traits::zero_copy_send::ZeroCopySend;
+    use iceoryx2_cal::shm_allocator::bump_allocator::BumpAllocator;
+    use iceoryx2_cal::shm_allocator::pool_allocator::PoolAllocator;
+    use iceoryx2_cal::{
+        arc_sync_policy, bag, dynamic_storage, event, hash, monitoring, reactor,
+        resizable_shared_memory, serialize, shared_memory, static_storage, zero_copy_connection,
+    };
+
+    /// `ipc::Service` with the semaphore event.
+    #[derive(Debug, Clone)]
+    pub struct SemService {}
+
+    impl iceoryx2::service::Service for SemService {
+        type StaticStorage = static_storage::recommended::Ipc;
+        type ConfigSerializer = serialize::recommended::Recommended;
+        type PersistentDynamicStorage<T: Debug + Send + Sync + ZeroCopySend + 'static> =
+            dynamic_storage::recommended::PersistentIpc<T>;
+        type Bag = bag::recommended::Recommended;
+        type DynamicStorage<T: Debug + Send + Sync + ZeroCopySend + 'static> =
+            dynamic_storage::recommended::Ipc<T>;
+        type ServiceNameHasher = hash::recommended::Recommended;
+        type SharedMemory = shared_memory::recommended::Ipc<PoolAllocator>;
+        type ResizableSharedMemory = resizable_shared_memory::recommended::Ipc<PoolAllocator>;
+        type Connection = zero_copy_connection::recommended::Ipc;
+        type Event = event::SemaphoreShmCountingBitSet;
+        type Monitoring = monitoring::recommended::Ipc;
+        type Reactor = reactor::recommended::Ipc;
+        type ArcThreadSafetyPolicy<T: Send + Debug + Abandonable> =
+            arc_sync_policy::single_threaded::SingleThreaded<T>;
+        type BlackboardMgmt<KeyType: Send + Sync + Debug + ZeroCopySend + 'static> =
+            dynamic_storage::recommended::Ipc<KeyType>;
+        type BlackboardPayload = shared_memory::recommended::Ipc<BumpAllocator>;
+        type UniqueId = iceoryx2::unique_id_generator::unique_system_id::UniqueSystemId;
+    }
+
+    impl iceoryx2::service::internal::ServiceInternal<SemService> for SemService {}
+
+    const PING: EventId = EventId::new(1);
+    const STOP: EventId = EventId::new(2);
+
+    type Ports<S> = (
+        iceoryx2::port::listener::Listener<S>,
+        iceoryx2::port::notifier::Notifier<S>,
+    );
+
+    /// This side's listener (on `listen`) and notifier (on `notify`), services `tag/...`.
+    fn ports<S: iceoryx2::service::Service>(
+        node: &Node<S>,
+        tag: &str,
+        listen: &str,
+        notify: &str,
+    ) -> Option<Ports<S>> {
+        let open = |what: &str| {
+            let name: ServiceName = format!("gaitmix-bench/{tag}/{what}")
+                .as_str()
+                .try_into()
+                .ok()?;
+            node.service_builder(&name).event().open_or_create().ok()
+        };
+        let (l, n) = (open(listen)?, open(notify)?);
+        Some((
+            l.listener_builder().create().ok()?,
+            n.notifier_builder().create().ok()?,
+        ))
+    }
+
+    /// The child's side: answers every ping until the stop.
+    pub fn pong<S: iceoryx2::service::Service>(tag: &str) {
+        let Ok(node) = NodeBuilder::new().create::<S>() else {
+            return;
+        };
+        let Some((listener, notifier)) = ports(&node, tag, "ping", "pong") else {
+            return;
+        };
+        loop {
+            let mut stop = false;
+            match listener.blocking_wait(|a| stop |= a.id == STOP) {
+                Ok(n) if n > 0 && !stop => {
+                    let _ = notifier.notify_with_custom_event_id(PING);
+                }
+                _ => return,
+            }
+        }
+    }
+
+    /// The parent's side: one ping and its answer per 1 ms timerfd tick for `secs`, the child
+    /// (this binary again, `--bell-pong KIND TAG`) answering. Round trips, ns, sorted.
+    pub fn round_trips<S: iceoryx2::service::Service>(kind: &str, secs: f64) -> Vec<u64> {
+        let mut out = Vec::new();
+        let tag = format!("{}-{kind}", std::process::id());
+        let Ok(node) = NodeBuilder::new().create::<S>() else {
+            return out;
+        };
+        let Some((listener, notifier)) = ports(&node, &tag, "pong", "ping") else {
+            return out;
+        };
+        let Ok(exe) = std::env::current_exe() else {
+            return out;
+        };
+        let Ok(mut child) = std::process::Command::new(exe)
+            .args(["--bell-pong", kind, &tag])
+            .stderr(std::process::Stdio::null())
+            .spawn()
+        else {
+            return out;
+        };
+        // The child's listener and notifier connected (a ping before would be lost).
+        let t0 = std::time::Instant::now();
+        while notifier.notify_with_custom_event_id(PING).map_or(0, |n| n) == 0
+            || listener
+                .timed_wait(|_| {}, Duration::from_millis(20))
+                .map_or(0, |n| n)
+                == 0
+        {
+            if t0.elapsed() > Duration::from_secs(10) {
+                let _ = child.kill();
+                let _ = child.wait();
+                return out;
+            }
+        }
+        let n = (secs * 1000.0) as usize;
+        out.reserve(n);
+        let timer = gaitmix_ipc::TimerFd::new(Duration::from_millis(1));
+        let Ok(timer) = timer else {
+            return out;
+        };
+        let mut poller = match gaitmix_ipc::Poller::new() {
+            Ok(p) if p.add(timer.fd(), 0).is_ok() => p,
+            _ => return out,
+        };
+        while out.len() < n {
+            if timer.consume() == 0 {
+                let _ = poller.wait(Some(Duration::from_millis(5)));
+                continue;
+            }
+            let start = std::time::Instant::now();
+            let _ = notifier.notify_with_custom_event_id(PING);
+            // A blocking wait: iceoryx2's `timed_wait` on the semaphore event is an adaptive
+            // wait (10 000 `sched_yield`s, then sleeps of 100 µs and 10 ms), i.e. polling,
+            // which the nodes may not do; its `blocking_wait` is `sem_wait`.
+            match listener.blocking_wait(|_| {}) {
+                Ok(n) if n > 0 => out.push(start.elapsed().as_nanos() as u64),
+                Ok(_) => {}
+                Err(_) => break,
+            }
+        }
+        let _ = notifier.notify_with_custom_event_id(STOP);
+        let _ = child.wait();
+        out.sort_unstable();
+        out
+    }
+}
+
 fn main() {
+    // The child of the iceoryx2 event floor.
+    let args: Vec<String> = std::env::args().collect();
+    if let [_, flag, kind, tag, ..] = args.as_slice()
+        && flag == "--bell-pong"
+    {
+        match kind.as_str() {
+            "semaphore" => bell::pong::<bell::SemService>(tag),
+            _ => bell::pong::<iceoryx2::prelude::ipc::Service>(tag),
+        }
+        return;
+    }
     // `cargo bench` passes `--bench`; `cargo test --benches` passes nothing: then just build.
     if !std::env::args().any(|a| a == "--bench") {
         return;
@@ -268,11 +444,19 @@ fn main() {
         &["--inprocess-balancer"],
     );
     for (label, wake) in [
-        ("floor: futex, no work", Wake::Futex),
-        ("floor: datagram+epoll", Wake::Datagram),
+        ("floor: futex, no work", Some(Wake::Futex)),
+        ("floor: datagram+epoll", Some(Wake::Datagram)),
+        ("iceoryx2 event, ipc", None),
+        ("iceoryx2 event, semaphore", None),
     ] {
         let before = loadavg();
-        let f = floor(secs, wake);
+        let f = match wake {
+            Some(w) => floor(secs, w),
+            None if label.contains("semaphore") => {
+                bell::round_trips::<bell::SemService>("semaphore", secs)
+            }
+            None => bell::round_trips::<iceoryx2::prelude::ipc::Service>("ipc", secs),
+        };
         if f.is_empty() {
             continue;
         }
