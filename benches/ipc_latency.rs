@@ -13,7 +13,7 @@
 //! event). A round trip of the walk pays two such wake-ups of a sleeping process. And the same
 //! ping-pong through iceoryx2 events themselves: the `ipc::Service` the nodes use (its event is
 //! a Unix datagram) against a service type whose event is iceoryx2's semaphore (futex) concept,
-//! each side in the listener's own `timed_wait`.
+//! each side in the listener's `blocking_wait`.
 
 use std::process::Command;
 
