@@ -16,6 +16,7 @@
 //! each side in the listener's `blocking_wait`.
 
 use std::process::Command;
+use std::time::Duration;
 
 const WALK: &str = "first = \"left\"
 [[input]]
@@ -89,7 +90,7 @@ fn run(label: &str, tag: &str, secs: f64, extra: &[&str]) -> Option<serde_json::
 }
 
 /// How the two processes of a floor run wake each other.
-#[derive(Clone, Copy, PartialEq)]
+#[derive(Clone, Copy)]
 enum Wake {
     /// A futex word each way in a shared page.
     Futex,
@@ -117,28 +118,39 @@ fn futex_wake(a: &std::sync::atomic::AtomicU32) {
     unsafe { libc::syscall(libc::SYS_futex, a.as_ptr(), libc::FUTEX_WAKE, 1) };
 }
 
-/// An epoll set holding `fd`.
-fn epoll_of(fd: i32) -> i32 {
-    let mut ev = libc::epoll_event {
-        events: libc::EPOLLIN as u32,
-        u64: 0,
-    };
-    // SAFETY: plain system calls on fds this process owns.
-    unsafe {
-        let ep = libc::epoll_create1(libc::EPOLL_CLOEXEC);
-        libc::epoll_ctl(ep, libc::EPOLL_CTL_ADD, fd, &mut ev);
-        ep
-    }
+/// A poller on `fd` (the nodes' epoll set).
+fn poller_of(fd: i32) -> Option<gaitmix_ipc::Poller> {
+    let p = gaitmix_ipc::Poller::new().ok()?;
+    p.add(fd, 0).ok()?;
+    Some(p)
 }
 
-/// Sleeps in epoll until `fd` is readable, then drains it.
-fn datagram_wait(ep: i32, fd: i32) {
-    let mut evs = [libc::epoll_event { events: 0, u64: 0 }; 4];
+/// Sleeps in the poller until `fd` is readable, then drains it.
+fn datagram_wait(p: &mut gaitmix_ipc::Poller, fd: i32) {
     let mut buf = [0u8; 8];
-    // SAFETY: the buffers are ours and as long as passed.
-    unsafe {
-        libc::epoll_wait(ep, evs.as_mut_ptr(), 4, -1);
-        while libc::recv(fd, buf.as_mut_ptr().cast(), 8, libc::MSG_DONTWAIT) > 0 {}
+    let _ = p.wait(None);
+    // SAFETY: the buffer is ours and as long as passed.
+    while unsafe { libc::recv(fd, buf.as_mut_ptr().cast(), 8, libc::MSG_DONTWAIT) } > 0 {}
+}
+
+/// The 1 ms clock of a floor or ping-pong run: the robot node's timerfd, slept on in a poller.
+struct Ticks {
+    timer: gaitmix_ipc::TimerFd,
+    poller: gaitmix_ipc::Poller,
+}
+
+impl Ticks {
+    fn new() -> Option<Self> {
+        let timer = gaitmix_ipc::TimerFd::new(Duration::from_millis(1)).ok()?;
+        let poller = poller_of(timer.fd())?;
+        Some(Ticks { timer, poller })
+    }
+
+    /// Blocks until the next tick.
+    fn next(&mut self) {
+        while self.timer.consume() == 0 {
+            let _ = self.poller.wait(Some(Duration::from_millis(5)));
+        }
     }
 }
 
@@ -181,7 +193,9 @@ fn floor(secs: f64, wake: Wake) -> Vec<u64> {
             return out;
         }
         if pid == 0 {
-            let ep = epoll_of(sp[1]);
+            let Some(mut ep) = poller_of(sp[1]) else {
+                libc::_exit(1);
+            };
             let mut seen = 0;
             loop {
                 match wake {
@@ -196,26 +210,19 @@ fn floor(secs: f64, wake: Wake) -> Vec<u64> {
                         futex_wake(pong);
                     }
                     Wake::Datagram => {
-                        datagram_wait(ep, sp[1]);
+                        datagram_wait(&mut ep, sp[1]);
                         datagram_send(sp[1], 0);
                     }
                 }
             }
         }
-        let ep = epoll_of(sp[0]);
-        let tfd = libc::timerfd_create(libc::CLOCK_MONOTONIC, libc::TFD_CLOEXEC);
-        let period = libc::timespec {
-            tv_sec: 0,
-            tv_nsec: 1_000_000,
+        let (Some(mut ep), Some(mut ticks)) = (poller_of(sp[0]), Ticks::new()) else {
+            libc::kill(pid, libc::SIGKILL);
+            libc::waitpid(pid, core::ptr::null_mut(), 0);
+            return out;
         };
-        let spec = libc::itimerspec {
-            it_interval: period,
-            it_value: period,
-        };
-        libc::timerfd_settime(tfd, 0, &spec, core::ptr::null_mut());
-        let mut buf = [0u8; 8];
         for i in 1..=n {
-            libc::read(tfd, buf.as_mut_ptr().cast(), 8);
+            ticks.next();
             let start = std::time::Instant::now();
             match wake {
                 Wake::Futex => {
@@ -231,14 +238,14 @@ fn floor(secs: f64, wake: Wake) -> Vec<u64> {
                 }
                 Wake::Datagram => {
                     datagram_send(sp[0], i);
-                    datagram_wait(ep, sp[0]);
+                    datagram_wait(&mut ep, sp[0]);
                 }
             }
             out.push(start.elapsed().as_nanos() as u64);
         }
         libc::kill(pid, libc::SIGKILL);
         libc::waitpid(pid, core::ptr::null_mut(), 0);
-        for fd in [tfd, ep, sp[0], sp[1]] {
+        for fd in sp {
             libc::close(fd);
         }
         libc::munmap(page, 4096);
@@ -378,19 +385,11 @@ mod bell {
         }
         let n = (secs * 1000.0) as usize;
         out.reserve(n);
-        let timer = gaitmix_ipc::TimerFd::new(Duration::from_millis(1));
-        let Ok(timer) = timer else {
+        let Some(mut ticks) = super::Ticks::new() else {
             return out;
         };
-        let mut poller = match gaitmix_ipc::Poller::new() {
-            Ok(p) if p.add(timer.fd(), 0).is_ok() => p,
-            _ => return out,
-        };
         while out.len() < n {
-            if timer.consume() == 0 {
-                let _ = poller.wait(Some(Duration::from_millis(5)));
-                continue;
-            }
+            ticks.next();
             let start = std::time::Instant::now();
             let _ = notifier.notify_with_custom_event_id(PING);
             // A blocking wait: iceoryx2's `timed_wait` on the semaphore event is an adaptive
