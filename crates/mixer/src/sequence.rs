@@ -28,6 +28,9 @@ pub const QUEUE: usize = 4;
 /// 100 ms), s.
 pub const NOTICE_S: f64 = 0.1;
 
+/// How many retargets of one step can blend at once ([`SequenceManager::retarget`]).
+pub const BLENDS: usize = 4;
+
 /// What the sequence manager outputs every sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Tick {
@@ -61,9 +64,9 @@ pub struct SequenceManager {
     head: usize,
     len: usize,
     current: Option<(Step, bool)>,
-    /// A step taking the current one's place mid-step ([`SequenceManager::retarget`]): the
-    /// step, the index its blend started at, the blend's length in samples.
-    blend: Option<(Step, usize, usize)>,
+    /// Steps taking the current one's place mid-step ([`SequenceManager::retarget`]), oldest
+    /// first: the step, the index its blend started at, the blend's length in samples.
+    blends: [Option<(Step, usize, usize)>; BLENDS],
     index: usize,
     ticks: u64,
     started: usize,
@@ -82,7 +85,7 @@ impl SequenceManager {
             head: 0,
             len: 0,
             current: None,
-            blend: None,
+            blends: [None; BLENDS],
             index: 0,
             ticks: 0,
             started: 0,
@@ -117,8 +120,8 @@ impl SequenceManager {
 
     /// The step being played (the one taking its place, during a [`retarget`](Self::retarget)).
     pub fn current(&self) -> Option<Step> {
-        match self.blend {
-            Some((to, _, _)) => Some(to),
+        match self.blends.iter().rev().flatten().next() {
+            Some((to, _, _)) => Some(*to),
             None => self.current.map(|(s, _)| s),
         }
     }
@@ -129,8 +132,11 @@ impl SequenceManager {
     /// `over` samples with a smoothstep `3s² − 2s³` (position continuous, velocity continuous at
     /// both ends), then playing `step` alone to its end; `stopping` are the stopping steps after
     /// it. Beyond the paper (issue 14 item 3: a footprint moved within the step a push hits).
-    /// Refused with [`StepError::QueueFull`] when a step is queued after the current one (it was
-    /// planned from the current step's end) or a blend is under way, and with
+    /// A retarget while another's blend is under way blends from what that one plays, so a step
+    /// can be moved again as the estimate of a push improves; when a later blend is over, the
+    /// earlier ones are too. Refused with [`StepError::QueueFull`] when a step is queued after
+    /// the current one (it was planned from the current step's end) or [`BLENDS`] blends are
+    /// under way, and with
     /// [`StepError::NotRetargetable`] when no step is played, the current one is a stopping step,
     /// `step` is longer than the current one or the blend would not end before `step` does.
     /// Nothing changes on error.
@@ -140,16 +146,17 @@ impl SequenceManager {
         stopping: Stopping,
         over: usize,
     ) -> Result<(), StepError> {
-        if self.len > 0 || self.blend.is_some() {
+        let free = self.blends.iter().position(Option::is_none);
+        let (Some(free), 0) = (free, self.len) else {
             return Err(StepError::QueueFull);
-        }
-        let Some((cur, false)) = self.current else {
+        };
+        let (Some((_, false)), Some(cur)) = (self.current, self.current()) else {
             return Err(StepError::NotRetargetable);
         };
         if step.samples > cur.samples || over == 0 || self.index + over + 2 >= step.samples {
             return Err(StepError::NotRetargetable);
         }
-        self.blend = Some((step, self.index, over));
+        self.blends[free] = Some((step, self.index, over));
         self.fallback = stopping;
         Ok(())
     }
@@ -196,7 +203,7 @@ impl SequenceManager {
             && self.index + 2 >= step.samples
         {
             self.current = None;
-            self.blend = None;
+            self.blends = [None; BLENDS];
         }
         if self.current.is_none() {
             let next = match self.pop() {
@@ -221,20 +228,28 @@ impl SequenceManager {
         } else {
             self.index += 1;
         }
-        // A retarget's blend over: the new step alone from here on.
-        let blended = matches!(&self.blend, Some((_, from, over)) if self.index >= from + over);
-        if blended
-            && let Some((to, _, _)) = self.blend.take()
-            && let Some(cur) = self.current.as_mut()
-        {
-            cur.0 = to;
+        // A retarget's blend over: the new step alone from here on, and the blends before it
+        // with it.
+        let done = self
+            .blends
+            .iter()
+            .rposition(|b| matches!(b, Some((_, from, over)) if self.index >= from + over));
+        if let Some(j) = done {
+            if let (Some((to, _, _)), Some(cur)) = (self.blends[j], self.current.as_mut()) {
+                cur.0 = to;
+            }
+            self.blends.rotate_left(j + 1);
+            for b in &mut self.blends[BLENDS - (j + 1)..] {
+                *b = None;
+            }
         }
         let t = self.ticks as f64 * dt;
         self.ticks += 1;
         match &self.current {
             Some((step, stopping)) => {
                 let mut sample = step.sample(p, self.index);
-                if let Some((to, from, over)) = &self.blend {
+                // Each retarget from what was played when it came.
+                for (to, from, over) in self.blends.iter().flatten() {
                     let s = self.index.saturating_sub(*from) as f64 / *over as f64;
                     sample = blend(&sample, &to.sample(p, self.index), s.min(1.0));
                 }

@@ -112,7 +112,10 @@ impl<'a> Walker<'a> {
     /// played reference from the old step to the new one over the next `over` samples
     /// ([`SequenceManager::retarget`]); the next steps and the stopping steps connect to the new
     /// one as to any step (Eqs. (3)–(6) at its end). Only while nothing is queued after the
-    /// current step and it is not a stopping step. On error nothing changes.
+    /// current step and it is not a stopping step. A step can be given another footprint again
+    /// while an earlier one still blends in (up to [`BLENDS`](crate::sequence::BLENDS) at once):
+    /// the new blend starts from what is played, so a footprint can follow an estimate that
+    /// improves during the step. On error nothing changes.
     pub fn retarget(&mut self, fp: &Footprint, over: usize) -> Result<Step, StepError> {
         self.retarget_paced(fp, None, over)
     }

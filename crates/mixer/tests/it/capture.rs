@@ -7,7 +7,7 @@ use gaitmix_core::model::Side;
 use gaitmix_core::pose::{BodyReference, LevelPose};
 use gaitmix_mixer::capture::{CaptureParams, capture_deviation, footprint_shift};
 use gaitmix_mixer::footprint::{Footprint, StepError};
-use gaitmix_mixer::sequence::Tick;
+use gaitmix_mixer::sequence::{BLENDS, Tick};
 use gaitmix_mixer::walker::Walker;
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 
@@ -319,16 +319,136 @@ fn a_retarget_refused_changes_nothing() {
         w.retarget(&Footprint::default(), 100),
         Err(StepError::QueueFull)
     );
-    // While a blend is under way.
+    // While as many blends as the sequence manager holds are under way (each accepted).
     let mut w = walker();
     let _ = walk_into(&mut w, 2, 100);
-    w.retarget(&Footprint::from_mm_deg(50.0, 0.0, 0.0), 200)
-        .expect("first retarget");
-    w.tick();
+    for i in 0..BLENDS {
+        w.retarget(
+            &Footprint::from_mm_deg(10.0 * (i + 1) as f64, 0.0, 0.0),
+            300,
+        )
+        .expect("a retarget while the earlier ones blend");
+        w.tick();
+    }
+    let mut same = w.clone();
     assert_eq!(
         w.retarget(&Footprint::default(), 100),
         Err(StepError::QueueFull)
     );
+    assert_eq!(w.state(), same.state());
+    for _ in 0..300 {
+        assert_eq!(w.tick(), same.tick());
+    }
+}
+
+#[test]
+fn a_step_moved_again_during_its_blend_lands_on_the_last_move_without_a_jump() {
+    let mut w = walker();
+    let at = walk_into(&mut w, 3, 150);
+    let old = w.current().expect("a step");
+    let p = w.patterns().clone();
+    let land = old.touchdown(&p, at.index, 10).expect("it lands later");
+    let first = w
+        .retarget(
+            &Footprint::from_mm_deg(40.0, 0.0, 0.0),
+            land - at.index - 20,
+        )
+        .expect("first move");
+    // 150 ms into the first blend, the step is moved again, further.
+    for _ in 0..150 {
+        w.tick();
+    }
+    let again = w.tick();
+    let fp = Footprint::from_mm_deg(110.0, 30.0, 0.0);
+    let over = land - again.index - 20;
+    let mut without = w.clone();
+    let second = w
+        .retarget(&fp, over)
+        .expect("second move during the first blend");
+    assert_eq!(
+        w.current(),
+        Some(second),
+        "the walker reports the last move"
+    );
+    // The first sample after it: what the first blend alone plays, within the second
+    // smoothstep's first increment (3 / over² of the distance from that to the new step).
+    let (t, u) = (w.clone().tick(), without.tick());
+    let step_gap = poses(&u.sample)
+        .iter()
+        .zip(poses(&second.sample(&p, t.index)).iter())
+        .map(|(x, y)| dist(x, y))
+        .fold(0.0, f64::max);
+    let jump = poses(&t.sample)
+        .iter()
+        .zip(poses(&u.sample).iter())
+        .map(|(x, y)| dist(x, y))
+        .fold(0.0, f64::max);
+    assert!(
+        jump <= 3.0 * step_gap / (over as f64).powi(2) + 1e-12,
+        "jump of {jump} m at the second move"
+    );
+    // Per tick, the blended reference moves by at most the fastest of the three steps plus each
+    // smoothstep's steepest slope (1.5 / its length) times the largest distance between them.
+    let (mut gap, mut speed) = (0.0f64, 0.0f64);
+    for i in at.index..=land {
+        let now = [old.sample(&p, i), first.sample(&p, i), second.sample(&p, i)];
+        let before = [
+            old.sample(&p, i - 1),
+            first.sample(&p, i - 1),
+            second.sample(&p, i - 1),
+        ];
+        for a in &now {
+            for b in &now {
+                for (x, y) in poses(a).iter().zip(poses(b).iter()) {
+                    gap = gap.max(dist(x, y));
+                }
+            }
+        }
+        for (a, b) in now.iter().zip(before.iter()) {
+            for (x, y) in poses(a).iter().zip(poses(b).iter()) {
+                speed = speed.max(dist(x, y));
+            }
+        }
+    }
+    assert!(gap > 0.05, "the steps differ by {gap} m only");
+    let first_over = (land - at.index - 20) as f64;
+    let bound = speed + 1.5 * gap / first_over + 1.5 * gap / over as f64 + 1e-12;
+    let (mut prev, mut worst) = (again.sample, 0.0f64);
+    let mut last = again;
+    loop {
+        let t = w.tick();
+        if t.steps_started != 3 {
+            break;
+        }
+        for (x, y) in poses(&t.sample).iter().zip(poses(&prev).iter()) {
+            worst = worst.max(dist(x, y));
+        }
+        if t.index >= again.index + over {
+            // Past the last blend: the last move's step exactly.
+            for (x, y) in poses(&t.sample)
+                .iter()
+                .zip(poses(&second.sample(&p, t.index)).iter())
+            {
+                assert!(dist(x, y) < 1e-12, "sample {} off the last move", t.index);
+            }
+        }
+        prev = t.sample;
+        last = t;
+        if t.request_next && w.queued() == 0 {
+            w.command(&Footprint::default()).expect("next step");
+        }
+    }
+    assert!(worst <= bound, "a tick moved {worst} m, bound {bound} m");
+    // The swing sole ends on the last move's landing, and the next step stands on it.
+    let end = last.sample.sole(second.swing);
+    let landing = second.landing();
+    assert!(
+        (end.x - landing.x).hypot(end.y - landing.y) < 1e-9,
+        "landed {} m from the last move's footprint",
+        (end.x - landing.x).hypot(end.y - landing.y)
+    );
+    assert_ne!(landing, first.landing());
+    assert_eq!(w.current().expect("next").stance, landing);
 }
 
 #[test]
