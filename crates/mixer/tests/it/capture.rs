@@ -5,9 +5,11 @@
 
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::{BodyReference, LevelPose};
+use gaitmix_mixer::Patterns;
 use gaitmix_mixer::capture::{CaptureParams, capture_deviation, footprint_shift};
 use gaitmix_mixer::footprint::{Footprint, StepError};
 use gaitmix_mixer::sequence::{BLENDS, Tick};
+use gaitmix_mixer::step::Step;
 use gaitmix_mixer::walker::Walker;
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 
@@ -36,6 +38,46 @@ fn poses(s: &BodyReference) -> [LevelPose; 3] {
 
 fn dist(a: &LevelPose, b: &LevelPose) -> f64 {
     ((a.x - b.x).powi(2) + (a.y - b.y).powi(2) + (a.z - b.z).powi(2)).sqrt()
+}
+
+/// The largest distance between the poses of two references.
+fn gap(a: &BodyReference, b: &BodyReference) -> f64 {
+    poses(a)
+        .iter()
+        .zip(poses(b).iter())
+        .map(|(x, y)| dist(x, y))
+        .fold(0.0, f64::max)
+}
+
+/// Plays step `n` of `w` to its end from `prev` (the sample played last), answering requests
+/// with stepping in place; every sample from index `exact` on must be `step`'s. Returns the
+/// largest move of a tick, the ticks played and the last tick of the step.
+fn play_out(
+    w: &mut Walker,
+    p: &Patterns,
+    n: usize,
+    mut prev: BodyReference,
+    step: &Step,
+    exact: usize,
+) -> (f64, usize, Option<Tick>) {
+    let (mut worst, mut ticks, mut last) = (0.0f64, 0, None);
+    loop {
+        let t = w.tick();
+        if t.steps_started != n {
+            return (worst, ticks, last);
+        }
+        ticks += 1;
+        worst = worst.max(gap(&t.sample, &prev));
+        if t.index >= exact {
+            let off = gap(&t.sample, &step.sample(p, t.index));
+            assert!(off < 1e-12, "sample {} is {off} m off the step", t.index);
+        }
+        prev = t.sample;
+        last = Some(t);
+        if t.request_next && w.queued() == 0 {
+            w.command(&Footprint::default()).expect("next step");
+        }
+    }
 }
 
 #[test]
@@ -227,32 +269,14 @@ fn a_quicker_step_mid_step_lands_sooner_without_a_jump_and_connects() {
         }
     }
     let bound = speed + 1.5 * gap / over as f64 + 1e-12;
-    let mut prev = old.sample(&p, at.index);
-    let (mut worst, mut ticks) = (0.0f64, 0usize);
-    let mut last = None;
-    loop {
-        let t = w.tick();
-        if t.steps_started != 3 {
-            break;
-        }
-        ticks += 1;
-        for (x, y) in poses(&t.sample).iter().zip(poses(&prev).iter()) {
-            worst = worst.max(dist(x, y));
-        }
-        if t.index >= at.index + over {
-            for (x, y) in poses(&t.sample)
-                .iter()
-                .zip(poses(&new.sample(&p, t.index)).iter())
-            {
-                assert!(dist(x, y) < 1e-12, "sample {} off the new step", t.index);
-            }
-        }
-        prev = t.sample;
-        last = Some(t);
-        if t.request_next && w.queued() == 0 {
-            w.command(&Footprint::default()).expect("next step");
-        }
-    }
+    let (worst, ticks, last) = play_out(
+        &mut w,
+        &p,
+        3,
+        old.sample(&p, at.index),
+        &new,
+        at.index + over,
+    );
     assert!(worst <= bound, "a tick moved {worst} m, bound {bound} m");
     // It ends on the quicker step's clock: its last sample is the new step's last.
     let last = last.expect("ticks");
@@ -373,23 +397,15 @@ fn a_step_moved_again_during_its_blend_lands_on_the_last_move_without_a_jump() {
     // The first sample after it: what the first blend alone plays, within the second
     // smoothstep's first increment (3 / over² of the distance from that to the new step).
     let (t, u) = (w.clone().tick(), without.tick());
-    let step_gap = poses(&u.sample)
-        .iter()
-        .zip(poses(&second.sample(&p, t.index)).iter())
-        .map(|(x, y)| dist(x, y))
-        .fold(0.0, f64::max);
-    let jump = poses(&t.sample)
-        .iter()
-        .zip(poses(&u.sample).iter())
-        .map(|(x, y)| dist(x, y))
-        .fold(0.0, f64::max);
+    let step_gap = gap(&u.sample, &second.sample(&p, t.index));
+    let jump = gap(&t.sample, &u.sample);
     assert!(
         jump <= 3.0 * step_gap / (over as f64).powi(2) + 1e-12,
         "jump of {jump} m at the second move"
     );
     // Per tick, the blended reference moves by at most the fastest of the three steps plus each
     // smoothstep's steepest slope (1.5 / its length) times the largest distance between them.
-    let (mut gap, mut speed) = (0.0f64, 0.0f64);
+    let (mut spread, mut speed) = (0.0f64, 0.0f64);
     for i in at.index..=land {
         let now = [old.sample(&p, i), first.sample(&p, i), second.sample(&p, i)];
         let before = [
@@ -399,45 +415,19 @@ fn a_step_moved_again_during_its_blend_lands_on_the_last_move_without_a_jump() {
         ];
         for a in &now {
             for b in &now {
-                for (x, y) in poses(a).iter().zip(poses(b).iter()) {
-                    gap = gap.max(dist(x, y));
-                }
+                spread = spread.max(gap(a, b));
             }
         }
         for (a, b) in now.iter().zip(before.iter()) {
-            for (x, y) in poses(a).iter().zip(poses(b).iter()) {
-                speed = speed.max(dist(x, y));
-            }
+            speed = speed.max(gap(a, b));
         }
     }
-    assert!(gap > 0.05, "the steps differ by {gap} m only");
+    assert!(spread > 0.05, "the steps differ by {spread} m only");
     let first_over = (land - at.index - 20) as f64;
-    let bound = speed + 1.5 * gap / first_over + 1.5 * gap / over as f64 + 1e-12;
-    let (mut prev, mut worst) = (again.sample, 0.0f64);
-    let mut last = again;
-    loop {
-        let t = w.tick();
-        if t.steps_started != 3 {
-            break;
-        }
-        for (x, y) in poses(&t.sample).iter().zip(poses(&prev).iter()) {
-            worst = worst.max(dist(x, y));
-        }
-        if t.index >= again.index + over {
-            // Past the last blend: the last move's step exactly.
-            for (x, y) in poses(&t.sample)
-                .iter()
-                .zip(poses(&second.sample(&p, t.index)).iter())
-            {
-                assert!(dist(x, y) < 1e-12, "sample {} off the last move", t.index);
-            }
-        }
-        prev = t.sample;
-        last = t;
-        if t.request_next && w.queued() == 0 {
-            w.command(&Footprint::default()).expect("next step");
-        }
-    }
+    let bound = speed + 1.5 * spread / first_over + 1.5 * spread / over as f64 + 1e-12;
+    // Past the last blend: the last move's step exactly.
+    let (worst, _, last) = play_out(&mut w, &p, 3, again.sample, &second, again.index + over);
+    let last = last.expect("ticks");
     assert!(worst <= bound, "a tick moved {worst} m, bound {bound} m");
     // The swing sole ends on the last move's landing, and the next step stands on it.
     let end = last.sample.sole(second.swing);
