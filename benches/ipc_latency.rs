@@ -1,6 +1,7 @@
 //! The robot → balancer → robot round trip across processes, in real time (`cargo bench --bench
 //! ipc_latency`): `gaitmix launch --realtime` walks for 60 s at 1 ms, the robot node timing every
-//! tick from writing the sensors to reading the balancer's targets, beside the same loop with the
+//! tick from writing the sensors to reading the balancer's targets (data through iceoryx2, the
+//! two wake-ups through the nodes' futex bells, `gaitmix_ipc::Bell`), beside the same loop with the
 //! controller called in the robot's own process (`--inprocess-balancer`). Prints p50, p99, p99.9,
 //! max, the deadline misses (targets later than the 500 µs deadline: the servo held the last
 //! ones) and the timer overruns, with the machine's load average. Not a test: nothing is
@@ -435,7 +436,7 @@ fn main() {
         "{:<28} {:>7} {:>9} {:>9} {:>9} {:>9} {:>8} {:>9} {:>6} {:>5}  load average before -> after",
         "loop", "ticks", "p50", "p99", "p99.9", "max", "missed", "overruns", "held", "fell"
     );
-    run("processes (iceoryx2)", "procs", secs, &[]);
+    run("processes (iceoryx2+bells)", "procs", secs, &[]);
     run(
         "one process (direct call)",
         "direct",

@@ -11,6 +11,7 @@
 //! | [`topic`] | latest-value topics and ordered streams on iceoryx2 blackboards with wake-up events: no heap allocation per message |
 //! | [`ns`] | per-run namespaces ([`Namespace`]), the per-process context ([`Ipc`]), dead-node cleanup |
 //! | [`poll`], [`timer`] | an allocation-free epoll over the readers' wake-ups, the 1 ms timerfd |
+//! | [`bell`] | a futex wake-up in shared memory for the 1 ms round trip (robot → balancer → robot) |
 //! | [`alloc_count`] | a counting allocator for the no-allocation tests |
 //!
 //! Every iceoryx2 generic is instantiated in this crate, behind concrete types (`SensorsWriter`,
@@ -36,6 +37,7 @@
 #![warn(missing_docs)]
 
 pub mod alloc_count;
+pub mod bell;
 pub mod clock;
 pub mod error;
 pub mod msg;
@@ -46,6 +48,7 @@ pub mod timer;
 pub mod topic;
 pub mod wire;
 
+pub use bell::Bell;
 pub use error::{IpcError, Op, WireError};
 pub use ns::{Ipc, Namespace, Peers};
 pub use poll::Poller;
@@ -54,6 +57,14 @@ pub use timer::TimerFd;
 /// The iceoryx2 service flavour: inter-process, single-threaded ports (create them on the
 /// thread that uses them).
 pub(crate) type Svc = iceoryx2::prelude::ipc::Service;
+
+/// The [`Bell`]s of a namespace, by the node that waits on each.
+pub mod bells {
+    /// The balancer's: rung by the robot (sensors) and the sequence manager (references).
+    pub const BALANCER: &str = "balancer";
+    /// The robot's, in real time: rung by the balancer (joint targets).
+    pub const ROBOT: &str = "robot";
+}
 
 /// The topic names (the last part of `gaitmix/<ns>/<topic>`).
 pub mod topics {

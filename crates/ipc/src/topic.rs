@@ -7,7 +7,8 @@
 //!   (`EntryHandleMut::update_with_copy`, a lock-free single-producer cell in shared memory) and
 //!   read by copy, neither of which allocates;
 //! * an **event** service for the wake-ups: the writer notifies after each update, readers wait
-//!   on their listener's file descriptor (with [`crate::Poller`]).
+//!   on their listener's file descriptor (with [`crate::Poller`]). The 1 ms round trip's two
+//!   waits (the balancer's, the real-time robot's) are on [`crate::Bell`]s instead.
 //!
 //! Two kinds, as concrete types per message (the macro at the bottom; iceoryx2's generics are
 //! instantiated here, once, and never in a crate that uses these):
@@ -52,8 +53,9 @@ pub const MAX_NODES: usize = 16;
 
 /// Attribute every gaitmix service carries; a process of another schema fails to open it.
 pub const SCHEMA_KEY: &str = "gaitmix.schema";
-/// The schema version (the message layouts of this build).
-pub const SCHEMA_VERSION: &str = "1";
+/// The schema version (the message layouts and wake-ups of this build; 2: the round trip's
+/// [`crate::Bell`]s).
+pub const SCHEMA_VERSION: &str = "2";
 
 /// The event id of "new data".
 const DATA: EventId = EventId::new(1);

@@ -10,10 +10,10 @@ use gaitmix_core::controller::{Controller, ControllerParams};
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_ipc::msg::{Header, JointTargetsMsg, MAX_JOINTS, ReferenceMsg, SensorsMsg};
 use gaitmix_ipc::topic::{JointTargetsWriter, ReferenceStreamReader, SensorsReader};
-use gaitmix_ipc::{Ipc, clock, topics, wire};
+use gaitmix_ipc::{Bell, Ipc, bells, clock, topics, wire};
 use gaitmix_sim::plant::initial_posture;
 
-use crate::{Counters, NodeError, NodeOptions, RunWatch, Status, Waiter, period_ns};
+use crate::{Counters, NodeError, NodeOptions, RunWatch, Status, period_ns};
 
 /// References kept (the sequence manager runs one tick ahead).
 const KEPT: usize = 8;
@@ -29,7 +29,11 @@ pub struct BalancerNode<'r> {
     sensors: SensorsReader,
     refs: ReferenceStreamReader,
     targets: JointTargetsWriter,
-    waiter: Waiter,
+    /// Its wake-up ([`bells::BALANCER`]) and the ring count last read.
+    bell: Bell,
+    armed: u32,
+    /// The robot's, rung after each answer.
+    robot_bell: Bell,
     kept: [Option<ReferenceMsg>; KEPT],
     pending: Option<SensorsMsg>,
     answered: Option<u64>,
@@ -52,10 +56,14 @@ impl<'r> BalancerNode<'r> {
         dt: f64,
     ) -> Result<Option<Self>, NodeError> {
         let ipc = Ipc::new(&opts.ns, "balancer")?;
-        let sensors = SensorsReader::open(&ipc, topics::SENSORS)?;
-        let mut refs = ReferenceStreamReader::open(&ipc, topics::REFERENCE)?;
+        // Woken by its bell, rung by the robot (sensors) and the sequence manager (references),
+        // not by the topics' events (module docs of `gaitmix_ipc::bell`).
+        let bell = Bell::open(&opts.ns, bells::BALANCER)?;
+        let robot_bell = Bell::open(&opts.ns, bells::ROBOT)?;
+        let mut armed = bell.arm();
+        let sensors = SensorsReader::open_unwoken(&ipc, topics::SENSORS)?;
+        let mut refs = ReferenceStreamReader::open_unwoken(&ipc, topics::REFERENCE)?;
         let targets = JointTargetsWriter::open(&ipc, topics::TARGETS)?;
-        let mut waiter = Waiter::new(&[sensors.fd(), refs.fd()])?;
         let m = &robot.model;
         let mut status = Status::new(Some(Duration::from_secs(2)));
         let first = loop {
@@ -71,9 +79,8 @@ impl<'r> BalancerNode<'r> {
             if status.due() {
                 eprintln!("[balancer] waiting for the sequence manager's first reference");
             }
-            waiter.wait(Duration::from_millis(100))?;
-            refs.drain_events()?;
-            sensors.drain_events()?;
+            bell.wait(armed, Duration::from_millis(100));
+            armed = bell.arm();
         };
         let body = wire::body_of(&first.body).map_err(|error| NodeError::Refused {
             what: "first reference",
@@ -98,7 +105,9 @@ impl<'r> BalancerNode<'r> {
             sensors,
             refs,
             targets,
-            waiter,
+            bell,
+            armed,
+            robot_bell,
             kept,
             pending: None,
             answered: None,
@@ -114,17 +123,18 @@ impl<'r> BalancerNode<'r> {
     /// once the run has ended or a signal arrived.
     ///
     /// The sensors are read, and answered when their tick's reference is kept, before the
-    /// wake-ups are drained and the references read: the sequence manager runs one tick ahead,
-    /// so the reference is normally kept since its own wake-up, and the two listeners' system
-    /// calls stay off the robot → balancer → robot round trip (issue 9's latency).
+    /// references are read: the sequence manager runs one tick ahead, so the reference is
+    /// normally kept since its own ring, and reading the stream stays off the robot → balancer
+    /// → robot round trip (issue 9's latency).
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
-        self.waiter.wait(timeout)?;
+        // Asleep unless the bell rang since the topics were last read; armed again before they
+        // are read now, so a ring while they are read makes the next wait return at once.
+        self.bell.wait(self.armed, timeout);
+        self.armed = self.bell.arm();
         if !self.take_sensors() {
             return Ok(false);
         }
         self.try_answer()?;
-        self.sensors.drain_events()?;
-        self.refs.drain_events()?;
         for r in self.refs.by_ref() {
             if wire::check_tick(&r.header, r.header.seq, self.dt_ns).is_ok() {
                 self.kept[(r.header.seq % KEPT as u64) as usize] = Some(r);
@@ -209,6 +219,7 @@ impl<'r> BalancerNode<'r> {
         msg.rates[..self.rates.len()].copy_from_slice(&self.rates);
         msg.sent_mono_ns = clock::mono_ns();
         self.targets.write(&msg)?;
+        self.robot_bell.ring();
         self.answered = Some(s.header.seq);
         self.counters.handled += 1;
         Ok(())

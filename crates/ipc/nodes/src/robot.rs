@@ -23,7 +23,7 @@ use gaitmix_ipc::topic::{
     FrameStreamWriter, JointTargetsReader, LoggerStatusReader, RING, ReferenceStreamReader,
     SensorsWriter, StepEventStreamReader, StepEventStreamWriter, TickWriter,
 };
-use gaitmix_ipc::{Ipc, TimerFd, clock, topics, wire};
+use gaitmix_ipc::{Bell, Ipc, TimerFd, bells, clock, topics, wire};
 use gaitmix_mixer::footprint::Rejected;
 use gaitmix_mixer::mix::Patterns;
 use gaitmix_sim::book::BookEvent;
@@ -158,6 +158,10 @@ pub struct RobotNode<'r> {
     frames: FrameStreamWriter,
     logger: LoggerStatusReader,
     targets_waiter: Waiter,
+    /// Its bell, rung by the balancer with the targets (real time), and the balancer's, rung
+    /// with the sensors.
+    bell: Bell,
+    balancer_bell: Bell,
     refs_waiter: Waiter,
     logger_waiter: Waiter,
     status: Status,
@@ -189,6 +193,8 @@ impl<'r> RobotNode<'r> {
         let frames = FrameStreamWriter::open(&ipc, topics::FRAMES)?;
         let logger = LoggerStatusReader::open(&ipc, topics::LOGGER)?;
         let targets_waiter = Waiter::new(&[targets.fd()])?;
+        let bell = Bell::open(&node.ns, bells::ROBOT)?;
+        let balancer_bell = Bell::open(&node.ns, bells::BALANCER)?;
         let refs_waiter = Waiter::new(&[refs.fd()])?;
         let logger_waiter = Waiter::new(&[logger.fd()])?;
         if robot.model.n_q() > MAX_JOINTS || robot.model.n_links() > MAX_LINKS {
@@ -214,6 +220,8 @@ impl<'r> RobotNode<'r> {
             frames,
             logger,
             targets_waiter,
+            bell,
+            balancer_bell,
             refs_waiter,
             logger_waiter,
             status: Status::new(node.status_every),
@@ -337,6 +345,7 @@ impl<'r> RobotNode<'r> {
         let now = clock::mono_ns();
         m.sent_mono_ns = now;
         self.sensors.write(&m)?;
+        self.balancer_bell.ring();
         Ok(now)
     }
 
@@ -467,11 +476,10 @@ impl<'r> RobotNode<'r> {
                             Wait::Gone | Wait::Stopped => {}
                         }
                     }
-                    // Woken, read the targets first and consume the wake-ups after the round
-                    // trip: draining the listener is two system calls on the critical path
-                    // (issue 9's latency). Level-triggered, so a wake-up not yet drained
-                    // only makes the next wait return at once.
+                    // On the robot's bell, not the topic's event (issue 9's latency: module
+                    // docs of `gaitmix_ipc::bell`); armed before each look at the targets.
                     Timing::RealTime => loop {
+                        let armed = self.bell.arm();
                         if let Some(x) = check(&mut self.targets) {
                             got = Some(x);
                             break;
@@ -481,13 +489,7 @@ impl<'r> RobotNode<'r> {
                             late += 1;
                             break;
                         }
-                        if self.targets_waiter.wait(left)? {
-                            if let Some(x) = check(&mut self.targets) {
-                                got = Some(x);
-                                break;
-                            }
-                            self.targets.drain_events()?;
-                        }
+                        self.bell.wait(armed, left);
                     },
                 }
                 match got {
@@ -537,10 +539,6 @@ impl<'r> RobotNode<'r> {
             }
             // The sequence manager computes tick k + 1 while this one steps.
             self.publish_tick(k, false)?;
-            if self.timing == Timing::RealTime && !self.opts.inprocess_balancer {
-                // The wake-ups of this tick's targets, off the round trip.
-                self.targets.drain_events()?;
-            }
             let use_rates = if got.is_some() || self.opts.inprocess_balancer {
                 &rates
             } else {

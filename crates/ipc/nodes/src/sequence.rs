@@ -18,7 +18,7 @@ use gaitmix_ipc::msg::{
     Header, MixedStepMsg, ReferenceMsg, StepMsg, StepRequestMsg, outcome, ref_flags,
 };
 use gaitmix_ipc::topic::{MixedStepReader, ReferenceStreamWriter, StepRequestWriter, TickReader};
-use gaitmix_ipc::{Ipc, WireError, topics, wire};
+use gaitmix_ipc::{Bell, Ipc, WireError, bells, topics, wire};
 use gaitmix_mixer::generator::{GenState, Generator};
 use gaitmix_mixer::mix::Patterns;
 use gaitmix_mixer::sequence::{NOTICE_S, SequenceManager};
@@ -38,6 +38,8 @@ pub struct SequenceNode<'a> {
     requests: StepRequestWriter,
     answers: MixedStepReader,
     refs: ReferenceStreamWriter,
+    /// Rung after each reference: the balancer waits on it.
+    balancer_bell: Bell,
     waiter: Waiter,
     answer_waiter: Waiter,
     /// The state after the last queued step (or the stopping step being played).
@@ -83,6 +85,7 @@ impl<'a> SequenceNode<'a> {
         let requests = StepRequestWriter::open(&ipc, topics::STEP_REQUEST)?;
         let answers = MixedStepReader::open(&ipc, topics::MIXED_STEP)?;
         let refs = ReferenceStreamWriter::open(&ipc, topics::REFERENCE)?;
+        let balancer_bell = Bell::open(&opts.ns, bells::BALANCER)?;
         let waiter = Waiter::new(&[clock.fd(), answers.fd()])?;
         let answer_waiter = Waiter::new(&[answers.fd()])?;
         Ok(SequenceNode {
@@ -94,6 +97,7 @@ impl<'a> SequenceNode<'a> {
             requests,
             answers,
             refs,
+            balancer_bell,
             waiter,
             answer_waiter,
             basis: 1,
@@ -259,6 +263,7 @@ impl<'a> SequenceNode<'a> {
             _pad: [0; 7],
             step,
         })?;
+        self.balancer_bell.ring();
         Ok(())
     }
 
