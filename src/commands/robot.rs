@@ -1,5 +1,7 @@
 //! `gaitmix robot init URDF`: a first robot.toml for a humanoid URDF, with what was read off the
 //! URDF and what was guessed (`gaitmix_robots::init`; docs/robot.md explains every key).
+//! `gaitmix robot push-bound`: the pendulum's bound on what stepping can add to the push a
+//! robot survives (`gaitmix_mixer::push_bound`).
 
 use std::path::PathBuf;
 
@@ -13,6 +15,38 @@ pub enum Command {
     /// guesses the posture, limits, timing and gains from the leg length and the mass; prints
     /// every guess. The result loads; check it, then `gaitmix build-patterns --robot`.
     Init(InitArgs),
+    /// The most stepping can add to the push the balancer alone holds, from the linear inverted
+    /// pendulum of the robot's mass and centre of mass, its step limits and its step timing
+    /// (normal step, double support, quickest pace family): per direction, for a push at the
+    /// worst moment of a step and for a foot that could lift at once; with --balancer-n, what
+    /// that makes of the ratio stepping / balancer alone.
+    PushBound(PushBoundArgs),
+}
+
+/// Arguments of `gaitmix robot push-bound`.
+#[derive(clap::Args)]
+pub struct PushBoundArgs {
+    /// robot.toml of the robot (default: the built-in H6).
+    #[arg(long)]
+    robot: Option<PathBuf>,
+    /// How long the push lasts, s.
+    #[arg(long, default_value_t = 0.1)]
+    push_s: f64,
+    /// The largest push the balancer alone survives, N (measured, e.g. by
+    /// `examples/push_sweep.py --modes balancer`).
+    #[arg(long)]
+    balancer_n: Option<f64>,
+    /// The smallest push the balancer alone falls to, N (the balancer's true limit lies below
+    /// it); default: --balancer-n.
+    #[arg(long)]
+    balancer_fails_n: Option<f64>,
+    /// What if every step could reach this far, mm (default: the step limits of robot.toml).
+    #[arg(long)]
+    reach_mm: Option<f64>,
+    /// What if the quickest step took this long, s (default: the shortest of robot.toml's
+    /// normal step and `[patterns] step_times_ms`).
+    #[arg(long)]
+    quick_s: Option<f64>,
 }
 
 /// Arguments of `gaitmix robot init`.
@@ -33,6 +67,7 @@ pub struct InitArgs {
 pub fn run(cmd: &Command) -> anyhow::Result<()> {
     match cmd {
         Command::Init(args) => init(args),
+        Command::PushBound(args) => push_bound(args),
     }
 }
 
@@ -76,5 +111,135 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
         "next: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR` (it fits the grid to the robot)",
         out.display()
     )?;
+    Ok(())
+}
+
+fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {
+    use gaitmix::core::kinematics::{LinkPoses, forward_kinematics};
+    use gaitmix::mixer::push_bound::{PushBound, first_touchdown, worst_touchdown};
+    use gaitmix::posture::{nominal_q, nominal_torso};
+
+    let push_s = super::check_range("--push-s", args.push_s, 1e-3, 10.0)?;
+    let held = args
+        .balancer_n
+        .map(|f| super::check_range("--balancer-n", f, 1e-3, 1e6))
+        .transpose()?;
+    let fails = match args.balancer_fails_n {
+        None => held,
+        Some(f) => {
+            let f = super::check_range("--balancer-fails-n", f, 1e-3, 1e6)?;
+            match held {
+                None => anyhow::bail!("--balancer-fails-n needs --balancer-n"),
+                Some(h) if f < h => anyhow::bail!(
+                    "--balancer-fails-n {f} is below --balancer-n {h}: the balancer cannot fall to a smaller push than one it survives"
+                ),
+                Some(_) => Some(f),
+            }
+        }
+    };
+    let robot = super::load_robot(args.robot.as_deref())?;
+    let m = &robot.model;
+    let q = nominal_q(m).context("solving the nominal posture")?;
+    let mut poses = Box::new(LinkPoses::default());
+    forward_kinematics(m, &nominal_torso(m), &q, &mut poses)?;
+    let height = m.com(&poses.poses).z;
+    let p = &m.params;
+    let (normal, ds) = (p.normal_step, p.double_support);
+    let quick = match args.quick_s {
+        Some(t) => super::check_range("--quick-s", t, 2.0 * ds, normal)?,
+        None => robot
+            .patterns
+            .step_times()
+            .iter()
+            .copied()
+            .fold(normal, f64::min),
+    };
+    let reach_override = args
+        .reach_mm
+        .map(|r| super::check_range("--reach-mm", r, 0.0, 1e4).map(|r| r * 1e-3))
+        .transpose()?;
+    let worst = worst_touchdown(normal, quick, ds);
+    // A foot lifting at the push and swinging at the quickest pace: its single support.
+    let swing = quick * (1.0 - ds / normal);
+    let bound = |reach: f64| PushBound {
+        mass: m.total_mass(),
+        height,
+        push_s,
+        reach,
+        step_s: quick,
+    };
+    let b = bound(reach_override.unwrap_or(p.forward_limit));
+    outln!(
+        "{}: {:.1} kg, centre of mass {:.0} mm up (nominal posture): omega = {:.2} /s; a {:.2} s push",
+        m.name,
+        m.total_mass(),
+        height * 1e3,
+        b.omega(),
+        push_s
+    )?;
+    outln!(
+        "steps of {:.2} s with {:.2} s of double support, the quickest pace {:.2} s: the first touchdown after a push comes {:.2} s later at worst (a push just after a touchdown), {:.2} s if a foot lifted at the push",
+        normal,
+        ds,
+        quick,
+        worst,
+        swing
+    )?;
+    outln!()?;
+    outln!(
+        "{:<10} {:>8} {:>14} {:>14}{}",
+        "direction",
+        "reach mm",
+        "+N worst time",
+        "+N lift now",
+        if held.is_some() {
+            "   stepping <= N   ratio <=   2x needs a touchdown within"
+        } else {
+            ""
+        }
+    )?;
+    for (name, reach) in [
+        ("forward", p.forward_limit),
+        ("backward", p.backward_limit),
+        ("sideward", p.sideward_limit),
+    ] {
+        let b = bound(reach_override.unwrap_or(reach));
+        let (at_worst, at_once) = (b.extra_force(worst), b.extra_force(swing));
+        let mut line = format!(
+            "{name:<10} {:>8.0} {at_worst:>14.1} {at_once:>14.1}",
+            b.reach * 1e3
+        );
+        if let (Some(h), Some(f)) = (held, fails) {
+            let most = f + at_worst;
+            let want = 2.0 * h - f;
+            let needs = match b.landing_for(want) {
+                _ if want <= 0.0 => "no step".to_string(),
+                Some(t) => format!("{t:.3} s"),
+                None => "none will do".to_string(),
+            };
+            line += &format!("   {most:>14.0}   {:>8.2}   {needs:>12}", most / h);
+        }
+        outln!("{line}")?;
+    }
+    outln!()?;
+    outln!("first touchdown and what stepping adds forward, by when in a step the push starts:")?;
+    let n = (normal / 0.1).round().max(1.0) as usize;
+    for i in 0..n {
+        let phase = i as f64 * normal / n as f64;
+        let tau = first_touchdown(phase, normal, quick, ds);
+        outln!(
+            "  {phase:>5.2} s into the step: touchdown {tau:.2} s later, +{:.1} N",
+            b.extra_force(tau)
+        )?;
+    }
+    outln!()?;
+    outln!(
+        "The bound favours stepping: the centre of pressure at the sole's edge at once, every step at the limit in the push's direction, no swing dynamics (gaitmix_mixer::push_bound)."
+    )?;
+    if held.is_some() {
+        outln!(
+            "stepping <= N: the balancer's first failing force plus what stepping adds at the worst time; ratio: that over the balancer's largest survived push; 2x needs: the latest first touchdown for twice it."
+        )?;
+    }
     Ok(())
 }

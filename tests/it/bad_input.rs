@@ -148,6 +148,14 @@ fn numbers_out_of_range_are_refused_with_their_name() {
         (vec!["verify", "--grid", "0"], "--grid 0"),
         (vec!["verify", "--grid", "1"], "--grid 1"),
         (vec!["verify", "--angle-step", "0"], "--angle-step 0"),
+        (
+            vec!["robot", "push-bound", "--push-s", "nan"],
+            "--push-s NaN",
+        ),
+        (
+            vec!["robot", "push-bound", "--balancer-n=-5"],
+            "--balancer-n -5",
+        ),
     ];
     for (args, name) in cases {
         let out = gaitmix(&args);

@@ -41,6 +41,7 @@ pub mod main_planner;
 pub mod mix;
 pub mod pace;
 pub mod planner;
+pub mod push_bound;
 pub mod sequence;
 pub mod step;
 pub mod turn;

@@ -10,6 +10,7 @@ mod capture;
 mod connection;
 mod pace;
 mod props;
+mod push_bound;
 mod rejections;
 mod scenario;
 mod sequence_timing;

@@ -242,3 +242,69 @@ fn a_step_moved_mid_step_is_logged_again_with_its_moved_footprint() {
     );
     assert!(shift > 0.05, "the logged move is only {shift} m");
 }
+
+/// The pendulum's bound (`gaitmix robot push-bound`, `gaitmix_mixer::push_bound`) against the
+/// simulated H6: a push just after a touchdown (4.1 s: the fourth step's swing foot landed at
+/// 0.9 s of its 1.0 s) waits longest for the next one (0.82 s, the next step at its quickest
+/// pace), so stepping can add at most `ΔF(0.82 s)` to the push the balancer alone falls to.
+/// The balancer alone falls to `FAILS` forwards then; stepping, which the bound says cannot
+/// stand above `FAILS + ΔF`, falls to the first 10 N above it. The pendulum's figures are H6's:
+/// its mass, its centre of mass at the nominal posture, its forward step limit, its 0.8 s pace.
+#[test]
+fn above_the_pendulum_bound_stepping_falls_as_the_balancer_alone_does() {
+    use gaitmix_mixer::push_bound::{PushBound, worst_touchdown};
+    const FAILS: f64 = 250.0;
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let m = &robot.model;
+    let mut q = vec![0.0; m.n_q()];
+    gaitmix_core::posture::nominal_q(m, &mut q).expect("posture");
+    let mut poses = Box::new(gaitmix_core::kinematics::LinkPoses::default());
+    gaitmix_core::kinematics::forward_kinematics(
+        m,
+        &gaitmix_core::posture::nominal_torso(m),
+        &q,
+        &mut poses,
+    )
+    .expect("kinematics");
+    let p = &m.params;
+    let quick = robot
+        .patterns
+        .step_times()
+        .iter()
+        .copied()
+        .fold(p.normal_step, f64::min);
+    let tau = worst_touchdown(p.normal_step, quick, p.double_support);
+    let bound = PushBound {
+        mass: m.total_mass(),
+        height: m.com(&poses.poses).z,
+        push_s: 0.1,
+        reach: p.forward_limit,
+        step_s: quick,
+    };
+    let above = ((FAILS + bound.extra_force(tau)) / 10.0).floor() * 10.0 + 10.0;
+    let at = |force: f64| Push {
+        t: 3.2 + p.normal_step - 0.5 * p.double_support,
+        duration: 0.1,
+        force: [force, 0.0, 0.0],
+    };
+    let fps = [Footprint::default(); 10];
+    let alone = walk(&robot, false, vec![at(FAILS)], &fps);
+    let stepping = walk(&robot, true, vec![at(above)], &fps);
+    println!(
+        "push at {:.2} s, touchdown {tau:.2} s later: balancer alone at {FAILS} N fell {}; bound {:.1} N; stepping at {above} N fell {} ({} steps moved)",
+        at(0.0).t,
+        alone.fell,
+        FAILS + bound.extra_force(tau),
+        stepping.fell,
+        stepping.captured.len()
+    );
+    assert!(
+        alone.fell,
+        "the balancer alone stands {FAILS} N: FAILS is not its limit here"
+    );
+    assert!(
+        stepping.fell,
+        "stepping stood {above} N, above the pendulum's bound {:.1} N",
+        FAILS + bound.extra_force(tau)
+    );
+}
