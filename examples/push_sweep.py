@@ -337,6 +337,38 @@ def largest_survived(sweep: Sweep, mode: str, direction: float) -> tuple[Optiona
     return best, True
 
 
+def pendulum_bounds(sweep: Sweep, meta: dict) -> Optional[dict[float, dict[int, float]]]:
+    """Direction -> seed -> the largest push stepping could stand by the pendulum's bound
+    (`gaitmix.Robot.push_bound`, `gaitmix robot push-bound`): the smallest force the balancer
+    alone fell to in that seed and direction (its limit lies below it) plus the most a step adds
+    for that seed's push time. A seed in which the balancer alone never fell has no bound. None
+    without both modes or with a gaitmix that has no push_bound."""
+    if not ("balancer" in sweep.modes and "stepping" in sweep.modes and hasattr(gaitmix.Robot, "push_bound")):
+        return None
+    robot = gaitmix.Robot()
+    start = meta["window"][0]
+    at = {r["seed"]: r["push_t_s"] for r in sweep.rows}
+    out: dict[float, dict[int, float]] = {}
+    for d in sweep.directions:
+        out[d] = {}
+        for s in sweep.seeds:
+            fails = [r["force_n"] for r in sweep.rows
+                     if r["mode"] == "balancer" and r["direction_deg"] == d and r["seed"] == s and r["fell"]]
+            if fails and s in at:
+                # On the push's 1 ms tick: 4.1 - 3.2 is 0.8999999999999995 in floating point.
+                _, _, extra = robot.push_bound(round(at[s] - start, 6), d, meta["duration"])
+                out[d][s] = min(fails) + extra
+    return out
+
+
+def above_bound(sweep: Sweep, bounds: dict[float, dict[int, float]]) -> list[dict]:
+    """The stepping runs that stood at a force above their seed's pendulum bound: none, unless the
+    simulation or the bound is wrong."""
+    return [r for r in sweep.rows
+            if r["mode"] == "stepping" and not r["fell"] and r["seed"] in bounds.get(r["direction_deg"], {})
+            and r["force_n"] > bounds[r["direction_deg"]][r["seed"]]]
+
+
 def survived_text(value: Optional[float], every: bool) -> str:
     """A largest-survived cell."""
     if value is None:
@@ -376,7 +408,9 @@ def markdown(sweep: Sweep, meta: dict) -> str:
               "F and at every smaller force of the sweep (none: it fell at the smallest; ≥: it stood at every "
               "force swept).\n\n")
     both = "balancer" in sweep.modes and "stepping" in sweep.modes
-    head = ["direction", "pushed"] + [f"{m} N" for m in sweep.modes] + (["stepping / balancer"] if both else [])
+    bounds = pendulum_bounds(sweep, meta)
+    head = (["direction", "pushed"] + [f"{m} N" for m in sweep.modes] + (["stepping / balancer"] if both else [])
+            + (["pendulum bound N"] if bounds is not None else []))
     out.write("| " + " | ".join(head) + " |\n" + "|---" * len(head) + "|\n")
     for d in sweep.directions:
         best = {m: largest_survived(sweep, m, d) for m in sweep.modes}
@@ -384,7 +418,17 @@ def markdown(sweep: Sweep, meta: dict) -> str:
         if both:
             (b, _), (s, s_every) = best["balancer"], best["stepping"]
             cells.append("n/a" if not b else ("≥ " if s_every else "") + f"{(s or 0.0) / b:.2f}")
+        if bounds is not None:
+            cells.append(f"{min(bounds[d].values()):.0f}" if bounds[d] else "n/a")
         out.write("| " + " | ".join(cells) + " |\n")
+    if bounds is not None:
+        beyond = above_bound(sweep, bounds)
+        out.write("\nPendulum bound, N: the largest push stepping could stand in every seed by the linear inverted "
+                  "pendulum (`gaitmix robot push-bound`): per seed, the smallest force the balancer alone fell to plus "
+                  "the most a step adds at that seed's push time, the smallest over the seeds (n/a: the balancer "
+                  "alone never fell). Stepping runs that stood above their seed's bound: "
+                  + (", ".join(f"{r['direction_deg']:g}° {r['force_n']:g} N seed {r['seed']}" for r in beyond)
+                     if beyond else "none") + ".\n")
     n = survived_counts(sweep)
     for m in sweep.modes:
         out.write(f"\n{m}: seeds survived of {len(sweep.seeds)}, by direction (rows) and force N (columns)\n\n")
@@ -403,15 +447,28 @@ def cell_colour(fraction: float) -> str:
     return "#" + "".join(f"{round(x + (y - x) * t):02x}" for x, y in zip(a, b))
 
 
+def force_x(forces: list[float], f: float) -> float:
+    """Where force `f` falls on a row of cells of `forces` (cell j spans [j, j + 1), its force at
+    its middle), linear between cell middles and clipped to the row."""
+    if f <= forces[0]:
+        return 0.5 if f == forces[0] else 0.0
+    for j in range(len(forces) - 1):
+        if forces[j] <= f <= forces[j + 1]:
+            return j + 0.5 + (f - forces[j]) / (forces[j + 1] - forces[j])
+    return float(len(forces))
+
+
 def svg(sweep: Sweep, meta: dict) -> str:
     """push_sweep.svg: per mode a grid of direction (rows) by force (columns), each cell coloured by
-    the share of seeds that stood, the largest survived force outlined."""
+    the share of seeds that stood, the largest survived force outlined; in the stepping panel a
+    bar where the pendulum's bound falls (`pendulum_bounds`)."""
     cw, ch, left, top, gap = 38, 24, 150, 70, 40
     panel_w = left + cw * len(sweep.forces)
-    width = max(panel_w * len(sweep.modes) + gap * (len(sweep.modes) - 1) + 20, 780)
+    width = max(panel_w * len(sweep.modes) + gap * (len(sweep.modes) - 1) + 20, 820)
     height = top + ch * len(sweep.directions) + 70
     n = survived_counts(sweep)
     k = len(sweep.seeds)
+    bounds = pendulum_bounds(sweep, meta)
     parts = [
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
         f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="11">',
@@ -445,6 +502,10 @@ def svg(sweep: Sweep, meta: dict) -> str:
                 if best is not None and f == best:
                     parts.append(f'<rect x="{x + 1.5}" y="{y + 1.5}" width="{cw - 3}" height="{ch - 3}" fill="none" '
                                  f'stroke="black" stroke-width="2"/>')
+            if m == "stepping" and bounds is not None and bounds[d]:
+                bx = x0 + left + force_x(sweep.forces, min(bounds[d].values())) * cw
+                parts.append(f'<line class="bound" data-direction="{d:g}" x1="{bx:.1f}" y1="{y + 1}" x2="{bx:.1f}" '
+                             f'y2="{y + ch - 1}" stroke="#2b2bd9" stroke-width="3"/>')
         parts.append("</g>")
     y = top + ch * len(sweep.directions) + 22
     for i, (frac, text) in enumerate([(0.0, "fell in every seed"), (0.5, "some seeds"), (1.0, "stood in every seed")]):
@@ -454,6 +515,10 @@ def svg(sweep: Sweep, meta: dict) -> str:
     parts.append(f'<rect x="{10 + 3 * 170}" y="{y}" width="14" height="14" fill="none" stroke="black" '
                  'stroke-width="2"/>')
     parts.append(f'<text x="{30 + 3 * 170}" y="{y + 11}">largest survived</text>')
+    if bounds is not None:
+        parts.append(f'<line x1="{10 + 4 * 170 + 7}" y1="{y}" x2="{10 + 4 * 170 + 7}" y2="{y + 14}" stroke="#2b2bd9" '
+                     'stroke-width="3"/>')
+        parts.append(f'<text x="{30 + 4 * 170}" y="{y + 11}">pendulum bound</text>')
     parts.append(f'<text x="10" y="{y + 34}">direction: 0° pushes towards +x (forwards), 90° towards +y (left), '
                  '180° towards -x (backwards), 270° towards -y (right)</text>')
     parts.append("</svg>")

@@ -107,6 +107,10 @@ class Robot:
     @property
     def limits(self) -> tuple[float, float, float, list[float]]:
         """Forward, backward and sideward step limits (mm) and the supported turns (degrees)."""
+    def push_bound(self, phase_s: float, direction_deg: float, push_s: float = 0.1) -> tuple[float, float, float]:
+        """The pendulum's bound on stepping to catch a push of `push_s` s starting `phase_s` s into a
+        normal step towards `direction_deg` (0 forwards, 90 left): (first touchdown after the push s,
+        a step's reach that way m, the most N stepping adds to the push the balancer alone holds)."""
     def legs_ik(self, torso: _Pose4, left: _Pose4, right: _Pose4) -> npt.NDArray[np.float64]:
         """The joint vector (rad, `joint_names` order) putting the soles at `left` and `right`
         under `torso`; the other joints at the nominal posture. Raises IkError."""

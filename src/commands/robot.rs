@@ -115,9 +115,7 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
 }
 
 fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {
-    use gaitmix::core::kinematics::{LinkPoses, forward_kinematics};
-    use gaitmix::mixer::push_bound::{PushBound, first_touchdown, worst_touchdown};
-    use gaitmix::posture::{nominal_q, nominal_torso};
+    use gaitmix::mixer::push_bound::RobotBound;
 
     let push_s = super::check_range("--push-s", args.push_s, 1e-3, 10.0)?;
     let held = args
@@ -138,50 +136,34 @@ fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {
         }
     };
     let robot = super::load_robot(args.robot.as_deref())?;
-    let m = &robot.model;
-    let q = nominal_q(m).context("solving the nominal posture")?;
-    let mut poses = Box::new(LinkPoses::default());
-    forward_kinematics(m, &nominal_torso(m), &q, &mut poses)?;
-    let height = m.com(&poses.poses).z;
-    let p = &m.params;
-    let (normal, ds) = (p.normal_step, p.double_support);
-    let quick = match args.quick_s {
-        Some(t) => super::check_range("--quick-s", t, 2.0 * ds, normal)?,
-        None => robot
-            .patterns
-            .step_times()
-            .iter()
-            .copied()
-            .fold(normal, f64::min),
-    };
+    let mut rb = RobotBound::new(&robot, push_s).context("the robot's pendulum")?;
+    if let Some(t) = args.quick_s {
+        rb = rb.with_quick(super::check_range(
+            "--quick-s",
+            t,
+            2.0 * rb.double_support,
+            rb.normal,
+        )?);
+    }
     let reach_override = args
         .reach_mm
         .map(|r| super::check_range("--reach-mm", r, 0.0, 1e4).map(|r| r * 1e-3))
         .transpose()?;
-    let worst = worst_touchdown(normal, quick, ds);
-    // A foot lifting at the push and swinging at the quickest pace: its single support.
-    let swing = quick * (1.0 - ds / normal);
-    let bound = |reach: f64| PushBound {
-        mass: m.total_mass(),
-        height,
-        push_s,
-        reach,
-        step_s: quick,
-    };
-    let b = bound(reach_override.unwrap_or(p.forward_limit));
+    let (worst, swing) = (rb.worst_touchdown(), rb.swing());
+    let b = rb.pendulum_reaching(reach_override.unwrap_or(rb.reach[0]));
     outln!(
         "{}: {:.1} kg, centre of mass {:.0} mm up (nominal posture): omega = {:.2} /s; a {:.2} s push",
-        m.name,
-        m.total_mass(),
-        height * 1e3,
+        robot.model.name,
+        b.mass,
+        b.height * 1e3,
         b.omega(),
         push_s
     )?;
     outln!(
         "steps of {:.2} s with {:.2} s of double support, the quickest pace {:.2} s: the first touchdown after a push comes {:.2} s later at worst (a push just after a touchdown), {:.2} s if a foot lifted at the push",
-        normal,
-        ds,
-        quick,
+        rb.normal,
+        rb.double_support,
+        rb.quick,
         worst,
         swing
     )?;
@@ -199,11 +181,11 @@ fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {
         }
     )?;
     for (name, reach) in [
-        ("forward", p.forward_limit),
-        ("backward", p.backward_limit),
-        ("sideward", p.sideward_limit),
+        ("forward", rb.reach[0]),
+        ("backward", rb.reach[1]),
+        ("sideward", rb.reach[2]),
     ] {
-        let b = bound(reach_override.unwrap_or(reach));
+        let b = rb.pendulum_reaching(reach_override.unwrap_or(reach));
         let (at_worst, at_once) = (b.extra_force(worst), b.extra_force(swing));
         let mut line = format!(
             "{name:<10} {:>8.0} {at_worst:>14.1} {at_once:>14.1}",
@@ -223,10 +205,10 @@ fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {
     }
     outln!()?;
     outln!("first touchdown and what stepping adds forward, by when in a step the push starts:")?;
-    let n = (normal / 0.1).round().max(1.0) as usize;
+    let n = (rb.normal / 0.1).round().max(1.0) as usize;
     for i in 0..n {
-        let phase = i as f64 * normal / n as f64;
-        let tau = first_touchdown(phase, normal, quick, ds);
+        let phase = i as f64 * rb.normal / n as f64;
+        let tau = rb.touchdown(phase);
         outln!(
             "  {phase:>5.2} s into the step: touchdown {tau:.2} s later, +{:.1} N",
             b.extra_force(tau)

@@ -22,7 +22,8 @@
 //!
 //! newtons to the largest push the balancer alone survives, whatever the balancer's own margin.
 //! Every assumption favours stepping: the centre of pressure jumps to the edges at once, every
-//! step reaches the step limit exactly in the push's direction, there is no swing dynamics.
+//! step reaches as far as the step limits let it in the push's direction
+//! ([`RobotBound::reach`]), there is no swing dynamics.
 //! What decides is `τ`, the first touchdown after the push ([`first_touchdown`]): the bound
 //! falls by `e^(−ω τ)`.
 //!
@@ -121,4 +122,139 @@ pub fn first_touchdown(phase: f64, normal: f64, quick: f64, double_support: f64)
 /// start of the last double support, `half + quick − quick_half` s.
 pub fn worst_touchdown(normal: f64, quick: f64, double_support: f64) -> f64 {
     first_touchdown(normal - 0.5 * double_support, normal, quick, double_support)
+}
+
+/// Why a robot's bound could not be set up: its nominal posture has no leg solution, or its
+/// forward kinematics refused the joint vector.
+#[cfg(feature = "std")]
+#[derive(Debug, thiserror::Error)]
+pub enum BoundError {
+    /// The nominal posture (`gaitmix_core::posture::nominal_q`).
+    #[error("solving the nominal posture: {0}")]
+    Posture(#[from] gaitmix_core::posture::LegsError),
+    /// Forward kinematics of that posture.
+    #[error("forward kinematics of the nominal posture: {0}")]
+    Kinematics(#[from] gaitmix_core::kinematics::FkError),
+}
+
+/// A robot's bound: its pendulum ([`PushBound`]: its mass, its centre of mass's height at the
+/// nominal posture) with its walk's timing and step limits (robot.toml).
+#[cfg(feature = "std")]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RobotBound {
+    /// The pendulum, its `reach` forwards ([`reach`](Self::reach)), its `step_s`
+    /// [`quick`](Self::quick).
+    pub pendulum: PushBound,
+    /// Normal step time, s.
+    pub normal: f64,
+    /// The quickest step time: the shortest of the normal step and the pace families'.
+    pub quick: f64,
+    /// Double support per normal step, s.
+    pub double_support: f64,
+    /// How far one touchdown moves the edge of the support on, forwards, backwards and sideways,
+    /// m. Forwards and backwards the step limit between the feet: the new sole's edge is that far
+    /// beyond the stance sole's. Sideways the most of two cases: a foot on the ground steps out
+    /// by the sideward limit, and a foot in the air on the push's side lands the stance width
+    /// plus the sideward limit away from the stance foot, its outer edge beyond the stance sole's
+    /// inner edge by `stance + sideward + outer − inner`.
+    pub reach: [f64; 3],
+}
+
+#[cfg(feature = "std")]
+impl RobotBound {
+    /// The bound of `robot` for a push of `push_s` s.
+    pub fn new(robot: &gaitmix_core::load::LoadedRobot, push_s: f64) -> Result<Self, BoundError> {
+        let m = &robot.model;
+        let mut q = std::vec![0.0; m.n_q()];
+        gaitmix_core::posture::nominal_q(m, &mut q)?;
+        let mut poses = std::boxed::Box::new(gaitmix_core::kinematics::LinkPoses::default());
+        gaitmix_core::kinematics::forward_kinematics(
+            m,
+            &gaitmix_core::posture::nominal_torso(m),
+            &q,
+            &mut poses,
+        )?;
+        let p = &m.params;
+        let quick = robot
+            .patterns
+            .step_times()
+            .iter()
+            .copied()
+            .fold(p.normal_step, f64::min);
+        Ok(RobotBound {
+            pendulum: PushBound {
+                mass: m.total_mass(),
+                height: m.com(&poses.poses).z,
+                push_s,
+                reach: p.forward_limit,
+                step_s: quick,
+            },
+            normal: p.normal_step,
+            quick,
+            double_support: p.double_support,
+            reach: [
+                p.forward_limit,
+                p.backward_limit,
+                (p.stance_width + p.sideward_limit + p.sole.outer - p.sole.inner)
+                    .max(p.sideward_limit),
+            ],
+        })
+    }
+
+    /// The same with the quickest step taking `quick` s instead.
+    pub fn with_quick(mut self, quick: f64) -> Self {
+        self.quick = quick;
+        self.pendulum.step_s = quick;
+        self
+    }
+
+    /// How far a step reaches in the direction `direction` (rad; 0 forwards, π/2 to the left),
+    /// m: to the edge of the rectangle of [`reach`](Self::reach) (forward or backward by
+    /// sideward).
+    pub fn reach(&self, direction: f64) -> f64 {
+        let (s, c) = (libm::sin(direction), libm::cos(direction));
+        let along = if c > 1e-12 {
+            self.reach[0] / c
+        } else if c < -1e-12 {
+            self.reach[1] / -c
+        } else {
+            f64::INFINITY
+        };
+        let across = if s.abs() > 1e-12 {
+            self.reach[2] / s.abs()
+        } else {
+            f64::INFINITY
+        };
+        along.min(across)
+    }
+
+    /// The first touchdown after a push `phase` s into a normal step ([`first_touchdown`]), s.
+    pub fn touchdown(&self, phase: f64) -> f64 {
+        first_touchdown(phase, self.normal, self.quick, self.double_support)
+    }
+
+    /// The longest wait for a touchdown over a step ([`worst_touchdown`]), s.
+    pub fn worst_touchdown(&self) -> f64 {
+        worst_touchdown(self.normal, self.quick, self.double_support)
+    }
+
+    /// A foot lifting at the push and swinging at the quickest pace: its single support, s.
+    pub fn swing(&self) -> f64 {
+        self.quick * (1.0 - self.double_support / self.normal)
+    }
+
+    /// The pendulum with the steps reaching `reach` m.
+    pub fn pendulum_reaching(&self, reach: f64) -> PushBound {
+        PushBound {
+            reach,
+            ..self.pendulum
+        }
+    }
+
+    /// The most stepping adds, N, to the push the balancer alone holds, for a push `phase` s
+    /// into a step in the direction `direction` (rad).
+    pub fn extra_force(&self, phase: f64, direction: f64) -> f64 {
+        self.pendulum_reaching(self.reach(direction))
+            .extra_force(self.touchdown(phase))
+    }
 }

@@ -137,6 +137,35 @@ impl Robot {
         Ok(PyArray1::from_vec(py, q))
     }
 
+    /// The linear inverted pendulum's bound on stepping to catch a push (`gaitmix robot
+    /// push-bound`, `gaitmix_mixer::push_bound`) for a push of `push_s` s starting `phase_s` s
+    /// into a normal step, towards `direction_deg` (0 forwards, 90 to the left): the first
+    /// touchdown after the push, s; how far a step reaches that way, m; and the most stepping
+    /// adds to the push the balancer alone holds, N. Raises ValueError for a number that is not
+    /// finite or a push that is not positive.
+    #[pyo3(signature = (phase_s, direction_deg, push_s=0.1))]
+    fn push_bound(
+        &self,
+        phase_s: f64,
+        direction_deg: f64,
+        push_s: f64,
+    ) -> PyResult<(f64, f64, f64)> {
+        if !(phase_s.is_finite() && direction_deg.is_finite() && push_s.is_finite() && push_s > 0.0)
+        {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "push_bound({phase_s}, {direction_deg}, push_s={push_s}): the numbers must be finite and push_s positive"
+            )));
+        }
+        let rb = gaitmix_mixer::push_bound::RobotBound::new(&self.inner, push_s)
+            .map_err(|e| RobotError::new_err(e.to_string()))?;
+        let dir = direction_deg.to_radians();
+        Ok((
+            rb.touchdown(phase_s),
+            rb.reach(dir),
+            rb.extra_force(phase_s, dir),
+        ))
+    }
+
     fn __repr__(&self) -> String {
         let m = &self.inner.model;
         format!(

@@ -139,6 +139,48 @@ def test_the_stepping_mode_ran(sweep):
     assert "stepping / balancer" in (sweep / "push_sweep.md").read_text()
 
 
+@pytest.mark.skipif(not STEPPING, reason="the pendulum bound needs both modes")
+def test_the_pendulum_bound_is_the_balancers_failing_force_plus_a_steps_most(sweep):
+    """The balancer alone fell to 1500 N in both directions: the bound is 1500 N plus what
+    `Robot.push_bound` says a step adds at the seed's push time; stepping stood at no force above
+    it (it stood at 50 N only), and the picture marks it once per direction."""
+    rows = read_rows(sweep)
+    text = (sweep / "push_sweep.md").read_text()
+    lines = text.splitlines()
+    header = next(l for l in lines if l.startswith("| direction | pushed |"))
+    columns = [c.strip() for c in header.strip("|").split("|")]
+    assert columns[-1] == "pendulum bound N"
+    robot = push_sweep.gaitmix.Robot()
+    start = push_sweep.push_window()[0]
+    for line in lines[lines.index(header) + 2:lines.index(header) + 2 + len(DIRECTIONS)]:
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        d = float(cells[0].rstrip("°"))
+        t = next(float(r["push_t_s"]) for r in rows if float(r["direction_deg"]) == d)
+        touchdown, reach, extra = robot.push_bound(round(t - start, 6), d, 0.1)
+        assert 0.0 < touchdown <= 0.82 + 1e-9 and 0.0 < reach <= 0.316 + 1e-9 and extra > 0.0
+        assert float(cells[-1]) == pytest.approx(1500.0 + extra, abs=0.5)
+    assert "Stepping runs that stood above their seed's bound: none." in text
+    root = ET.parse(sweep / "push_sweep.svg").getroot()
+    bars = [e for e in root.iter("{http://www.w3.org/2000/svg}line") if e.get("class") == "bound"]
+    assert sorted(float(b.get("data-direction")) for b in bars) == sorted(DIRECTIONS)
+
+
+def test_a_run_above_its_seeds_bound_is_listed():
+    """A made-up sweep: the balancer fell to 200 N in seed 0; stepping stood at 400 N there,
+    beyond 200 N plus what any step adds just after a touchdown (17 N forwards on H6)."""
+    window = push_sweep.push_window()
+    t = round(window[0] + 0.9, 3)  # just after the fourth step's touchdown
+    rows = [{"mode": m, "direction_deg": 0.0, "force_n": f, "seed": 0, "push_t_s": t, "fell": fell,
+             "fell_at_s": None, "steps": 7, "sim_s": 1.0}
+            for m, f, fell in [("balancer", 200.0, True), ("balancer", 400.0, True),
+                               ("stepping", 200.0, False), ("stepping", 400.0, False)]]
+    sweep = push_sweep.Sweep(["balancer", "stepping"], [0.0], [200.0, 400.0], [0], rows)
+    bounds = push_sweep.pendulum_bounds(sweep, {"window": window, "duration": 0.1})
+    assert bounds[0.0][0] == pytest.approx(200.0 + push_sweep.gaitmix.Robot().push_bound(0.9, 0.0)[2])
+    assert 210.0 < bounds[0.0][0] < 230.0
+    assert [(r["mode"], r["force_n"]) for r in push_sweep.above_bound(sweep, bounds)] == [("stepping", 400.0)]
+
+
 @pytest.mark.parametrize("args, message", [
     (["--forces", "100,-50"], "a force is a magnitude"),
     (["--forces", ""], "an empty list"),

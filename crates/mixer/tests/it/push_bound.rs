@@ -129,3 +129,48 @@ fn the_first_touchdown_follows_the_walks_timeline() {
     let grid = (0..10_000).map(|i| td(i as f64 * 1e-4)).fold(0.0, f64::max);
     assert!((grid - worst).abs() < 1e-9, "grid {grid}, worst {worst}");
 }
+
+#[test]
+fn h6s_bound_takes_its_figures_from_its_robot_files() {
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let rb = gaitmix_mixer::push_bound::RobotBound::new(&robot, 0.1).expect("H6's pendulum");
+    // robot.toml: 1.0 s steps, 0.2 s double support, pace families 0.8 and 1.1 s; limits 160 mm
+    // forwards and backwards, 140 mm sideward; the URDF's 55 kg (its masses to 10 mg).
+    assert_eq!((rb.normal, rb.double_support, rb.quick), (1.0, 0.2, 0.8));
+    assert!(
+        (rb.pendulum.mass - 55.0).abs() < 1e-3,
+        "{}",
+        rb.pendulum.mass
+    );
+    // Its centre of mass stands above the hips (0.49 m) and below the hips with straight legs
+    // plus the torso's own (0.58 + 0.16 m, the figures' zero pose).
+    assert!(
+        rb.pendulum.height > 0.49 && rb.pendulum.height < 0.74,
+        "{}",
+        rb.pendulum.height
+    );
+    // Sideways: a foot in the air on the push's side lands 176 mm (the stance) + 140 mm out, its
+    // outer edge 70 mm beyond, from the stance sole's inner edge 70 mm inside its centre.
+    let side = 0.176 + 0.14 + 0.07 - 0.07;
+    let d = std::f64::consts::PI / 180.0;
+    for (deg, want) in [
+        (0.0, 0.16),
+        (180.0, 0.16),
+        (90.0, side),
+        (270.0, side),
+        (45.0, 0.16 / (45.0 * d).cos()),
+        (30.0, 0.16 / (30.0 * d).cos()),
+        (80.0, side / (80.0 * d).sin()),
+    ] {
+        let got = rb.reach(deg * d);
+        assert!(
+            (got - want).abs() < 1e-9,
+            "{deg} deg: {got} m, want {want} m"
+        );
+    }
+    assert!((rb.worst_touchdown() - 0.82).abs() < 1e-12);
+    assert!((rb.swing() - 0.64).abs() < 1e-12);
+    // Forwards, the extra force is the pendulum's at the first touchdown.
+    let e = rb.extra_force(0.3, 0.0);
+    assert!((e - rb.pendulum.extra_force(0.42)).abs() < 1e-9, "{e}");
+}

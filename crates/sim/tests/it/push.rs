@@ -252,35 +252,12 @@ fn a_step_moved_mid_step_is_logged_again_with_its_moved_footprint() {
 /// its mass, its centre of mass at the nominal posture, its forward step limit, its 0.8 s pace.
 #[test]
 fn above_the_pendulum_bound_stepping_falls_as_the_balancer_alone_does() {
-    use gaitmix_mixer::push_bound::{PushBound, worst_touchdown};
+    use gaitmix_mixer::push_bound::RobotBound;
     const FAILS: f64 = 250.0;
     let robot = gaitmix_robots::h6::robot().expect("H6");
-    let m = &robot.model;
-    let mut q = vec![0.0; m.n_q()];
-    gaitmix_core::posture::nominal_q(m, &mut q).expect("posture");
-    let mut poses = Box::new(gaitmix_core::kinematics::LinkPoses::default());
-    gaitmix_core::kinematics::forward_kinematics(
-        m,
-        &gaitmix_core::posture::nominal_torso(m),
-        &q,
-        &mut poses,
-    )
-    .expect("kinematics");
-    let p = &m.params;
-    let quick = robot
-        .patterns
-        .step_times()
-        .iter()
-        .copied()
-        .fold(p.normal_step, f64::min);
-    let tau = worst_touchdown(p.normal_step, quick, p.double_support);
-    let bound = PushBound {
-        mass: m.total_mass(),
-        height: m.com(&poses.poses).z,
-        push_s: 0.1,
-        reach: p.forward_limit,
-        step_s: quick,
-    };
+    let rb = RobotBound::new(&robot, 0.1).expect("H6's pendulum");
+    let (p, tau) = (&robot.model.params, rb.worst_touchdown());
+    let bound = rb.pendulum;
     let above = ((FAILS + bound.extra_force(tau)) / 10.0).floor() * 10.0 + 10.0;
     let at = |force: f64| Push {
         t: 3.2 + p.normal_step - 0.5 * p.double_support,
