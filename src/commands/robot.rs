@@ -43,8 +43,8 @@ pub struct PushBoundArgs {
     /// What if every step could reach this far, mm (default: the step limits of robot.toml).
     #[arg(long)]
     reach_mm: Option<f64>,
-    /// What if the quickest step took this long, s (default: the shortest of robot.toml's
-    /// normal step and `[patterns] step_times_ms`).
+    /// What if the quickest step took this long, s, its phases scaled from the normal step's
+    /// (default: the shortest of robot.toml's normal step and `[patterns] step_times_ms`).
     #[arg(long)]
     quick_s: Option<f64>,
 }
@@ -138,12 +138,7 @@ fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {
     let robot = super::load_robot(args.robot.as_deref())?;
     let mut rb = RobotBound::new(&robot, push_s).context("the robot's pendulum")?;
     if let Some(t) = args.quick_s {
-        rb = rb.with_quick(super::check_range(
-            "--quick-s",
-            t,
-            2.0 * rb.double_support,
-            rb.normal,
-        )?);
+        rb = rb.with_quick(super::check_range("--quick-s", t, 0.01, rb.normal)?);
     }
     let reach_override = args
         .reach_mm

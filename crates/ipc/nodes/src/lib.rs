@@ -187,8 +187,7 @@ peer!(
     gaitmix_ipc::topic::MixedStepReader,
     gaitmix_ipc::topic::JointTargetsReader,
     gaitmix_ipc::topic::ReferenceStreamReader,
-    gaitmix_ipc::topic::LoggerStatusReader,
-    gaitmix_ipc::topic::SensorsReader
+    gaitmix_ipc::topic::LoggerStatusReader
 );
 
 /// Waits until `check` gives a value, the peer is gone, or a signal. Lockstep waits have no time
