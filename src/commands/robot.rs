@@ -40,7 +40,8 @@ pub struct PushBoundArgs {
     /// it); default: --balancer-n.
     #[arg(long)]
     balancer_fails_n: Option<f64>,
-    /// What if every step could reach this far, mm (default: the step limits of robot.toml).
+    /// What if every step could reach this far, mm, sideways too (default: from the step limits
+    /// of robot.toml, `RobotBound::reach`).
     #[arg(long)]
     reach_mm: Option<f64>,
     /// What if the quickest step took this long, s, its phases scaled from the normal step's

@@ -3,32 +3,35 @@
 //!
 //! The pendulum of height `h` (ω = √(g/h)) and mass `m` stands on a centre of pressure `p(t)`;
 //! a horizontal push `F` for `d` s adds `F / m` to its acceleration. Its capture point
-//! `ξ = c + ċ/ω` obeys `ξ̇ = ω (ξ − p) + F / (m ω)`, so a robot at rest with `ξ(0) = 0` comes to
-//! rest again (ξ stays bounded) only if
+//! `ξ = c + ċ/ω` obeys `ξ̇ = ω (ξ − p) + F / (m ω)`, so a robot at rest with `ξ(0) = 0` stays
+//! bounded exactly when `∫₀^∞ e^(−ω s) F(s) / (m ω) ds = ω ∫₀^∞ e^(−ω s) p(s) ds`. The centre of
+//! pressure can go no further than the sole's edge `a` until the first touchdown `τ` after the
+//! push starts, and no further than `R` beyond it at each touchdown, at `τ`, `τ + T`,
+//! `τ + 2T`, ...; so the robot comes to rest only if
 //!
 //! ```text
-//! ∫₀^∞ e^(−ω s) F(s) / (m ω) ds  ≤  ω ∫₀^∞ e^(−ω s) p(s) ds,
-//! i.e.  F (1 − e^(−ω d)) / (m ω²)  ≤  a + R e^(−ω τ) / (1 − e^(−ω T)),
+//! F (1 − e^(−ω d)) / (m ω²)  ≤  a + R e^(−ω τ) / (1 − e^(−ω T)).
 //! ```
 //!
-//! with the centre of pressure at the sole's edge `a` from the start (the most any balancer can
-//! do standing), and each foot landing `R` further on in the push's direction (the centre of
-//! pressure moves with it) at `τ`, `τ + T`, `τ + 2T`, ... after the push starts. The left side
-//! with `R = 0` is what the balancer alone holds; so stepping adds at most
+//! With `R = 0` it is what a balancer alone can hold with the margin `a`; so stepping adds at
+//! most
 //!
 //! ```text
 //! ΔF(τ) = m ω² R e^(−ω τ) / ((1 − e^(−ω T)) (1 − e^(−ω d)))
 //! ```
 //!
-//! newtons to the largest push the balancer alone survives, whatever the balancer's own margin.
-//! Every assumption favours stepping: the centre of pressure jumps to the edges at once, every
-//! step reaches as far as the step limits let it in the push's direction
-//! ([`RobotBound::reach`]), there is no swing dynamics.
+//! newtons to the largest push the balancer alone survives, whatever the margin `a`, provided
+//! the stepping controller uses the sole no better than the balancer alone does (the same `a`
+//! in both: here, one balancer with and without steps). Every other assumption favours
+//! stepping: the centre of pressure jumps to the edges at once, every step reaches as far as
+//! the step limits let it in the push's direction ([`RobotBound::reach`]), there is no swing
+//! dynamics, and a foot in the air may land at any moment from the quick step's touchdown on.
 //! What decides is `τ`, the first touchdown after the push ([`first_touchdown`]): the bound
 //! falls by `e^(−ω τ)`.
 //!
 //! `gaitmix robot push-bound` prints it for a robot (README, *Stepping to catch a push*).
-//! Allocation-free and panic-free: not finite in, not finite out.
+//! [`PushBound`] and the free functions are allocation-free and panic-free (not finite in, not
+//! finite out); [`RobotBound::new`] (std) solves the posture and allocates.
 
 /// Standard gravity, m/s².
 const G: f64 = 9.81;
@@ -73,7 +76,9 @@ impl PushBound {
     pub fn extra_force(&self, tau: f64) -> f64 {
         let w = self.omega();
         let steps = 1.0 / (1.0 - libm::exp(-w * self.step_s));
-        self.newtons_per_metre() * self.reach * libm::exp(-w * tau.max(0.0)) * steps
+        // Not `tau.max(0.0)`: that would turn a NaN into 0.
+        let tau = if tau < 0.0 { 0.0 } else { tau };
+        self.newtons_per_metre() * self.reach * libm::exp(-w * tau) * steps
     }
 
     /// The latest first touchdown, s after the push starts, at which stepping can add `extra`
@@ -95,10 +100,11 @@ impl PushBound {
 /// the pace families are, [`crate::pace`]) from their own start:
 ///
 /// - before the quick step's touchdown (`quick − half` of it), the foot in the air lands then;
-/// - after it and before the normal touchdown, the foot in the air lands at the normal
-///   touchdown;
-/// - in the last double support, the next step is taken quick: its foot lands
-///   `normal − phase + quick − half` later.
+/// - after it and before the normal touchdown, the foot in the air lands at once (0): a step
+///   re-timed to a duration between `quick` and `normal` lands now, and the pace families mix
+///   any such duration;
+/// - from the normal touchdown on (at its instant the foot is down), in the last double support,
+///   the next step is taken quick: its foot lands `normal − phase + quick − half` later.
 ///
 /// `phase` is taken modulo `normal`. Not finite in, not finite out.
 pub fn first_touchdown(phase: f64, normal: f64, quick: f64, double_support: f64) -> f64 {
@@ -112,7 +118,7 @@ pub fn first_touchdown(phase: f64, normal: f64, quick: f64, double_support: f64)
     if phase < quick_land {
         quick_land - phase
     } else if phase < normal - half {
-        normal - half - phase
+        0.0
     } else {
         normal - phase + quick_land
     }

@@ -142,7 +142,7 @@ impl Robot {
     /// into a normal step, towards `direction_deg` (0 forwards, 90 to the left): the first
     /// touchdown after the push, s; how far a step reaches that way, m; and the most stepping
     /// adds to the push the balancer alone holds, N. Raises ValueError for a number that is not
-    /// finite or a push that is not positive.
+    /// finite or a push outside [0.001, 10] s (the CLI's `--push-s`).
     #[pyo3(signature = (phase_s, direction_deg, push_s=0.1))]
     fn push_bound(
         &self,
@@ -150,10 +150,9 @@ impl Robot {
         direction_deg: f64,
         push_s: f64,
     ) -> PyResult<(f64, f64, f64)> {
-        if !(phase_s.is_finite() && direction_deg.is_finite() && push_s.is_finite() && push_s > 0.0)
-        {
+        if !(phase_s.is_finite() && direction_deg.is_finite() && (1e-3..=10.0).contains(&push_s)) {
             return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "push_bound({phase_s}, {direction_deg}, push_s={push_s}): the numbers must be finite and push_s positive"
+                "push_bound({phase_s}, {direction_deg}, push_s={push_s}): the numbers must be finite and push_s in [0.001, 10] s"
             )));
         }
         let rb = gaitmix_mixer::push_bound::RobotBound::new(&self.inner, push_s)

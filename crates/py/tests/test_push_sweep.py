@@ -152,12 +152,13 @@ def test_the_pendulum_bound_is_the_balancers_failing_force_plus_a_steps_most(swe
     assert columns[-1] == "pendulum bound N"
     robot = push_sweep.gaitmix.Robot()
     start = push_sweep.push_window()[0]
+    assert SEEDS == 1  # so a direction's one push time is its bound's
     for line in lines[lines.index(header) + 2:lines.index(header) + 2 + len(DIRECTIONS)]:
         cells = [c.strip() for c in line.strip("|").split("|")]
         d = float(cells[0].rstrip("°"))
         t = next(float(r["push_t_s"]) for r in rows if float(r["direction_deg"]) == d)
         touchdown, reach, extra = robot.push_bound(round(t - start, 6), d, 0.1)
-        assert 0.0 < touchdown <= 0.82 + 1e-9 and 0.0 < reach <= 0.316 + 1e-9 and extra > 0.0
+        assert 0.0 <= touchdown <= 0.82 + 1e-9 and 0.0 < reach <= 0.316 + 1e-9 and extra > 0.0
         assert float(cells[-1]) == pytest.approx(1500.0 + extra, abs=0.5)
     assert "Stepping runs that stood above their seed's bound: none." in text
     root = ET.parse(sweep / "push_sweep.svg").getroot()

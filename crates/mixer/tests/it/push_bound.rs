@@ -3,8 +3,8 @@
 
 use gaitmix_mixer::push_bound::{PushBound, first_touchdown, worst_touchdown};
 
-/// H6's figures (55 kg, its centre of mass 0.65 m up, its 160 mm step limit, its 0.8 s pace
-/// family) and the sweep's 0.1 s push.
+/// About H6's figures (55 kg, its centre of mass 0.635 m up, its 160 mm step limit, its 0.8 s
+/// pace family) and the sweep's 0.1 s push.
 const H6: PushBound = PushBound {
     mass: 55.0,
     height: 0.65,
@@ -98,6 +98,7 @@ fn the_landing_for_an_extra_force_inverts_the_extra_force() {
         ..H6
     };
     assert!(bad.extra_force(0.5).is_nan());
+    assert!(H6.extra_force(f64::NAN).is_nan());
     assert_eq!(bad.landing_for(10.0), None);
 }
 
@@ -108,13 +109,15 @@ fn the_first_touchdown_follows_the_walks_timeline() {
     // at 0.9 s.
     let td = |phase: f64| first_touchdown(phase, 1.0, 0.8, 0.2);
     let cases = [
-        (0.0, 0.72),  // the first double support: the coming swing, quick
-        (0.5, 0.22),  // in the air before the quick touchdown
-        (0.8, 0.1),   // in the air after it: the normal touchdown
-        (0.9, 0.82),  // just landed: the next step, quick
-        (0.95, 0.77), // later in the last double support
-        (1.05, 0.67), // the next step's start, as 0.05
-        (-0.1, 0.82), // the previous step's end, as 0.9
+        (0.0, 0.72),     // the first double support: the coming swing, quick
+        (0.5, 0.22),     // in the air before the quick touchdown
+        (0.8, 0.0),      // in the air after it: a step re-timed between 0.8 and 1.0 s lands now
+        (0.899, 0.0),    // just before the normal touchdown
+        (0.9, 0.82),     // at the touchdown instant the foot is down: the next step, quick
+        (0.901, 0.819),  // just landed
+        (0.95, 0.77),    // later in the last double support
+        (1.05, 0.67),    // the next step's start, as 0.05
+        (-0.099, 0.819), // the previous step's end, as 0.901
     ];
     for (phase, want) in cases {
         assert!(

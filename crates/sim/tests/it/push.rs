@@ -279,6 +279,9 @@ fn above_the_pendulum_bound_stepping_falls_as_the_balancer_alone_does() {
         alone.fell,
         "the balancer alone stands {FAILS} N: FAILS is not its limit here"
     );
+    // Stepping acted (the bound is about a robot that steps; that stepping catches pushes the
+    // balancer alone does not is the tests above).
+    assert!(!stepping.captured.is_empty(), "no step was moved");
     assert!(
         stepping.fell,
         "stepping stood {above} N, above the pendulum's bound {:.1} N",
