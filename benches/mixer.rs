@@ -10,7 +10,7 @@
 //! | `sequence_tick_1ms` | one sequence-manager output in a continuous walk (commands included when asked) |
 //! | `sequence_tick_1ms_compact` | the same on the compact library |
 //! | `control_cycle_1ms` | the whole 1 ms controller cycle: `sequence_tick_1ms` + the balancer (filtered ZMP, offset law) + both legs' IK into the joint targets |
-//! | `generate_step_mixture_paced` | `generate_step_mixture` at a 0.9 s step time, between H6's 0.8 and 1.0 s pace families (issue 14) |
+//! | `generate_step_mixture_paced` | `generate_step_mixture` at a 0.9 s step time, between H6's 0.8 and 1.0 s pace families (a step time per step, beyond the paper) |
 //! | `sample_step_paced_901` | every 1 ms sample (901) of that 0.9 s step: both families at the same phase, four samples each (cubic interpolation), mixed |
 //! | `sequence_tick_1ms_paced` | `sequence_tick_1ms` with H6's pace families and the natural cadence (the step time falls with the stride, 0.8 to 1.1 s) |
 //! | `control_cycle_1ms_paced` | `control_cycle_1ms` on that walk |
@@ -149,7 +149,7 @@ fn benches(c: &mut Criterion) {
             black_box(balancer.step(m, &params, &t.sample, dt, &mut q))
         })
     });
-    // A step time per step (issue 14): the same on H6's pace families.
+    // A step time per step (beyond the paper): the same on H6's pace families.
     let wp = Walker::from_paces(h6::LIBRARY, h6::PACES, m, Side::Left).expect("library");
     let gp = wp.generator();
     c.bench_function("generate_step_mixture_paced", |b| {

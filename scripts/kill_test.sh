@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Issue 9's fault test at full size: 100 SIGKILLs at seeded random times, spread over the main
+# The process split's fault test at full size: 100 SIGKILLs at seeded random times, spread over the main
 # planner, the generator and the logger of a real-time `gaitmix launch` (34 each, 102 runs).
 # Each run checks: no fall, torso tilt under 2 degrees, a stop step and standing (main planner or
 # generator killed), the walk completed (logger killed), a log readable to its last flushed step.

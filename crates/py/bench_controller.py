@@ -1,4 +1,4 @@
-"""Per-call cost of gaitmix.Controller.step from Python (issue 11: fast enough for a 1 ms loop).
+"""Per-call cost of gaitmix.Controller.step from Python (it must fit a 1 ms loop).
 
 Times `Walker.tick()` + `Controller.step(tick, left_wrench, right_wrench)` over a continuous
 walk, in batches; prints the median and the 99th percentile per call over the batches. A bench

@@ -81,14 +81,14 @@ pub struct Sweep {
     pub pace: bool,
 }
 
-/// The bound of the step-time sweeps (issue 14): every cell between the pace families' step
+/// The bound of the step-time sweeps (a step time per step): every cell between the pace families' step
 /// times at most this many times the worst cell at a family's own step time.
 pub const PACE_RATIO: f64 = 2.0;
 
-/// Resolution of the step-time sweeps, s (the issue asks for 0.1 s; every 0.1 s is a point).
+/// Resolution of the step-time sweeps, s (at least every 0.1 s; every 0.1 s is a point).
 pub const PACE_STEP_S: f64 = 0.05;
 
-/// The bound of the turning-angle sweeps (issue 14): every cell's mean whole-body ZMP error at
+/// The bound of the turning-angle sweeps (turning by any angle): every cell's mean whole-body ZMP error at
 /// most this many times the worst cell at the library's angles (the mixture's corners).
 pub const ANGLE_RATIO: f64 = 2.0;
 
@@ -595,8 +595,7 @@ fn angle_axes(name: &str) -> [bool; 2] {
     }
 }
 
-/// The turning-angle sweeps of issue 14 for steps of `foot`, every `step_deg` (1° for the issue's
-/// acceptance) over `[0, θ₂]` (H6: 0..20°)
+/// The turning-angle sweeps for steps of `foot`, every `step_deg` (1° by default) over `[0, θ₂]` (H6: 0..20°)
 /// for both walking directions and both turning directions:
 ///
 /// - `change (θ1, θ2)`: a turning step from the angle `θ1` of the step before to `θ2` (regular
@@ -712,7 +711,7 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
     out
 }
 
-/// The step-time sweeps of issue 14 for steps of `foot`, every [`PACE_STEP_S`] over the pace
+/// The step-time sweeps for steps of `foot`, every [`PACE_STEP_S`] over the pace
 /// families' range (H6: 0.8 to 1.1 s) against one footprint coordinate at as many points (none
 /// for a library of one family):
 ///

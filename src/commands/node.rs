@@ -127,7 +127,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
-    // The wire's step message carries the nominal library's timing only (issue 14: the pace
+    // The wire's step message carries the nominal library's timing only (the pace
     // families run in one process): refuse rather than walk a natural cadence at a fixed one.
     if sc.cadence != gaitmix::mixer::Cadence::Fixed {
         anyhow::bail!(

@@ -36,7 +36,7 @@ pub struct SimArgs {
     no_balancer: bool,
     /// Step to catch a push: when the capture point (from the torso's tilt and rate) leaves
     /// the balancer's range, the step being played and the next ones move towards the fall,
-    /// within the step limits (beyond the paper, issue 14). One process only (not `launch`).
+    /// within the step limits (beyond the paper). One process only (not `launch`).
     #[arg(long)]
     pub(crate) push_stepping: bool,
     /// Seed of the sensor noise (--noise-n) and, in `demo`, of the times and directions of the

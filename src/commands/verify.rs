@@ -199,7 +199,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ratio,
         if feet_ok { "ok" } else { "FAIL (more than 2x)" }
     )?;
-    // Turning by any angle (issue 14): every cell within 2x of the worst at the library's angles.
+    // Turning by any angle (beyond Section 6.2): every cell within 2x of the worst at the library's angles.
     let lib_deg = {
         let w = gaitmix::mixer::Walker::from_library(&lib, &robot.model, Side::Left)?;
         w.generator().patterns.corners.angles.map(f64::to_degrees)
@@ -219,7 +219,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ok &= pass;
         ratio_row(&s.name, &f, pass, ANGLE_RATIO)?;
     }
-    // A step time per step (issue 14): every cell within 2x of the worst at a family's own.
+    // A step time per step (beyond the paper): every cell within 2x of the worst at a family's own.
     let w = gaitmix::mixer::Walker::from_paces(&lib, &paces, &robot.model, Side::Left)?;
     let p = &w.generator().patterns;
     let family_s: Vec<f64> = p.paces.step_samples[..p.paces.count]

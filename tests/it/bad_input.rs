@@ -1,4 +1,4 @@
-//! Regression tests of issue 12 at the command line: each bad input or fault ends with exit
+//! Bad input at the command line: each bad input or fault ends with exit
 //! code 1 (or clap's 2) and a message that names the input and what is wrong; no panic (101),
 //! no abort (134), no device node replaced, no temporary file left, no walk cut without a word.
 

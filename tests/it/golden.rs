@@ -10,7 +10,7 @@
 //!   `pattern_library.rs` checks that the builder still writes exactly these bytes).
 //!
 //! A change that is *meant* to change behaviour regenerates the file with
-//! `GAITMIX_BLESS=1 cargo test --release --test golden` and says why in its commit message.
+//! `GAITMIX_BLESS=1 cargo test --release --test it golden` and says why in its commit message.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -111,9 +111,9 @@ fn library() -> String {
 
 fn render(sections: &[(&str, BTreeMap<String, String>)]) -> String {
     let mut s = String::from(
-        "# Behaviour goldens (tests/golden.rs): FNV-1a 64 digests of what the CLI writes.\n\
+        "# Behaviour goldens (tests/it/golden.rs): FNV-1a 64 digests of what the CLI writes.\n\
          # Regenerate only for a change meant to change behaviour:\n\
-         #   GAITMIX_BLESS=1 cargo test --release --test golden\n",
+         #   GAITMIX_BLESS=1 cargo test --release --test it golden\n",
     );
     for (name, map) in sections {
         s.push_str(&format!("\n[{name}]\n"));

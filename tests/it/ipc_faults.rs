@@ -1,4 +1,4 @@
-//! Issue 9, faults as on a real robot: one node of a real-time `gaitmix launch` is SIGKILLed at a
+//! Faults as on a real robot: one node of a real-time `gaitmix launch` is SIGKILLed at a
 //! seeded random time. Main planner or generator killed: the robot reaches a stop step and
 //! stands (no fall, torso tilt under 2°). Logger killed: the walk completes. In every run the log
 //! is readable up to its last flushed step; a logger started again mid-run writes a new file.

@@ -1,4 +1,4 @@
-//! Issue 9: lockstep `gaitmix launch` (every module of Figure 8 its own process over iceoryx2)
+//! Lockstep `gaitmix launch` (every module of Figure 8 its own process over iceoryx2)
 //! writes the same log as `gaitmix sim` (one process): the same payloads, in the same order, at
 //! the same times, on every topic.
 

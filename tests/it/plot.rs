@@ -235,7 +235,7 @@ fn a_long_walk_is_cut_into_even_panels() {
 fn the_sweep_heat_maps_draw_every_grid_point() {
     // `gaitmix verify --svg` on a 3 x 3 grid: one rectangle per grid point of every multi-cell
     // sweep (evaluated or skipped), the colour bar's bands and its grey swatch, 1 for the
-    // background. The twelve turning-angle sweeps (issue 14) here every 5 deg over 0..20 deg:
+    // background. The twelve turning-angle sweeps here every 5 deg over 0..20 deg:
     // 5 x 5 points each.
     let robot = gaitmix::robots::h6::robot().expect("H6");
     let all =

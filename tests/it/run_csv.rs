@@ -52,7 +52,7 @@ fn the_exported_csv_replays_the_walk() {
     let text = std::fs::read_to_string(&csv_path).expect("csv written");
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("header").split(',').collect();
-    // DESIGN.md format: t, base pose, one column per URDF joint, zmp_ref.
+    // The export's columns: t, base pose, one column per URDF joint, zmp_ref.
     assert_eq!(
         header[..8],
         [

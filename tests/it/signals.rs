@@ -1,4 +1,4 @@
-//! Regression tests of issue 12: Ctrl-C (SIGINT) and SIGTERM during `gaitmix demo`, `sim` and `launch`
+//! Ctrl-C (SIGINT) and SIGTERM during `gaitmix demo`, `sim` and `launch`
 //! finish the MCAP log (summary, index, footer) and exit with 128 + the signal; after SIGKILL,
 //! `gaitmix log recover` makes the log complete and indexed. "Indexed" is checked with the
 //! `mcap` crate's summary reader, which reads the footer, the summary and the chunk indexes, and

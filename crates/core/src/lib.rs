@@ -68,5 +68,5 @@ pub use pose::{BodyReference, GroundPose, LevelPose};
 pub use support::{SupportError, SupportPolygon};
 pub use zmp::{ZmpError, ZmpSum, cart_table_zmp, whole_body_zmp};
 
-/// Standard gravity used throughout gaitmix, m/s² (DESIGN.md: gravity (0, 0, -9.81)).
+/// Standard gravity used throughout gaitmix, m/s² (the ground is z = 0, gravity points along -z).
 pub const GRAVITY: f64 = 9.81;

@@ -2,7 +2,7 @@
 //! allocating and with a nanosecond timeout.
 //!
 //! iceoryx2 0.10's `WaitSet` allocates two `Vec`s on every wake-up by a file descriptor and
-//! rounds its timeout up to whole milliseconds (both measured in the issue 9 prototype); an
+//! rounds its timeout up to whole milliseconds (both measured on a prototype of the process split); an
 //! epoll set with a fixed event array does neither. Level-triggered like the WaitSet: after a
 //! wake-up the caller consumes what woke it (`drain_events`, `TimerFd::consume`), or the next
 //! wait returns at once. The registered fds must stay open while the poller lives.

@@ -1,8 +1,8 @@
 //! [`TimerFd`]: a periodic Linux timerfd, the robot node's 1 ms clock in real-time mode.
 //!
 //! Why not `WaitSet::attach_interval`: iceoryx2 0.10 rounds its epoll timeout up to whole
-//! milliseconds, so a 1 ms interval ticks at ~1.1 ms and ~10 % of the ticks are lost (measured in
-//! the issue 9 prototype). A timerfd has nanosecond resolution and counts its expirations, so a
+//! milliseconds, so a 1 ms interval ticks at ~1.1 ms and ~10 % of the ticks are lost (measured on
+//! a prototype of the process split). A timerfd has nanosecond resolution and counts its expirations, so a
 //! late wake-up is at least counted.
 
 use core::time::Duration;

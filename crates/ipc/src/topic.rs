@@ -3,7 +3,7 @@
 //! Every topic is two iceoryx2 services of one name (`gaitmix/<ns>/<topic>`):
 //!
 //! * a **blackboard** holding the data. iceoryx2's publish-subscribe send allocates one `Rc` per
-//!   loaned sample in 0.10 (upstream issue #101); a blackboard entry is updated in place
+//!   loaned sample in 0.10; a blackboard entry is updated in place
 //!   (`EntryHandleMut::update_with_copy`, a lock-free single-producer cell in shared memory) and
 //!   read by copy, neither of which allocates;
 //! * an **event** service for the wake-ups: the writer notifies after each update, readers wait

@@ -184,7 +184,7 @@ fn a_stale_or_mistimed_tick_is_refused() {
 }
 
 /// Every refusal of the generator crosses with its numbers, the step time of a step time per
-/// step (issue 14, code 8) included; an unknown code is a typed error.
+/// step (code 8, `UnsupportedPace`) included; an unknown code is a typed error.
 #[test]
 fn every_step_error_crosses_exactly() {
     use gaitmix_mixer::footprint::{Axis, StepError};

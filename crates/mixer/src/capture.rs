@@ -1,4 +1,4 @@
-//! Stepping to catch a push (beyond the paper, issue 14 item 3): when the robot's state says the
+//! Stepping to catch a push (beyond the paper): when the robot's state says the
 //! balancer alone cannot hold it, the step planner moves the next footprint towards where the
 //! robot is falling, within the limits, and the step is mixed like any other.
 //!

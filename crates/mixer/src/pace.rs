@@ -1,4 +1,4 @@
-//! A step time per step (beyond the paper, issue 14): pace families of the same catalogue built
+//! A step time per step (beyond the paper): pace families of the same catalogue built
 //! for several normal step times (robot.toml `[patterns] step_times_ms`), mixed at equal phase.
 //!
 //! **Time normalisation.** A step of duration `T` between the families `T_lo ≤ T ≤ T_hi` takes

@@ -13,7 +13,7 @@
 //!   swing foot's position allows;
 //! - an input inside the dead zone (all `|·| < 0.05`, no turn) plans no step: the walker stops.
 //!
-//! The step time ([`plan_pace`], beyond the paper, issue 14): with [`Cadence::Fixed`] (the
+//! The step time ([`plan_pace`], beyond the paper): with [`Cadence::Fixed`] (the
 //! default) every step takes the nominal library's; with [`Cadence::Natural`] the step planner
 //! chooses it with the stride, as a person walks faster by longer *and* quicker steps: with the
 //! input's speed `m = max(|f|, |s|)`, `T = T_max − (T_max − T_min) m` over the pace families'

@@ -1,4 +1,4 @@
-//! How much stepping can add to the push a robot survives (beyond the paper, issue 14): an upper
+//! How much stepping can add to the push a robot survives (beyond the paper): an upper
 //! bound from the linear inverted pendulum, for any step planner that keeps the walk's timing.
 //!
 //! The pendulum of height `h` (ω = √(g/h)) and mass `m` stands on a centre of pressure `p(t)`;

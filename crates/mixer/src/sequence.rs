@@ -131,7 +131,7 @@ impl SequenceManager {
     /// step, on the same clock from the step's start), blending from the one to the other over
     /// `over` samples with a smoothstep `3s² − 2s³` (position continuous, velocity continuous at
     /// both ends), then playing `step` alone to its end; `stopping` are the stopping steps after
-    /// it. Beyond the paper (issue 14 item 3: a footprint moved within the step a push hits).
+    /// it. Beyond the paper: a footprint moved within the step a push hits.
     /// A retarget while another's blend is under way blends from what that one plays, so a step
     /// can be moved again as the estimate of a push improves; when a later blend is over, the
     /// earlier ones are too. Refused with [`StepError::QueueFull`] when a step is queued after

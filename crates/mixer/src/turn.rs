@@ -1,4 +1,4 @@
-//! Turning by any angle up to the library's largest (beyond Section 6.2, issue 14): the turning
+//! Turning by any angle up to the library's largest (beyond Section 6.2): the turning
 //! segments of the library's two angles `θ₁ < θ₂` (H6: 10° and 20°) mixed with each other and
 //! with the straight patterns, keeping the start / regular / end structure of Section 6.2.
 //!

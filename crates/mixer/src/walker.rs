@@ -106,8 +106,8 @@ impl<'a> Walker<'a> {
         Ok(step)
     }
 
-    /// Gives the step being played another footprint, mid-step (beyond the paper, issue 14
-    /// item 3: stepping to catch a push within the step it hits): the step is planned again from
+    /// Gives the step being played another footprint, mid-step (beyond the paper:
+    /// stepping to catch a push within the step it hits): the step is planned again from
     /// where it started with `fp` and the same step time, and the sequence manager blends the
     /// played reference from the old step to the new one over the next `over` samples
     /// ([`SequenceManager::retarget`]); the next steps and the stopping steps connect to the new

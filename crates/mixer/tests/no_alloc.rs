@@ -3,7 +3,7 @@
 //! balancer with its leg IK (`Balancer::step`, fed a synthetic measured ZMP) and the whole
 //! controller call with every foot compliance on (`Controller::step`, fed synthetic foot
 //! wrenches) under a counting global allocator; then the same joystick walk with a step time
-//! per step (issue 14: the pace families of H6, the natural cadence, `Walker::pace` and
+//! per step (the pace families of H6, the natural cadence, `Walker::pace` and
 //! `Walker::command_paced`), whose ticks mix two families at fractional phases.
 
 use std::alloc::{GlobalAlloc, Layout, System};

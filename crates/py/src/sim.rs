@@ -198,7 +198,7 @@ pub(crate) fn simulate(
         Some(sc) => sc.inner.first,
         None => first_foot(first)?,
     };
-    // A scenario's cadence, on the library's pace families (issue 14: a step time per step).
+    // A scenario's cadence, on the library's pace families (a step time per step).
     if let Some(sc) = scenario {
         cfg.cadence = sc.inner.cadence;
     }

@@ -104,7 +104,7 @@ def test_a_random_joystick_walk_is_continuous():
     continuously, and the walk ends with the automatic stop. Per 1 ms tick the torso and soles
     move less than 2 mm (2 m/s); the reference ZMP moves fast in double support, so its jumps are
     read from second differences (a jump J shows there as J): below 1 mm, the connection bound of
-    the mixer issue."""
+    the mixer."""
     rng = random.Random(7)
     w = gaitmix.Walker(first="right")
     rows, steps = [], 0
@@ -168,7 +168,7 @@ def test_legs_ik_of_the_nominal_posture_and_beyond_reach():
 
 
 def test_simulate_walks_h6_in_the_closed_loop(tmp_path):
-    """Six footprints on the simulated H6 with the balancer: no fall, the issue's bounds (10 mm
+    """Six footprints on the simulated H6 with the balancer: no fall, the bounds (10 mm
     footprints, 99 % ZMP inside), the refused footprint reported, the log written; the same
     walk twice gives the same report, and the same log bytes."""
     fps = [(90, 0, 0), (120, 0, 0), (900, 0, 0), (100, 40, 0), (60, 0, 0), (0, 0, 0), (90, 0, 0)]
@@ -216,7 +216,7 @@ def test_simulate_refuses_bad_arguments():
 
 
 def test_plan_refuses_joystick_values_that_are_nan_or_beyond_one():
-    """NaN joystick values walked as 0 and values beyond [-1, 1] were clamped (issue 12)."""
+    """NaN joystick values walked as 0 and values beyond [-1, 1] were clamped; now both are refused."""
     w = gaitmix.Walker(gaitmix.Robot())
     for bad in [(float("nan"), 0.0, 0.0), (0.0, 1.5, 0.0), (0.0, 0.0, float("-inf"))]:
         with pytest.raises(ValueError, match="must be a number in"):

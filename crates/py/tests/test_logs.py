@@ -1,4 +1,4 @@
-"""Killed and interrupted logs open with the standard indexed MCAP reader (issue 12).
+"""Killed and interrupted logs open with the standard indexed MCAP reader.
 
 `gaitmix demo` stopped by SIGINT finishes its log (summary, index, footer); a log left by
 SIGKILL has none, and `gaitmix log recover` writes its complete copy. Both are read with the

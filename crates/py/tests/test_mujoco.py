@@ -109,10 +109,10 @@ def test_the_forward_walk_holds_in_mujoco():
 
 @pytest.mark.parametrize("walk", ["full_range", "demo"])
 def test_side_steps_turns_and_the_demo_hold_in_mujoco(walk):
-    """The issue's other two walks on H6, balancer on: examples/full_range.toml (160 mm strides,
+    """The other two acceptance walks on H6, balancer on: examples/full_range.toml (160 mm strides,
     140 mm side steps while striding, 10 and 20 degree turns forward and backward) and the demo
-    timeline (since issue 14 its turns change angle directly). No fall, footprints within 10 mm
-    and 2 degrees of the command relative to the stance sole, mean ZMP error within the issue's
+    timeline (its turns change angle directly). No fall, footprints within 10 mm
+    and 2 degrees of the command relative to the stance sole, mean ZMP error within
     20 mm; the 95th percentile printed."""
     sc = gaitmix.Scenario.read(ROOT / "examples" / f"{walk}.toml")
     r = mujoco_h6.walk(sc)

@@ -1,10 +1,10 @@
-"""The push sweep of issue 14 (examples/push_sweep.py) on a tiny grid: pushes towards +x and +y
+"""The push sweep (examples/push_sweep.py) on a tiny grid: pushes towards +x and +y
 of 50 N and 1500 N, one seed, on a local Ray of one CPU (a single-node Ray started by the
 script; Ray 2.61 has no in-process local_mode), in the balancer mode and, when the installed
 gaitmix.simulate takes `push_stepping`, in the stepping mode too.
 
 A 50 N push of 0.1 s (5 N s on H6's 55 kg) is far below what the balancer alone holds (the
-probe of the issue: 150 N from the side, 200 N forwards); 1500 N for 0.1 s moves the centre of
+probe runs: 150 N from the side, 200 N forwards); 1500 N for 0.1 s moves the centre of
 mass at about 2.7 m/s, whose capture point lies over half a metre away: beyond any one step of
 H6's footprint range, so it falls in either mode. The files are read back and checked against
 each other: one CSV row per run, the table's largest survived force recomputed from the CSV,
@@ -131,8 +131,8 @@ def test_the_svg_has_one_cell_per_mode_direction_and_force(sweep):
     assert sorted(p.name for p in sweep.iterdir()) == ["push_sweep.csv", "push_sweep.md", "push_sweep.svg"]
 
 
-@pytest.mark.skipif(not STEPPING, reason="the installed gaitmix.simulate has no push_stepping keyword (issue 14: "
-                                         "stepping from the capture point); the sweep ran the balancer mode only")
+@pytest.mark.skipif(not STEPPING, reason="the installed gaitmix.simulate has no push_stepping keyword "
+                                         "(stepping from the capture point); the sweep ran the balancer mode only")
 def test_the_stepping_mode_ran(sweep):
     rows = read_rows(sweep)
     assert {r["mode"] for r in rows} == {"balancer", "stepping"}

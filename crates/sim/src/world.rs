@@ -67,6 +67,12 @@ impl SimConfig {
 /// Why the simulation cannot be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
+    /// A link's mesh has no convex hull (all its vertices on a plane or a line).
+    #[error("link `{0}`: its mesh has no convex hull (flat or degenerate)")]
+    Geometry(String),
+    /// A foot has no geometry that can touch the ground.
+    #[error("foot link `{0}` has no collision or visual geometry to stand on")]
+    FootWithoutGeometry(String),
     /// A joint could not be added to the multibody.
     #[error("joint `{0}` cannot be added to the multibody")]
     Joint(String),
@@ -219,17 +225,37 @@ impl Sim {
         let toes = [m.leg(Side::Left).toe, m.leg(Side::Right).toe];
         for g in &robot.geometry {
             let (h, rel) = &link_body[g.link];
-            let shape = match g.shape {
+            // rapier's cylinder stands along its y axis, URDF's along z: turn it by +90° about x.
+            let mut place = rel * g.origin;
+            let shape = match &g.shape {
                 Shape::Box([x, y, z]) => {
-                    ColliderBuilder::cuboid(x as f32 / 2.0, y as f32 / 2.0, z as f32 / 2.0)
+                    ColliderBuilder::cuboid(*x as f32 / 2.0, *y as f32 / 2.0, *z as f32 / 2.0)
                 }
                 Shape::Cylinder { radius, length } => {
-                    ColliderBuilder::cylinder(length as f32 / 2.0, radius as f32)
+                    place *= UnitQuaternion::from_axis_angle(
+                        &Vector3::x_axis(),
+                        core::f64::consts::FRAC_PI_2,
+                    );
+                    ColliderBuilder::cylinder(*length as f32 / 2.0, *radius as f32)
                 }
-                Shape::Sphere(r) => ColliderBuilder::ball(r as f32),
+                Shape::Capsule { radius, length } => {
+                    ColliderBuilder::capsule_z(*length as f32 / 2.0, *radius as f32)
+                }
+                Shape::Sphere(r) => ColliderBuilder::ball(*r as f32),
+                // A mesh collides as its convex hull: exact for a convex foot sole, and the
+                // robot touches nothing but the ground.
+                Shape::Mesh(points) => {
+                    let p: Vec<Vector> = points
+                        .iter()
+                        .map(|p| Vector::new(p.x as f32, p.y as f32, p.z as f32))
+                        .collect();
+                    ColliderBuilder::convex_hull(&p).ok_or_else(|| {
+                        SimError::Geometry(m.link(g.link).name.to_string())
+                    })?
+                }
             };
             let c = shape
-                .position(pose(&(rel * g.origin)))
+                .position(pose(&place))
                 .density(0.0)
                 .friction(cfg.friction as f32)
                 .collision_groups(robot_groups)
@@ -239,6 +265,13 @@ impl Sim {
                 if g.link == foot_link[side] || Some(g.link) == toes[side] {
                     feet[side].push(ch);
                 }
+            }
+        }
+        for side in 0..2 {
+            if feet[side].is_empty() {
+                return Err(SimError::FootWithoutGeometry(
+                    m.link(foot_link[side]).name.to_string(),
+                ));
             }
         }
         let ground = world.colliders.insert(

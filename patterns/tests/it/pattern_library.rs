@@ -204,7 +204,7 @@ fn check_every_pattern(bytes: &[u8]) {
     for i in 0..lib.len() {
         let info = lib.info(i).expect("entry");
         let f = evaluate(m, &samples(&lib, &info), lib.sample_period);
-        // Issue bounds: average <= 0.1 mm, maximum <= 1.0 mm (Euclidean, ground plane).
+        // Bounds: average <= 0.1 mm, maximum <= 1.0 mm (Euclidean, ground plane).
         assert!(
             f.avg <= 1e-4,
             "pattern {i}: average ZMP error {:.4} mm",

@@ -85,8 +85,8 @@ fn terns_steps_pass_the_checks_on_both_feet() {
                 c.eval.avg * 1e3,
                 c.eval.max * 1e3
             );
-            // The feet compared on the sweeps both have (the 1 deg turning-angle sweeps of
-            // issue 14 are of left-foot steps only).
+            // The feet compared on the sweeps both have (the 1 deg turning-angle sweeps
+            // are of left-foot steps only).
             if s.angles == [false, false] {
                 mean[s.foot.index()] += c.eval.avg;
                 n[s.foot.index()] += 1;

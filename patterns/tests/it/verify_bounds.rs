@@ -1,5 +1,5 @@
 //! The acceptance of `gaitmix verify`: the paper's two mixture checks and the sweep of the whole
-//! footprint domain, whole-body ZMP at 1 ms through IK, within the bounds of the issue.
+//! footprint domain, whole-body ZMP at 1 ms through IK, within the bounds of `verify`.
 
 use gaitmix_core::model::Side;
 use gaitmix_patterns::verify::{
@@ -40,7 +40,7 @@ fn the_compact_library_passes_the_same_checks() {
 }
 
 /// The paper checks and the sweeps of `lib` (turning-angle sweeps every `angle_step_deg`),
-/// each against the issue's bounds.
+/// each against its bounds.
 fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
     let robot = gaitmix_robots::h6::robot().expect("H6");
     let [fwd, perp] = paper_checks(&robot.model, lib, Side::Left).expect("checks run");
@@ -72,7 +72,7 @@ fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let all = sweeps_at(&robot.model, lib, 10, angle_step_deg, threads).expect("sweeps run");
     // Forward, sideward, combined, start, stop, and each turning type x foot x phase; both feet;
-    // and the turning-angle sweeps of issue 14 (change, start, end x walking direction x turning
+    // and the turning-angle sweeps (change, start, end x walking direction x turning
     // direction), of left-foot steps.
     assert_eq!(all.len(), 2 * (5 + 4 * 2 * 3) + 12);
     assert_eq!(
@@ -86,7 +86,7 @@ fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
     for s in &all {
         assert!(!s.cells.is_empty(), "{}: no cell", s.name);
         if let Some(f) = s.angle_figures(lib_deg) {
-            // Issue 14: every cell between the library's angles within 2x of the worst cell at
+            // Any angle: every cell between the library's angles within 2x of the worst cell at
             // them.
             angle_sweeps += 1;
             assert_eq!(s.foot, Side::Left);
@@ -137,7 +137,7 @@ fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
     all
 }
 
-/// Issue 14, a step time per step: the step-time sweeps (every 50 ms over H6's pace families,
+/// A step time per step: the step-time sweeps (every 50 ms over H6's pace families,
 /// 0.8 to 1.1 s: forward, sideward, start and turning steps) have every cell between the
 /// families within 2x of the worst cell at a family's own step time, and inside the bounds of
 /// every swept cell.

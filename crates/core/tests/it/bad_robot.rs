@@ -1,4 +1,4 @@
-//! Regression tests of issue 12 (bad input: no panic, no hang, the key named): robot.toml
+//! Bad robot input: no panic, no hang, the key named:: robot.toml
 //! numbers beyond their ranges, URDFs too large, duplicated, cut short, or with impossible
 //! efforts, posture angles the joints cannot take. Each bad input, built by editing the
 //! built-in H6 texts, is its own typed error.
@@ -16,7 +16,7 @@ fn load(config: &str, urdf: &str) -> Result<LoadedRobot, LoadError> {
     std::panic::catch_unwind(|| load_robot_from_str(config, urdf)).expect("the loader panicked")
 }
 
-/// The walk timing of the issue (`sample_ms = 5000` crashed the pattern builder, `1e-6` and
+/// Walk timings that once got through (`sample_ms = 5000` crashed the pattern builder, `1e-6` and
 /// `normal_step_ms = 1e9` made it allocate without bound): refused at load, the key named.
 #[test]
 fn walk_timing_out_of_range_names_its_key() {

@@ -310,7 +310,7 @@ fn non_finite_or_negative_servo_and_balancer_numbers_are_bad_params() {
     }
 }
 
-/// `[patterns] step_times_ms` (issue 14, the pace families): H6's three, ascending; a list that
+/// `[patterns] step_times_ms` (the pace families: a step time per step): H6's three, ascending; a list that
 /// is empty, too long, unordered, without `walk.normal_step_ms`, out of [100, 10000] ms, NaN, or
 /// that scales a `[walk]` time to a fraction of a sample is `BadParam`; without the key, the one
 /// family of `[walk]`.

@@ -125,7 +125,7 @@ impl<'r> BalancerNode<'r> {
     /// The sensors are read, and answered when their tick's reference is kept, before the
     /// references are read: the sequence manager runs one tick ahead, so the reference is
     /// normally kept since its own ring, and reading the stream stays off the robot → balancer
-    /// → robot round trip (issue 9's latency).
+    /// → robot round trip (its latency: module docs of `gaitmix_ipc::bell`).
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
         // Asleep unless the bell rang since the topics were last read; armed again before they
         // are read now, so a ring while they are read makes the next wait return at once.

@@ -476,8 +476,8 @@ impl<'r> RobotNode<'r> {
                             Wait::Gone | Wait::Stopped => {}
                         }
                     }
-                    // On the robot's bell, not the topic's event (issue 9's latency: module
-                    // docs of `gaitmix_ipc::bell`); armed before each look at the targets.
+                    // On the robot's bell, not the topic's event (the round trip's latency:
+                    // module docs of `gaitmix_ipc::bell`); armed before each look at the targets.
                     Timing::RealTime => loop {
                         let armed = self.bell.arm();
                         if let Some(x) = check(&mut self.targets) {

@@ -1,4 +1,4 @@
-//! Turning by any angle (issue 14, `gaitmix_mixer::turn`): chains of turning steps whose angle
+//! Turning by any angle (beyond Section 6.2, `gaitmix_mixer::turn`): chains of turning steps whose angle
 //! changes every step connect (torso, both soles: 1e-6 m; torso velocity 1e-4 m/s, the bounds
 //! of `connection.rs`), their weights sum to one, a library angle mixes exactly the Section 6.2
 //! segments, and a turn beyond the library's range is a typed refusal that changes nothing.

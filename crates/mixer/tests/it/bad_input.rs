@@ -1,5 +1,4 @@
-//! Regression tests of issue 12 (bad input: refused with the key named, never walked as
-//! something else): joystick values NaN or beyond [−1, 1], inputs out of time order, an empty
+//! Bad input is refused with the key named, never walked as something else: joystick values NaN or beyond [−1, 1], inputs out of time order, an empty
 //! file, a footprint a hair beyond its limit, and the walk-duration bound the CLI's time limit
 //! rests on.
 

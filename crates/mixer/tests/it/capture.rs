@@ -1,4 +1,4 @@
-//! Stepping to catch a push (issue 14 item 3) on H6: a step moved mid-step
+//! Stepping to catch a push (beyond the paper) on H6: a step moved mid-step
 //! (`Walker::retarget`) blends from the old step into the new one without a jump and lands and
 //! connects where the new footprint says; refusals change nothing; the move of a footprint for a
 //! capture point deviation points where the robot falls, in the stance sole's frame.

@@ -1,7 +1,7 @@
 //! Connection of mixed steps (Section 5 of Nishiwaki et al.): a seeded random walk of at least 40
 //! accepted footprints (forward, backward, sideward, turning, a stop and a restart while walking
 //! straight and another while turning), played by the sequence manager at 1 ms; and the same
-//! with turns of any angle up to 20°, drawn anew every step (issue 14). At every step
+//! with turns of any angle up to 20°, drawn anew every step (beyond Section 6.2). At every step
 //! boundary the torso, both soles and the torso velocity must connect; across every tick the
 //! reference ZMP, the soles and the torso must move continuously.
 

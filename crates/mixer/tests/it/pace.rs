@@ -1,4 +1,4 @@
-//! A step time per step (issue 14, `gaitmix_mixer::pace`): walks whose step time and turning
+//! A step time per step (beyond the paper, `gaitmix_mixer::pace`): walks whose step time and turning
 //! angle change every step connect (torso, both soles: 1e-6 m; torso velocity 1e-4 m/s, the
 //! bounds of `connection.rs`), a step at a family's own step time is that family's patterns, the
 //! nominal step time is the nominal library's step unchanged, and a step time outside the

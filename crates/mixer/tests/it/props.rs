@@ -253,7 +253,7 @@ fn check_footprint(g: &Generator, st: &Step) -> Result<(), TestCaseError> {
                 "{:?} footprint {f:?}",
                 st.kind
             );
-            // Any angle up to the library's largest (issue 14), never a straight one.
+            // Any angle up to the library's largest (beyond Section 6.2), never a straight one.
             prop_assert!(
                 f.turn.abs() > 1e-6 && f.turn.abs() <= c.angles[1] + 1e-9,
                 "{:?} footprint {f:?}",

@@ -67,7 +67,7 @@ fn bad_scenarios_are_refused_with_the_entry_named() {
     }
 }
 
-/// `cadence` (issue 14): "fixed" by default, "natural" on request; anything else is refused by
+/// `cadence` (a step time per step): "fixed" by default, "natural" on request; anything else is refused by
 /// the parser with the value named.
 #[test]
 fn the_cadence_is_fixed_unless_natural_is_asked_for() {

@@ -1,4 +1,4 @@
-//! Regression tests of issue 12 for the MCAP reader behind `gaitmix plot` and `gaitmix log
+//! Bad bytes in the MCAP reader behind `gaitmix plot` and `gaitmix log
 //! recover`: a changed byte is an error or changes nothing (about 8 % of single-byte flips
 //! aborted `plot` on a huge declared chunk size, and chunks whose CRC failed were drawn);
 //! sizes and lengths the file declares are never trusted; a killed log is recovered complete

@@ -1,4 +1,4 @@
-//! Stepping to catch a push, in the closed loop on the simulated H6 (issue 14 item 3): a 0.1 s
+//! Stepping to catch a push, in the closed loop on the simulated H6 (beyond the paper): a 0.1 s
 //! push on the torso that the balancer alone does not survive while stepping in place is caught
 //! by moving the step it hits and the next ones; with capture stepping on and no push, the walk
 //! is the walk without it, footprint for footprint.
@@ -10,7 +10,7 @@ use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
 use gaitmix_sim::report::Report;
 
 /// The push: 250 N forward for 0.1 s at 3.85 s, late in the fourth step of stepping in place
-/// (the balancer alone survives 200 N from this side, README).
+/// (the balancer alone survives 200 N from this side: docs/results.md).
 const PUSH: Push = Push {
     t: 3.85,
     duration: 0.1,

@@ -3,7 +3,7 @@
 //! the command relative to the stance foot, and the reference ZMP tracked as well as measured on
 //! 2026-12-16 (mean 11.5 / 11.5 mm, 95th percentile 31.6 / 29.6 mm) + 15 %.
 //!
-//! The demo timeline's bound was measured again after the any-angle turning of issue 14, which
+//! The demo timeline's bound was measured again after turning by any angle came in, which
 //! changed the walk itself: a change of turning angle while walking (10 to 20 degrees) is now one
 //! direct step instead of an end of turning, a straight step and a start of turning. Tern tracks
 //! that walk with mean 13.2 mm, p95 38.0 mm (the walk of before: 11.5 / 31.6 mm); H6's demo stays

@@ -7,7 +7,7 @@
 //! mean 12.3 / 14.9 / 14.9 mm, 95th percentile 30.0 / 37.3 / 35.6 mm), plus 15 % for the
 //! simulation's sensitivity to its last bits across machines; a change that does worse fails.
 //! And the noise of the load cells reaches the balancer's input; and a timeline of turns of any
-//! angle and changing strides (issue 14) walks without a fall.
+//! angle and changing strides walks without a fall.
 
 use gaitmix_mixer::Cadence;
 use gaitmix_mixer::scenario::Scenario;
@@ -85,7 +85,7 @@ fn the_demo_timeline_tracks_the_reference_zmp() {
     check("demo", &r, 14.9 * 1.15, 35.6 * 1.15);
 }
 
-/// Turning by any angle (issue 14): a timeline that changes the turn (6° to 19°, both ways,
+/// Turning by any angle (beyond Section 6.2): a timeline that changes the turn (6° to 19°, both ways,
 /// forward and backward) and the stride every three steps, at the fixed step time of `[walk]`,
 /// walks without a fall, its footprints within the bounds of `check`, its ZMP no worse than the
 /// walk of the library's angles (`full_range.toml`'s bounds; measured 2026-12-16: 15.7 / 33.1
@@ -112,7 +112,7 @@ fn a_timeline_of_changing_angle_and_stride_walks_without_a_fall() {
     turns_at_the_fixed_pace();
 }
 
-/// A step time per step (issue 14): the same timeline with `cadence = "natural"` (as the file
+/// A step time per step (beyond the paper): the same timeline with `cadence = "natural"` (as the file
 /// says), the step time falling with the stride over H6's pace families (0.8 to 1.1 s), walks
 /// without a fall, its footprints within the bounds of `check`, with steps of at least five
 /// durations, some between the families; quicker steps are harder to track, so its ZMP is held
