@@ -17,6 +17,11 @@ step() {
     printf '\n==> %s\n' "$*"
 }
 
+# The docs: README.md at most 300 lines, no file citing a tracker issue by number, every
+# relative link and every cited repository path in existence (seconds; no build).
+step "docs check (scripts/check_docs.py)"
+python3 scripts/check_docs.py
+
 # Formatting: one style across the workspace.
 step "cargo fmt --check"
 cargo fmt --all -- --check
