@@ -256,8 +256,8 @@ fn floor(secs: f64, wake: Wake) -> Vec<u64> {
 }
 
 /// An iceoryx2 service type like `ipc::Service`, except for its event: iceoryx2's semaphore
-/// (futex in shared memory) concept instead of a Unix datagram (the lever README's *Latency*
-/// points to; here only to measure it).
+/// (futex in shared memory) concept instead of a Unix datagram (the lever docs/processes.md's
+/// *Latency* weighs; here only to measure it).
 mod bell {
     use core::fmt::Debug;
     use core::time::Duration;

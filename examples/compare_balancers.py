@@ -1,6 +1,6 @@
 """The balancer variants of gaitmix_core::compliance side by side, on the same walks, in MuJoCo
 (mujoco_h6.walk) and in the project's rapier simulation (gaitmix.simulate, the loop of
-`gaitmix sim`): the table of the README's MuJoCo section.
+`gaitmix sim`): the balancer-variants table of docs/results.md.
 
     python examples/compare_balancers.py                 # every variant, friction 1.0 (~10 min)
     python examples/compare_balancers.py --friction 0.5 --engines mujoco

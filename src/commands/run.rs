@@ -17,9 +17,9 @@ use gaitmix::patterns::wholebody::{evaluate, joint_vectors};
 /// Arguments of `gaitmix run`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The scenario (footprints or joystick timeline; see the README).
+    /// The scenario (footprints or joystick timeline; see docs/walking.md).
     scenario: PathBuf,
-    /// Export the whole-body motion at 1 ms as CSV (the format is in the README).
+    /// Export the whole-body motion at 1 ms as CSV (the format is in docs/walking.md).
     #[arg(long)]
     export: Option<PathBuf>,
     /// The robot's robot.toml; the built-in H6 when omitted.

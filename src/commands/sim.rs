@@ -52,7 +52,7 @@ pub struct SimArgs {
     noise_n: f64,
     /// Serve a live view to Foxglove (its WebSocket protocol) on HOST:PORT, default
     /// 127.0.0.1:8765 (`--live=0.0.0.0:9000`; port 0: any free one, printed); the run then keeps
-    /// to the wall clock. See the README, "Live view".
+    /// to the wall clock. See docs/live.md.
     #[cfg(feature = "live")]
     #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, require_equals = true,
           default_missing_value = gaitmix::live::DEFAULT_ADDR)]
@@ -254,7 +254,7 @@ pub(crate) fn config(
     Ok(cfg)
 }
 
-/// What the columns of the run table mean (printed under it, and in the README).
+/// What the columns of the run table mean (printed under it, and in docs/simulation.md).
 pub const TABLE_LEGEND: &str = "\
 steps:           steps played; fell: when the robot fell, s of simulated time (torso below 80 % of its height or tilted over 15 deg), or no
 fp mm / fp deg:  largest footprint error: the landed swing sole relative to the landed stance sole, against the commanded footprint

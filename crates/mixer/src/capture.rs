@@ -57,7 +57,7 @@ pub struct CaptureParams {
     /// The share of the move across the stance sole (outward) against along it, for the next
     /// footprints; 0 by default: the next step's foot is still on the ground, and to step out
     /// with it the robot first puts its weight on the other foot, which speeds the fall towards
-    /// the first (README, *Stepping to catch a push*).
+    /// the first (docs/push.md).
     pub lateral: f64,
     /// The same share for the step being played while its swing foot is in the air (stepping
     /// out then costs no weight shift; [`lateral`](Self::lateral) before it lifts); 1 by default.
@@ -71,7 +71,7 @@ pub struct CaptureParams {
     /// diverges, `Δξ e^(ω τ)` (`τ` from now to touchdown), by at most this factor; 1: the
     /// deviation as it is now. 12 by default (`e^(ω τ)` of a touchdown 0.55 s ahead on H6): the
     /// deviation is first read while the push still acts, so it is an underestimate, and a step
-    /// is moved once (of 176 probe pushes on H6, README: 74 survived at 3, 82 at 12).
+    /// is moved once (docs/push.md).
     pub max_growth: f64,
     /// How long after the deviation first exceeds the threshold footprints may move, s
     /// ([`CaptureState`]).

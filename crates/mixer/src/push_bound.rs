@@ -29,7 +29,7 @@
 //! What decides is `τ`, the first touchdown after the push ([`first_touchdown`]): the bound
 //! falls by `e^(−ω τ)`.
 //!
-//! `gaitmix robot push-bound` prints it for a robot (README, *Stepping to catch a push*).
+//! `gaitmix robot push-bound` prints it for a robot (docs/push.md).
 //! [`PushBound`] and the free functions are allocation-free and panic-free (not finite in, not
 //! finite out); [`RobotBound::new`] (std) solves the posture and allocates.
 
