@@ -4,8 +4,8 @@ through MuJoCo's import, PD servos in MuJoCo, each foot's wrench from MuJoCo's c
 The walk's bounds are the figures measured when the loop was written (2026-12-16, MuJoCo
 4.1.0, `python examples/mujoco_walk.py examples/forward.toml`: ZMP mean 12.1 mm, 95th
 percentile 30.4 mm) plus 15 % for the simulation's sensitivity to its last bits across
-machines, as crates/sim/tests/it/zmp_tracking.rs does for rapier; the footprint bound is the
-issue's 10 mm, the torque bound the URDF efforts.
+machines, as crates/sim/tests/it/zmp_tracking.rs does for rapier; the footprint bound is
+10 mm, the torque bound the URDF efforts.
 """
 
 import math
