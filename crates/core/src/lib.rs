@@ -57,6 +57,8 @@ pub mod zmp;
 
 #[cfg(feature = "std")]
 pub mod load;
+#[cfg(feature = "std")]
+pub mod mesh;
 
 pub use ik::{IkError, IkMethod, leg_ik};
 pub use kinematics::{FkError, LinkPoses, forward_kinematics};

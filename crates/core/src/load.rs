@@ -86,7 +86,9 @@ use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
 
-use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
 use crate::model::{
@@ -167,6 +169,31 @@ pub enum LoadError {
         joint: String,
         /// The URDF `<limit effort>`.
         effort: f64,
+    },
+    /// A link's mesh file could not be found or read.
+    #[error("link `{link}`: {source}")]
+    Mesh {
+        /// The link whose geometry names the mesh.
+        link: String,
+        /// Why.
+        #[source]
+        source: crate::mesh::MeshError,
+    },
+    /// A link's geometry has a size or origin that is NaN, infinite, zero or negative.
+    #[error("link `{link}`: {message}")]
+    Geometry {
+        /// The link.
+        link: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A movable joint's velocity limit is NaN, infinite or negative.
+    #[error("joint `{joint}` has velocity limit {velocity} rad/s; it must be finite and >= 0")]
+    BadVelocity {
+        /// Joint name.
+        joint: String,
+        /// The URDF `<limit velocity>`.
+        velocity: f64,
     },
 }
 
@@ -393,6 +420,9 @@ pub struct LoadedRobot {
     pub joint_names: Vec<String>,
     /// Effort limit of each joint of `q` (URDF `<limit effort>`), N·m.
     pub effort: Vec<f64>,
+    /// Velocity limit of each joint of `q` (URDF `<limit velocity>`), rad/s; infinite where the
+    /// URDF gives 0 or nothing (a URDF's way of saying "not limited").
+    pub velocity: Vec<f64>,
     /// Servo gains (`[servo]`), if the config gives them.
     pub servo: Option<crate::servo::ServoGains>,
     /// Balancer gains and limits (`[balancer]`), if the config gives them.
@@ -414,8 +444,8 @@ pub struct Geometry {
     pub shape: Shape,
 }
 
-/// A primitive collision shape (meshes are not modelled).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A collision shape of a link, in its geometry frame (the URDF `<origin>` of the geometry).
+#[derive(Clone, Debug, PartialEq)]
 pub enum Shape {
     /// Box with full side lengths, m.
     Box([f64; 3]),
@@ -426,17 +456,111 @@ pub enum Shape {
         /// Length, m.
         length: f64,
     },
+    /// Capsule along the local z axis: a cylinder of `length` with a half sphere on each end, m.
+    Capsule {
+        /// Radius, m.
+        radius: f64,
+        /// Length between the centres of the end spheres, m.
+        length: f64,
+    },
     /// Sphere, m.
     Sphere(f64),
+    /// A mesh, as its vertices (scaled by the URDF's `scale`, no duplicates), m; the simulator
+    /// collides with their convex hull.
+    Mesh(Arc<[Point3<f64>]>),
 }
 
+/// Points of a rim circle sampled where a cylinder stands on its end (its whole rim is lowest).
+const RIM_SAMPLES: usize = 16;
+
 impl Shape {
-    /// Half extents of the shape's local bounding box, m.
-    pub fn half_extents(&self) -> Vector3<f64> {
-        match *self {
-            Shape::Box([x, y, z]) => Vector3::new(x, y, z) / 2.0,
-            Shape::Cylinder { radius, length } => Vector3::new(radius, radius, length / 2.0),
-            Shape::Sphere(r) => Vector3::new(r, r, r),
+    /// The farthest the shape reaches along the unit direction `dir`, for the shape placed at
+    /// `pose`: `max over its points p of dir · p`, exactly (a box by its corners, a cylinder by its
+    /// rims, a mesh by its vertices), m.
+    pub fn support(&self, pose: &Isometry3<f64>, dir: &Vector3<f64>) -> f64 {
+        let c = pose.translation.vector;
+        let axis = pose.rotation * Vector3::z();
+        // The farthest point of a circle of radius r about `axis` is r |dir - (dir·axis) axis|.
+        let rim = |r: f64| r * (dir - axis * dir.dot(&axis)).norm();
+        match self {
+            Shape::Box([x, y, z]) => {
+                let d = pose.rotation.inverse() * dir;
+                c.dot(dir) + (d.x.abs() * x + d.y.abs() * y + d.z.abs() * z) / 2.0
+            }
+            Shape::Cylinder { radius, length } => {
+                c.dot(dir) + (axis.dot(dir)).abs() * length / 2.0 + rim(*radius)
+            }
+            Shape::Capsule { radius, length } => {
+                c.dot(dir) + (axis.dot(dir)).abs() * length / 2.0 + radius
+            }
+            Shape::Sphere(r) => c.dot(dir) + r,
+            Shape::Mesh(points) => points
+                .iter()
+                .map(|p| (pose * p).coords.dot(dir))
+                .fold(f64::NEG_INFINITY, f64::max),
+        }
+    }
+
+    /// Candidates for the shape's lowest points (least world z) placed at `pose`: every point
+    /// where it would touch a level floor is one of them or lies between them. A box gives its
+    /// corners, a sphere its bottom, a capsule its two bottoms, a cylinder the lowest point of
+    /// each rim (its whole rim, sampled, when it stands on an end), a mesh its vertices.
+    pub fn lowest_candidates(&self, pose: &Isometry3<f64>) -> Vec<Point3<f64>> {
+        let c = Point3::from(pose.translation.vector);
+        let axis = pose.rotation * Vector3::z();
+        let down = -Vector3::z();
+        match self {
+            Shape::Box([x, y, z]) => {
+                let mut out = Vec::with_capacity(8);
+                for sx in [-0.5, 0.5] {
+                    for sy in [-0.5, 0.5] {
+                        for sz in [-0.5, 0.5] {
+                            out.push(pose * Point3::new(sx * x, sy * y, sz * z));
+                        }
+                    }
+                }
+                out
+            }
+            Shape::Sphere(r) => vec![c + down * *r],
+            Shape::Capsule { radius, length } => [-0.5, 0.5]
+                .iter()
+                .map(|s| c + axis * (s * length) + down * *radius)
+                .collect(),
+            Shape::Cylinder { radius, length } => {
+                let radial = down - axis * down.dot(&axis);
+                let mut out = Vec::new();
+                for s in [-0.5, 0.5] {
+                    let centre = c + axis * (s * length);
+                    if radial.norm() > 1e-6 {
+                        out.push(centre + radial.normalize() * *radius);
+                    } else {
+                        // Standing on an end: the rim is level, every point of it is lowest.
+                        let u = pose.rotation * Vector3::x();
+                        let v = pose.rotation * Vector3::y();
+                        for k in 0..RIM_SAMPLES {
+                            let a = core::f64::consts::TAU * k as f64 / RIM_SAMPLES as f64;
+                            out.push(centre + (u * libm::cos(a) + v * libm::sin(a)) * *radius);
+                        }
+                    }
+                }
+                out
+            }
+            Shape::Mesh(points) => points.iter().map(|p| pose * p).collect(),
+        }
+    }
+
+    /// Whether every number of the shape is finite and every size is positive (mesh vertices are
+    /// checked finite when read).
+    pub fn is_valid(&self) -> bool {
+        let pos = |v: f64| v.is_finite() && v > 0.0;
+        match self {
+            Shape::Box(s) => s.iter().all(|v| pos(*v)),
+            Shape::Cylinder { radius, length } => pos(*radius) && pos(*length),
+            Shape::Capsule { radius, length } => {
+                pos(*radius) && length.is_finite() && *length >= 0.0
+            }
+            Shape::Sphere(r) => pos(*r),
+            Shape::Mesh(points) => !points.is_empty(),
         }
     }
 }
@@ -447,12 +571,8 @@ impl LoadedRobot {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for g in &self.geometry {
             let pose = poses[g.link] * g.origin;
-            let h = g.shape.half_extents();
-            let r = pose.rotation.to_rotation_matrix().into_inner();
-            // Half height of the rotated box: Σ |R_zj| h_j.
-            let dz = r[(2, 0)].abs() * h.x + r[(2, 1)].abs() * h.y + r[(2, 2)].abs() * h.z;
-            lo = lo.min(pose.translation.vector.z - dz);
-            hi = hi.max(pose.translation.vector.z + dz);
+            lo = lo.min(-g.shape.support(&pose, &-Vector3::z()));
+            hi = hi.max(g.shape.support(&pose, &Vector3::z()));
         }
         (lo, hi)
     }
@@ -623,6 +743,7 @@ fn build(
         vec![(root.name.as_str(), None, None)];
     let mut joint_names = Vec::new();
     let mut effort = Vec::new();
+    let mut velocity = Vec::new();
     while let Some((name, joint, parent)) = stack.pop() {
         let link = robot.links.iter().find(|l| l.name == name).ok_or_else(|| {
             LoadError::Model(ModelError::MissingLink(
@@ -686,8 +807,16 @@ fn build(
                     effort: e,
                 });
             }
+            let v = joint.map_or(0.0, |j| j.limit.velocity);
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(LoadError::BadVelocity {
+                    joint: jname.to_string(),
+                    velocity: v,
+                });
+            }
             joint_names.push(jname.to_string());
             effort.push(e);
+            velocity.push(if v > 0.0 { v } else { f64::INFINITY });
         }
         let inertial = &link.inertial;
         let r = pose(&inertial.origin);
@@ -696,10 +825,21 @@ fn build(
             i.ixx, i.ixy, i.ixz, i.ixy, i.iyy, i.iyz, i.ixz, i.iyz, i.izz,
         );
         let rm = r.rotation.to_rotation_matrix().into_inner();
+        // A leg may hang on a link welded to the torso (a URDF's mass-less `base_link` over its
+        // pelvis): the hip joint is then placed on the torso itself, through the fixed joints
+        // between, which is the same rigid body; every link's pose is unchanged.
+        let (parent, origin) = if [&cfg.legs.left, &cfg.legs.right]
+            .iter()
+            .any(|l| l.joints.first().is_some_and(|j| j == jname))
+        {
+            onto_torso(&order, *parent, origin, &cfg.torso_link)
+        } else {
+            (*parent, origin)
+        };
         model.add_link(Link {
             name: nm(&link.name)?,
             joint_name: nm(jname)?,
-            parent: *parent,
+            parent,
             origin,
             joint: kind,
             q_index: None,
@@ -740,25 +880,7 @@ fn build(
         model.set_leg(side, leg);
     }
     model.finish()?;
-    let mut geometry = Vec::new();
-    for (i, (link, _, _)) in order.iter().enumerate() {
-        for c in &link.collision {
-            let shape = match &c.geometry {
-                urdf_rs::Geometry::Box { size } => Shape::Box(size.0),
-                urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
-                    radius: *radius,
-                    length: *length,
-                },
-                urdf_rs::Geometry::Sphere { radius } => Shape::Sphere(*radius),
-                _ => continue,
-            };
-            geometry.push(Geometry {
-                link: i,
-                origin: pose(&c.origin),
-                shape,
-            });
-        }
-    }
+    let geometry = link_geometry(&model, &order, &urdf_path)?;
     check_gains(cfg)?;
     let patterns = pattern_config(cfg)?;
     Ok(LoadedRobot {
@@ -797,8 +919,151 @@ fn build(
             }),
         joint_names,
         effort,
+        velocity,
         geometry,
     })
+}
+
+/// `parent` and the joint `origin` in it, re-expressed on the link `torso` when `parent` is
+/// welded to it by fixed joints (from below: the torso is an ancestor); unchanged otherwise.
+fn onto_torso(
+    order: &[(&urdf_rs::Link, Option<&urdf_rs::Joint>, Option<usize>)],
+    parent: Option<usize>,
+    origin: Isometry3<f64>,
+    torso: &str,
+) -> (Option<usize>, Isometry3<f64>) {
+    let (mut p, mut o) = (parent, origin);
+    while let Some(pi) = p {
+        let (link, joint, up) = order[pi];
+        if link.name == torso {
+            return (p, o);
+        }
+        match joint {
+            Some(j) if j.joint_type == urdf_rs::JointType::Fixed => {
+                o = pose(&j.origin) * o;
+                p = up;
+            }
+            _ => break,
+        }
+    }
+    (parent, origin)
+}
+
+/// The shapes of URDF geometry elements, each mesh file read once (a URDF often names one mesh
+/// for several links, or for both the visual and the collision element).
+#[derive(Default)]
+pub struct MeshCache {
+    /// Vertices by file and scale (as bits: a scale is finite, checked before it is a key).
+    meshes: std::collections::BTreeMap<MeshKey, Arc<[Point3<f64>]>>,
+}
+
+type MeshKey = (PathBuf, [u64; 3]);
+
+impl MeshCache {
+    /// The shape of one URDF `<geometry>` of a URDF read from `urdf_path` (mesh files resolved
+    /// by [`crate::mesh::resolve`]).
+    pub fn shape(
+        &mut self,
+        g: &urdf_rs::Geometry,
+        urdf_path: &Path,
+    ) -> Result<Shape, crate::mesh::MeshError> {
+        Ok(match g {
+            urdf_rs::Geometry::Box { size } => Shape::Box(size.0),
+            urdf_rs::Geometry::Cylinder { radius, length } => Shape::Cylinder {
+                radius: *radius,
+                length: *length,
+            },
+            urdf_rs::Geometry::Capsule { radius, length } => Shape::Capsule {
+                radius: *radius,
+                length: *length,
+            },
+            urdf_rs::Geometry::Sphere { radius } => Shape::Sphere(*radius),
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let scale = scale.map_or([1.0; 3], |s| s.0);
+                if !scale.iter().all(|v| v.is_finite() && *v > 0.0) {
+                    return Err(crate::mesh::MeshError::Scale {
+                        uri: filename.clone(),
+                        scale,
+                    });
+                }
+                let path = crate::mesh::resolve(filename, urdf_path)?;
+                let key = (path, scale.map(f64::to_bits));
+                if let Some(p) = self.meshes.get(&key) {
+                    return Ok(Shape::Mesh(p.clone()));
+                }
+                let p: Arc<[Point3<f64>]> = crate::mesh::vertices(&key.0, scale)?.into();
+                self.meshes.insert(key, p.clone());
+                Shape::Mesh(p)
+            }
+        })
+    }
+}
+
+/// The collision geometry of every link, in its link frame. A foot or toe link without
+/// collision geometry takes its visual geometry instead (many published URDFs give the feet only
+/// a visual mesh), so that it still touches the ground in the simulator. Mesh files are resolved
+/// against the URDF's path ([`crate::mesh::resolve`]) and each file is read once.
+fn link_geometry(
+    model: &RobotModel,
+    order: &[(&urdf_rs::Link, Option<&urdf_rs::Joint>, Option<usize>)],
+    urdf_path: &Path,
+) -> Result<Vec<Geometry>, LoadError> {
+    let feet: Vec<usize> = Side::BOTH
+        .iter()
+        .flat_map(|s| {
+            let leg = model.leg(*s);
+            core::iter::once(leg.foot()).chain(leg.toe)
+        })
+        .collect();
+    let mut meshes = MeshCache::default();
+    let mut geometry = Vec::new();
+    for (i, (link, _, _)) in order.iter().enumerate() {
+        let visual_only = link.collision.is_empty() && feet.contains(&i);
+        let parts: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if visual_only {
+            link.visual
+                .iter()
+                .map(|v| (&v.origin, &v.geometry))
+                .collect()
+        } else {
+            link.collision
+                .iter()
+                .map(|c| (&c.origin, &c.geometry))
+                .collect()
+        };
+        let bad = |what: String| LoadError::Geometry {
+            link: link.name.clone(),
+            message: what,
+        };
+        for (origin, g) in parts {
+            let shape = meshes
+                .shape(g, urdf_path)
+                .map_err(|source| LoadError::Mesh {
+                    link: link.name.clone(),
+                    source,
+                })?;
+            if !shape.is_valid() {
+                return Err(bad(format!("{shape:?}: sizes must be finite and > 0")));
+            }
+            let origin_ok = origin
+                .xyz
+                .0
+                .iter()
+                .chain(origin.rpy.0.iter())
+                .all(|v| v.is_finite());
+            if !origin_ok {
+                return Err(bad(format!(
+                    "geometry origin xyz {:?} rpy {:?} is not finite",
+                    origin.xyz.0, origin.rpy.0
+                )));
+            }
+            geometry.push(Geometry {
+                link: i,
+                origin: pose(origin),
+                shape,
+            });
+        }
+    }
+    Ok(geometry)
 }
 
 /// The `[patterns]` section with its defaults, every value range-checked (a corner of at most

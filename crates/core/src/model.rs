@@ -174,7 +174,7 @@ impl fmt::Display for ModelError {
             ModelError::BadParent(n) => write!(f, "link `{n}` has no valid parent"),
             ModelError::BadMass { link, mass } => write!(
                 f,
-                "link `{link}` has mass {mass} kg; bodies behind movable joints and the root need a finite mass > 0"
+                "link `{link}` (with the links fixed to it) has mass {mass} kg; the root and every body behind a movable joint need a finite mass > 0"
             ),
             ModelError::BadInertia(n) => write!(f, "link `{n}` has an invalid inertia tensor"),
             ModelError::BadAxis(n) => write!(f, "joint `{n}` has a zero or non-finite axis"),
@@ -305,6 +305,18 @@ impl<const N: usize> Model<N> {
         Ok(())
     }
 
+    /// The link that starts the rigid body of link `j`: the nearest of `j` and its ancestors that
+    /// is the root or hangs on a movable joint.
+    fn body_of(&self, mut j: usize) -> usize {
+        while j != 0 && !self.link(j).joint.is_movable() {
+            match self.link(j).parent {
+                Some(p) => j = p,
+                None => break,
+            }
+        }
+        j
+    }
+
     /// Sets a leg. Checked by [`Model::finish`].
     pub fn set_leg(&mut self, side: Side, leg: Leg) {
         self.legs[side.index()] = Some(leg);
@@ -316,19 +328,22 @@ impl<const N: usize> Model<N> {
         if self.n_links == 0 {
             return Err(ModelError::MissingLink(name("root").unwrap_or_default()));
         }
-        let root = self.link(0);
-        if !(root.mass > 0.0) {
-            return Err(ModelError::BadMass {
-                link: root.name.clone(),
-                mass: root.mass,
-            });
-        }
-        for i in 1..self.n_links {
+        // Every rigid body (the root, or a link behind a movable joint, with the links welded
+        // to it by fixed joints: a URDF's mass-less `base_link` frame over its pelvis is one
+        // body with the pelvis) needs a mass.
+        for i in 0..self.n_links {
             let l = self.link(i);
-            if l.joint.is_movable() && !(l.mass > 0.0) {
+            if i != 0 && !l.joint.is_movable() {
+                continue;
+            }
+            let mass: f64 = (i..self.n_links)
+                .filter(|&j| self.body_of(j) == i)
+                .map(|j| self.link(j).mass)
+                .sum();
+            if !(mass > 0.0) {
                 return Err(ModelError::BadMass {
                     link: l.name.clone(),
-                    mass: l.mass,
+                    mass,
                 });
             }
         }

@@ -7,15 +7,19 @@
 //! How each value is found (docs/robot.md has the same, key by key):
 //!
 //! - **torso**: the URDF's root link;
-//! - **legs**: every chain of revolute joints from the torso (through fixed joints) to a link;
-//!   a leg is a chain of exactly six revolute joints whose end link (the foot) carries the
-//!   lowest collision geometry of its subtree, one on each side (y > 0 left). A revolute joint
-//!   below the foot is its toe;
+//! - **legs**: on each side (y > 0 left, at zero angles), the lowest link that ends a chain of
+//!   exactly six revolute joints from the torso (through fixed joints, in any order of axes) is
+//!   the foot; a revolute joint below the foot is its toe;
 //! - **sole frame**: a link fixed to the foot whose name contains `sole`; otherwise the centre of
-//!   the bottom face of the foot's lowest collision box, as `sole_origin_mm`;
-//! - **load cells**: the links fixed to the foot whose names contain `sensor` or `force`;
-//! - **sole rectangle**: the extent of the foot's and toe's collision boxes at the sole plane, about
-//!   the sole frame (inner: towards the other foot);
+//!   the foot's lowest points (below), as `sole_origin_mm`;
+//! - **load cells**: the links fixed to the foot whose names contain `sensor` or `force`, when
+//!   there are at least three (fewer is a 6-axis force/torque sensor: the foot is read as one);
+//! - **sole rectangle**: the extent, about the sole frame (inner: towards the other foot), of the
+//!   foot's lowest points: of the geometry of the foot, its toe and the links fixed to it
+//!   (collision elements, or visual ones where a link has none: boxes, cylinders, capsules,
+//!   spheres, meshes), the points within 2 mm of the lowest at zero angles (box corners, sphere
+//!   bottoms, each cylinder rim's lowest point, mesh vertices). Mesh files are found as ROS tools
+//!   find them (`gaitmix_core::mesh::resolve`);
 //! - **posture**: the torso `0.06 L` lower than with straight legs (`L` the hip-to-ankle length at
 //!   zero angles), the stance width of the sole frames at zero angles;
 //! - **limits**: forward and backward `0.3 L`, sideward `0.15 L`, turns 10 and 20 degrees;
@@ -24,13 +28,15 @@
 //! - **servo**: H6's gains scaled by the mass (`kp = 1e5 N m/rad × m / 55 kg` for the legs);
 //!   **balancer**: H6's law with the largest offset scaled by `L / 0.5 m`.
 
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
 
+use gaitmix_core::load::{MeshCache, Shape};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 /// Why no robot.toml could be proposed.
@@ -40,6 +46,22 @@ pub enum InitError {
     Urdf(String),
     /// No pair of six-joint leg chains was found.
     NoLegs(String),
+    /// A foot's mesh file could not be found or read.
+    Mesh {
+        /// The link whose geometry names it.
+        link: String,
+        /// Why.
+        source: gaitmix_core::mesh::MeshError,
+    },
+    /// A foot (with its toe and the links fixed to it) has no collision or visual geometry.
+    NoGeometry(String),
+    /// A foot's lowest points make no sole.
+    NoSole {
+        /// The foot link.
+        link: String,
+        /// What was found.
+        message: String,
+    },
     /// The proposal does not load (a bug of the proposer, or a URDF the loader refuses).
     Load(gaitmix_core::load::LoadError),
 }
@@ -49,12 +71,28 @@ impl core::fmt::Display for InitError {
         match self {
             InitError::Urdf(m) => write!(f, "URDF: {m}"),
             InitError::NoLegs(m) => write!(f, "no legs found: {m}"),
+            InitError::Mesh { link, source } => write!(f, "foot link `{link}`: {source}"),
+            InitError::NoGeometry(l) => write!(
+                f,
+                "foot link `{l}` (with its toe and the links fixed to it) has no collision or visual geometry to find its sole from"
+            ),
+            InitError::NoSole { link, message } => {
+                write!(f, "foot link `{link}`: no sole found: {message}")
+            }
             InitError::Load(e) => write!(f, "the proposed robot.toml does not load: {e}"),
         }
     }
 }
 
-impl core::error::Error for InitError {}
+impl core::error::Error for InitError {
+    fn source(&self) -> Option<&(dyn core::error::Error + 'static)> {
+        match self {
+            InitError::Mesh { source, .. } => Some(source),
+            InitError::Load(e) => Some(e),
+            _ => None,
+        }
+    }
+}
 
 /// A proposed robot.toml, with what was read and what was guessed.
 #[derive(Debug)]
@@ -73,6 +111,9 @@ struct Tree {
     children: BTreeMap<String, Vec<usize>>,
     joints: Vec<urdf_rs::Joint>,
     robot: urdf_rs::Robot,
+    /// The URDF's path, against which mesh files are resolved.
+    path: PathBuf,
+    meshes: RefCell<MeshCache>,
 }
 
 fn iso(o: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -83,7 +124,7 @@ fn iso(o: &urdf_rs::Pose) -> Isometry3<f64> {
 }
 
 impl Tree {
-    fn new(robot: urdf_rs::Robot) -> Self {
+    fn new(robot: urdf_rs::Robot, path: &Path) -> Self {
         let mut parent = BTreeMap::new();
         let mut children: BTreeMap<String, Vec<usize>> = BTreeMap::new();
         for (k, j) in robot.joints.iter().enumerate() {
@@ -96,6 +137,8 @@ impl Tree {
             children,
             joints: robot.joints.clone(),
             robot,
+            path: path.to_path_buf(),
+            meshes: RefCell::new(MeshCache::default()),
         }
     }
 
@@ -157,47 +200,47 @@ impl Tree {
         out
     }
 
-    /// Collision boxes of `link` as (world centre, world half extents) at zero angles (boxes
-    /// only; the world frame is axis-aligned with every link at zero angles in most URDFs, and a
-    /// rotated box is taken by its rotated corners).
-    fn boxes(&self, link: &str, pose: &Isometry3<f64>) -> Vec<([f64; 3], [f64; 3])> {
+    /// The geometry `robot init` reads a foot's sole off: the link's collision elements, or its
+    /// visual elements when it has none (the loader does the same for feet), as shapes.
+    fn shapes(&self, link: &str) -> Result<Vec<(Isometry3<f64>, Shape)>, InitError> {
         let Some(l) = self.robot.links.iter().find(|x| x.name == link) else {
-            return Vec::new();
+            return Ok(Vec::new());
         };
-        l.collision
+        let parts: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if l.collision.is_empty() {
+            l.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
+        } else {
+            l.collision
+                .iter()
+                .map(|c| (&c.origin, &c.geometry))
+                .collect()
+        };
+        let mut out = Vec::new();
+        for (o, g) in parts {
+            let shape = self
+                .meshes
+                .borrow_mut()
+                .shape(g, &self.path)
+                .map_err(|source| InitError::Mesh {
+                    link: link.to_string(),
+                    source,
+                })?;
+            out.push((iso(o), shape));
+        }
+        Ok(out)
+    }
+
+    /// Candidates for the lowest points of `link`'s geometry with the link at `pose` (world, zero
+    /// angles), [`Shape::lowest_candidates`] of each shape.
+    fn lowest_points(
+        &self,
+        link: &str,
+        pose: &Isometry3<f64>,
+    ) -> Result<Vec<Point3<f64>>, InitError> {
+        Ok(self
+            .shapes(link)?
             .iter()
-            .filter_map(|c| match &c.geometry {
-                urdf_rs::Geometry::Box { size } => {
-                    let p = pose * iso(&c.origin);
-                    let h = [size[0] / 2.0, size[1] / 2.0, size[2] / 2.0];
-                    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-                    for sx in [-1.0, 1.0] {
-                        for sy in [-1.0, 1.0] {
-                            for sz in [-1.0, 1.0] {
-                                let w = p * Point3::new(sx * h[0], sy * h[1], sz * h[2]);
-                                for k in 0..3 {
-                                    lo[k] = lo[k].min(w[k]);
-                                    hi[k] = hi[k].max(w[k]);
-                                }
-                            }
-                        }
-                    }
-                    Some((
-                        [
-                            (lo[0] + hi[0]) / 2.0,
-                            (lo[1] + hi[1]) / 2.0,
-                            (lo[2] + hi[2]) / 2.0,
-                        ],
-                        [
-                            (hi[0] - lo[0]) / 2.0,
-                            (hi[1] - lo[1]) / 2.0,
-                            (hi[2] - lo[2]) / 2.0,
-                        ],
-                    ))
-                }
-                _ => None,
-            })
-            .collect()
+            .flat_map(|(o, s)| s.lowest_candidates(&(pose * o)))
+            .collect())
     }
 
     fn mass(&self) -> f64 {
@@ -214,6 +257,142 @@ struct LegFound {
     sensors: Vec<String>,
     /// Sole extents about the sole frame: front, back, left, right, m.
     extent: [f64; 4],
+    /// How many of the foot's lowest points make the sole.
+    contacts: usize,
+}
+
+/// Lowest points within this height of a foot's lowest point make its sole: exact for boxes,
+/// spheres and cylinders, and wide enough for a mesh whose flat bottom is tessellated with a
+/// slight camber or a chamfered rim.
+const CONTACT_TOLERANCE: f64 = 0.002;
+
+/// The foot `link` at the end of the leg `chain`: its sole off its geometry and that of its toe
+/// and of the links fixed to it.
+fn find_foot(
+    tree: &Tree,
+    link: &str,
+    chain: &[usize],
+    poses: &BTreeMap<String, Isometry3<f64>>,
+) -> Result<LegFound, InitError> {
+    let pose = poses[link];
+    let mut points = tree.lowest_points(link, &pose)?;
+    let mut toe = None;
+    for &k in tree.children.get(link).map(|v| v.as_slice()).unwrap_or(&[]) {
+        if tree.revolute(k) {
+            let child = &tree.joints[k].child.link;
+            toe = Some(tree.joints[k].name.clone());
+            points.extend(tree.lowest_points(child, &poses[child])?);
+        }
+    }
+    let fixed = tree.fixed_below(link);
+    for (l, p) in &fixed {
+        points.extend(tree.lowest_points(l, &(pose * p))?);
+    }
+    if points.is_empty() {
+        return Err(InitError::NoGeometry(link.to_string()));
+    }
+    let bottom = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    let mut contacts = 0;
+    for p in points.iter().filter(|p| p.z < bottom + CONTACT_TOLERANCE) {
+        contacts += 1;
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    if !(hi[0] - lo[0] > 0.01 && hi[1] - lo[1] > 0.01) {
+        return Err(InitError::NoSole {
+            link: link.to_string(),
+            message: format!(
+                "its {contacts} lowest point(s) (within {:.0} mm of z = {:.1} mm at zero angles) span {:.1} x {:.1} mm; a sole needs at least 10 x 10 mm (is the foot level at zero angles?)",
+                CONTACT_TOLERANCE * 1e3,
+                bottom * 1e3,
+                (hi[0] - lo[0]) * 1e3,
+                (hi[1] - lo[1]) * 1e3
+            ),
+        });
+    }
+    let sole_named = fixed
+        .iter()
+        .find(|(l, _)| l.to_lowercase().contains("sole"))
+        .cloned();
+    let (sole_world, sole_frame) = match &sole_named {
+        Some((l, p)) => (pose * p, Some(l.clone())),
+        None => (
+            Isometry3::from_parts(
+                Translation3::new((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, bottom),
+                UnitQuaternion::identity(),
+            ),
+            None,
+        ),
+    };
+    let s = sole_world.translation.vector;
+    let sensors: Vec<String> = fixed
+        .iter()
+        .filter(|(l, _)| {
+            let l = l.to_lowercase();
+            l.contains("sensor") || l.contains("force")
+        })
+        .map(|(l, _)| l.clone())
+        .collect();
+    Ok(LegFound {
+        joints: chain.iter().map(|&k| tree.joints[k].name.clone()).collect(),
+        foot: link.to_string(),
+        toe,
+        sole: pose.inverse() * sole_world,
+        sole_frame,
+        // Fewer than three load cells cannot place a centre of pressure: such frames are a
+        // 6-axis force/torque sensor's, and the foot is read as one.
+        sensors: if sensors.len() >= 3 {
+            sensors
+        } else {
+            Vec::new()
+        },
+        extent: [hi[0] - s.x, s.x - lo[0], hi[1] - s.y, s.y - lo[1]],
+        contacts,
+    })
+}
+
+/// The error for a side without a six-joint leg, naming that side's lowest link and the
+/// revolute joints above it.
+fn no_leg(
+    tree: &Tree,
+    root: &str,
+    poses: &BTreeMap<String, Isometry3<f64>>,
+    side: usize,
+) -> InitError {
+    let name = ["left (y > 0)", "right (y < 0)"][side];
+    let lowest = tree
+        .links
+        .iter()
+        .filter(|l| {
+            let y = poses[*l].translation.vector.y;
+            if side == 0 { y > 0.0 } else { y < 0.0 }
+        })
+        .min_by(|a, b| {
+            poses[*a]
+                .translation
+                .vector
+                .z
+                .total_cmp(&poses[*b].translation.vector.z)
+        });
+    InitError::NoLegs(match lowest {
+        Some(l) => {
+            let joints: Vec<String> = tree
+                .chain(root, l)
+                .unwrap_or_default()
+                .iter()
+                .map(|&k| tree.joints[k].name.clone())
+                .collect();
+            format!(
+                "no chain of six revolute joints from {root} on the {name} side; its lowest link, `{l}`, is {} revolute joint(s) below {root} ({}); a leg needs six (hip, knee, ankle)",
+                joints.len(),
+                joints.join(", ")
+            )
+        }
+        None => format!("no link on the {name} side of {root} at zero angles"),
+    })
 }
 
 fn mm(v: f64) -> f64 {
@@ -226,15 +405,17 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
     let text = std::fs::read_to_string(urdf_path).map_err(|e| InitError::Urdf(format!("{e}")))?;
     let robot = urdf_rs::read_from_string(&text).map_err(|e| InitError::Urdf(e.to_string()))?;
     let name = robot.name.clone();
-    let tree = Tree::new(robot);
+    let tree = Tree::new(robot, urdf_path);
     let root = tree
         .root()
         .cloned()
         .ok_or_else(|| InitError::Urdf("no root link".into()))?;
     let poses = tree.zero_poses();
     let mut notes = vec![format!("torso_link = {root:?}: the URDF's root link")];
-    // Candidate feet: links at the end of exactly six revolute joints.
-    let mut legs: Vec<LegFound> = Vec::new();
+    // Candidate feet: links at the end of exactly six revolute joints, the lowest on each side
+    // (y > 0 left) at zero angles.
+    let z_of = |l: &String| poses[l].translation.vector.z;
+    let mut candidates: [Option<(String, Vec<usize>)>; 2] = [None, None];
     for link in &tree.links {
         let Some(chain) = tree.chain(&root, link) else {
             continue;
@@ -242,93 +423,25 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
         if chain.len() != 6 || !tree.revolute(tree.parent[link].1) {
             continue;
         }
-        let pose = poses.get(link).copied().unwrap_or_else(Isometry3::identity);
-        // The foot's geometry and the toe's (a revolute child of the foot).
-        let mut boxes = tree.boxes(link, &pose);
-        let mut toe = None;
-        for &k in tree.children.get(link).map(|v| v.as_slice()).unwrap_or(&[]) {
-            if tree.revolute(k) {
-                let child = &tree.joints[k].child.link;
-                toe = Some(tree.joints[k].name.clone());
-                boxes.extend(tree.boxes(child, &poses[child]));
-            }
-        }
-        for (l, p) in tree.fixed_below(link) {
-            boxes.extend(tree.boxes(&l, &(pose * p)));
-        }
-        if boxes.is_empty() {
+        let side = usize::from(poses[link].translation.vector.y < 0.0);
+        if poses[link].translation.vector.y == 0.0 {
             continue;
         }
-        let bottom = boxes
-            .iter()
-            .map(|(c, h)| c[2] - h[2])
-            .fold(f64::INFINITY, f64::min);
-        let at_bottom: Vec<_> = boxes
-            .iter()
-            .filter(|(c, h)| (c[2] - h[2] - bottom).abs() < 0.005)
-            .collect();
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for (c, h) in &at_bottom {
-            for k in 0..2 {
-                lo[k] = lo[k].min(c[k] - h[k]);
-                hi[k] = hi[k].max(c[k] + h[k]);
-            }
+        if candidates[side]
+            .as_ref()
+            .is_none_or(|(l, _)| z_of(link) < z_of(l))
+        {
+            candidates[side] = Some((link.clone(), chain));
         }
-        let fixed = tree.fixed_below(link);
-        let sole_named = fixed
-            .iter()
-            .find(|(l, _)| l.to_lowercase().contains("sole"))
-            .cloned();
-        let (sole_world, sole_frame) = match &sole_named {
-            Some((l, p)) => (pose * p, Some(l.clone())),
-            None => (
-                Isometry3::from_parts(
-                    Translation3::new((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, bottom),
-                    UnitQuaternion::identity(),
-                ),
-                None,
-            ),
-        };
-        let s = sole_world.translation.vector;
-        let sensors = fixed
-            .iter()
-            .filter(|(l, _)| {
-                let l = l.to_lowercase();
-                l.contains("sensor") || l.contains("force")
-            })
-            .map(|(l, _)| l.clone())
-            .collect();
-        legs.push(LegFound {
-            joints: chain.iter().map(|&k| tree.joints[k].name.clone()).collect(),
-            foot: link.clone(),
-            toe,
-            sole: pose.inverse() * sole_world,
-            sole_frame,
-            sensors,
-            extent: [hi[0] - s.x, s.x - lo[0], hi[1] - s.y, s.y - lo[1]],
-        });
     }
-    let world_y = |l: &LegFound| poses[&l.foot].translation.vector.y;
-    let left = legs.iter().filter(|l| world_y(l) > 0.0).min_by(|a, b| {
-        poses[&a.foot]
-            .translation
-            .vector
-            .z
-            .total_cmp(&poses[&b.foot].translation.vector.z)
-    });
-    let right = legs.iter().filter(|l| world_y(l) < 0.0).min_by(|a, b| {
-        poses[&a.foot]
-            .translation
-            .vector
-            .z
-            .total_cmp(&poses[&b.foot].translation.vector.z)
-    });
-    let (Some(left), Some(right)) = (left, right) else {
-        return Err(InitError::NoLegs(format!(
-            "{} chain(s) of six revolute joints from {root} to a link with collision boxes; a leg is needed on each side (y > 0 left)",
-            legs.len()
-        )));
-    };
+    let mut legs: Vec<LegFound> = Vec::new();
+    for (side, found) in candidates.iter().enumerate() {
+        let Some((link, chain)) = found else {
+            return Err(no_leg(&tree, &root, &poses, side));
+        };
+        legs.push(find_foot(&tree, link, chain, &poses)?);
+    }
+    let (left, right) = (&legs[0], &legs[1]);
     // Lengths at zero angles: a joint's frame is its child link's frame there.
     let joint_at = |name: &str| {
         tree.joints
@@ -379,15 +492,15 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
                 let v = leg.sole.translation.vector;
                 let _ = writeln!(
                     t,
-                    "sole_origin_mm = [{}, {}, {}]   # in the foot link {}: the bottom face of its lowest collision box",
+                    "sole_origin_mm = [{}, {}, {}]   # in the foot link {}: the centre of its lowest points",
                     mm(v.x),
                     mm(v.y),
                     mm(v.z),
                     leg.foot
                 );
                 notes.push(format!(
-                    "{side} sole: no frame named *sole* on {}; sole_origin_mm from its collision boxes",
-                    leg.foot
+                    "{side} sole: no frame named *sole* on {}; PROPOSED sole_origin_mm at the centre of its {} lowest points",
+                    leg.foot, leg.contacts
                 ));
             }
         }
@@ -399,7 +512,7 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
     }
     if left.sensors.is_empty() || right.sensors.is_empty() {
         notes.push(
-            "load cells: none named *sensor* or *force* on a foot; the simulator then gives each foot a 6-axis force/torque sensor".into(),
+            "load cells: fewer than three frames named *sensor* or *force* on a foot; each foot is read as a 6-axis force/torque sensor at its sole frame".into(),
         );
     } else {
         notes.push(format!(
@@ -416,7 +529,7 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
     let _ = writeln!(t, "inner_mm = {}", mm(e[3]));
     let _ = writeln!(t, "outer_mm = {}\n", mm(e[2]));
     notes.push(format!(
-        "sole: {:.0} x {:.0} mm from the left foot's collision boxes at the sole plane",
+        "sole: {:.0} x {:.0} mm, the extent of the left foot's lowest points (within 2 mm of its lowest, collision geometry or else visual)",
         (e[0] + e[1]) * 1e3,
         (e[2] + e[3]) * 1e3
     ));
