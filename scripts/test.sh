@@ -39,6 +39,9 @@ RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --release --locked
 # All tests (unit, integration, doc), in release mode: the pattern and ZMP checks run millions of
 # kinematics evaluations.
 step "cargo test"
+# Two published humanoid URDFs (JVRC-1, GR1T2) for the tests of `robot init` and the loader on
+# URDFs gaitmix was not made for: fetched at pinned versions once, cached in target/.
+bash scripts/fetch-robots.sh >/dev/null
 cargo test --workspace --release --locked
 
 # The allocation-free crates build for a bare-metal Cortex-M target without alloc. The target is
