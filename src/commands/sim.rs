@@ -310,6 +310,25 @@ pub(crate) fn print_table(rows: &[(&str, &Report)]) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Each run's servo steps at the actuator limits (the URDF efforts times `[servo]
+/// torque_scale`, the URDF velocity limits), with the three joints that spent the most there.
+pub(crate) fn print_saturation(
+    robot: &LoadedRobot,
+    rows: &[(&str, &Report)],
+) -> anyhow::Result<()> {
+    for (name, r) in rows {
+        let s = &r.saturation;
+        outln!(
+            "servo limits, {name}: joint-steps at the torque limit {}, at the velocity limit {} (of {} steps); worst: {}",
+            s.torque_total(),
+            s.velocity_total(),
+            s.ticks,
+            s.summary(&robot.joint_names, 3)
+        )?;
+    }
+    Ok(())
+}
+
 /// The footprints the generator refused: by scenario index (footprints) or time (joystick).
 pub(crate) fn print_rejected(r: &Report, sc: &Scenario, dt: f64) -> anyhow::Result<()> {
     for x in &r.rejected {
@@ -450,6 +469,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
     }
     let view: Vec<(&str, &Report)> = rows.iter().map(|(n, r)| (n.as_str(), r)).collect();
     print_table(&view)?;
+    print_saturation(&robot, &view)?;
     print_rejected(&main, &sc, cfg.sim.dt)?;
     outln!(
         "steps: {} (* an automatic stopping step)",
@@ -507,6 +527,7 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
         return Err(interrupted(&which, &r, log).into());
     }
     print_table(&[("scenario", &r)])?;
+    print_saturation(&robot, &[("scenario", &r)])?;
     print_rejected(&r, &sc, cfg.sim.dt)?;
     if args.common.noise_n > 0.0 {
         outln!(

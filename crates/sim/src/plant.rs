@@ -201,8 +201,9 @@ impl<'r> Plant<'r> {
         self.readings.as_ref()
     }
 
-    /// The run's ZMP figures into `report`.
+    /// The run's ZMP figures and the servos' ticks at their limits into `report`.
     pub fn finish(self, report: &mut Report) {
         self.eval.finish(report);
+        report.saturation = self.sim.servo().saturation().clone();
     }
 }

@@ -1,5 +1,6 @@
 //! What a closed-loop run measured: every step's commanded and achieved footprint, the ZMP
-//! figures, the torso's lowest height and largest tilt, falls, timing.
+//! figures, the torso's lowest height and largest tilt, falls, the servos' ticks at their
+//! actuator limits, timing.
 
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::GroundPose;
@@ -64,6 +65,79 @@ impl FootprintRecord {
     }
 }
 
+/// How often each joint's servo ran at its actuator limits ([`crate::servo`]), per joint of the
+/// joint vector (joints the simulation welds count nothing).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Saturation {
+    /// Physics steps counted.
+    pub ticks: u64,
+    /// Steps whose servo torque was at the joint's torque limit (the URDF effort times
+    /// `[servo] torque_scale`).
+    pub torque_ticks: Vec<u64>,
+    /// Steps at the velocity limit: the servo's velocity command clamped to the URDF velocity
+    /// limit, or the joint's rate at or beyond it.
+    pub velocity_ticks: Vec<u64>,
+    /// Largest |servo torque| / torque limit.
+    pub max_torque_ratio: Vec<f64>,
+    /// Largest |joint rate| / velocity limit (0 for a joint without one).
+    pub max_velocity_ratio: Vec<f64>,
+}
+
+impl Saturation {
+    /// Nothing counted yet, for `n` joints.
+    pub fn new(n: usize) -> Self {
+        Saturation {
+            ticks: 0,
+            torque_ticks: vec![0; n],
+            velocity_ticks: vec![0; n],
+            max_torque_ratio: vec![0.0; n],
+            max_velocity_ratio: vec![0.0; n],
+        }
+    }
+
+    /// The joints (joint-vector indices) that spent any step at a limit, the most such steps
+    /// first (torque and velocity steps together; ties by index), at most `n`.
+    pub fn worst(&self, n: usize) -> Vec<usize> {
+        let total = |k: usize| self.torque_ticks[k] + self.velocity_ticks[k];
+        let mut v: Vec<usize> = (0..self.torque_ticks.len())
+            .filter(|&k| total(k) > 0)
+            .collect();
+        v.sort_by(|&a, &b| total(b).cmp(&total(a)).then(a.cmp(&b)));
+        v.truncate(n);
+        v
+    }
+
+    /// Steps at the torque limit, all joints together.
+    pub fn torque_total(&self) -> u64 {
+        self.torque_ticks.iter().sum()
+    }
+
+    /// Steps at the velocity limit, all joints together.
+    pub fn velocity_total(&self) -> u64 {
+        self.velocity_ticks.iter().sum()
+    }
+
+    /// One line naming the `n` worst joints (`names` in joint-vector order): "LLEG_KNEE_P 120
+    /// torque / 3 velocity, ..." or "none".
+    pub fn summary(&self, names: &[String], n: usize) -> String {
+        let worst = self.worst(n);
+        if worst.is_empty() {
+            return "none".to_string();
+        }
+        worst
+            .iter()
+            .map(|&k| {
+                let name = names.get(k).map_or("?", |s| s.as_str());
+                format!(
+                    "{name} {} torque / {} velocity",
+                    self.torque_ticks[k], self.velocity_ticks[k]
+                )
+            })
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// The outcome of a run.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Report {
@@ -125,6 +199,8 @@ pub struct Report {
     pub max_tilt: f64,
     /// Messages written to the log.
     pub log_messages: u64,
+    /// The servos' steps at their torque and velocity limits, per joint.
+    pub saturation: Saturation,
 }
 
 impl Report {

@@ -1,7 +1,7 @@
 //! The robot as a rapier3d multibody on a ground plane: 1 ms fixed step, gravity (0, 0, −9.81),
 //! one rigid body per link with mass (fixed children merged into their parent), box colliders
-//! from the URDF, revolute multibody joints driven by the motor servo (PD position control with
-//! the torque limits of the URDF), contacts only between the robot and the ground.
+//! from the URDF, revolute multibody joints driven by the motor servo (PD position control within
+//! the torque and velocity limits of the URDF), contacts only between the robot and the ground.
 //!
 //! The simulation runs in rapier's f32; everything it reports is converted to f64. The motor
 //! servo lives in [`crate::servo`], the sensors in [`crate::sensors`].
@@ -14,7 +14,7 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vect
 use rapier3d::prelude::*;
 
 use crate::sensors::{SensorNoise, SensorSet};
-use crate::servo::{Servo, ServoJoint};
+use crate::servo::{JointLimits, Servo, ServoJoint};
 
 /// Simulation settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -306,6 +306,10 @@ impl Sim {
                 (cfg.gains.kp_other, cfg.gains.kd_other)
             };
             let effort = robot.effort.get(k).copied().unwrap_or(100.0) * cfg.gains.torque_scale;
+            let limits = JointLimits {
+                torque: effort,
+                velocity: robot.velocity.get(k).copied().unwrap_or(f64::INFINITY),
+            };
             let mut joint = GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
                 .local_frame1(pose(&f1))
                 .local_frame2(pose(&f2))
@@ -325,10 +329,10 @@ impl Sim {
                     .multibody_joints
                     .insert(*pb, *cb, joint, true)
                     .ok_or_else(|| SimError::Joint(l.joint_name.to_string()))?;
-                servo.add(ServoJoint::Multibody(h), kp, kd, k);
+                servo.add(ServoJoint::Multibody(h), kp, kd, k, limits);
             } else {
                 let h = world.impulse_joints.insert(*pb, *cb, joint, true);
-                servo.add(ServoJoint::Impulse(h), kp, kd, k);
+                servo.add(ServoJoint::Impulse(h), kp, kd, k, limits);
             }
         }
         servo.move_to_start(&mut world, q0);
@@ -349,13 +353,13 @@ impl Sim {
 
     /// Sets the servo's target joint angles (joint-vector order); see [`Servo::set_targets`].
     pub fn set_targets(&mut self, q: &[f64]) {
-        self.servo.set_targets(&mut self.world, q);
+        self.servo.set_targets(q);
     }
 
     /// Sets the servo's target joint angles and their rates (rad/s), joint-vector order; see
     /// [`Servo::command`].
     pub fn command(&mut self, q: &[f64], rates: &[f64]) {
-        self.servo.command(&mut self.world, q, Some(rates));
+        self.servo.command(q, Some(rates));
     }
 
     /// The servo targets last set.
@@ -370,9 +374,16 @@ impl Sim {
         }
     }
 
+    /// The motor servo: its torques, rates and ticks at the actuator limits.
+    pub fn servo(&self) -> &Servo {
+        &self.servo
+    }
+
     /// One step of the simulation (the servo acts inside it).
     pub fn step(&mut self) {
+        self.servo.before_step(&mut self.world);
         self.world.step();
+        self.servo.after_step(&self.world);
         if let Some(rb) = self.world.bodies.get_mut(self.torso) {
             rb.reset_forces(false);
         }

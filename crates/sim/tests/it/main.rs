@@ -6,6 +6,7 @@ mod demo;
 mod log;
 mod push;
 mod rejections;
+mod servo_limits;
 mod sim;
 mod tern;
 mod zmp_tracking;
