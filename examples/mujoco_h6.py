@@ -21,10 +21,24 @@ How the model is built (``MujocoRobot``), and why each setting (MuJoCo 4.1, meas
   other joints ``kp_other``, ``kd_other``.
 - The ``discrete`` integrator at 1 ms. H6's leg servos (kp 1e5 N m/rad on links of about 1 kg)
   are far beyond the explicit stability limit of ``euler`` and ``implicitfast`` (they treat kp
-  explicitly); ``discrete`` is implicit in position too. Under it MuJoCo's actuator force clamp
-  acts on the start-of-step force, which carries a phantom ``kp * qd * dt``, and a clamped
-  actuator loses its implicit treatment and blows up; so the model has no force limit and
-  ``applied_torque`` reports the torque the servos applied, to compare with the URDF efforts.
+  explicitly; measured: ``implicitfast`` at 1 ms throws H6 over within 0.2 s, with or without
+  force limits); ``discrete`` is implicit in position too. Under it MuJoCo's own actuator force
+  clamp (``forcelimited``) acts on the start-of-step force, which carries a phantom
+  ``kp * qd * dt``, and a clamped actuator loses its implicit treatment and blows up (measured:
+  Tern falls at 1.95 s with servo forces read back at 1200 times its efforts).
+- So the servo's torque limit is the loop's own, exact for the implicit law (``step``): the step
+  is taken; every servo whose PD law at the step's end, ``kp (q_ref - q') + kd (qd_ref - qd')``
+  (the torque ``discrete`` applied), lies beyond the URDF effort (times ``[servo]
+  torque_scale``) is switched, for this step, from its PD actuator to a constant torque at the
+  limit (``qfrc_applied``; the actuator's gains zeroed), the step taken again from the saved
+  state; a clamped servo whose law comes back within the limit is released; until nothing
+  changes (at most ``CLAMP_PASSES`` passes). This is the implicit PD law clamped, as rapier's
+  motors solve it in gaitmix-sim; steps without a servo at its limit cost nothing extra.
+- The URDF velocity limits (read from the URDF: MuJoCo's import drops them): the servo's velocity
+  command, ``(kp (q_ref - q) + kd qd_ref) / (kp dt + kd)`` (the law is ``(kp dt + kd)`` times
+  its difference from the step's end rate), is clamped to the limit by moving the rate target,
+  before every step: the torque falls to zero as the joint reaches its limit and brakes beyond
+  it, implicitly (gaitmix-sim's servo does the same).
 - Each foot's ground reaction from a ``contact`` sensor (the subtree of the ankle-roll link
   against the floor, net force), turned into the wrench at the sole frame's origin, in the sole
   frame: what a 6-axis force/torque sensor at the sole would read.
@@ -32,7 +46,22 @@ How the model is built (``MujocoRobot``), and why each setting (MuJoCo 4.1, meas
 The figures the loop measures are those of ``gaitmix sim`` (``gaitmix_sim::report::Report``):
 footprint errors relative to the stance sole at the end of each step, and the unfiltered
 |centre of pressure - reference ZMP| with each foot's exact centre of pressure placed on the
-sole the reference planned for it.
+sole the reference planned for it; and, per joint, the steps its servo spent at the torque
+limit and at the velocity limit.
+
+What differs on hardware (``Settings``, all off by default; seeded, so a run is reproducible):
+
+- ``sensor_delay_ms``: the controller reads sensors (feet wrenches, torso orientation and rate,
+  joint angles) that many ms old, whole ticks (a real robot's bus and filters).
+- ``mass_error``: each link's mass (and its inertia with it) scaled by a factor drawn uniformly
+  in [1 - e, 1 + e]; the controller keeps the URDF's model.
+- ``com_error_mm``: each link's centre of mass shifted by a vector drawn uniformly in the ball of
+  that radius, mm.
+- ``friction``: the soles' and the floor's sliding friction.
+- ``seed``: the draws of the mass and CoM errors (two streams of ``numpy.random.default_rng``,
+  one per error, so switching one error on or off leaves the other's draws as they were).
+- ``torque_limit``: False drops the torque clamp (the servos apply their PD law unclamped), to
+  compare with.
 """
 
 from __future__ import annotations
@@ -41,6 +70,8 @@ import csv
 import math
 import time
 import tomllib
+import xml.etree.ElementTree as ET
+from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -61,6 +92,8 @@ FALL_TILT_DEG = 15.0
 #: A foot counts as loaded above this share of the robot's weight (the controller's threshold,
 #: gaitmix_core::controller::ControllerParams::for_model).
 CONTACT_SHARE = 0.05
+#: The torque clamp's passes over one step at most (``MujocoRobot.step``).
+CLAMP_PASSES = 4
 
 
 @dataclass(frozen=True)
@@ -71,6 +104,37 @@ class Settings:
     friction: float = 1.0
     #: Contact softness, MuJoCo's default (time constant s, damping ratio).
     solref: tuple[float, float] = (0.02, 1.0)
+    #: The controller reads sensors this many ms old (whole ticks).
+    sensor_delay_ms: int = 0
+    #: Each link's mass and inertia scaled by a seeded factor in [1 - e, 1 + e].
+    mass_error: float = 0.0
+    #: Each link's centre of mass shifted by a seeded vector of at most this norm, mm.
+    com_error_mm: float = 0.0
+    #: Seed of the mass and CoM errors.
+    seed: int = 0
+    #: Clamp the servo torques to the URDF efforts times ``[servo] torque_scale``.
+    torque_limit: bool = True
+
+    def __post_init__(self):
+        if not (self.friction > 0 and math.isfinite(self.friction)):
+            raise ValueError(f"friction must be positive, not {self.friction}")
+        if not (isinstance(self.sensor_delay_ms, int) and 0 <= self.sensor_delay_ms <= 1000):
+            raise ValueError(f"sensor_delay_ms must be a whole number of ms in [0, 1000], not {self.sensor_delay_ms}")
+        if not 0.0 <= self.mass_error < 1.0:
+            raise ValueError(f"mass_error must be in [0, 1), not {self.mass_error}")
+        if not (0.0 <= self.com_error_mm and math.isfinite(self.com_error_mm)):
+            raise ValueError(f"com_error_mm must be finite and >= 0, not {self.com_error_mm}")
+
+
+def urdf_velocity_limits(urdf: Path | str) -> dict[str, float]:
+    """Each joint's ``<limit velocity>``, rad/s, infinite where the URDF gives 0 or nothing (as
+    gaitmix_core::load reads it)."""
+    limits = {}
+    for j in ET.parse(urdf).getroot().iter("joint"):
+        lim = j.find("limit")
+        v = float(lim.get("velocity", 0.0)) if lim is not None else 0.0
+        limits[j.get("name")] = v if v > 0 else math.inf
+    return limits
 
 
 def _yaw(rotation: np.ndarray) -> float:
@@ -167,9 +231,31 @@ class MujocoRobot:
         self._qpos = model.jnt_qposadr[ids].copy()
         self._dof = model.jnt_dofadr[ids].copy()
         self._ctrl = model.actuator_ctrladr[acts].copy()
+        self._acts = np.array(acts)
         self._kp = -model.actuator_biasprm[acts, 1]
         self._kd = -model.actuator_biasprm[acts, 2]
+        self._bias = model.actuator_biasprm[acts, 1:3].copy()
+        #: Each joint's torque limit, N m: the URDF effort times ``[servo] torque_scale``.
         self.effort = np.array([effort[n] for n in self.joint_names])
+        velocity = urdf_velocity_limits(robot_toml.parent / cfg["urdf"])
+        #: Each joint's velocity limit, rad/s (the URDF's; infinite: none).
+        self.velocity_limit = np.array([velocity.get(n, math.inf) for n in self.joint_names])
+        self._dt = dt
+        n = len(self.joint_names)
+        self._targets, self._rates = np.zeros(n), np.zeros(n)
+        #: After each step: the servo torques applied, N m; the PD law's torque before the
+        #: clamp (what an unlimited servo would have applied); the joints at the torque limit
+        #: (+1, -1: at +effort, -effort; 0: not); the joints whose velocity command the limit
+        #: clamped.
+        self.torque = np.zeros(n)
+        self.demanded = np.zeros(n)
+        self.clamped = np.zeros(n)
+        self.velocity_clamped = np.zeros(n, dtype=bool)
+        self._state_spec = mujoco.mjtState.mjSTATE_INTEGRATION
+        self._state = np.zeros(mujoco.mj_stateSize(model, self._state_spec))
+        self._any_held = True  # until the first _clamp has set every servo
+        self._no_signs = np.zeros(n)
+        self._apply_errors(settings)
         root = mujoco.mj_name2id(model, obj.mjOBJ_JOINT, "root")
         self._free = int(model.jnt_qposadr[root])
         self._free_dof = int(model.jnt_dofadr[root])
@@ -180,6 +266,39 @@ class MujocoRobot:
             sid = mujoco.mj_name2id(model, obj.mjOBJ_SENSOR, f"{s}_foot")
             self._sensor.append(slice(model.sensor_adr[sid], model.sensor_adr[sid] + model.sensor_dim[sid]))
         self.mass = float(model.body_subtreemass[self._torso])
+
+    def _apply_errors(self, settings: Settings) -> None:
+        """Each link's mass, inertia and centre of mass off the URDF's by the seeded errors of
+        ``settings`` (``mass_error``, ``com_error_mm``); the derived constants recomputed."""
+        m = self.model
+        bodies = [b for b in range(1, m.nbody) if m.body_mass[b] > 0]
+        rng_mass = np.random.default_rng([settings.seed, 0])
+        rng_com = np.random.default_rng([settings.seed, 1])
+        #: Per link with mass (MuJoCo body order): the mass factor and the CoM shift, m.
+        self.mass_factors = 1.0 + settings.mass_error * rng_mass.uniform(-1.0, 1.0, len(bodies))
+        directions = rng_com.normal(size=(len(bodies), 3))
+        directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+        radii = settings.com_error_mm * 1e-3 * rng_com.uniform(0.0, 1.0, len(bodies)) ** (1.0 / 3.0)
+        self.com_shifts = directions * radii[:, None]
+        if settings.mass_error == 0 and settings.com_error_mm == 0:
+            return
+        for b, f, shift in zip(bodies, self.mass_factors, self.com_shifts):
+            m.body_mass[b] *= f
+            m.body_inertia[b] *= f
+            # body_ipos is the CoM in the body's frame; the shift is drawn in that frame.
+            m.body_ipos[b] += shift
+        mujoco.mj_setConst(m, self.data)
+
+    def _clamp(self, signs: np.ndarray) -> None:
+        """The servos with ``signs`` != 0 apply a constant torque ``signs * effort`` this step
+        (their PD actuator's gains zeroed); the others their PD law."""
+        m, d = self.model, self.data
+        if not (self._any_held or signs.any()):
+            return  # nothing held, nothing to hold
+        held = signs != 0
+        m.actuator_biasprm[self._acts, 1:3] = np.where(held[:, None], 0.0, self._bias)
+        d.qfrc_applied[self._dof] = signs * self.effort
+        self._any_held = bool(held.any())
 
     @property
     def time(self) -> float:
@@ -194,17 +313,64 @@ class MujocoRobot:
         self.data.qpos[self._free:self._free + 3] = (x, y, z)
         self.data.qpos[self._free + 3:self._free + 7] = _quat_yaw(yaw)
         self.data.qpos[self._qpos] = q
+        self._clamp(np.zeros(len(q)))
         self.command(q, np.zeros_like(q))
         mujoco.mj_forward(self.model, self.data)
 
     def command(self, targets: np.ndarray, rates: np.ndarray) -> None:
-        """The servos' setpoints: joint targets (rad) and their rates (rad/s), gaitmix order."""
-        self.data.ctrl[self._ctrl] = targets
-        self.data.ctrl[self._ctrl + 1] = rates
+        """The servos' setpoints: joint targets (rad) and their rates (rad/s), gaitmix order.
+        The next ``step`` holds each rate within the joint's velocity limit."""
+        self._targets = np.asarray(targets, dtype=float).copy()
+        self._rates = np.asarray(rates, dtype=float).copy()
+        self.data.ctrl[self._ctrl] = self._targets
+        self.data.ctrl[self._ctrl + 1] = self._rates
+
+    def _pd(self) -> np.ndarray:
+        """The servos' PD law at the present state, N m, gaitmix order."""
+        d = self.data
+        return (self._kp * (d.ctrl[self._ctrl] - d.qpos[self._qpos])
+                + self._kd * (d.ctrl[self._ctrl + 1] - d.qvel[self._dof]))
 
     def step(self) -> None:
-        """One physics step."""
-        mujoco.mj_step(self.model, self.data)
+        """One physics step of the servos within their limits (see the module's header): the
+        velocity command clamped to the velocity limit, the torque to the effort."""
+        m, d = self.model, self.data
+        kp, kd, dt = self._kp, self._kd, self._dt
+        err = self._targets - d.qpos[self._qpos]
+        den = kp * dt + kd
+        command = (kp * err + kd * self._rates) / den
+        limit = self.velocity_limit
+        self.velocity_clamped = over = (np.abs(command) > limit) & (kd > 0)
+        if over.any():
+            held = (den * np.clip(command, -limit, limit) - kp * err) / np.where(kd > 0, kd, 1.0)
+            d.ctrl[self._ctrl + 1] = np.where(over, held, self._rates)
+        else:
+            d.ctrl[self._ctrl + 1] = self._rates
+        signs = self._no_signs
+        if not self.settings.torque_limit:
+            mujoco.mj_step(m, d)
+            self.torque = self.demanded = self._pd()
+            self.clamped = signs
+            return
+        mujoco.mj_getState(m, d, self._state, self._state_spec)
+        for attempt in range(CLAMP_PASSES):
+            if attempt > 0:
+                mujoco.mj_setState(m, d, self._state, self._state_spec)
+            self._clamp(signs)
+            mujoco.mj_step(m, d)
+            law = self._pd()
+            if attempt == 0:
+                self.demanded = law
+            held = signs != 0
+            new = np.where(held & (signs * law < self.effort), 0.0, signs)
+            new = np.where(~held & (np.abs(law) > self.effort), np.sign(law), new)
+            if np.array_equal(new, signs) or attempt == CLAMP_PASSES - 1:
+                # Settled, or out of passes: the step stands as taken (a servo that the last
+                # pass left unclamped beyond its limit shows in ``torque``).
+                break
+            signs = new
+        self.clamped = signs
+        self.torque = np.where(signs != 0, signs * self.effort, law)
 
     def q(self) -> np.ndarray:
         """Joint angles, rad, gaitmix order."""
@@ -212,10 +378,13 @@ class MujocoRobot:
 
     def applied_torque(self) -> np.ndarray:
         """The servo torques of the last step, N m, gaitmix order: the PD law at the step's end
-        (under ``discrete`` MuJoCo's ``actuator_force`` is the start-of-step value)."""
-        d = self.data
-        return (self._kp * (d.ctrl[self._ctrl] - d.qpos[self._qpos])
-                + self._kd * (d.ctrl[self._ctrl + 1] - d.qvel[self._dof]))
+        (under ``discrete`` MuJoCo's ``actuator_force`` is the start-of-step value), or the
+        limit where the servo was clamped."""
+        return self.torque.copy()
+
+    def qd(self) -> np.ndarray:
+        """Joint rates, rad/s, gaitmix order."""
+        return self.data.qvel[self._dof].copy()
 
     def torso_rotation(self) -> np.ndarray:
         """The torso's rotation matrix (3, 3), world frame."""
@@ -315,10 +484,29 @@ class WalkReport:
     max_tilt_deg: float = 0.0
     #: Largest |torso offset| of the balancer, m.
     max_offset: float = 0.0
-    #: Largest |applied servo torque| / URDF effort over all joints and ticks.
+    #: Largest |applied servo torque| / torque limit over all joints and ticks (at most 1 with
+    #: the torque limit on).
     max_torque_ratio: float = 0.0
+    #: Largest |PD law before the clamp| / torque limit: what an unlimited servo would apply.
+    max_demanded_ratio: float = 0.0
+    #: Largest |joint rate| / velocity limit over all joints and ticks.
+    max_velocity_ratio: float = 0.0
+    #: Per joint (gaitmix order): physics steps whose servo torque was at the torque limit.
+    torque_ticks: dict[str, int] = field(default_factory=dict)
+    #: Per joint: physics steps at the velocity limit (the servo's velocity command clamped to
+    #: it, or the joint's rate at or beyond it).
+    velocity_ticks: dict[str, int] = field(default_factory=dict)
     sim_s: float = 0.0
     wall_s: float = 0.0
+
+    def worst_joints(self, n: int = 3) -> list[tuple[str, int, int]]:
+        """The ``n`` joints that spent the most steps at a limit (torque and velocity steps
+        together, ties in joint order): (name, torque steps, velocity steps); only joints that
+        reached one."""
+        rows = [(j, t, self.velocity_ticks.get(j, 0)) for j, t in self.torque_ticks.items()]
+        rows = [r for r in rows if r[1] + r[2] > 0]
+        rows.sort(key=lambda r: -(r[1] + r[2]))  # stable: joint order among ties
+        return rows[:n]
 
     @property
     def max_footprint_error(self) -> float:
@@ -408,9 +596,16 @@ def walk(
     nominal_height = robot.torso_height
 
     report = WalkReport()
+    names = sim.joint_names
+    torque_ticks = np.zeros(len(names), dtype=np.int64)
+    velocity_ticks = np.zeros(len(names), dtype=np.int64)
     errors: list[float] = []
     current = None  # (index, step, stance side, planned stance sole) of the step playing
     wrenches = [np.zeros(6), np.zeros(6)]  # nothing sensed before the first step
+    # What the sensors read after each step, oldest first: the controller reads the one
+    # ``sensor_delay_ms`` old (the oldest until there is one that old).
+    delay = int(round(settings.sensor_delay_ms * 1e-3 / dt))
+    readings = deque([(wrenches, sim.torso_quat(), sim.torso_rate(), sim.q())], maxlen=delay + 1)
     writer = None
     log_file = open(log, "w", newline="") if log is not None else None
     if log_file is not None:
@@ -439,15 +634,16 @@ def walk(
                     stance = 1 if step.foot == "left" else 0
                     sole = (tick.left, tick.right)[stance]
                     current = (report.steps, step, stance, (sole[0], sole[1], sole[3]))
+            sensed, quat, rate, q = readings[0]
             targets, rates, status = controller.step(
-                tick, wrenches[0], wrenches[1], torso_quat=sim.torso_quat(),
-                torso_rate=sim.torso_rate(), q=sim.q(),
+                tick, sensed[0], sensed[1], torso_quat=quat, torso_rate=rate, q=q,
             )
             if status.ik_error is not None:
                 report.ik_failures += 1
             sim.command(targets, rates)
             sim.step()
             wrenches = [sim.foot_wrench(0), sim.foot_wrench(1)]
+            readings.append((wrenches, sim.torso_quat(), sim.torso_rate(), sim.q()))
             # Ground truth against this tick's reference.
             zmp = cop_on_planned_soles(tick, wrenches, threshold)
             if zmp is not None:
@@ -456,8 +652,14 @@ def walk(
             report.min_torso_height = min(report.min_torso_height, h)
             report.max_tilt_deg = max(report.max_tilt_deg, tilt)
             report.max_offset = max(report.max_offset, math.hypot(*status.offset))
-            ratio = float(np.max(np.abs(sim.applied_torque()) / sim.effort))
+            ratio = float(np.max(np.abs(sim.torque) / sim.effort))
             report.max_torque_ratio = max(report.max_torque_ratio, ratio)
+            ratio = float(np.max(np.abs(sim.demanded) / sim.effort))
+            report.max_demanded_ratio = max(report.max_demanded_ratio, ratio)
+            qd = np.abs(sim.qd())
+            report.max_velocity_ratio = max(report.max_velocity_ratio, float(np.max(qd / sim.velocity_limit)))
+            torque_ticks += (sim.clamped != 0) | (np.abs(sim.torque) >= sim.effort)
+            velocity_ticks += sim.velocity_clamped | (qd >= sim.velocity_limit)
             report.sim_s = (k + 1) * dt
             if writer is not None:
                 support = "right" if tick.left[2] > 0 else "left" if tick.right[2] > 0 else "both"
@@ -478,6 +680,8 @@ def walk(
             log_file.close()
     report.wall_s = time.perf_counter() - start
     report.rejected = walker.rejected
+    report.torque_ticks = {n: int(c) for n, c in zip(names, torque_ticks)}
+    report.velocity_ticks = {n: int(c) for n, c in zip(names, velocity_ticks)}
     if errors:
         report.zmp_error_avg = sum(errors) / len(errors)
         report.zmp_error_p95 = percentile(errors, 0.95)

@@ -5,7 +5,8 @@ The walk's bounds are the figures measured when the loop was written (2026-12-16
 4.1.0, `python examples/mujoco_walk.py examples/forward.toml`: ZMP mean 12.1 mm, 95th
 percentile 30.4 mm) plus 15 % for the simulation's sensitivity to its last bits across
 machines, as crates/sim/tests/it/zmp_tracking.rs does for rapier; the footprint bound is
-10 mm, the torque bound the URDF efforts.
+10 mm, the torque bound the URDF efforts (the servos are clamped to them; the clamp's own
+tests are below).
 """
 
 import math
@@ -103,8 +104,11 @@ def test_the_forward_walk_holds_in_mujoco():
     assert r.zmp_error_p95 <= 0.0304 * 1.15
     # The balancer acted, within its limit (30 mm per axis).
     assert 0.0 < r.max_offset <= 0.030 * math.sqrt(2) + 1e-12
-    # The servos stayed within the URDF's efforts (MuJoCo does not clamp them, see mujoco_h6).
+    # The servos stayed within the URDF's efforts without being clamped (H6's forward walk
+    # asks a third of them at most).
+    assert r.max_demanded_ratio <= 1.0
     assert r.max_torque_ratio <= 1.0
+    assert sum(r.torque_ticks.values()) == 0
 
 
 @pytest.mark.parametrize("walk", ["full_range", "demo"])
@@ -128,13 +132,15 @@ def test_narrow_feet_walk_in_mujoco():
     the mid-plane, right-foot patterns of its own) in the same loop: its whole footprint range
     (160 mm strides, its 44 mm side steps, 10 and 20 degree turns forward and backward), no
     fall, footprints within 10 mm; the ZMP within what was measured (mean 19.8 mm, p95 41.2 mm)
-    plus 15 %. Its servos pass the URDF efforts at touchdowns (1.96x): reported, not bounded."""
+    plus 15 %. Its PD law asks up to twice the URDF efforts at touchdowns (1.96x measured): the
+    servos are clamped to them, and the walk holds."""
     sc = gaitmix.Scenario.read(ROOT / "crates" / "sim" / "tests" / "fixtures" / "tern_range.toml")
     r = mujoco_h6.walk(sc, ROOT / "models" / "tern" / "robot.toml", library=ROOT / "patterns" / "tern")
     print(
         f"MuJoCo Tern: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error * 1e3:.2f} mm, "
         f"ZMP mean {r.zmp_error_avg * 1e3:.1f} mm, p95 {r.zmp_error_p95 * 1e3:.1f} mm, "
-        f"torque {r.max_torque_ratio:.2f} of the effort"
+        f"torque {r.max_torque_ratio:.2f} of the effort (asked {r.max_demanded_ratio:.2f}), "
+        f"at the limits: {r.worst_joints(3)}"
     )
     assert not r.fell, f"fell at {r.fell_at} s"
     assert not r.cut and r.rejected == [] and r.ik_failures == 0
@@ -143,3 +149,123 @@ def test_narrow_feet_walk_in_mujoco():
     assert r.max_footprint_yaw_error <= math.radians(2.0)
     assert r.zmp_error_avg <= 0.0198 * 1.15
     assert r.zmp_error_p95 <= 0.0412 * 1.15
+    # The clamp acted, and held every servo at its effort.
+    assert r.max_demanded_ratio > 1.0
+    assert sum(r.torque_ticks.values()) > 0
+    assert r.max_torque_ratio <= 1.0 + 1e-12
+
+
+def free_fall(settings=mujoco_h6.Settings(), steps=(("LLEG_HIP_P", -0.8), ("LARM_SHOULDER_P", -1.0)),
+              velocity_limit=True):
+    """H6 in MuJoCo 0.3 m above the floor, falling freely (no contact, no gravity load on the
+    joints), its servos holding the walker's rest posture except ``steps`` (joint, target offset
+    rad): 150 steps of 1 ms. Returns the simulation and, per stepped joint, the largest |applied
+    torque| and |rate| and the steps at the torque and velocity limits; checks on every step
+    that the torque applied is the servo's own (the PD actuator's gains zeroed where clamped, the
+    constant torque in qfrc_applied)."""
+    robot = gaitmix.Robot()
+    walker = gaitmix.Walker(robot)
+    sim = mujoco_h6.MujocoRobot(robot.joint_names, settings=settings)
+    if not velocity_limit:
+        sim.velocity_limit[:] = math.inf
+    tick = walker.tick()
+    q0 = robot.legs_ik(tick.torso, tick.left, tick.right)
+    x, y, z, yaw = tick.torso
+    sim.set_rest((x, y, z + 0.3, yaw), q0)
+    index = [robot.joint_names.index(n) for n, _ in steps]
+    targets = np.array(q0, dtype=float)
+    for k, (_, d) in zip(index, steps):
+        targets[k] += d
+    seen = {n: dict(torque=0.0, rate=0.0, torque_ticks=0, velocity_ticks=0) for n, _ in steps}
+    dof = sim._dof
+    for _ in range(150):
+        sim.command(targets, np.zeros_like(targets))
+        sim.step()
+        assert sim.data.ncon == 0
+        held = sim.clamped != 0
+        np.testing.assert_array_equal(sim.data.qfrc_applied[dof], sim.clamped * sim.effort)
+        np.testing.assert_array_equal(sim.model.actuator_biasprm[sim._acts[held], 1:3], 0.0)
+        for (n, _), k in zip(steps, index):
+            s = seen[n]
+            s["torque"] = max(s["torque"], abs(sim.torque[k]))
+            s["rate"] = max(s["rate"], abs(sim.qd()[k]))
+            s["torque_ticks"] += int(sim.clamped[k] != 0)
+            s["velocity_ticks"] += int(sim.velocity_clamped[k] or abs(sim.qd()[k]) >= sim.velocity_limit[k])
+    return sim, seen
+
+
+def test_a_huge_target_step_saturates_within_the_effort_and_the_velocity_limit():
+    """A hip pitch (0.8 rad) and a shoulder pitch (1.0 rad) off their targets, one at a time (the
+    other's reaction on the floating torso is a load of its own): the PD law asks far more than
+    the effort (kp 1e5 x 0.8 rad), the servo applies the effort and no more, and the velocity
+    command held at the URDF limit (10 rad/s) keeps the joint within 10 % of it: beyond the
+    limit the servo brakes with its damping (kp dt + kd: 1100 N m s/rad on the hip, 55 on the
+    shoulder) and nothing else loads a joint in free fall."""
+    for step in (("LLEG_HIP_P", -0.8), ("LARM_SHOULDER_P", -1.0)):
+        sim, seen = free_fall(steps=(step,))
+        name = step[0]
+        k = sim.joint_names.index(name)
+        s = seen[name]
+        print(f"MuJoCo {name}: torque {s['torque']:.2f} N m (effort {sim.effort[k]:g}), rate {s['rate']:.2f} rad/s "
+              f"(limit {sim.velocity_limit[k]:g}), {s['torque_ticks']} steps at the torque limit, "
+              f"{s['velocity_ticks']} at the velocity limit")
+        assert s["torque"] <= sim.effort[k] * (1 + 1e-12)
+        assert s["torque"] == pytest.approx(sim.effort[k], rel=1e-12)
+        assert s["torque_ticks"] >= 5
+        assert math.isfinite(sim.velocity_limit[k])
+        assert s["velocity_ticks"] >= 5
+        assert s["rate"] <= 1.1 * sim.velocity_limit[k]
+
+
+def test_without_the_limits_the_same_step_goes_beyond_them():
+    """The same step with the torque clamp off and no velocity limit: the servos apply more than
+    the effort and the joints run faster than the URDF limit, so the bounds above can fail."""
+    steps = (("LLEG_HIP_P", -0.8), ("LARM_SHOULDER_P", -1.0))
+    sim, seen = free_fall(mujoco_h6.Settings(torque_limit=False), steps, velocity_limit=False)
+    urdf = mujoco_h6.urdf_velocity_limits(ROOT / "models" / "h6" / "h6.urdf")
+    for name, _ in steps:
+        k = sim.joint_names.index(name)
+        assert seen[name]["torque"] > 2 * sim.effort[k]
+        assert seen[name]["rate"] > 1.5 * urdf[name]
+        assert seen[name]["torque_ticks"] == seen[name]["velocity_ticks"] == 0
+
+
+def test_mass_and_com_errors_are_seeded_and_within_their_bounds():
+    """Each link's mass factor lies in [0.9, 1.1] and its CoM shift within 10 mm; the same seed
+    gives the same draws, another seed others; the compiled model carries them (the robot's mass
+    is the sum of the scaled masses); each error's draws do not depend on whether the other is
+    on; bad settings are refused."""
+    names = gaitmix.Robot().joint_names
+    nominal = mujoco_h6.MujocoRobot(names)
+    st = mujoco_h6.Settings(mass_error=0.1, com_error_mm=10.0, seed=3)
+    a, b = mujoco_h6.MujocoRobot(names, settings=st), mujoco_h6.MujocoRobot(names, settings=st)
+    other = mujoco_h6.MujocoRobot(names, settings=mujoco_h6.Settings(mass_error=0.1, com_error_mm=10.0, seed=4))
+    mass_only = mujoco_h6.MujocoRobot(names, settings=mujoco_h6.Settings(mass_error=0.1, seed=3))
+    assert np.all(np.abs(a.mass_factors - 1.0) <= 0.1) and np.ptp(a.mass_factors) > 0.05
+    assert np.all(np.linalg.norm(a.com_shifts, axis=1) <= 0.010 + 1e-15)
+    np.testing.assert_array_equal(a.mass_factors, b.mass_factors)
+    np.testing.assert_array_equal(a.model.body_ipos, b.model.body_ipos)
+    assert not np.array_equal(a.mass_factors, other.mass_factors)
+    np.testing.assert_array_equal(a.mass_factors, mass_only.mass_factors)
+    np.testing.assert_array_equal(mass_only.model.body_ipos, nominal.model.body_ipos)
+    moved = nominal.model.body_mass > 0
+    np.testing.assert_allclose(a.model.body_mass[moved], nominal.model.body_mass[moved] * a.mass_factors, rtol=1e-15)
+    np.testing.assert_allclose(a.model.body_ipos[moved] - nominal.model.body_ipos[moved], a.com_shifts, atol=1e-15)
+    assert a.mass == pytest.approx(float(np.sum(a.model.body_mass)), rel=1e-12)
+    assert a.mass != pytest.approx(nominal.mass, rel=1e-4)
+    for bad in (dict(mass_error=1.0), dict(com_error_mm=-1.0), dict(sensor_delay_ms=-1), dict(sensor_delay_ms=1.5)):
+        with pytest.raises(ValueError):
+            mujoco_h6.Settings(**bad)
+
+
+def test_h6_walks_with_model_errors_and_a_sensor_delay():
+    """examples/forward.toml on an H6 whose links weigh up to 10 % off the controller's model,
+    their centres of mass up to 10 mm off, read by the controller 2 ms late (seed 0): it walks
+    and stops without falling, every footprint within 10 mm of its command."""
+    sc = gaitmix.Scenario.read(ROOT / "examples" / "forward.toml")
+    st = mujoco_h6.Settings(mass_error=0.1, com_error_mm=10.0, sensor_delay_ms=2, seed=0)
+    r = mujoco_h6.walk(sc, settings=st)
+    held_up("forward, 10 % mass, 10 mm CoM, 2 ms delay", r)
+    assert r.steps == 6
+    assert r.max_footprint_error <= 0.010
+    assert r.max_torque_ratio <= 1.0 + 1e-12
