@@ -44,8 +44,10 @@ pub struct Plant<'r> {
     eval: Evaluator,
     pushes: Vec<Push>,
     contact_threshold_n: f64,
-    /// What the sensors read after the last physics step (nothing before the first).
-    readings: Option<Sensors>,
+    /// What the sensors read after each of the last physics steps, oldest first (nothing before
+    /// the first): the controller reads the oldest, `[sim] sensor_delay` ticks old.
+    readings: std::collections::VecDeque<Sensors>,
+    sensor_delay: usize,
     /// The readings of the tick in progress (kept until [`Plant::frame_parts`]).
     fresh: Option<Sensors>,
     links: Vec<Pose3>,
@@ -69,7 +71,8 @@ impl<'r> Plant<'r> {
             eval: Evaluator::new(),
             pushes: cfg.pushes.clone(),
             contact_threshold_n,
-            readings: None,
+            readings: std::collections::VecDeque::with_capacity(cfg.sim.sensor_delay + 2),
+            sensor_delay: cfg.sim.sensor_delay,
             fresh: None,
             links: Vec::with_capacity(robot.model.n_links()),
         })
@@ -120,9 +123,10 @@ impl<'r> Plant<'r> {
         self.book.retarget(step?)
     }
 
-    /// What the controller reads this tick: the sensors after the last physics step.
+    /// What the controller reads this tick: the sensors after the last physics step, or
+    /// `sensor_delay` steps before it (the oldest kept until there is one that old).
     pub fn readings(&self) -> SensorReadings<'_> {
-        match &self.readings {
+        match self.readings.front() {
             Some(r) => SensorReadings {
                 feet: r.cells,
                 torso_rotation: r.torso_rotation,
@@ -192,13 +196,17 @@ impl<'r> Plant<'r> {
     /// Ends the tick: this tick's sensors become the next tick's readings.
     pub fn end_tick(&mut self) {
         if let Some(f) = self.fresh.take() {
-            self.readings = Some(f);
+            self.readings.push_back(f);
+            if self.readings.len() > self.sensor_delay + 1 {
+                self.readings.pop_front();
+            }
         }
     }
 
-    /// The sensors read after the last physics step (`None` before the first).
+    /// The sensors the controller reads this tick (`None` before the first step): those of
+    /// [`Plant::readings`].
     pub fn last_sensors(&self) -> Option<&Sensors> {
-        self.readings.as_ref()
+        self.readings.front()
     }
 
     /// The run's ZMP figures and the servos' ticks at their limits into `report`.

@@ -9,6 +9,7 @@
 use gaitmix_core::kinematics::joint_transform;
 use gaitmix_core::load::{LoadedRobot, Shape};
 use gaitmix_core::model::{JointKind, RobotModel, Side};
+use gaitmix_core::rng::SplitMix64;
 use gaitmix_core::servo::ServoGains;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
@@ -37,6 +38,51 @@ pub struct SimConfig {
     /// ideally stiff servo would hold them, instead of servoing each on its own joint. Walking
     /// never moves them (the patterns keep the soles flat); welding halves the cost of a step.
     pub weld_upper_body: bool,
+    /// The controller reads the sensors this many ticks old (0: those of the last step), as a
+    /// real robot's bus and filters delay them ([`crate::plant::Plant::readings`]).
+    pub sensor_delay: usize,
+    /// Optional model error: the simulated links' masses and centres of mass off the URDF's,
+    /// which the controller keeps.
+    pub model_error: Option<ModelError>,
+}
+
+/// Seeded errors of the simulated robot's mass properties against its URDF.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelError {
+    /// Seed of the draws.
+    pub seed: u64,
+    /// Each link's mass and inertia scaled by a factor drawn uniformly in `[1 - mass, 1 + mass]`.
+    pub mass: f64,
+    /// Each link's centre of mass shifted by a vector drawn uniformly in the ball of this
+    /// radius, m (in the link's frame).
+    pub com: f64,
+}
+
+impl ModelError {
+    /// Each link's (mass factor, centre-of-mass shift), model link order: two generators of the
+    /// seed, one per error, so that one error's draws do not depend on the other's size.
+    pub fn draws(&self, n_links: usize) -> Vec<(f64, Vector3<f64>)> {
+        let mut mass = SplitMix64::new(self.seed ^ 0x6d61_7373);
+        let mut com = SplitMix64::new(self.seed ^ 0x636f_6d00);
+        (0..n_links)
+            .map(|_| {
+                let f = 1.0 + self.mass * mass.range(-1.0, 1.0);
+                // Uniform in the ball: a direction by rejection in the cube, a radius r u^(1/3).
+                let dir = loop {
+                    let v = Vector3::new(
+                        com.range(-1.0, 1.0),
+                        com.range(-1.0, 1.0),
+                        com.range(-1.0, 1.0),
+                    );
+                    let n = v.norm();
+                    if n > 1e-6 && n <= 1.0 {
+                        break v / n;
+                    }
+                };
+                (f, dir * self.com * com.unit().cbrt())
+            })
+            .collect()
+    }
 }
 
 impl Default for SimConfig {
@@ -50,6 +96,8 @@ impl Default for SimConfig {
             pgs_iterations: 16,
             noise: None,
             weld_upper_body: true,
+            sensor_delay: 0,
+            model_error: None,
         }
     }
 }
@@ -169,6 +217,7 @@ impl Sim {
                 _ => i,
             };
         }
+        let errors = cfg.model_error.map(|e| e.draws(m.n_links()));
         let mut bodies: Vec<Option<RigidBodyHandle>> = vec![None; m.n_links()];
         let mut link_body = Vec::with_capacity(m.n_links());
         for (i, _) in m.links().enumerate() {
@@ -179,10 +228,11 @@ impl Sim {
             let mut mp = MassProperties::default();
             for (j, lj) in m.links().enumerate() {
                 if owner[j] == i && lj.mass > 0.0 {
+                    let (f, shift) = errors.as_ref().map_or((1.0, Vector3::zeros()), |e| e[j]);
                     let rel = poses[i].inverse() * poses[j];
-                    let com = rel * Point3::from(lj.com);
+                    let com = rel * Point3::from(lj.com + shift);
                     let r = rel.rotation.to_rotation_matrix().into_inner();
-                    let inertia = r * lj.inertia * r.transpose();
+                    let inertia = r * (lj.inertia * f) * r.transpose();
                     let mat = Matrix::from_cols(
                         Vector::new(
                             inertia[(0, 0)] as f32,
@@ -200,7 +250,11 @@ impl Sim {
                             inertia[(2, 2)] as f32,
                         ),
                     );
-                    mp += MassProperties::with_inertia_matrix(v3(&com.coords), lj.mass as f32, mat);
+                    mp += MassProperties::with_inertia_matrix(
+                        v3(&com.coords),
+                        (lj.mass * f) as f32,
+                        mat,
+                    );
                 }
             }
             let rb = RigidBodyBuilder::dynamic()

@@ -3,6 +3,7 @@
 
 mod bad_log;
 mod demo;
+mod hardware;
 mod log;
 mod push;
 mod rejections;
