@@ -59,6 +59,8 @@ pub mod zmp;
 pub mod load;
 #[cfg(feature = "std")]
 pub mod mesh;
+#[cfg(feature = "std")]
+pub mod urdf_export;
 
 pub use ik::{IkError, IkMethod, leg_ik};
 pub use kinematics::{FkError, LinkPoses, forward_kinematics};

@@ -9,4 +9,5 @@ mod load_errors;
 mod mirror;
 mod sole;
 mod support;
+mod urdf_export;
 mod zmp;
