@@ -34,6 +34,7 @@ pub mod patterns;
 pub mod plot;
 pub mod progress;
 pub mod robot;
+pub mod robot_export;
 pub mod run;
 pub mod sim;
 pub mod verify;

@@ -21,6 +21,9 @@ pub enum Command {
     /// worst moment of a step and for a foot that could lift at once; with --balancer-n, what
     /// that makes of the ratio stepping / balancer alone.
     PushBound(PushBoundArgs),
+    /// Write a copy of a URDF whose meshes are binary STL files on absolute paths, for tools
+    /// that read neither package:// nor COLLADA (MuJoCo).
+    ExportUrdf(super::robot_export::Args),
 }
 
 /// Arguments of `gaitmix robot push-bound`.
@@ -69,6 +72,7 @@ pub fn run(cmd: &Command) -> anyhow::Result<()> {
     match cmd {
         Command::Init(args) => init(args),
         Command::PushBound(args) => push_bound(args),
+        Command::ExportUrdf(args) => super::robot_export::run(args),
     }
 }
 
