@@ -115,6 +115,13 @@ class Robot:
         """The joint vector (rad, `joint_names` order) putting the soles at `left` and `right`
         under `torso`; the other joints at the nominal posture. Raises IkError."""
 
+def export_resolved_urdf(urdf: Union[str, PathLike[str]], out_dir: Union[str, PathLike[str]]) -> str:
+    """Writes into `out_dir` a copy of the URDF whose every `<mesh filename>` is the absolute
+    path of a binary STL in `out_dir/meshes/` (COLLADA, OBJ, ASCII STL converted; binary STL
+    copied; `scale` attributes kept, the STL in the source's units), for
+    `mujoco.MjSpec.from_file`; returns the written URDF's path. Raises RobotError (a URDF or mesh
+    that cannot be read) or OSError (a file that cannot be read or written)."""
+
 @final
 class Step:
     """One mixed step, as the generator planned it."""

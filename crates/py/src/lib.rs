@@ -26,6 +26,7 @@ use pyo3::prelude::*;
 
 mod controller;
 mod errors;
+mod export;
 mod robot;
 mod scenario;
 mod sim;
@@ -85,6 +86,7 @@ fn gaitmix_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scenario>()?;
     m.add_class::<ControlStatusPy>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(export::export_resolved_urdf, m)?)?;
     m.add("StepError", py.get_type::<StepError>())?;
     m.add("LibraryError", py.get_type::<LibraryError>())?;
     m.add("RobotError", py.get_type::<RobotError>())?;
