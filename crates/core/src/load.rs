@@ -470,6 +470,12 @@ pub enum Shape {
     Mesh(Arc<[Point3<f64>]>),
 }
 
+/// How far above a foot's lowest point its geometry still counts as its sole, m: `robot init`
+/// proposes the sole from these points and the simulator stands a mesh foot on them. Exact for
+/// boxes, spheres and cylinders, and wide enough for a mesh whose flat bottom is tessellated
+/// with a slight camber.
+pub const SOLE_TOLERANCE: f64 = 0.002;
+
 /// Points of a rim circle sampled where a cylinder stands on its end (its whole rim is lowest).
 const RIM_SAMPLES: usize = 16;
 

@@ -261,10 +261,8 @@ struct LegFound {
     contacts: usize,
 }
 
-/// Lowest points within this height of a foot's lowest point make its sole: exact for boxes,
-/// spheres and cylinders, and wide enough for a mesh whose flat bottom is tessellated with a
-/// slight camber or a chamfered rim.
-const CONTACT_TOLERANCE: f64 = 0.002;
+/// Lowest points within this height of a foot's lowest point make its sole.
+const CONTACT_TOLERANCE: f64 = gaitmix_core::load::SOLE_TOLERANCE;
 
 /// The foot `link` at the end of the leg `chain`: its sole off its geometry and that of its toe
 /// and of the links fixed to it.

@@ -158,6 +158,35 @@ pub(crate) fn iso(p: &Pose) -> Isometry3<f64> {
     )
 }
 
+/// A mesh foot's contact shape: the box, 10 mm high and level in the foot link's frame, over
+/// the rectangle of the mesh's lowest points (those within [`gaitmix_core::load::SOLE_TOLERANCE`]
+/// of its lowest, with the mesh placed in the link by `origin`): the sole that `gaitmix robot
+/// init` proposes and the walk plans on. Its centre and half extents in the link frame, m.
+///
+/// Why not the mesh's convex hull: rapier's contact points of a tessellated hull against the
+/// floor place the centre of pressure poorly (JVRC-1's straight walk: mean |CoP - reference ZMP|
+/// 64 mm on the hull, 10 mm on this box), and the walk is flat-footed. A sole whose flat part is
+/// not a rectangle (a chamfered toe) is covered by its bounding rectangle.
+fn sole_box(points: &[Point3<f64>], origin: &Isometry3<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    let placed: Vec<Point3<f64>> = points.iter().map(|p| origin * p).collect();
+    let bottom = placed.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in placed
+        .iter()
+        .filter(|p| p.z < bottom + gaitmix_core::load::SOLE_TOLERANCE)
+    {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let h = 0.005;
+    (
+        Vector3::new((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, bottom + h),
+        Vector3::new((hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0, h),
+    )
+}
+
 /// The simulated robot.
 pub struct Sim {
     pub(crate) world: PhysicsWorld,
@@ -298,14 +327,22 @@ impl Sim {
                 Shape::Sphere(r) => ColliderBuilder::ball(*r as f32),
                 // A mesh collides as its convex hull: exact for a convex foot sole, and the
                 // robot touches nothing but the ground.
+                Shape::Mesh(points)
+                    if (0..2).any(|s| g.link == foot_link[s] || Some(g.link) == toes[s]) =>
+                {
+                    let (centre, half) = sole_box(points, &g.origin);
+                    place = rel * Isometry3::translation(centre.x, centre.y, centre.z);
+                    ColliderBuilder::cuboid(half.x as f32, half.y as f32, half.z as f32)
+                }
+                // Elsewhere a mesh collides as its convex hull (the robot touches nothing but
+                // the ground, and a link other than a foot only when the robot falls).
                 Shape::Mesh(points) => {
                     let p: Vec<Vector> = points
                         .iter()
                         .map(|p| Vector::new(p.x as f32, p.y as f32, p.z as f32))
                         .collect();
-                    ColliderBuilder::convex_hull(&p).ok_or_else(|| {
-                        SimError::Geometry(m.link(g.link).name.to_string())
-                    })?
+                    ColliderBuilder::convex_hull(&p)
+                        .ok_or_else(|| SimError::Geometry(m.link(g.link).name.to_string()))?
                 }
             };
             let c = shape
