@@ -305,6 +305,11 @@ class SimReport:
     """Steps moved to catch a push: time asked s, footprint as asked and as stepped (mm, mm, deg)."""
     max_capture_deviation: float
     """Largest capture point deviation estimated from the torso's lean and rate, m."""
+    saturated_ticks: list[tuple[str, int, int]]
+    """Per joint (``Robot.joint_names`` order): (name, physics steps whose servo torque was at
+    the joint's torque limit, steps at its velocity limit). Joints held welded count nothing."""
+    max_torque_ratio: float
+    """Largest |servo torque| / torque limit over all joints and steps."""
 
 def simulate(
     footprints: Optional[list[tuple[float, float, float]]] = None,
@@ -329,6 +334,10 @@ def simulate(
     capture_quick: bool = True,
     capture_lateral: float = 0.0,
     capture_lateral_mid_step: float = 1.0,
+    friction: float = 1.0,
+    sensor_delay_ms: int = 0,
+    mass_error: float = 0.0,
+    com_error_mm: float = 0.0,
 ) -> SimReport:
     """Runs footprints [(forward mm, sideward mm, turn deg), ...], a joystick timeline
     [(t s, forward, sideward, turn), ...] or a Scenario (its first foot) on the simulated robot in the closed loop (rapier3d, PD
@@ -340,5 +349,8 @@ def simulate(
     `capture_quick` at the pace families' shortest step time); with `capture_mid_step` the step
     being played moves too (a quicker step when `capture_quick`); `capture_lateral` scales the
     move across the stance sole for the next footprints, `capture_lateral_mid_step` for the step
-    being played (outward only).
+    being played (outward only). What differs on hardware: `friction` of the soles,
+    `sensor_delay_ms` (the controller reads sensors that many ms old), `mass_error` (each link's
+    mass and inertia scaled by a factor in [1 - e, 1 + e]) and `com_error_mm` (each link's centre
+    of mass shifted by at most that), both drawn from `seed`.
     Releases the GIL while it runs."""

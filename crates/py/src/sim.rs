@@ -63,6 +63,11 @@ pub(crate) struct SimReport {
     captured: Vec<(f64, MmDeg, MmDeg)>,
     /// Largest capture point deviation estimated from the torso's lean and rate, m.
     max_capture_deviation: f64,
+    /// Per joint (`Robot.joint_names` order): (name, physics steps whose servo torque was at the
+    /// joint's torque limit, steps at its velocity limit). Joints held welded count nothing.
+    saturated_ticks: Vec<(String, u64, u64)>,
+    /// Largest |servo torque| / torque limit over all joints and steps.
+    max_torque_ratio: f64,
 }
 
 #[pymethods]
@@ -89,7 +94,8 @@ const MAX_SIM_S: f64 = 3600.0;
     footprints=None, inputs=None, *, scenario=None, robot=None, library=None, first="left", balancer=true,
     log=None, servo_all=false, noise_n=0.0, seed=7, pushes=None, max_s=300.0,
     push_stepping=false, capture_gain=1.0, capture_threshold=0.02, capture_growth=12.0,
-    capture_mid_step=true, capture_quick=true, capture_lateral=0.0, capture_lateral_mid_step=1.0
+    capture_mid_step=true, capture_quick=true, capture_lateral=0.0, capture_lateral_mid_step=1.0,
+    friction=1.0, sensor_delay_ms=0, mass_error=0.0, com_error_mm=0.0
 ))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn simulate(
@@ -115,6 +121,10 @@ pub(crate) fn simulate(
     capture_quick: bool,
     capture_lateral: f64,
     capture_lateral_mid_step: f64,
+    friction: f64,
+    sensor_delay_ms: usize,
+    mass_error: f64,
+    com_error_mm: f64,
 ) -> PyResult<SimReport> {
     use gaitmix_sim::closed_loop::{LoopConfig, Push, run};
     let (list, timeline): (Vec<Footprint>, Vec<TimedInput>) = match (footprints, inputs, scenario) {
@@ -241,6 +251,32 @@ pub(crate) fn simulate(
         ));
     }
     cfg.capture.lateral_mid_step = capture_lateral_mid_step;
+    if !(friction.is_finite() && friction > 0.0) {
+        return Err(PyValueError::new_err("friction must be finite and > 0"));
+    }
+    cfg.sim.friction = friction;
+    if sensor_delay_ms > 1000 {
+        return Err(PyValueError::new_err(
+            "sensor_delay_ms must be in [0, 1000]",
+        ));
+    }
+    // Whole ticks of the sample period (1 ms).
+    cfg.sim.sensor_delay = (sensor_delay_ms as f64 * 1e-3 / cfg.sim.dt).round() as usize;
+    if !(mass_error.is_finite() && (0.0..1.0).contains(&mass_error)) {
+        return Err(PyValueError::new_err("mass_error must be in [0, 1)"));
+    }
+    if !(com_error_mm.is_finite() && com_error_mm >= 0.0) {
+        return Err(PyValueError::new_err(
+            "com_error_mm must be finite and >= 0",
+        ));
+    }
+    if mass_error > 0.0 || com_error_mm > 0.0 {
+        cfg.sim.model_error = Some(gaitmix_sim::world::ModelError {
+            seed,
+            mass: mass_error,
+            com: com_error_mm * 1e-3,
+        });
+    }
     let robot: &LoadedRobot = &robot;
     let result = py.detach(|| run(robot, lib, script, &cfg, log.as_deref(), &mut |_| {}));
     let r = result.map_err(|e| match e {
@@ -297,6 +333,22 @@ pub(crate) fn simulate(
             .map(|(t, a, b)| (*t, mm_deg(a), mm_deg(b)))
             .collect(),
         max_capture_deviation: r.max_capture_deviation,
+        saturated_ticks: robot
+            .joint_names
+            .iter()
+            .enumerate()
+            .map(|(k, n)| {
+                let s = &r.saturation;
+                let at = |v: &[u64]| v.get(k).copied().unwrap_or(0);
+                (n.clone(), at(&s.torque_ticks), at(&s.velocity_ticks))
+            })
+            .collect(),
+        max_torque_ratio: r
+            .saturation
+            .max_torque_ratio
+            .iter()
+            .copied()
+            .fold(0.0, f64::max),
     })
 }
 

@@ -210,9 +210,38 @@ def test_simulate_refuses_bad_arguments():
     ]:
         with pytest.raises(ValueError, match=name):
             gaitmix.simulate(footprints=[(90, 0, 0)], push_stepping=True, **{name: bad})
+    # What differs on hardware: out of range or NaN is refused too.
+    for name, bad in [
+        ("friction", 0.0),
+        ("friction", math.nan),
+        ("sensor_delay_ms", 1001),
+        ("mass_error", 1.0),
+        ("mass_error", math.nan),
+        ("com_error_mm", -1.0),
+    ]:
+        with pytest.raises(ValueError, match=name):
+            gaitmix.simulate(footprints=[(90, 0, 0)], **{name: bad})
     # Standing still: nothing to do, an empty timeline ends at once.
     r = gaitmix.simulate(inputs=[(0.0, 0.0, 0.0, 0.0)])
     assert r.steps == 0 and not r.fell
+
+
+def test_simulate_reports_the_servo_limits_and_takes_the_hardware_options():
+    """Four steps on the simulated H6: the servos' steps at their limits come per joint, in the
+    joint vector's order, the torque within the limits; 10 % mass error, 10 mm CoM error and a
+    2 ms sensor delay (seed 0) change the run, repeat with the seed, and H6 still walks."""
+    fps = [(90, 0, 0)] * 4
+    names = gaitmix.Robot().joint_names
+    r = gaitmix.simulate(footprints=fps)
+    assert [n for n, _, _ in r.saturated_ticks] == names
+    assert all(t >= 0 and v >= 0 for _, t, v in r.saturated_ticks)
+    assert 0.0 < r.max_torque_ratio <= 1.0 + 1e-9
+    errors = dict(mass_error=0.1, com_error_mm=10.0, sensor_delay_ms=2, seed=0)
+    a, b = gaitmix.simulate(footprints=fps, **errors), gaitmix.simulate(footprints=fps, **errors)
+    assert not a.fell and a.steps == r.steps and a.max_footprint_error <= 0.010
+    assert (a.zmp_error_avg, a.saturated_ticks) == (b.zmp_error_avg, b.saturated_ticks)
+    assert a.zmp_error_avg != r.zmp_error_avg
+    assert gaitmix.simulate(footprints=fps, **{**errors, "seed": 1}).zmp_error_avg != a.zmp_error_avg
 
 
 def test_plan_refuses_joystick_values_that_are_nan_or_beyond_one():
