@@ -339,5 +339,22 @@ pub fn build_fitted(
                 reason,
             });
         }
+        // Regular turning is mixed inside the forward corner (the mixer refuses a library
+        // whose turning stride reaches it): a forward corner shrunk below the stride takes the
+        // stride with it.
+        if grid.turn_stride >= grid.x {
+            let (from, to) = (grid.turn_stride, mm_floor(0.95 * grid.x));
+            grid.turn_stride = to;
+            shrinks.push(Shrink {
+                axis: GridAxis::TurnStride,
+                from,
+                to,
+                pattern: "regular turning".into(),
+                reason: format!(
+                    "the turning stride must stay inside the forward corner, now {:.0} mm",
+                    grid.x * 1e3
+                ),
+            });
+        }
     }
 }

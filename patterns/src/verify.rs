@@ -60,6 +60,22 @@ pub struct Cell {
     pub eval: Evaluation,
 }
 
+impl Cell {
+    /// Whether the cell keeps the sweeps' bounds: mean whole-body ZMP error at most
+    /// [`CELL_AVG_MM`], largest at most [`CELL_MAX_MM`], and that ZMP inside the support polygon.
+    pub fn within_bounds(&self) -> bool {
+        self.eval.avg * 1e3 <= CELL_AVG_MM
+            && self.eval.max * 1e3 <= CELL_MAX_MM
+            && self.eval.min_zmp_margin > 0.0
+    }
+}
+
+/// Whether a check of the paper ([`paper_checks`]) keeps its bounds: mean whole-body ZMP error
+/// at most [`CHECK_AVG_MM`], largest at most [`CHECK_MAX_MM`], inside the support polygon.
+pub fn check_within_bounds(e: &Evaluation) -> bool {
+    e.avg * 1e3 <= CHECK_AVG_MM && e.max * 1e3 <= CHECK_MAX_MM && e.min_zmp_margin > 0.0
+}
+
 /// A sweep's summary.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Sweep {

@@ -65,6 +65,11 @@ pub struct InitArgs {
     /// Overwrite an existing robot.toml.
     #[arg(long)]
     force: bool,
+    /// Write the first guess without building and checking its pattern library (by default the
+    /// step limits are shrunk from the guess until the library builds and keeps `verify`'s
+    /// bounds on both feet: seconds to minutes).
+    #[arg(long)]
+    no_search: bool,
 }
 
 /// Runs `gaitmix robot`.
@@ -90,8 +95,14 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
         );
     }
     let dir = out.parent().unwrap_or(std::path::Path::new("."));
-    let p = gaitmix::robots::init::propose(&args.urdf, dir)
+    let mut p = gaitmix::robots::init::propose(&args.urdf, dir)
         .with_context(|| format!("proposing a robot.toml for {}", args.urdf.display()))?;
+    let mut searched = None;
+    if !args.no_search {
+        let (q, found) = search(&args.urdf, dir, p)?;
+        p = q;
+        searched = Some(found);
+    }
     gaitmix::output::write_file(&out, p.toml.as_bytes())
         .with_context(|| format!("writing {}", out.display()))?;
     // What was written loads from where it was written (the URDF path is relative to it).
@@ -112,11 +123,244 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
         None => outln!("  the robot is its own mirror image")?,
         Some(a) => outln!("  not its own mirror image ({a}): right-foot patterns will be built")?,
     }
-    outln!(
-        "next: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR` (it fits the grid to the robot)",
-        out.display()
-    )?;
+    match searched {
+        None => outln!(
+            "next: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR` (it fits the grid to the robot)",
+            out.display()
+        )?,
+        Some(Ok(found)) => outln!(
+            "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward) and keeps `verify`'s bounds on both feet at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)\nnext: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR`",
+            found.build_s,
+            found.forward * 1e3,
+            found.sideward * 1e3,
+            found.worst_avg * 1e3,
+            found.worst_max * 1e3,
+            out.display()
+        )?,
+        Some(Err(why)) => outln!(
+            "WARNING: the robot.toml written is the first guess: {why}\n(the fixes the builder names are the robot's to choose: they change what it can do)"
+        )?,
+    }
     Ok(())
+}
+
+/// Grid points per axis of the sweeps `robot init` checks a proposal with (the domain's corners,
+/// where the mixture errs most, are always among them).
+const SEARCH_GRID: usize = 4;
+
+/// Degrees between the turning angles of those sweeps.
+const SEARCH_ANGLE_STEP: usize = 10;
+
+/// Each try of `robot init`'s search shrinks the step limits by this factor ...
+const REACH_STEP: f64 = 0.9;
+
+/// ... down to this share of the guess.
+const MIN_REACH: f64 = 0.5;
+
+/// What `robot init`'s search found.
+struct Found {
+    build_s: f64,
+    forward: f64,
+    sideward: f64,
+    worst_avg: f64,
+    worst_max: f64,
+}
+
+/// The timings `robot init` tries when the first guess's library does not build at the
+/// robot's natural stance: normal step time as a share of the guess, double support and the
+/// start and stop steps as shares of the normal step (`gaitmix_robots::init::Choices`). Quicker
+/// steps sway the centre of mass less (less hip roll in single support), longer double support
+/// and start steps move the ZMP between the soles more gently.
+const PACES: [f64; 5] = [1.0, 0.8, 0.65, 0.55, 0.45];
+const DOUBLE_SUPPORTS: [f64; 3] = [0.2, 0.3, 0.4];
+const START_STOPS: [f64; 2] = [1.2, 1.5];
+
+/// `robot init`'s search: first a timing whose library builds (the guess, else the one of
+/// [`PACES`] x [`DOUBLE_SUPPORTS`] x [`START_STOPS`] whose fitted grid is largest), then the
+/// largest step limits, from that grid down by [`REACH_STEP`] to [`MIN_REACH`], whose library
+/// keeps `verify`'s bounds on both feet (the paper's checks and every sweep cell, on a
+/// [`SEARCH_GRID`] grid). The proposal it lands on, or the first guess and why nothing helps.
+fn search(
+    urdf: &std::path::Path,
+    dir: &std::path::Path,
+    first: gaitmix::robots::init::Proposal,
+) -> anyhow::Result<(gaitmix::robots::init::Proposal, Result<Found, String>)> {
+    use gaitmix::robots::init::{Choices, propose_with};
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    // 1. A timing that builds.
+    let mut choices = Choices::default();
+    eprintln!("robot init: building the library of the first guess ...");
+    let (mut fitted, mut build_s) = match build(&first, threads) {
+        (Ok(f), t) => (f, t),
+        (Err(e), _) => {
+            eprintln!(
+                "  it does not build: {e}\nrobot init: trying quicker steps, longer double support ..."
+            );
+            let mut best: Option<(Choices, gaitmix::patterns::fit::Fitted, f64)> = None;
+            for pace in PACES {
+                for double_support in DOUBLE_SUPPORTS {
+                    for start_stop in START_STOPS {
+                        let c = Choices {
+                            pace,
+                            double_support,
+                            start_stop,
+                            ..Choices::default()
+                        };
+                        if c == Choices::default() {
+                            continue;
+                        }
+                        let p = propose_with(urdf, dir, &c)?;
+                        if let (Ok(f), t) = build(&p, threads) {
+                            let area = f.grid.x * f.grid.y;
+                            eprintln!(
+                                "  step {:.0} ms, double support {:.0} %, start/stop x{start_stop}: builds on a grid of {:.0} x {:.0} mm",
+                                p.robot.model.params.normal_step * 1e3,
+                                double_support * 100.0,
+                                f.grid.x * 1e3,
+                                f.grid.y * 1e3
+                            );
+                            if best
+                                .as_ref()
+                                .is_none_or(|(_, b, _)| area > b.grid.x * b.grid.y)
+                            {
+                                best = Some((c, f, t));
+                            }
+                        }
+                    }
+                }
+            }
+            match best {
+                Some((c, f, t)) => {
+                    choices = c;
+                    (f, t)
+                }
+                None => {
+                    return Ok((
+                        first,
+                        Err(format!(
+                            "the first guess's library does not build ({e}), and no timing tried ({} step times, {} double supports, {} start and stop steps) builds either",
+                            PACES.len(),
+                            DOUBLE_SUPPORTS.len(),
+                            START_STOPS.len()
+                        )),
+                    ));
+                }
+            }
+        }
+    };
+    if fitted.grid != fitted.requested {
+        let g = fitted.grid;
+        choices.fitted = Some([g.x, g.y, g.turn_stride]);
+    }
+    // 2. The largest reach that keeps verify's bounds.
+    let mut last_why = String::new();
+    while choices.reach >= MIN_REACH - 1e-9 {
+        let p = propose_with(urdf, dir, &choices)?;
+        if choices.reach < 1.0 {
+            eprintln!(
+                "robot init: building at {:.0} % of those step limits ...",
+                choices.reach * 100.0
+            );
+            match build(&p, threads) {
+                (Ok(f), t) => (fitted, build_s) = (f, t),
+                (Err(e), _) => {
+                    last_why = e.to_string();
+                    choices.reach *= REACH_STEP;
+                    continue;
+                }
+            }
+        }
+        eprintln!("robot init: checking the library against verify's bounds ...");
+        let (bad, worst) = domain_misses(&p.robot.model, &fitted, threads)?;
+        if bad.is_empty() {
+            let g = fitted.grid;
+            return Ok((
+                p,
+                Ok(Found {
+                    build_s,
+                    forward: g.x,
+                    sideward: g.y,
+                    worst_avg: worst.0,
+                    worst_max: worst.1,
+                }),
+            ));
+        }
+        last_why = format!(
+            "{} cell(s) beyond verify's bounds, e.g. {}",
+            bad.len(),
+            bad[0]
+        );
+        eprintln!("  {last_why}");
+        choices.reach *= REACH_STEP;
+    }
+    Ok((
+        first,
+        Err(format!(
+            "no step limits down to {:.0} % of the fitted grid keep verify's bounds: {last_why}",
+            MIN_REACH * 100.0
+        )),
+    ))
+}
+
+/// The proposal's pattern library built (its grid fitted), and the seconds it took.
+fn build(
+    p: &gaitmix::robots::init::Proposal,
+    threads: usize,
+) -> (
+    Result<gaitmix::patterns::fit::Fitted, gaitmix::patterns::fit::FitError>,
+    f64,
+) {
+    let settings = gaitmix::patterns::build::Settings::for_robot(&p.robot);
+    let t0 = std::time::Instant::now();
+    let r = gaitmix::patterns::fit::build_fitted(
+        &p.robot.model,
+        &settings,
+        threads,
+        false,
+        &|_, _, _, _| {},
+    );
+    (r, t0.elapsed().as_secs_f64())
+}
+
+/// The checks of `verify` that a library misses (the paper's checks on both feet and every
+/// cell of the sweeps on a [`SEARCH_GRID`] grid), and the worst cell's mean and largest error.
+fn domain_misses(
+    m: &gaitmix::core::model::RobotModel,
+    fitted: &gaitmix::patterns::fit::Fitted,
+    threads: usize,
+) -> anyhow::Result<(Vec<String>, (f64, f64))> {
+    use gaitmix::patterns::verify::{check_within_bounds, paper_checks, sweeps_at};
+    let lib = &fitted.library;
+    let bytes = gaitmix::patterns::library::encode(
+        &lib.patterns,
+        m.hash(),
+        m.params.sample_period,
+        &lib.constants,
+    );
+    let mut worst = (0.0f64, 0.0f64);
+    let mut bad = Vec::new();
+    for side in gaitmix::core::model::Side::BOTH {
+        for e in paper_checks(m, &bytes, side)? {
+            if !check_within_bounds(&e) {
+                bad.push(format!("{side:?} foot: a check of the paper"));
+            }
+        }
+    }
+    for s in sweeps_at(m, &bytes, SEARCH_GRID, SEARCH_ANGLE_STEP, threads)? {
+        for c in &s.cells {
+            worst = (worst.0.max(c.eval.avg), worst.1.max(c.eval.max));
+            if !c.within_bounds() {
+                bad.push(format!(
+                    "{} {}: mean {:.2} mm, max {:.2} mm",
+                    s.name,
+                    c.label,
+                    c.eval.avg * 1e3,
+                    c.eval.max * 1e3
+                ));
+            }
+        }
+    }
+    Ok((bad, worst))
 }
 
 fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use gaitmix::core::model::Side;
 use gaitmix::patterns::verify::{
-    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, PACE_RATIO, PACE_STEP_S,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, PACE_RATIO, PACE_STEP_S, check_within_bounds,
     paper_checks, sweeps_paced,
 };
 
@@ -85,8 +85,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ("right foot: the forward mixture", 0.6, &fwd_r),
         ("right foot: the perpendicular mixture", 0.4, &perp_r),
     ] {
-        let pass =
-            e.avg * 1e3 <= CHECK_AVG_MM && e.max * 1e3 <= CHECK_MAX_MM && e.min_zmp_margin > 0.0;
+        let pass = check_within_bounds(e);
         ok &= pass;
         outln!(
             "{:<58} {:>9.2} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>9.1} {}",
@@ -132,15 +131,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .iter()
             .map(|c| c.eval.min_zmp_margin)
             .fold(f64::INFINITY, f64::min);
-        let bad = s
-            .cells
-            .iter()
-            .filter(|c| {
-                c.eval.avg * 1e3 > CELL_AVG_MM
-                    || c.eval.max * 1e3 > CELL_MAX_MM
-                    || c.eval.min_zmp_margin <= 0.0
-            })
-            .count();
+        let bad = s.cells.iter().filter(|c| !c.within_bounds()).count();
         ok &= bad == 0 && !s.cells.is_empty();
         let w = s.worst();
         if let Some(c) = w

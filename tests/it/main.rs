@@ -11,6 +11,7 @@ mod ipc_lockstep;
 #[cfg(feature = "live")]
 mod live;
 mod plot;
+mod published;
 mod reports;
 mod run_csv;
 mod signals;

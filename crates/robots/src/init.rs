@@ -46,6 +46,8 @@ pub enum InitError {
     Urdf(String),
     /// No pair of six-joint leg chains was found.
     NoLegs(String),
+    /// A search choice is out of its range ([`Choices`]).
+    Choices(Choices),
     /// A foot's mesh file could not be found or read.
     Mesh {
         /// The link whose geometry names it.
@@ -71,6 +73,7 @@ impl core::fmt::Display for InitError {
         match self {
             InitError::Urdf(m) => write!(f, "URDF: {m}"),
             InitError::NoLegs(m) => write!(f, "no legs found: {m}"),
+            InitError::Choices(c) => write!(f, "choices out of range: {c:?}"),
             InitError::Mesh { link, source } => write!(f, "foot link `{link}`: {source}"),
             InitError::NoGeometry(l) => write!(
                 f,
@@ -400,6 +403,66 @@ fn mm(v: f64) -> f64 {
 /// Proposes a robot.toml for the URDF at `urdf_path` (its `urdf` key is the path relative to
 /// `toml_dir`, where the robot.toml is to be written).
 pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError> {
+    propose_with(urdf_path, toml_dir, &Choices::default())
+}
+
+/// What `gaitmix robot init`'s search may change of the first guess, each as a share of it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Choices {
+    /// The step limits as a share of the guessed ones (`0.3 L` forward and backward, `0.15 L`
+    /// sideward), in (0, 1].
+    pub reach: f64,
+    /// The normal step time as a share of the guessed one (H6's 1.0 s × `sqrt(L / 0.5 m)`), in
+    /// [0.3, 2].
+    pub pace: f64,
+    /// Double support as a share of the normal step time (guess 0.2), in [0.1, 0.45].
+    pub double_support: f64,
+    /// The start and stop steps as a share of the normal step time (guess 1.2), in [1, 2.5].
+    pub start_stop: f64,
+    /// The grid the pattern builder fitted (forward, sideward, turning stride, m): the limits
+    /// are then these (times `reach`), and `[patterns] turn_stride_mm` the stride.
+    pub fitted: Option<[f64; 3]>,
+}
+
+impl Default for Choices {
+    fn default() -> Self {
+        Choices {
+            reach: 1.0,
+            pace: 1.0,
+            double_support: 0.2,
+            start_stop: 1.2,
+            fitted: None,
+        }
+    }
+}
+
+impl Choices {
+    fn check(&self) -> Result<(), InitError> {
+        let within = |v: f64, lo: f64, hi: f64| v >= lo && v <= hi;
+        let fitted_ok = self
+            .fitted
+            .is_none_or(|f| f.iter().all(|v| v.is_finite() && *v > 0.0 && *v < 2.0));
+        if within(self.reach, f64::MIN_POSITIVE, 1.0)
+            && within(self.pace, 0.3, 2.0)
+            && within(self.double_support, 0.1, 0.45)
+            && within(self.start_stop, 1.0, 2.5)
+            && fitted_ok
+        {
+            Ok(())
+        } else {
+            Err(InitError::Choices(*self))
+        }
+    }
+}
+
+/// [`propose`] with the search's `choices` in place of the first guess's.
+pub fn propose_with(
+    urdf_path: &Path,
+    toml_dir: &Path,
+    choices: &Choices,
+) -> Result<Proposal, InitError> {
+    choices.check()?;
+    let reach = choices.reach;
     let text = std::fs::read_to_string(urdf_path).map_err(|e| InitError::Urdf(format!("{e}")))?;
     let robot = urdf_rs::read_from_string(&text).map_err(|e| InitError::Urdf(e.to_string()))?;
     let name = robot.name.clone();
@@ -434,7 +497,16 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
     }
     let mut legs: Vec<LegFound> = Vec::new();
     for (side, found) in candidates.iter().enumerate() {
-        let Some((link, chain)) = found else {
+        // A foot is among the side's lowest links: not an arm's six joints from the torso
+        // (through a waist) when the leg has fewer.
+        let lowest = tree
+            .links
+            .iter()
+            .filter(|l| (poses[*l].translation.vector.y < 0.0) == (side == 1))
+            .filter(|l| poses[*l].translation.vector.y != 0.0)
+            .map(z_of)
+            .fold(f64::INFINITY, f64::min);
+        let Some((link, chain)) = found.as_ref().filter(|(l, _)| z_of(l) <= 0.8 * lowest) else {
             return Err(no_leg(&tree, &root, &poses, side));
         };
         legs.push(find_foot(&tree, link, chain, &poses)?);
@@ -545,27 +617,59 @@ pub fn propose(urdf_path: &Path, toml_dir: &Path) -> Result<Proposal, InitError>
         torso_h * 1e3,
         stance * 1e3
     ));
+    let (base_fwd, base_side) = match choices.fitted {
+        Some([f, s, _]) => (f, s),
+        None => (0.3 * leg_len, 0.15 * leg_len),
+    };
+    let (fwd, side) = (mm(reach * base_fwd).round(), mm(reach * base_side).round());
     let _ = writeln!(t, "[limits]");
-    let _ = writeln!(t, "forward_mm = {}", mm(0.3 * leg_len).round());
-    let _ = writeln!(t, "backward_mm = {}", mm(0.3 * leg_len).round());
-    let _ = writeln!(t, "sideward_mm = {}", mm(0.15 * leg_len).round());
+    let _ = writeln!(t, "forward_mm = {fwd}");
+    let _ = writeln!(t, "backward_mm = {fwd}");
+    let _ = writeln!(t, "sideward_mm = {side}");
     let _ = writeln!(t, "turn_deg = [10.0, 20.0]\n");
-    notes.push(format!(
-        "limits: {:.0} mm forward and backward (0.3 L), {:.0} mm sideward (0.15 L), turns 10/20 deg: GUESSED; `gaitmix build-patterns` shrinks the grid to what the robot can do",
-        0.3 * leg_len * 1e3,
-        0.15 * leg_len * 1e3
-    ));
+    notes.push(if let Some([f, s, _]) = choices.fitted {
+        format!(
+            "limits: {fwd:.0} mm forward and backward, {side:.0} mm sideward ({reach:.2} of the grid the pattern builder fitted, {:.0} and {:.0} mm), turns 10/20 deg",
+            f * 1e3,
+            s * 1e3
+        )
+    } else if reach == 1.0 {
+        format!(
+            "limits: {fwd:.0} mm forward and backward (0.3 L), {side:.0} mm sideward (0.15 L), turns 10/20 deg: GUESSED; `gaitmix build-patterns` shrinks the grid to what the robot can do"
+        )
+    } else {
+        format!(
+            "limits: {fwd:.0} mm forward and backward, {side:.0} mm sideward ({reach:.2} of 0.3 L and 0.15 L), turns 10/20 deg"
+        )
+    });
     let ms = |v: f64| (v * scale_t * 1e3 / 10.0).round() * 10.0;
+    let (pace, ds, ss) = (choices.pace, choices.double_support, choices.start_stop);
     let _ = writeln!(t, "[walk]");
-    let _ = writeln!(t, "start_step_ms = {:.1}", ms(1.2));
-    let _ = writeln!(t, "normal_step_ms = {:.1}", ms(1.0));
-    let _ = writeln!(t, "stop_step_ms = {:.1}", ms(1.2));
-    let _ = writeln!(t, "double_support_ms = {:.1}", ms(0.2));
+    let _ = writeln!(t, "start_step_ms = {:.1}", ms(ss * pace));
+    let _ = writeln!(t, "normal_step_ms = {:.1}", ms(pace));
+    let _ = writeln!(t, "stop_step_ms = {:.1}", ms(ss * pace));
+    let _ = writeln!(t, "double_support_ms = {:.1}", ms(ds * pace));
     let _ = writeln!(t, "swing_height_mm = {}", mm(0.06 * leg_len).round());
     let _ = writeln!(t, "sample_ms = 1.0\n");
-    notes.push(format!(
-        "timing: H6's step times x sqrt(L / 0.5 m) = x {scale_t:.2}, swing height 0.06 L: GUESSED"
-    ));
+    notes.push(if (pace, ds, ss) == (1.0, 0.2, 1.2) {
+        format!(
+            "timing: H6's step times x sqrt(L / 0.5 m) = x {scale_t:.2}, swing height 0.06 L: GUESSED"
+        )
+    } else {
+        format!(
+            "timing: normal step {:.0} ms ({pace:.2} of H6's 1.0 s x sqrt(L / 0.5 m)), double support {:.0} % of it, start and stop steps {ss:.2} times it, swing height 0.06 L",
+            ms(pace),
+            ds * 100.0
+        )
+    });
+    if let Some([_, _, stride]) = choices.fitted {
+        let _ = writeln!(t, "[patterns]");
+        let _ = writeln!(
+            t,
+            "turn_stride_mm = {}   # the turning stride the pattern builder fitted\n",
+            mm(reach * stride).round()
+        );
+    }
     let m = mass / 55.0;
     let _ = writeln!(t, "[servo]");
     let _ = writeln!(t, "kp_leg = {:.1}", (1e5 * m).round());
