@@ -67,6 +67,7 @@ What differs on hardware (``Settings``, all off by default; seeded, so a run is 
 from __future__ import annotations
 
 import csv
+import hashlib
 import math
 import time
 import tomllib
@@ -126,6 +127,22 @@ class Settings:
             raise ValueError(f"com_error_mm must be finite and >= 0, not {self.com_error_mm}")
 
 
+def mujoco_urdf(urdf: Path) -> Path:
+    """The URDF MuJoCo is to read: ``urdf`` itself when it names no mesh, else a copy whose
+    meshes are binary STL files on absolute paths (``gaitmix.export_resolved_urdf``: MuJoCo reads
+    neither ``package://`` nor COLLADA), exported once into ``target/mujoco/`` beside the
+    project and again when the URDF is newer than the copy."""
+    text = urdf.read_text()
+    if "<mesh" not in text:
+        return urdf
+    key = hashlib.sha1(str(urdf.resolve()).encode()).hexdigest()[:12]
+    out = ROOT / "target" / "mujoco" / f"{urdf.stem}-{key}"
+    done = out / urdf.name
+    if not done.exists() or done.stat().st_mtime < urdf.stat().st_mtime:
+        return Path(gaitmix.export_resolved_urdf(str(urdf), str(out)))
+    return done
+
+
 def urdf_velocity_limits(urdf: Path | str) -> dict[str, float]:
     """Each joint's ``<limit velocity>``, rad/s, infinite where the URDF gives 0 or nothing (as
     gaitmix_core::load reads it)."""
@@ -173,18 +190,28 @@ class MujocoRobot:
         legs = {s: list(cfg["legs"][s]["joints"]) for s in SIDES}
         leg_joints = {j for s in SIDES for j in legs[s]}
 
-        spec = mujoco.MjSpec.from_file(str(robot_toml.parent / cfg["urdf"]))
+        spec = mujoco.MjSpec.from_file(str(mujoco_urdf(robot_toml.parent / cfg["urdf"])))
         spec.compiler.fusestatic = False
         torso = spec.body(cfg["torso_link"])
         if torso is None or torso.parent.name != "world":
             raise ValueError(f"torso link {cfg['torso_link']} is not the URDF's root")
         torso.add_freejoint(name="root")
+        sole_sites = []
         for s in SIDES:
-            name = cfg["legs"][s]["sole_frame"]
-            body = spec.body(name)
-            if body is None:
-                raise ValueError(f"sole frame {name} is not a link of the URDF")
-            body.add_site(name=name)
+            leg = cfg["legs"][s]
+            if "sole_frame" in leg:
+                name = leg["sole_frame"]
+                body = spec.body(name)
+                if body is None:
+                    raise ValueError(f"sole frame {name} is not a link of the URDF")
+                body.add_site(name=name)
+            else:
+                # sole_origin_mm: the sole frame's origin in the foot link (the child of the
+                # leg's sixth joint), its axes the foot link's.
+                name = f"{s}_sole"
+                foot = spec.joint(leg["joints"][-1]).parent
+                foot.add_site(name=name, pos=[v / 1000.0 for v in leg["sole_origin_mm"]])
+            sole_sites.append(name)
         for g in spec.geoms:
             g.friction = [settings.friction, 0.005, 0.0001]
             g.solref = list(settings.solref)
@@ -260,7 +287,7 @@ class MujocoRobot:
         self._free = int(model.jnt_qposadr[root])
         self._free_dof = int(model.jnt_dofadr[root])
         self._torso = mujoco.mj_name2id(model, obj.mjOBJ_BODY, cfg["torso_link"])
-        self._sole = [mujoco.mj_name2id(model, obj.mjOBJ_SITE, cfg["legs"][s]["sole_frame"]) for s in SIDES]
+        self._sole = [mujoco.mj_name2id(model, obj.mjOBJ_SITE, name) for name in sole_sites]
         self._sensor = []
         for s in SIDES:
             sid = mujoco.mj_name2id(model, obj.mjOBJ_SENSOR, f"{s}_foot")

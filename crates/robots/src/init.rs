@@ -262,6 +262,10 @@ struct LegFound {
     extent: [f64; 4],
     /// How many of the foot's lowest points make the sole.
     contacts: usize,
+    /// The rectangle of those points (length, width), before the ankle's reach clips it, m.
+    geometric: [f64; 2],
+    /// How far from the ankle (x, y) its efforts hold the robot's weight, m.
+    reach: [f64; 2],
 }
 
 /// Lowest points within this height of a foot's lowest point make its sole.
@@ -300,6 +304,16 @@ fn find_foot(
         for k in 0..2 {
             lo[k] = lo[k].min(p[k]);
             hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let geometric = [hi[0] - lo[0], hi[1] - lo[1]];
+    // The sole the ankle can use: where its effort holds the weight (below).
+    let (c, reach) = ankle_reach(tree, chain, poses);
+    if geometric[0] > 0.01 && geometric[1] > 0.01 {
+        let r = reach;
+        for k in 0..2 {
+            lo[k] = lo[k].max(c[k] - r[k]);
+            hi[k] = hi[k].min(c[k] + r[k]);
         }
     }
     if !(hi[0] - lo[0] > 0.01 && hi[1] - lo[1] > 0.01) {
@@ -352,7 +366,43 @@ fn find_foot(
         },
         extent: [hi[0] - s.x, s.x - lo[0], hi[1] - s.y, s.y - lo[1]],
         contacts,
+        geometric,
+        reach,
     })
+}
+
+/// Share of an ankle joint's effort that holds the robot's weight on the sole's edge; the
+/// rest is left for the swing's dynamics and the balancer.
+const ANKLE_EFFORT_SHARE: f64 = 0.8;
+
+/// Where the ankle of the leg `chain` can hold the robot: the centre of pressure of the whole
+/// weight `m g` on one foot lies at most `ANKLE_EFFORT_SHARE × effort / (m g)` from the ankle
+/// axis along x for the joint whose axis is most nearly y (pitch), along y for the one most
+/// nearly x (roll), among the last two. The ankle's world (x, y) at zero angles and those two
+/// reaches, m; a reach is infinite without such a joint or with effort 0 (unlimited).
+fn ankle_reach(
+    tree: &Tree,
+    chain: &[usize],
+    poses: &BTreeMap<String, Isometry3<f64>>,
+) -> ([f64; 2], [f64; 2]) {
+    let weight = tree.mass() * gaitmix_core::GRAVITY;
+    let mut centre = [0.0; 2];
+    let mut reach = [f64::INFINITY; 2];
+    for &k in chain.iter().rev().take(2) {
+        let j = &tree.joints[k];
+        let Some(frame) = poses.get(&j.child.link) else {
+            continue;
+        };
+        let axis = frame.rotation * Vector3::from(j.axis.xyz.0);
+        let effort = j.limit.effort;
+        // Pitch (axis along y) limits the centre of pressure along x, roll along y.
+        let along = usize::from(axis.x.abs() > axis.y.abs());
+        if effort > 0.0 && weight > 0.0 {
+            reach[along] = reach[along].min(ANKLE_EFFORT_SHARE * effort / weight);
+        }
+        centre = [frame.translation.vector.x, frame.translation.vector.y];
+    }
+    (centre, reach)
 }
 
 /// The error for a side without a six-joint leg, naming that side's lowest link and the
@@ -598,11 +648,26 @@ pub fn propose_with(
     let _ = writeln!(t, "back_mm = {}", mm(e[1]));
     let _ = writeln!(t, "inner_mm = {}", mm(e[3]));
     let _ = writeln!(t, "outer_mm = {}\n", mm(e[2]));
-    notes.push(format!(
-        "sole: {:.0} x {:.0} mm, the extent of the left foot's lowest points (within 2 mm of its lowest, collision geometry or else visual)",
-        (e[0] + e[1]) * 1e3,
-        (e[2] + e[3]) * 1e3
-    ));
+    let g = left.geometric;
+    let clipped = ((e[0] + e[1]) - g[0]).abs() > 1e-6 || ((e[2] + e[3]) - g[1]).abs() > 1e-6;
+    notes.push(if clipped {
+        format!(
+            "sole: {:.0} x {:.0} mm: the left foot's lowest points span {:.0} x {:.0} mm, but its ankle holds the robot's weight with {:.0} % of its efforts only within {:.0} mm fore and aft and {:.0} mm sideways of the ankle axes (the sole frame at the centre of what is left)",
+            (e[0] + e[1]) * 1e3,
+            (e[2] + e[3]) * 1e3,
+            g[0] * 1e3,
+            g[1] * 1e3,
+            ANKLE_EFFORT_SHARE * 100.0,
+            left.reach[0] * 1e3,
+            left.reach[1] * 1e3
+        )
+    } else {
+        format!(
+            "sole: {:.0} x {:.0} mm, the extent of the left foot's lowest points (within 2 mm of its lowest, collision geometry or else visual)",
+            (e[0] + e[1]) * 1e3,
+            (e[2] + e[3]) * 1e3
+        )
+    });
     let _ = writeln!(t, "[posture]");
     let _ = writeln!(t, "torso_height_mm = {}", mm(torso_h));
     let _ = writeln!(

@@ -107,23 +107,35 @@ fn gr1t2_is_proposed_from_its_cylinder_feet() {
         assert_eq!(leg_joints(&p, side), want);
     }
     // Each foot: two cylinders of radius 20 mm and length 240 mm along x, at x = 50 mm,
-    // y = +-20 mm, z = -35 mm in the foot link. Their lowest lines make a sole of 240 x 40 mm
-    // centred at (50, 0, -55) mm.
+    // y = +-20 mm, z = -35 mm in the foot link, whose origin is on both ankle axes. Their lowest
+    // lines make a rectangle of 240 x 40 mm from x = -70 to 170 mm, z = -55 mm. The ankle pitch
+    // joints have 41.67 N m: 80 % of that holds the robot's weight m g at most
+    // r = 0.8 x 41.67 / (m g) from the ankle (62 mm for 54.5 kg), so the sole is x in [-r, r].
+    let urdf = std::fs::read_to_string(published(
+        "gr1t2/fourier_robot_descriptions/assets/urdf/gr1t2.urdf",
+    ))
+    .unwrap();
+    let mass: f64 = urdf
+        .split("<mass")
+        .skip(1)
+        .map(|t| {
+            let v = &t[t.find("value=\"").unwrap() + 7..];
+            v[..v.find('"').unwrap()].parse::<f64>().unwrap()
+        })
+        .sum();
+    let r = 0.8 * 41.67 / (mass * 9.81);
+    assert!(r < 0.07, "{r}");
     let m = &p.robot.model;
     for side in Side::BOTH {
         let o = m.leg(side).sole.translation.vector;
         assert!(
-            (o - nalgebra::Vector3::new(0.05, 0.0, -0.055)).norm() < 1e-6,
+            (o - nalgebra::Vector3::new(0.0, 0.0, -0.055)).norm() < 1e-6,
             "{o:?}"
         );
     }
-    let r = m.params.sole;
-    for (got, want) in [
-        (r.front, 0.12),
-        (r.back, 0.12),
-        (r.inner, 0.02),
-        (r.outer, 0.02),
-    ] {
-        assert!((got - want).abs() < 1e-6, "{r:?}");
+    let s = m.params.sole;
+    for (got, want) in [(s.front, r), (s.back, r), (s.inner, 0.02), (s.outer, 0.02)] {
+        // robot.toml gives the sole to 0.1 mm.
+        assert!((got - want).abs() <= 0.5e-4 + 1e-12, "{s:?}, r {r}");
     }
 }
