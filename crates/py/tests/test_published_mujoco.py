@@ -55,12 +55,12 @@ def _walk(jvrc1, settings=mujoco_h6.Settings()):
 
 def test_jvrc1_from_its_published_urdf_walks_in_mujoco_within_its_efforts(jvrc1):
     r = _walk(jvrc1)
-    print(f"JVRC-1 in MuJoCo: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error() * 1e3:.2f} mm, "
+    print(f"JVRC-1 in MuJoCo: {r.steps} steps, fell {r.fell}, footprint {r.max_footprint_error * 1e3:.2f} mm, "
           f"ZMP mean {r.zmp_error_avg * 1e3:.1f} mm, p95 {r.zmp_error_p95 * 1e3:.1f} mm, "
           f"torque {r.max_torque_ratio:.2f} of the effort, at the limit {sum(r.torque_ticks.values())}")
     assert not r.fell, f"fell at {r.fell_at}"
     assert r.steps >= 25 and not r.rejected
-    assert r.max_footprint_error() <= 0.010
+    assert r.max_footprint_error <= 0.010
     assert r.zmp_error_avg <= 0.020
     assert r.max_torque_ratio <= 1.0 + 1e-9
 
@@ -70,4 +70,4 @@ def test_jvrc1_walks_with_model_errors_and_sensor_delay(jvrc1):
     r = _walk(jvrc1, settings)
     print(f"JVRC-1, 10 % / 10 mm / 2 ms: fell {r.fell}, ZMP mean {r.zmp_error_avg * 1e3:.1f} mm")
     assert not r.fell, f"fell at {r.fell_at}"
-    assert r.max_footprint_error() <= 0.010
+    assert r.max_footprint_error <= 0.010
