@@ -168,22 +168,40 @@ pub fn resolve(uri: &str, urdf_path: &Path) -> Result<PathBuf, MeshError> {
 /// The vertices of the mesh file at `path`, each multiplied by `scale`, without duplicates, in
 /// the mesh's own frame (the URDF `<origin>` of the geometry places it in the link), m.
 pub fn vertices(path: &Path, scale: [f64; 3]) -> Result<Vec<Point3<f64>>, MeshError> {
-    let len = std::fs::metadata(path)
-        .map_err(|e| MeshError::Read {
+    let meta = std::fs::metadata(path).map_err(|e| MeshError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    if !meta.is_file() {
+        return Err(MeshError::Read {
             path: path.to_path_buf(),
-            message: e.to_string(),
-        })?
-        .len();
+            message: "not a regular file".into(),
+        });
+    }
+    let len = meta.len();
     if len > MAX_MESH_BYTES {
         return Err(MeshError::TooLarge {
             path: path.to_path_buf(),
             len,
         });
     }
-    let bytes = std::fs::read(path).map_err(|e| MeshError::Read {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    // Read at most one byte past the cap, whatever the metadata said (a file that grows, or
+    // one whose length the file system does not know).
+    let mut bytes = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| {
+            std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_MESH_BYTES + 1), &mut bytes)
+        })
+        .map_err(|e| MeshError::Read {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    if bytes.len() as u64 > MAX_MESH_BYTES {
+        return Err(MeshError::TooLarge {
+            path: path.to_path_buf(),
+            len: bytes.len() as u64,
+        });
+    }
     let loader = mesh_loader::Loader::default().merge_meshes(true);
     let scene = loader
         .load_from_slice(&bytes, path)
