@@ -19,6 +19,7 @@ __all__ = [
     "Tick",
     "SimReport",
     "simulate",
+    "export_resolved_urdf",
     "Controller",
     "ControlStatus",
     "StepError",
