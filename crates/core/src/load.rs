@@ -476,6 +476,61 @@ pub enum Shape {
 /// with a slight camber.
 pub const SOLE_TOLERANCE: f64 = 0.002;
 
+/// The lowest of a foot's points (least z) and the rectangle, in x and y, of those within
+/// [`SOLE_TOLERANCE`] of it: the sole `robot init` proposes and a mesh foot stands on in the
+/// simulator.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LowestRect {
+    /// The lowest z, m.
+    pub bottom: f64,
+    /// Least x and y of the points near the bottom, m.
+    pub lo: [f64; 2],
+    /// Largest x and y of those points, m.
+    pub hi: [f64; 2],
+    /// How many points are near the bottom.
+    pub points: usize,
+}
+
+impl LowestRect {
+    /// The rectangle of `points`; `None` when there are none.
+    pub fn of(points: &[Point3<f64>]) -> Option<LowestRect> {
+        let bottom = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
+        if !bottom.is_finite() {
+            return None;
+        }
+        let mut r = LowestRect {
+            bottom,
+            lo: [f64::INFINITY; 2],
+            hi: [f64::NEG_INFINITY; 2],
+            points: 0,
+        };
+        for p in points.iter().filter(|p| p.z < bottom + SOLE_TOLERANCE) {
+            r.points += 1;
+            for k in 0..2 {
+                r.lo[k] = r.lo[k].min(p[k]);
+                r.hi[k] = r.hi[k].max(p[k]);
+            }
+        }
+        Some(r)
+    }
+}
+
+/// The geometry elements a foot touches the ground with: its collision elements, or its visual
+/// ones when it has none (many published URDFs give the feet only a visual mesh).
+pub fn contact_elements(link: &urdf_rs::Link) -> Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> {
+    if link.collision.is_empty() {
+        link.visual
+            .iter()
+            .map(|v| (&v.origin, &v.geometry))
+            .collect()
+    } else {
+        link.collision
+            .iter()
+            .map(|c| (&c.origin, &c.geometry))
+            .collect()
+    }
+}
+
 /// Points of a rim circle sampled where a cylinder stands on its end (its whole rim is lowest).
 const RIM_SAMPLES: usize = 16;
 
@@ -1024,12 +1079,8 @@ fn link_geometry(
     let mut meshes = MeshCache::default();
     let mut geometry = Vec::new();
     for (i, (link, _, _)) in order.iter().enumerate() {
-        let visual_only = link.collision.is_empty() && feet.contains(&i);
-        let parts: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if visual_only {
-            link.visual
-                .iter()
-                .map(|v| (&v.origin, &v.geometry))
-                .collect()
+        let parts = if feet.contains(&i) {
+            contact_elements(link)
         } else {
             link.collision
                 .iter()

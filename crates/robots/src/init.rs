@@ -36,7 +36,7 @@ use std::string::{String, ToString};
 use std::vec::Vec;
 use std::{format, vec};
 
-use gaitmix_core::load::{MeshCache, Shape};
+use gaitmix_core::load::{LowestRect, MeshCache, Shape, contact_elements};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 /// Why no robot.toml could be proposed.
@@ -209,14 +209,7 @@ impl Tree {
         let Some(l) = self.robot.links.iter().find(|x| x.name == link) else {
             return Ok(Vec::new());
         };
-        let parts: Vec<(&urdf_rs::Pose, &urdf_rs::Geometry)> = if l.collision.is_empty() {
-            l.visual.iter().map(|v| (&v.origin, &v.geometry)).collect()
-        } else {
-            l.collision
-                .iter()
-                .map(|c| (&c.origin, &c.geometry))
-                .collect()
-        };
+        let parts = contact_elements(l);
         let mut out = Vec::new();
         for (o, g) in parts {
             let shape = self
@@ -268,9 +261,6 @@ struct LegFound {
     reach: [f64; 2],
 }
 
-/// Lowest points within this height of a foot's lowest point make its sole.
-const CONTACT_TOLERANCE: f64 = gaitmix_core::load::SOLE_TOLERANCE;
-
 /// The foot `link` at the end of the leg `chain`: its sole off its geometry and that of its toe
 /// and of the links fixed to it.
 fn find_foot(
@@ -293,19 +283,15 @@ fn find_foot(
     for (l, p) in &fixed {
         points.extend(tree.lowest_points(l, &(pose * p))?);
     }
-    if points.is_empty() {
+    let Some(LowestRect {
+        bottom,
+        mut lo,
+        mut hi,
+        points: contacts,
+    }) = LowestRect::of(&points)
+    else {
         return Err(InitError::NoGeometry(link.to_string()));
-    }
-    let bottom = points.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    let mut contacts = 0;
-    for p in points.iter().filter(|p| p.z < bottom + CONTACT_TOLERANCE) {
-        contacts += 1;
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
+    };
     let geometric = [hi[0] - lo[0], hi[1] - lo[1]];
     // The sole the ankle can use: where its effort holds the weight (below).
     let (c, reach) = ankle_reach(tree, chain, poses);
@@ -321,7 +307,7 @@ fn find_foot(
             link: link.to_string(),
             message: format!(
                 "its {contacts} lowest point(s) (within {:.0} mm of z = {:.1} mm at zero angles) span {:.1} x {:.1} mm; a sole needs at least 10 x 10 mm (is the foot level at zero angles?)",
-                CONTACT_TOLERANCE * 1e3,
+                gaitmix_core::load::SOLE_TOLERANCE * 1e3,
                 bottom * 1e3,
                 (hi[0] - lo[0]) * 1e3,
                 (hi[1] - lo[1]) * 1e3
@@ -405,6 +391,30 @@ fn ankle_reach(
     (centre, reach)
 }
 
+/// The side of a link at zero angles: 0 left (y > 0), 1 right (y < 0), none on the mid-plane.
+fn side_of(pose: &Isometry3<f64>) -> Option<usize> {
+    let y = pose.translation.vector.y;
+    (y != 0.0).then_some(usize::from(y < 0.0))
+}
+
+/// The lowest link (least z at zero angles) on `side` ([`side_of`]).
+fn lowest_on_side<'a>(
+    tree: &'a Tree,
+    poses: &BTreeMap<String, Isometry3<f64>>,
+    side: usize,
+) -> Option<&'a String> {
+    tree.links
+        .iter()
+        .filter(|l| side_of(&poses[*l]) == Some(side))
+        .min_by(|a, b| {
+            poses[*a]
+                .translation
+                .vector
+                .z
+                .total_cmp(&poses[*b].translation.vector.z)
+        })
+}
+
 /// The error for a side without a six-joint leg, naming that side's lowest link and the
 /// revolute joints above it.
 fn no_leg(
@@ -414,21 +424,7 @@ fn no_leg(
     side: usize,
 ) -> InitError {
     let name = ["left (y > 0)", "right (y < 0)"][side];
-    let lowest = tree
-        .links
-        .iter()
-        .filter(|l| {
-            let y = poses[*l].translation.vector.y;
-            if side == 0 { y > 0.0 } else { y < 0.0 }
-        })
-        .min_by(|a, b| {
-            poses[*a]
-                .translation
-                .vector
-                .z
-                .total_cmp(&poses[*b].translation.vector.z)
-        });
-    InitError::NoLegs(match lowest {
+    InitError::NoLegs(match lowest_on_side(tree, poses, side) {
         Some(l) => {
             let joints: Vec<String> = tree
                 .chain(root, l)
@@ -534,10 +530,9 @@ pub fn propose_with(
         if chain.len() != 6 || !tree.revolute(tree.parent[link].1) {
             continue;
         }
-        let side = usize::from(poses[link].translation.vector.y < 0.0);
-        if poses[link].translation.vector.y == 0.0 {
+        let Some(side) = side_of(&poses[link]) else {
             continue;
-        }
+        };
         if candidates[side]
             .as_ref()
             .is_none_or(|(l, _)| z_of(link) < z_of(l))
@@ -549,13 +544,7 @@ pub fn propose_with(
     for (side, found) in candidates.iter().enumerate() {
         // A foot is among the side's lowest links: not an arm's six joints from the torso
         // (through a waist) when the leg has fewer.
-        let lowest = tree
-            .links
-            .iter()
-            .filter(|l| (poses[*l].translation.vector.y < 0.0) == (side == 1))
-            .filter(|l| poses[*l].translation.vector.y != 0.0)
-            .map(z_of)
-            .fold(f64::INFINITY, f64::min);
+        let lowest = lowest_on_side(&tree, &poses, side).map_or(f64::INFINITY, z_of);
         let Some((link, chain)) = found.as_ref().filter(|(l, _)| z_of(l) <= 0.8 * lowest) else {
             return Err(no_leg(&tree, &root, &poses, side));
         };

@@ -7,7 +7,7 @@
 //! servo lives in [`crate::servo`], the sensors in [`crate::sensors`].
 
 use gaitmix_core::kinematics::joint_transform;
-use gaitmix_core::load::{LoadedRobot, Shape};
+use gaitmix_core::load::{LoadedRobot, LowestRect, Shape};
 use gaitmix_core::model::{JointKind, RobotModel, Side};
 use gaitmix_core::rng::SplitMix64;
 use gaitmix_core::servo::ServoGains;
@@ -169,21 +169,21 @@ pub(crate) fn iso(p: &Pose) -> Isometry3<f64> {
 /// not a rectangle (a chamfered toe) is covered by its bounding rectangle.
 fn sole_box(points: &[Point3<f64>], origin: &Isometry3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let placed: Vec<Point3<f64>> = points.iter().map(|p| origin * p).collect();
-    let bottom = placed.iter().map(|p| p.z).fold(f64::INFINITY, f64::min);
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in placed
-        .iter()
-        .filter(|p| p.z < bottom + gaitmix_core::load::SOLE_TOLERANCE)
-    {
-        for k in 0..2 {
-            lo[k] = lo[k].min(p[k]);
-            hi[k] = hi[k].max(p[k]);
-        }
-    }
     let h = 0.005;
+    // A mesh has at least one vertex (the loader refuses an empty one).
+    let r = LowestRect::of(&placed).unwrap_or(LowestRect {
+        bottom: 0.0,
+        lo: [0.0; 2],
+        hi: [0.0; 2],
+        points: 0,
+    });
     (
-        Vector3::new((lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, bottom + h),
-        Vector3::new((hi[0] - lo[0]) / 2.0, (hi[1] - lo[1]) / 2.0, h),
+        Vector3::new(
+            (r.lo[0] + r.hi[0]) / 2.0,
+            (r.lo[1] + r.hi[1]) / 2.0,
+            r.bottom + h,
+        ),
+        Vector3::new((r.hi[0] - r.lo[0]) / 2.0, (r.hi[1] - r.lo[1]) / 2.0, h),
     )
 }
 

@@ -3,20 +3,18 @@
 //! with the seed; H6 walks with 10 % mass error, 10 mm CoM error and a 2 ms delay; and each
 //! option changes the run (so the walk above is not the nominal one).
 
-use std::path::Path;
-
-use gaitmix_core::load::{LoadedRobot, load_robot};
+use gaitmix_core::load::LoadedRobot;
 use gaitmix_mixer::footprint::Footprint;
 use gaitmix_mixer::main_planner::Script;
 use gaitmix_sim::closed_loop::{LoopConfig, run};
 use gaitmix_sim::report::Report;
 use gaitmix_sim::world::ModelError;
 
-fn h6() -> (LoadedRobot, Vec<u8>) {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let robot = load_robot(&root.join("models/h6/robot.toml")).expect("H6 loads");
-    let lib = std::fs::read(root.join("patterns/h6/library.gmp")).expect("library");
-    (robot, lib)
+fn h6() -> (LoadedRobot, &'static [u8]) {
+    (
+        gaitmix_robots::h6::robot().expect("H6 loads"),
+        gaitmix_robots::h6::LIBRARY,
+    )
 }
 
 #[test]
@@ -66,7 +64,7 @@ fn walk(robot: &LoadedRobot, lib: &[u8], cfg: &LoopConfig) -> Report {
 #[test]
 fn h6_walks_with_model_errors_and_a_sensor_delay() {
     let (robot, lib) = h6();
-    let nominal = walk(&robot, &lib, &LoopConfig::for_robot(&robot));
+    let nominal = walk(&robot, lib, &LoopConfig::for_robot(&robot));
     let mut cfg = LoopConfig::for_robot(&robot);
     cfg.sim.model_error = Some(ModelError {
         seed: 0,
@@ -74,7 +72,7 @@ fn h6_walks_with_model_errors_and_a_sensor_delay() {
         com: 0.010,
     });
     cfg.sim.sensor_delay = 2;
-    let r = walk(&robot, &lib, &cfg);
+    let r = walk(&robot, lib, &cfg);
     println!(
         "rapier H6, 10 % mass, 10 mm CoM, 2 ms delay: fell {}, footprint {:.2} mm, ZMP mean {:.1} mm \
          p95 {:.1} mm (nominal {:.1} / {:.1}), servo limits: {}",
@@ -95,7 +93,7 @@ fn h6_walks_with_model_errors_and_a_sensor_delay() {
     let mut delay_only = LoopConfig::for_robot(&robot);
     delay_only.sim.sensor_delay = 2;
     assert_ne!(
-        walk(&robot, &lib, &delay_only).zmp_error_avg,
+        walk(&robot, lib, &delay_only).zmp_error_avg,
         nominal.zmp_error_avg
     );
 }

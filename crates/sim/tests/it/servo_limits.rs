@@ -3,9 +3,7 @@
 //! and moves no faster than its URDF velocity limit allows; the run's report counts those
 //! steps. Without the limits the same command goes beyond both, so the bounds can fail.
 
-use std::path::Path;
-
-use gaitmix_core::load::{LoadedRobot, load_robot};
+use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::posture::{nominal_q, nominal_torso};
 use gaitmix_mixer::footprint::Footprint;
 use gaitmix_mixer::main_planner::Script;
@@ -13,8 +11,7 @@ use gaitmix_sim::closed_loop::{LoopConfig, run};
 use gaitmix_sim::world::{Sim, SimConfig};
 
 fn h6() -> LoadedRobot {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    load_robot(&root.join("models/h6/robot.toml")).expect("H6 loads")
+    gaitmix_robots::h6::robot().expect("H6 loads")
 }
 
 /// What [`step_response`] saw of one joint.
@@ -156,13 +153,12 @@ fn without_the_limits_the_same_step_goes_beyond_them() {
 #[test]
 fn the_report_counts_every_step_of_a_walk() {
     let robot = h6();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
-    let lib = std::fs::read(root.join("patterns/h6/library.gmp")).expect("library");
+    let lib = gaitmix_robots::h6::LIBRARY;
     let fps = vec![Footprint::from_mm_deg(90.0, 0.0, 0.0); 4];
     let cfg = LoopConfig::for_robot(&robot);
     let r = run(
         &robot,
-        &lib,
+        lib,
         Script::Footprints {
             list: &fps,
             clamp: false,
