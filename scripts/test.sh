@@ -22,6 +22,11 @@ step() {
 step "docs check (scripts/check_docs.py)"
 python3 scripts/check_docs.py
 
+# The layout: no import cycle among the files of a crate, each printed with the lines that
+# close it (seconds; no build).
+step "layout check (scripts/check_layout.py)"
+python3 scripts/check_layout.py
+
 # Formatting: one style across the workspace.
 step "cargo fmt --check"
 cargo fmt --all -- --check
