@@ -11,13 +11,12 @@
 //! - The footprint-domain sweeps of `gaitmix verify` as heat maps ([`sweep_svg`]), on a
 //!   perceptual colour scale ([`viridis`]).
 
+mod palette;
 mod side;
 mod sweep;
 mod trace;
 mod viridis;
 mod walk;
-
-use std::path::Path;
 
 use gaitmix_core::model::RobotModel;
 use gaitmix_sim::log::LogError;
@@ -26,7 +25,7 @@ use plotters::prelude::*;
 pub use sweep::{COLOUR_STEPS, axis_title, sweep_svg};
 pub use trace::{StepTrace, TorsoSample, WalkTrace};
 pub use viridis::viridis;
-pub use walk::{STEPS_PER_PANEL, panels, svg};
+pub use walk::{STEPS_PER_PANEL, panels, plot_log, svg};
 
 /// Why a log cannot be drawn.
 #[derive(Debug, thiserror::Error)]
@@ -83,18 +82,4 @@ fn legend_line(color: RGBColor) -> impl Fn((i32, i32)) -> PathElement<(i32, i32)
 pub fn sole_size(model: &RobotModel) -> [f64; 2] {
     let s = &model.params.sole;
     [s.front + s.back, s.inner + s.outer]
-}
-
-/// Reads the MCAP log at `log` and draws its picture for `model`: the walk read
-/// ([`WalkTrace::end`] says whether the log was complete) and the SVG text, for the caller to
-/// write.
-pub fn plot_log(
-    log: &Path,
-    model: &RobotModel,
-    title: &str,
-) -> Result<(WalkTrace, String), PlotError> {
-    let bytes = std::fs::read(log).map_err(|e| PlotError::Log(LogError::Io(e)))?;
-    let trace = WalkTrace::from_mcap(&bytes)?;
-    let text = svg(&trace, model, title)?;
-    Ok((trace, text))
 }

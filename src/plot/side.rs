@@ -10,8 +10,8 @@ use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+use super::palette::foot_color;
 use super::trace::WalkTrace;
-use super::walk::foot_color;
 use super::{LABEL_PX, PlotError, TICK_PX, draw_err};
 
 /// Instants of the side view, evenly spread from the start to the last logged frame.

@@ -2,12 +2,15 @@
 //! a few instants, the ZMP over time.
 
 use std::ops::Range;
+use std::path::Path;
 
 use gaitmix_core::model::{RobotModel, Side};
+use gaitmix_sim::log::LogError;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
+use super::palette::{CONTEXT, foot_color};
 use super::trace::{StepTrace, WalkTrace};
 use super::{LABEL_PX, PlotError, TICK_PX, check_span, draw_err, legend_line, sole_size};
 
@@ -19,25 +22,10 @@ const WIDTH: u32 = 1200;
 /// Height of each ZMP-over-time panel, px.
 const TIME_H: u32 = 240;
 
-/// Colour of the left foot's footprints and leg.
-pub(crate) const LEFT: RGBColor = RGBColor(31, 119, 180);
-/// Colour of the right foot's footprints and leg.
-pub(crate) const RIGHT: RGBColor = RGBColor(230, 120, 0);
 /// Colour of the reference ZMP.
 const ZMP_REF: RGBColor = RGBColor(140, 40, 170);
 /// Colour of the measured ZMP.
 const ZMP_MEASURED: RGBColor = RGBColor(20, 150, 60);
-/// Colour of footprints shown for context (the end of the previous panel).
-const CONTEXT: RGBColor = RGBColor(150, 150, 150);
-
-/// Colour of a foot (grey when the log names neither).
-pub(crate) fn foot_color(foot: Option<Side>) -> RGBColor {
-    match foot {
-        Some(Side::Left) => LEFT,
-        Some(Side::Right) => RIGHT,
-        None => CONTEXT,
-    }
-}
 
 /// The steps of each top-view panel: `n` steps cut into the fewest runs of consecutive steps
 /// of at most [`STEPS_PER_PANEL`], their lengths within one of each other (45 steps: 12, 11,
@@ -482,4 +470,18 @@ fn time_panel(
             .map_err(draw_err)?;
     }
     Ok(())
+}
+
+/// Reads the MCAP log at `log` and draws its picture for `model`: the walk read
+/// ([`WalkTrace::end`] says whether the log was complete) and the SVG text, for the caller to
+/// write.
+pub fn plot_log(
+    log: &Path,
+    model: &RobotModel,
+    title: &str,
+) -> Result<(WalkTrace, String), PlotError> {
+    let bytes = std::fs::read(log).map_err(|e| PlotError::Log(LogError::Io(e)))?;
+    let trace = WalkTrace::from_mcap(&bytes)?;
+    let text = svg(&trace, model, title)?;
+    Ok((trace, text))
 }

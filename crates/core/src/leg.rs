@@ -3,7 +3,8 @@
 
 use nalgebra::{Isometry3, Vector3};
 
-use crate::model::MAX_SENSORS;
+/// Maximum number of sole force-sensor frames per foot.
+pub const MAX_SENSORS: usize = 16;
 
 /// Left or right.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -16,15 +16,12 @@ use core::fmt;
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
 use crate::hash::{FNV_OFFSET, fnv1a64};
-pub use crate::leg::{Leg, LegAnalytic, Side};
-use crate::params::validate_params;
+pub use crate::leg::{Leg, LegAnalytic, MAX_SENSORS, Side};
+use crate::params::{ParamError, validate_params};
 pub use crate::params::{RobotParams, SoleRect};
 
 /// Number of links of the default model capacity ([`RobotModel`]). H6 has 59 links with frames.
 pub const DEFAULT_CAPACITY: usize = 96;
-
-/// Maximum number of sole force-sensor frames per foot.
-pub const MAX_SENSORS: usize = 16;
 
 /// A link or joint name of at most 48 bytes.
 pub type Name = heapless::String<48>;
@@ -222,6 +219,16 @@ impl fmt::Display for ModelError {
 }
 
 impl core::error::Error for ModelError {}
+
+impl From<ParamError> for ModelError {
+    fn from(e: ParamError) -> Self {
+        ModelError::BadParam {
+            key: e.key,
+            value: e.value,
+            expected: e.expected,
+        }
+    }
+}
 
 /// `v` rounded to 12 significant digits, so a value converted from the file's unit and back
 /// prints as written (`1e-6` ms, not `0.0000010000000000000002`).

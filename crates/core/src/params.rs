@@ -1,8 +1,6 @@
 //! The walking parameters of a robot (its `robot.toml`) in SI units, validated: the sole
 //! rectangle, the nominal posture, the step limits and the step timing.
 
-use crate::model::ModelError;
-
 /// The sole rectangle about the sole frame, m. `inner` is towards the other foot.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SoleRect {
@@ -68,8 +66,19 @@ pub const MAX_LENGTH: f64 = 10.0;
 /// Largest turning angle per step, rad (90°).
 pub const MAX_TURN: f64 = core::f64::consts::FRAC_PI_2;
 
-fn bad(key: &'static str, value: f64, expected: &'static str) -> ModelError {
-    ModelError::BadParam {
+/// A parameter out of its range: the model's `ModelError::BadParam`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct ParamError {
+    /// The key, e.g. `walk.sample_ms`.
+    pub key: &'static str,
+    /// The value, in the key's unit.
+    pub value: f64,
+    /// What it must be.
+    pub expected: &'static str,
+}
+
+fn bad(key: &'static str, value: f64, expected: &'static str) -> ParamError {
+    ParamError {
         key,
         value,
         expected,
@@ -78,7 +87,7 @@ fn bad(key: &'static str, value: f64, expected: &'static str) -> ModelError {
 
 /// Checks every parameter's range; the key that is wrong is named in the error, with the value
 /// in the key's own unit.
-pub(crate) fn validate_params(p: &RobotParams) -> Result<(), ModelError> {
+pub(crate) fn validate_params(p: &RobotParams) -> Result<(), ParamError> {
     let lengths = [
         (p.sole.front, "sole.front_mm"),
         (p.sole.back, "sole.back_mm"),

@@ -20,6 +20,7 @@ use gaitmix_core::pose::GroundPose;
 
 use crate::footprint::{Axis, Footprint, StepError};
 use crate::mix::{self, Mix, Patterns};
+use crate::pace::Cadence;
 use crate::step::{Correction, Step, StepKind};
 use crate::turn::{self, Segments};
 
@@ -107,8 +108,8 @@ pub struct Generator<'a> {
     /// Step limits.
     pub limits: Limits,
     /// How the step planner chooses the step time of a step for an input vector
-    /// ([`crate::planner::plan_pace`]); [`Cadence::Fixed`](crate::planner::Cadence) by default.
-    pub cadence: crate::planner::Cadence,
+    /// ([`crate::planner::plan_pace`]); [`Cadence::Fixed`] by default.
+    pub cadence: Cadence,
     state: GenState,
 }
 
@@ -155,7 +156,7 @@ impl<'a> Generator<'a> {
         Generator {
             patterns,
             limits,
-            cadence: crate::planner::Cadence::Fixed,
+            cadence: Cadence::Fixed,
             state,
         }
     }

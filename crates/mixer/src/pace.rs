@@ -25,6 +25,17 @@
 
 use gaitmix_core::library::{CHANNELS, MAX_PACES, PatternLibrary, channel};
 
+/// How the step planner chooses the step time ([`crate::planner::plan_pace`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Cadence {
+    /// Every step at the nominal library's step time (robot.toml `[walk] normal_step_ms`).
+    #[default]
+    Fixed,
+    /// The step time falls with the input's speed over the pace families' range: longer and
+    /// quicker steps together.
+    Natural,
+}
+
 /// The pace families of a library: the nominal one (the library [`crate::Patterns`] indexes)
 /// and the others, by normal step time, ascending.
 #[derive(Clone, Copy, Debug)]

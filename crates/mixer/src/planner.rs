@@ -23,6 +23,7 @@ use gaitmix_core::model::Side;
 
 use crate::footprint::Footprint;
 use crate::generator::{GenState, Generator, Mode};
+pub use crate::pace::Cadence;
 
 /// A joystick-like input vector, each component in [−1, 1] (clamped; NaN is 0).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
@@ -90,17 +91,6 @@ fn clean(v: f64) -> f64 {
     } else {
         0.0
     }
-}
-
-/// How the step planner chooses the step time (see the module docs).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Cadence {
-    /// Every step at the nominal library's step time (robot.toml `[walk] normal_step_ms`).
-    #[default]
-    Fixed,
-    /// The step time falls with the input's speed over the pace families' range: longer and
-    /// quicker steps together.
-    Natural,
 }
 
 /// The normal step time for `input` (s) under `cadence`; `None`: the nominal library's.
