@@ -15,7 +15,8 @@
 //!   the quality bounds;
 //! - [`library`]: the library writer, the compact form and the manifest;
 //! - [`figures`]: a library's quality figures measured from its own bytes (a compact one's too);
-//! - [`verify`]: the paper's mixture checks and the sweeps of the footprint domain.
+//! - [`verify`]: the paper's mixture checks and the sweeps of the footprint domain;
+//! - [`error`]: the crate's one error type, every module's error as its cause.
 
 // `!(x > 0.0)` is deliberate: it is true for NaN, which must be rejected too.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
@@ -25,8 +26,11 @@ pub mod cart;
 pub mod catalogue;
 pub mod constants;
 pub mod design;
+pub mod error;
 pub mod figures;
 pub mod fit;
 pub mod library;
 pub mod verify;
 pub mod wholebody;
+
+pub use error::{Error, Result};

@@ -19,13 +19,14 @@
 //!   Figure 8 as one no-alloc call per 1 ms tick ([`controller::Controller::step`]).
 //! - [`support`]: the support polygon of one or both soles and the margin of a point to its edge.
 //! - `load` (feature `std`): the URDF + `robot.toml` loader.
+//! - [`error`]: the crate's one error type, [`Error`], every module's error as its cause.
 //!
 //! Conventions: SI units and radians; REP-103 axes (x forward, y left, z up); the ground is the
 //! plane z = 0 of the world frame; gravity is (0, 0, -[`GRAVITY`]).
 //!
 //! Invariants: nothing in this crate allocates or panics on input; every fallible operation
-//! returns a small `Copy` error enum. The crate is `#![no_std]` without `alloc` and builds for
-//! `thumbv7em-none-eabihf`.
+//! returns a small `Copy` error enum of its module ([`Error`] holds any of them). The crate is
+//! `#![no_std]` without `alloc` and builds for `thumbv7em-none-eabihf`.
 #![no_std]
 #![warn(missing_docs)]
 #![forbid(unsafe_code)]
@@ -38,6 +39,7 @@ extern crate std;
 pub mod balancer;
 pub mod compliance;
 pub mod controller;
+pub mod error;
 pub mod hash;
 pub mod ik;
 pub mod kinematics;
@@ -62,6 +64,7 @@ pub mod mesh;
 #[cfg(feature = "std")]
 pub mod urdf_export;
 
+pub use error::{Error, Result};
 pub use ik::{IkError, IkMethod, leg_ik};
 pub use kinematics::{FkError, LinkPoses, forward_kinematics};
 pub use model::{

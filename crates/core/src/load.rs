@@ -108,20 +108,26 @@ pub enum LoadError {
         source: std::io::Error,
     },
     /// The URDF is not well-formed or not a URDF.
-    #[error("malformed URDF {path}: {message}")]
+    #[error(
+        "malformed URDF {path}: {}{source}",
+        if *truncated { "the text ends before </robot> (truncated?): " } else { "" }
+    )]
     Urdf {
         /// The file.
         path: PathBuf,
+        /// The text does not end with `</robot>`: the XML parser's words for a text cut short
+        /// ("No elements found", "Unexpected end of stream") do not say so.
+        truncated: bool,
         /// What the parser said.
-        message: String,
+        source: urdf_rs::UrdfError,
     },
     /// `robot.toml` is not valid TOML or does not match the schema.
-    #[error("invalid robot config {path}: {message}")]
+    #[error("invalid robot config {path}: {source}")]
     Config {
         /// The file.
         path: PathBuf,
         /// What the parser said.
-        message: String,
+        source: toml::de::Error,
     },
     /// The URDF's links do not form one tree.
     #[error("the URDF is not a single tree: {0}")]
@@ -663,9 +669,9 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
 /// Loads a robot from its `robot.toml` (which names the URDF).
 pub fn load_robot(config: &Path) -> Result<LoadedRobot, LoadError> {
     let text = read(config)?;
-    let cfg: RobotToml = toml::from_str(&text).map_err(|e| LoadError::Config {
+    let cfg: RobotToml = toml::from_str(&text).map_err(|source| LoadError::Config {
         path: config.to_path_buf(),
-        message: e.to_string(),
+        source,
     })?;
     let urdf_path = config.parent().unwrap_or(Path::new(".")).join(&cfg.urdf);
     let urdf_text = read(&urdf_path)?;
@@ -684,9 +690,9 @@ pub fn load_robot_from_str_at(
     urdf: &str,
     urdf_path: &Path,
 ) -> Result<LoadedRobot, LoadError> {
-    let cfg: RobotToml = toml::from_str(config_toml).map_err(|e| LoadError::Config {
+    let cfg: RobotToml = toml::from_str(config_toml).map_err(|source| LoadError::Config {
         path: PathBuf::from("<string>"),
-        message: e.to_string(),
+        source,
     })?;
     let robot = parse_urdf(urdf, urdf_path)?;
     build(&cfg, &robot, urdf_path.to_path_buf(), urdf.to_string())
@@ -697,18 +703,11 @@ fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot, LoadError> {
     if text.len() > MAX_URDF_BYTES {
         return Err(LoadError::UrdfTooLarge { len: text.len() });
     }
-    urdf_rs::read_from_string(text).map_err(|e| {
-        // The XML parser's words for a text cut short ("No elements found", "Unexpected end of
-        // stream") do not say so; a URDF that never closes its <robot> element is truncated.
-        let message = if text.trim_end().ends_with("</robot>") {
-            e.to_string()
-        } else {
-            format!("the text ends before </robot> (truncated?): {e}")
-        };
-        LoadError::Urdf {
-            path: path.to_path_buf(),
-            message,
-        }
+    urdf_rs::read_from_string(text).map_err(|source| LoadError::Urdf {
+        path: path.to_path_buf(),
+        // A URDF that never closes its <robot> element is truncated.
+        truncated: !text.trim_end().ends_with("</robot>"),
+        source,
     })
 }
 

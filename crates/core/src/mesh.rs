@@ -39,12 +39,18 @@ pub enum MeshError {
         scheme: String,
     },
     /// The file could not be read or parsed.
-    #[error("mesh {}: {message}", path.display())]
+    #[error("mesh {}: {source}", path.display())]
     Read {
         /// The file.
         path: PathBuf,
         /// What the reader said.
-        message: String,
+        source: std::io::Error,
+    },
+    /// The path is not a regular file (a folder, a device).
+    #[error("mesh {}: not a regular file", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
     },
     /// The file is larger than [`MAX_MESH_BYTES`].
     #[error("mesh {} is {len} bytes, more than {MAX_MESH_BYTES}", path.display())]
@@ -168,14 +174,13 @@ pub fn resolve(uri: &str, urdf_path: &Path) -> Result<PathBuf, MeshError> {
 /// The vertices of the mesh file at `path`, each multiplied by `scale`, without duplicates, in
 /// the mesh's own frame (the URDF `<origin>` of the geometry places it in the link), m.
 pub fn vertices(path: &Path, scale: [f64; 3]) -> Result<Vec<Point3<f64>>, MeshError> {
-    let meta = std::fs::metadata(path).map_err(|e| MeshError::Read {
+    let meta = std::fs::metadata(path).map_err(|source| MeshError::Read {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source,
     })?;
     if !meta.is_file() {
-        return Err(MeshError::Read {
+        return Err(MeshError::NotAFile {
             path: path.to_path_buf(),
-            message: "not a regular file".into(),
         });
     }
     let len = meta.len();
@@ -192,9 +197,9 @@ pub fn vertices(path: &Path, scale: [f64; 3]) -> Result<Vec<Point3<f64>>, MeshEr
         .and_then(|f| {
             std::io::Read::read_to_end(&mut std::io::Read::take(f, MAX_MESH_BYTES + 1), &mut bytes)
         })
-        .map_err(|e| MeshError::Read {
+        .map_err(|source| MeshError::Read {
             path: path.to_path_buf(),
-            message: e.to_string(),
+            source,
         })?;
     if bytes.len() as u64 > MAX_MESH_BYTES {
         return Err(MeshError::TooLarge {
@@ -205,9 +210,9 @@ pub fn vertices(path: &Path, scale: [f64; 3]) -> Result<Vec<Point3<f64>>, MeshEr
     let loader = mesh_loader::Loader::default().merge_meshes(true);
     let scene = loader
         .load_from_slice(&bytes, path)
-        .map_err(|e| MeshError::Read {
+        .map_err(|source| MeshError::Read {
             path: path.to_path_buf(),
-            message: e.to_string(),
+            source,
         })?;
     let bad = |message: String| MeshError::Bad {
         path: path.to_path_buf(),

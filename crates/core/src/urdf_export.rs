@@ -41,12 +41,12 @@ pub enum ExportError {
         source: std::io::Error,
     },
     /// The URDF is not one urdf-rs parses (so no gaitmix tool would read it either).
-    #[error("{}: not a URDF: {message}", path.display())]
+    #[error("{}: not a URDF: {source}", path.display())]
     Urdf {
         /// The URDF.
         path: PathBuf,
         /// What urdf-rs said.
-        message: String,
+        source: urdf_rs::UrdfError,
     },
     /// The URDF's XML could not be scanned for its `<mesh>` elements (an unterminated tag,
     /// comment or attribute), or the meshes found differ from the ones urdf-rs reads.
@@ -131,9 +131,9 @@ pub fn export_resolved(urdf_path: &Path, out_dir: &Path) -> Result<PathBuf, Expo
         path: urdf_path.to_path_buf(),
         source,
     })?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| ExportError::Urdf {
+    let robot = urdf_rs::read_from_string(&text).map_err(|source| ExportError::Urdf {
         path: urdf_path.to_path_buf(),
-        message: e.to_string(),
+        source,
     })?;
     let attrs = scan_meshes(&text).map_err(|message| ExportError::Xml {
         path: urdf_path.to_path_buf(),
@@ -244,9 +244,9 @@ pub fn export_resolved(urdf_path: &Path, out_dir: &Path) -> Result<PathBuf, Expo
 
 /// The file's bytes, at most [`crate::mesh::MAX_MESH_BYTES`].
 fn read_limited(path: &Path) -> Result<Vec<u8>, MeshError> {
-    let read = |e: std::io::Error| MeshError::Read {
+    let read = |source: std::io::Error| MeshError::Read {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source,
     };
     let len = std::fs::metadata(path).map_err(read)?.len();
     if len > crate::mesh::MAX_MESH_BYTES {

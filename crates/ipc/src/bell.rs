@@ -60,10 +60,10 @@ impl Bell {
             .create(true)
             .truncate(false)
             .open(&path)
-            .map_err(|e| IpcError::op(crate::Op::OpenService, format!("{path}: {e}")))?;
+            .map_err(|e| IpcError::op_from(crate::Op::OpenService, path.to_string(), e))?;
         // Every opener sets the same length (idempotent; a new file reads as zeros).
         file.set_len(PAGE as u64)
-            .map_err(|e| IpcError::op(crate::Op::OpenService, format!("{path}: {e}")))?;
+            .map_err(|e| IpcError::op_from(crate::Op::OpenService, path.to_string(), e))?;
         // SAFETY: a shared read-write mapping of a file of PAGE bytes; unmapped on drop. The
         // mapping outlives the file descriptor (closed at the end of this function).
         let p = unsafe {

@@ -1,4 +1,7 @@
-//! The errors of the transport ([`IpcError`]) and of the wire format ([`WireError`]).
+//! The crate's one error type, [`Error`] (also named [`IpcError`]): why a transport operation
+//! failed, each iceoryx2 or system error kept as its typed cause; and the wire format's refusals
+//! ([`WireError`]), which a node counts rather than fails on, and which [`Error::Wire`] carries
+//! where a caller wants one type.
 
 /// Which transport operation failed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -21,19 +24,33 @@ pub enum Op {
     System,
 }
 
+/// The error of an iceoryx2 or system call behind an [`Error::Op`]: iceoryx2 has one error type
+/// per operation, each kept as it is.
+pub type Cause = Box<dyn std::error::Error + Send + Sync + 'static>;
+
+/// A result whose error is the crate's [`Error`] unless another is named.
+pub type Result<T, E = Error> = core::result::Result<T, E>;
+
+/// The name the transport's error had first.
+pub type IpcError = Error;
+
 /// Why a transport operation failed.
 #[derive(Debug, thiserror::Error)]
-pub enum IpcError {
+#[non_exhaustive]
+pub enum Error {
     /// A namespace that is not `[A-Za-z0-9._-]{1,48}`.
     #[error("invalid namespace {0:?}: use 1 to 48 of A-Z a-z 0-9 . _ -")]
     Namespace(String),
     /// An iceoryx2 or system operation failed.
-    #[error("{op:?} failed: {detail}")]
+    #[error("{op:?} failed: {}", OpDetail(what, source))]
     Op {
         /// The operation.
         op: Op,
-        /// What iceoryx2 or the system said.
-        detail: String,
+        /// On what: the service, port or file.
+        what: String,
+        /// What iceoryx2 or the system said, if it said anything.
+        #[source]
+        source: Option<Cause>,
     },
     /// Every lane of a topic is held (by live writers, or by writers killed in this run).
     #[error(
@@ -46,20 +63,57 @@ pub enum IpcError {
         /// The call.
         what: &'static str,
         /// The error.
+        #[source]
         error: std::io::Error,
     },
+    /// A message refused by the wire format's checks.
+    #[error(transparent)]
+    Wire(#[from] WireError),
 }
 
-impl IpcError {
-    pub(crate) fn op(op: Op, detail: impl Into<String>) -> Self {
-        IpcError::Op {
+/// `what: cause`, either alone when the other is missing. An iceoryx2 cause is shown in its
+/// `Debug` form (the variant's name, its most precise words), an OS error as it reads.
+struct OpDetail<'a>(&'a String, &'a Option<Cause>);
+
+impl std::fmt::Display for OpDetail<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.0)?;
+        let Some(e) = self.1 else { return Ok(()) };
+        if !self.0.is_empty() {
+            f.write_str(": ")?;
+        }
+        match e.downcast_ref::<std::io::Error>() {
+            Some(io) => write!(f, "{io}"),
+            None => write!(f, "{e:?}"),
+        }
+    }
+}
+
+impl Error {
+    /// A failed operation on `what`, with no cause to keep.
+    pub(crate) fn op(op: Op, what: impl Into<String>) -> Self {
+        Error::Op {
             op,
-            detail: detail.into(),
+            what: what.into(),
+            source: None,
+        }
+    }
+
+    /// A failed operation on `what` and the iceoryx2 or system error behind it.
+    pub(crate) fn op_from(
+        op: Op,
+        what: impl Into<String>,
+        cause: impl std::error::Error + Send + Sync + 'static,
+    ) -> Self {
+        Error::Op {
+            op,
+            what: what.into(),
+            source: Some(Box::new(cause)),
         }
     }
 
     pub(crate) fn io(what: &'static str) -> Self {
-        IpcError::Io {
+        Error::Io {
             what,
             error: std::io::Error::last_os_error(),
         }

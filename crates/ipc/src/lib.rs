@@ -49,7 +49,7 @@ pub mod topic;
 pub mod wire;
 
 pub use bell::Bell;
-pub use error::{IpcError, Op, WireError};
+pub use error::{Error, IpcError, Op, Result, WireError};
 pub use ns::{Ipc, Namespace, Peers};
 pub use poll::Poller;
 pub use timer::TimerFd;

@@ -58,13 +58,13 @@ impl Namespace {
     /// The service name of `topic`: `gaitmix/<ns>/<topic>`.
     pub fn service(&self, topic: &str) -> Result<ServiceName, IpcError> {
         ServiceName::new(&format!("gaitmix/{}/{topic}", self.name))
-            .map_err(|e| IpcError::op(Op::Name, format!("{topic}: {e:?}")))
+            .map_err(|e| IpcError::op_from(Op::Name, topic.to_string(), e))
     }
 
     /// The node name of `module`: `gaitmix/<ns>/<module>`.
     pub fn node_name(&self, module: &str) -> Result<NodeName, IpcError> {
         NodeName::new(&format!("gaitmix/{}/{module}", self.name))
-            .map_err(|e| IpcError::op(Op::Name, format!("{module}: {e:?}")))
+            .map_err(|e| IpcError::op_from(Op::Name, module.to_string(), e))
     }
 
     /// The file-name prefix of every iceoryx2 file of this namespace: `gx_<ns>_`.
@@ -76,7 +76,7 @@ impl Namespace {
     pub fn config(&self) -> Result<Config, IpcError> {
         let mut config = Config::default();
         config.global.prefix = FileName::new(self.file_prefix().as_bytes())
-            .map_err(|e| IpcError::op(Op::Name, format!("prefix: {e:?}")))?;
+            .map_err(|e| IpcError::op_from(Op::Name, "prefix", e))?;
         Ok(config)
     }
 
@@ -153,7 +153,7 @@ impl Ipc {
             .config(&config)
             .signal_handling_mode(SignalHandlingMode::Disabled)
             .create::<Svc>()
-            .map_err(|e| IpcError::op(Op::CreateNode, format!("{e:?}")))?;
+            .map_err(|e| IpcError::op_from(Op::CreateNode, "", e))?;
         Ok(Ipc {
             ns: ns.clone(),
             config,
@@ -200,7 +200,7 @@ impl Ipc {
             }
             CallbackProgression::Continue
         })
-        .map_err(|e| IpcError::op(Op::Nodes, format!("{e:?}")))?;
+        .map_err(|e| IpcError::op_from(Op::Nodes, "", e))?;
         Ok(peers)
     }
 }

@@ -81,10 +81,10 @@ fn attributes() -> Result<(AttributeSpecifier, AttributeVerifier), IpcError> {
         .map_err(|_| IpcError::op(Op::Name, "schema value"))?;
     let spec = AttributeSpecifier::new()
         .define(&key, &value)
-        .map_err(|e| IpcError::op(Op::Name, format!("{e:?}")))?;
+        .map_err(|e| IpcError::op_from(Op::Name, "", e))?;
     let verify = AttributeVerifier::new()
         .require(&key, &value)
-        .map_err(|e| IpcError::op(Op::Name, format!("{e:?}")))?;
+        .map_err(|e| IpcError::op_from(Op::Name, "", e))?;
     Ok((spec, verify))
 }
 
@@ -125,7 +125,7 @@ impl Services {
                 Err(BlackboardOpenError::DoesNotExist)
                 | Err(BlackboardOpenError::IsMarkedForDestruction)
                 | Err(BlackboardOpenError::ServiceInCorruptedState) => {}
-                Err(e) => return Err(IpcError::op(Op::OpenService, format!("{text}: {e:?}"))),
+                Err(e) => return Err(IpcError::op_from(Op::OpenService, text.to_string(), e)),
             }
             let creator = ipc
                 .node()
@@ -140,7 +140,7 @@ impl Services {
                 }
                 Err(BlackboardCreateError::AlreadyExists)
                 | Err(BlackboardCreateError::IsBeingCreatedByAnotherInstance) => {}
-                Err(e) => return Err(IpcError::op(Op::OpenService, format!("{text}: {e:?}"))),
+                Err(e) => return Err(IpcError::op_from(Op::OpenService, text.to_string(), e)),
             }
             std::thread::sleep(std::time::Duration::from_millis(1));
         }
@@ -155,7 +155,7 @@ impl Services {
             .max_nodes(MAX_NODES)
             .event_id_max_value(4)
             .open_or_create_with_attributes(&verify)
-            .map_err(|e| IpcError::op(Op::OpenService, format!("{text} (event): {e:?}")))?;
+            .map_err(|e| IpcError::op_from(Op::OpenService, format!("{text} (event)"), e))?;
         Ok(Services {
             name: text,
             board,
@@ -168,14 +168,14 @@ impl Services {
             .notifier_builder()
             .default_event_id(DATA)
             .create()
-            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} notifier: {e:?}", self.name)))
+            .map_err(|e| IpcError::op_from(Op::CreatePort, format!("{} notifier", self.name), e))
     }
 
     fn listener(&self) -> Result<Listener<Svc>, IpcError> {
         self.event
             .listener_builder()
             .create()
-            .map_err(|e| IpcError::op(Op::CreatePort, format!("{} listener: {e:?}", self.name)))
+            .map_err(|e| IpcError::op_from(Op::CreatePort, format!("{} listener", self.name), e))
     }
 
     fn writers(&self) -> usize {
@@ -186,7 +186,7 @@ impl Services {
 fn notify(n: &Notifier<Svc>, name: &str) -> Result<(), IpcError> {
     match n.notify() {
         Ok(_) | Err(NotifierNotifyError::MissedDeadline) => Ok(()),
-        Err(e) => Err(IpcError::op(Op::Notify, format!("{name}: {e:?}"))),
+        Err(e) => Err(IpcError::op_from(Op::Notify, name.to_string(), e)),
     }
 }
 
@@ -194,7 +194,7 @@ fn notify(n: &Notifier<Svc>, name: &str) -> Result<(), IpcError> {
 fn drain(l: &Listener<Svc>, name: &str) -> Result<u64, IpcError> {
     let mut n = 0;
     l.try_wait(|a| n += a.count)
-        .map_err(|e| IpcError::op(Op::Wait, format!("{name}: {e:?}")))?;
+        .map_err(|e| IpcError::op_from(Op::Wait, name.to_string(), e))?;
     Ok(n)
 }
 
@@ -227,12 +227,10 @@ impl<S: SlotType + Default> LatestWriter<S> {
     pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &latest_define::<S>)?;
         let writer = services.board.writer_builder().create().map_err(|e| {
-            IpcError::op(
+            IpcError::op_from(
                 Op::CreatePort,
-                format!(
-                    "{} writer: {e:?} (is another writer running?)",
-                    services.name
-                ),
+                format!("{} writer (is another writer running?)", services.name),
+                e,
             )
         })?;
         let mut entry = None;
@@ -286,12 +284,12 @@ impl<S: SlotType + Default> LatestReader<S> {
             None
         };
         let reader = services.board.reader_builder().create().map_err(|e| {
-            IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name))
+            IpcError::op_from(Op::CreatePort, format!("{} reader", services.name), e)
         })?;
         let mut entries = Vec::with_capacity(LANES);
         for lane in 0..LANES as u64 {
             entries.push(reader.entry::<S>(&lane).map_err(|e| {
-                IpcError::op(Op::CreatePort, format!("{} entry: {e:?}", services.name))
+                IpcError::op_from(Op::CreatePort, format!("{} entry", services.name), e)
             })?);
         }
         Ok(LatestReader {
@@ -378,12 +376,10 @@ impl<S: SlotType + Default> StreamWriter<S> {
     pub(crate) fn open(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &stream_define::<S>)?;
         let writer = services.board.writer_builder().create().map_err(|e| {
-            IpcError::op(
+            IpcError::op_from(
                 Op::CreatePort,
-                format!(
-                    "{} writer: {e:?} (is another writer running?)",
-                    services.name
-                ),
+                format!("{} writer (is another writer running?)", services.name),
+                e,
             )
         })?;
         let mut taken = None;
@@ -395,7 +391,7 @@ impl<S: SlotType + Default> StreamWriter<S> {
             let mut ring = Vec::with_capacity(RING);
             for i in 0..RING as u64 {
                 ring.push(writer.entry::<S>(&(base + 1 + i)).map_err(|e| {
-                    IpcError::op(Op::CreatePort, format!("{} ring: {e:?}", services.name))
+                    IpcError::op_from(Op::CreatePort, format!("{} ring", services.name), e)
                 })?);
             }
             taken = Some((head, ring));
@@ -454,11 +450,11 @@ impl<S: SlotType + Default> StreamReader<S> {
             None
         };
         let reader = services.board.reader_builder().create().map_err(|e| {
-            IpcError::op(Op::CreatePort, format!("{} reader: {e:?}", services.name))
+            IpcError::op_from(Op::CreatePort, format!("{} reader", services.name), e)
         })?;
         let mut heads = Vec::with_capacity(LANES);
         let mut rings = Vec::with_capacity(LANES);
-        let err = |e| IpcError::op(Op::CreatePort, format!("{} entry: {e:?}", services.name));
+        let err = |e| IpcError::op_from(Op::CreatePort, format!("{} entry", services.name), e);
         for lane in 0..LANES as u64 {
             let base = lane * (RING as u64 + 1);
             heads.push(reader.entry::<Head>(&base).map_err(err)?);

@@ -21,6 +21,7 @@
 //!   and the straight patterns (beyond the paper's discrete turns);
 //! - [`walker`]: [`Walker`], generator and sequence manager in one value, the 1 ms path of a
 //!   one-process controller;
+//! - [`error`]: the crate's one error type, [`Error`], every module's error as its cause;
 //! - with feature `std`: [`scenario`] (scenario files) and [`play`] (a script played open loop).
 //!
 //! Connection needs no blending: every pattern satisfies Eqs. (3)–(6), weights sum to one, so
@@ -35,6 +36,7 @@
 extern crate std;
 
 pub mod capture;
+pub mod error;
 pub mod footprint;
 pub mod generator;
 pub mod main_planner;
@@ -52,6 +54,7 @@ pub mod play;
 #[cfg(feature = "std")]
 pub mod scenario;
 
+pub use error::{Error, Result};
 pub use footprint::{Footprint, Rejected, StepError};
 pub use generator::{GenState, Generator, Mode, Stopping};
 pub use main_planner::{Command, MainPlanner, PlannerEvent, Script, StepSink, TimedInput};

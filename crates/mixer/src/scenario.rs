@@ -67,7 +67,7 @@ pub enum ScenarioError {
     Io(String, std::io::Error),
     /// Not a valid scenario file.
     #[error("invalid scenario: {0}")]
-    Parse(String),
+    Parse(#[source] toml::de::Error),
     /// Neither `[[step]]` nor `[[input]]` entries.
     #[error("the scenario has no [[step]] and no [[input]] entries: give one of the two")]
     Empty,
@@ -162,8 +162,7 @@ struct InputToml {
 impl Scenario {
     /// Parses and validates a scenario.
     pub fn parse(text: &str) -> Result<Self, ScenarioError> {
-        let s: ScenarioToml =
-            toml::from_str(text).map_err(|e| ScenarioError::Parse(e.to_string()))?;
+        let s: ScenarioToml = toml::from_str(text).map_err(ScenarioError::Parse)?;
         let first = match s.first {
             FirstFoot::Left => Side::Left,
             FirstFoot::Right => Side::Right,

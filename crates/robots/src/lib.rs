@@ -6,7 +6,9 @@
 //! library, rebuilt by `gaitmix build-patterns`), and **Tern**, a second robot made up for the
 //! project to be everything H6 is not (`models/tern/`, `patterns/tern/`).
 //!
-//! [`init`] proposes a first robot.toml for any humanoid URDF (`gaitmix robot init`).
+//! [`init`] proposes a first robot.toml for any humanoid URDF (`gaitmix robot init`). The
+//! crate's one error type is [`Error`]: a robot that does not load, a library file that cannot be
+//! read, a URDF `init` cannot work with.
 //!
 //! Without the default feature `load` the crate is `#![no_std]` and gives the files as bytes.
 #![no_std]
@@ -15,7 +17,12 @@
 extern crate std;
 
 #[cfg(feature = "load")]
+pub mod error;
+#[cfg(feature = "load")]
 pub mod init;
+
+#[cfg(feature = "load")]
+pub use error::{Error, Result};
 
 /// H6: 55 kg, 1361 mm, 35 DOF (the paper's robot).
 pub mod h6 {
@@ -77,7 +84,7 @@ pub fn load(
 #[cfg(feature = "load")]
 pub fn paces(
     path: Option<&std::path::Path>,
-) -> std::io::Result<std::vec::Vec<std::borrow::Cow<'static, [u8]>>> {
+) -> Result<std::vec::Vec<std::borrow::Cow<'static, [u8]>>> {
     use std::borrow::Cow;
     let Some(dir) = path.filter(|p| p.is_dir()) else {
         return Ok(match path {
@@ -85,8 +92,10 @@ pub fn paces(
             Some(_) => std::vec::Vec::new(),
         });
     };
-    let err =
-        |e: std::io::Error| std::io::Error::new(e.kind(), std::format!("{}: {e}", dir.display()));
+    let err = |source: std::io::Error| Error::Read {
+        path: dir.to_path_buf(),
+        source,
+    };
     let mut found = std::vec::Vec::new();
     for entry in std::fs::read_dir(dir).map_err(err)? {
         let name = entry.map_err(err)?.file_name();
@@ -102,18 +111,20 @@ pub fn paces(
     found.sort();
     found
         .into_iter()
-        .map(|(_, f)| {
-            std::fs::read(&f)
-                .map(Cow::Owned)
-                .map_err(|e| std::io::Error::new(e.kind(), std::format!("{}: {e}", f.display())))
-        })
+        .map(|(_, f)| read(f).map(Cow::Owned))
         .collect()
+}
+
+/// The bytes of the file at `path`.
+#[cfg(feature = "load")]
+fn read(path: std::path::PathBuf) -> Result<std::vec::Vec<u8>> {
+    std::fs::read(&path).map_err(|source| Error::Read { path, source })
 }
 
 /// The pattern library of the folder (its `library.gmp`) or file at `path`, or the built-in H6
 /// library when `path` is `None`.
 #[cfg(feature = "load")]
-pub fn library(path: Option<&std::path::Path>) -> std::io::Result<std::borrow::Cow<'static, [u8]>> {
+pub fn library(path: Option<&std::path::Path>) -> Result<std::borrow::Cow<'static, [u8]>> {
     match path {
         None => Ok(std::borrow::Cow::Borrowed(h6::LIBRARY)),
         Some(p) => {
@@ -122,9 +133,7 @@ pub fn library(path: Option<&std::path::Path>) -> std::io::Result<std::borrow::C
             } else {
                 p.to_path_buf()
             };
-            std::fs::read(&file)
-                .map(std::borrow::Cow::Owned)
-                .map_err(|e| std::io::Error::new(e.kind(), std::format!("{}: {e}", file.display())))
+            read(file).map(std::borrow::Cow::Owned)
         }
     }
 }

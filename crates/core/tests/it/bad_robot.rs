@@ -178,8 +178,8 @@ fn half_a_urdf_says_it_is_truncated() {
         end -= 1;
     }
     match load(H6_ROBOT_TOML, &H6_URDF[..end]) {
-        Err(LoadError::Urdf { message, .. }) => {
-            assert!(message.contains("truncated"), "{message}")
+        Err(e @ LoadError::Urdf { truncated, .. }) => {
+            assert!(truncated && e.to_string().contains("truncated"), "{e}")
         }
         other => panic!("expected a URDF error, got {other:?}"),
     }

@@ -29,7 +29,7 @@ fn truncated_urdf_is_a_urdf_error() {
             end -= 1;
         }
         match load(H6_ROBOT_TOML, &H6_URDF[..end]) {
-            Err(LoadError::Urdf { message, .. }) => assert!(!message.is_empty()),
+            Err(e @ LoadError::Urdf { .. }) => assert!(!e.to_string().is_empty()),
             other => panic!("truncated at {end}: expected LoadError::Urdf, got {other:?}"),
         }
     }
@@ -174,7 +174,8 @@ fn unknown_config_key_is_a_config_error() {
     ];
     for cfg in &cases {
         match load(cfg, H6_URDF) {
-            Err(LoadError::Config { message, .. }) => {
+            Err(LoadError::Config { source, .. }) => {
+                let message = source.to_string();
                 assert!(message.contains("unknown field"), "message: {message}")
             }
             other => panic!("expected LoadError::Config, got {other:?}"),

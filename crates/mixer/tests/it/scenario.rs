@@ -78,7 +78,7 @@ fn the_cadence_is_fixed_unless_natural_is_asked_for() {
     let sc = Scenario::parse(&format!("cadence = \"natural\"\n{timeline}")).expect("valid");
     assert_eq!(sc.cadence, Cadence::Natural);
     match Scenario::parse(&format!("cadence = \"quick\"\n{timeline}")) {
-        Err(ScenarioError::Parse(e)) => assert!(e.contains("quick"), "{e}"),
+        Err(ScenarioError::Parse(e)) => assert!(e.to_string().contains("quick"), "{e}"),
         other => panic!("expected a parse error, got {other:?}"),
     }
 }
