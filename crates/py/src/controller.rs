@@ -18,7 +18,7 @@ use numpy::{PyArray1, PyReadonlyArray1};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::errors::IkError;
+use crate::errors::Error;
 use crate::robot::{Robot, robot_or_h6};
 use crate::walker::Tick;
 
@@ -183,8 +183,7 @@ impl Controller {
             }
             None => {
                 let mut q = vec![0.0; m.n_q()];
-                gaitmix_core::posture::nominal_q(m, &mut q)
-                    .map_err(|e| IkError::new_err(e.to_string()))?;
+                gaitmix_core::posture::nominal_q(m, &mut q).map_err(Error::Legs)?;
                 q
             }
         };

@@ -3,11 +3,10 @@
 
 use std::path::PathBuf;
 
-use gaitmix_core::urdf_export::{ExportError, export_resolved};
-use pyo3::exceptions::PyOSError;
+use gaitmix_core::urdf_export::export_resolved;
 use pyo3::prelude::*;
 
-use crate::errors::RobotError;
+use crate::errors::Error;
 
 /// Writes into `out_dir` a copy of the URDF at `urdf` whose every `<mesh filename>` (visual and
 /// collision) is the absolute path of a binary STL in `out_dir/meshes/` (COLLADA, OBJ and ASCII
@@ -22,14 +21,9 @@ pub(crate) fn export_resolved_urdf(
 ) -> PyResult<String> {
     let written = py
         .detach(|| export_resolved(&urdf, &out_dir))
-        .map_err(|e| match e {
-            ExportError::Read { .. } | ExportError::Write { .. } => {
-                PyOSError::new_err(e.to_string())
-            }
-            e => RobotError::new_err(e.to_string()),
-        })?;
-    written
+        .map_err(Error::Export)?;
+    Ok(written
         .into_os_string()
         .into_string()
-        .map_err(|p| RobotError::new_err(format!("{}: not UTF-8", PathBuf::from(p).display())))
+        .map_err(|p| Error::NotUtf8(PathBuf::from(p)))?)
 }

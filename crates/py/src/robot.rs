@@ -12,16 +12,14 @@ use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::errors::{IkError, LibraryError, RobotError};
-use crate::{Pose4, level};
+use crate::convert::{Pose4, level};
+use crate::errors::Error;
 
 /// The given robot, or the built-in H6.
 pub(crate) fn robot_or_h6(robot: Option<&Robot>) -> PyResult<Arc<LoadedRobot>> {
     match robot {
         Some(r) => Ok(Arc::clone(&r.inner)),
-        None => Ok(Arc::new(
-            gaitmix_robots::h6::robot().map_err(|e| RobotError::new_err(e.to_string()))?,
-        )),
+        None => Ok(Arc::new(gaitmix_robots::h6::robot().map_err(Error::Load)?)),
     }
 }
 
@@ -36,19 +34,20 @@ pub(crate) fn library_bytes(path: Option<&Path>) -> PyResult<&'static [u8]> {
     } else {
         path.to_path_buf()
     };
-    let bytes = std::fs::read(&file)
-        .map_err(|e| LibraryError::new_err(format!("cannot read {}: {e}", file.display())))?;
+    let bytes = std::fs::read(&file).map_err(|source| Error::ReadLibrary {
+        path: file.clone(),
+        source,
+    })?;
     /// Kept library contents by (length, checksum).
     type Cache = Mutex<HashMap<(usize, u64), Vec<&'static [u8]>>>;
     static CACHE: OnceLock<Cache> = OnceLock::new();
     // Refuse what is not a library before keeping anything.
-    PatternLibrary::parse(&bytes)
-        .map_err(|e| LibraryError::new_err(format!("{}: {e}", file.display())))?;
+    PatternLibrary::parse(&bytes).map_err(|source| Error::Library { path: file, source })?;
     let key = (bytes.len(), checksum(&bytes));
     let mut cache = CACHE
         .get_or_init(|| Mutex::new(HashMap::new()))
         .lock()
-        .map_err(|_| LibraryError::new_err("library cache poisoned"))?;
+        .map_err(|_| Error::CachePoisoned)?;
     let kept = cache.entry(key).or_default();
     // The key is only a hash: compare the bytes, and keep another copy on a collision.
     if let Some(same) = kept.iter().find(|k| ***k == bytes[..]) {
@@ -71,8 +70,7 @@ impl Robot {
     #[new]
     #[pyo3(signature = (path=None))]
     fn new(path: Option<PathBuf>) -> PyResult<Self> {
-        let r = gaitmix_robots::load(path.as_deref())
-            .map_err(|e| RobotError::new_err(e.to_string()))?;
+        let r = gaitmix_robots::load(path.as_deref()).map_err(Error::Load)?;
         Ok(Robot { inner: Arc::new(r) })
     }
 
@@ -133,7 +131,7 @@ impl Robot {
             Seed::KneeBent,
             &mut q,
         )
-        .map_err(|e| IkError::new_err(e.to_string()))?;
+        .map_err(Error::Legs)?;
         Ok(PyArray1::from_vec(py, q))
     }
 
@@ -156,7 +154,7 @@ impl Robot {
             )));
         }
         let rb = gaitmix_mixer::push_bound::RobotBound::new(&self.inner, push_s)
-            .map_err(|e| RobotError::new_err(e.to_string()))?;
+            .map_err(Error::Bound)?;
         let dir = direction_deg.to_radians();
         Ok((
             rb.touchdown(phase_s),

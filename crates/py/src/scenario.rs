@@ -8,8 +8,8 @@ use std::sync::Arc;
 use gaitmix_mixer::scenario::{Commands, Scenario as RsScenario};
 use pyo3::prelude::*;
 
-use crate::errors::ScenarioError;
-use crate::side_name;
+use crate::convert::side_name;
+use crate::errors::Error;
 
 /// A validated scenario.
 #[pyclass(module = "gaitmix", frozen)]
@@ -24,7 +24,7 @@ impl Scenario {
     fn read(path: PathBuf) -> PyResult<Self> {
         RsScenario::read(&path)
             .map(|s| Scenario { inner: Arc::new(s) })
-            .map_err(|e| ScenarioError::new_err(e.to_string()))
+            .map_err(|e| Error::Scenario(e).into())
     }
 
     /// Parses and validates a scenario from its TOML text; raises `ScenarioError`.
@@ -32,7 +32,7 @@ impl Scenario {
     fn parse(text: &str) -> PyResult<Self> {
         RsScenario::parse(text)
             .map(|s| Scenario { inner: Arc::new(s) })
-            .map_err(|e| ScenarioError::new_err(e.to_string()))
+            .map_err(|e| Error::Scenario(e).into())
     }
 
     /// The foot that swings first, "left" or "right".

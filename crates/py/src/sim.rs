@@ -9,10 +9,10 @@ use gaitmix_mixer::planner::Input;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::errors::{LibraryError, SimError};
+use crate::convert::{Landing, PushArgs, first_foot, side_name};
+use crate::errors::Error;
 use crate::robot::{Robot, library_bytes, robot_or_h6};
 use crate::scenario::Scenario;
-use crate::{Landing, PushArgs, first_foot, side_name};
 
 /// The outcome of a closed-loop run on the simulated robot.
 #[pyclass(module = "gaitmix", frozen, get_all)]
@@ -212,8 +212,7 @@ pub(crate) fn simulate(
     if let Some(sc) = scenario {
         cfg.cadence = sc.inner.cadence;
     }
-    cfg.paces = gaitmix_robots::paces(library.as_deref())
-        .map_err(|e| LibraryError::new_err(e.to_string()))?;
+    cfg.paces = gaitmix_robots::paces(library.as_deref()).map_err(Error::Paces)?;
     cfg.balancer.enabled = balancer;
     cfg.sim.weld_upper_body = !servo_all;
     if noise_n > 0.0 {
@@ -279,10 +278,7 @@ pub(crate) fn simulate(
     }
     let robot: &LoadedRobot = &robot;
     let result = py.detach(|| run(robot, lib, script, &cfg, log.as_deref(), &mut |_| {}));
-    let r = result.map_err(|e| match e {
-        gaitmix_sim::closed_loop::LoopError::Library(m) => LibraryError::new_err(m),
-        other => SimError::new_err(other.to_string()),
-    })?;
+    let r = result.map_err(Error::Loop)?;
     Ok(SimReport {
         steps: r.steps,
         kinds: r.kinds.clone(),

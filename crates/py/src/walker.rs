@@ -16,10 +16,10 @@ use numpy::{IntoPyArray, PyArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::errors::{LibraryError, StepError};
+use crate::convert::{Pose4, first_foot, pose4, side_name};
+use crate::errors::Error;
 use crate::robot::{Robot, library_bytes, robot_or_h6};
 use crate::scenario::Scenario;
-use crate::{Pose4, first_foot, pose4, side_name};
 
 /// Columns of [`Walker::ticks`], in order.
 pub(crate) const TICK_COLUMNS: [&str; 18] = [
@@ -242,8 +242,7 @@ impl Walker {
         };
         let robot = robot_or_h6(robot)?;
         let lib = library_bytes(library.as_deref())?;
-        let w = RsWalker::from_library(lib, &robot.model, side)
-            .map_err(|e| LibraryError::new_err(e.to_string()))?;
+        let w = RsWalker::from_library(lib, &robot.model, side).map_err(Error::Walker)?;
         let dt = w.dt();
         let playing = scenario.map(|s| Playing {
             planner: MainPlanner::new(&s.inner.script()),
@@ -295,10 +294,7 @@ impl Walker {
         if clamp {
             fp = self.walker.clamp(&fp).0;
         }
-        let s = self
-            .walker
-            .command(&fp)
-            .map_err(|e| StepError::new_err(e.to_string()))?;
+        let s = self.walker.command(&fp).map_err(Error::Step)?;
         Ok(Step::from_rs(&s, self.dt))
     }
 
