@@ -7,8 +7,8 @@ src/main.rs; fuzz/ is outside the workspace and not read) is a graph of its file
 component of more than one file is a cycle: those files can only be read, tested and moved
 together. Each one is printed with the edges that close it (`file:line`), and the exit status is 1.
 
-What counts as an edge from a file F (comments, strings and `#[cfg(test)]`-free reading alike:
-test modules count, since they sit in the file):
+What counts as an edge from a file F (comments and strings are not read; test modules count,
+since they sit in the file):
 - every path of a `use` declaration, its `{...}` trees expanded, that starts with `crate::`,
   `super::`, `self::` or the name of a module declared inside F (a 2018 uniform path);
 - every path `crate::x::y`, `super::x` or `self::x` written in code outside a `use`, and every
@@ -23,11 +23,13 @@ Parents and children. The file of a module with children (lib.rs, main.rs, x/mod
 to a folder x/) is the parent of each child's file. Its `mod` declarations and its re-exports of
 its descendants' items (`pub use`, `pub(crate) use` of a path into a child module) do not make
 the parent depend on the child: they are the module tree and its public face, not uses. Its other
-code (a function calling a child's function, a private `use` of a child's type) does count. A
-child that names an item through its parent (`crate::Foo`, `super::Foo`) depends on the file
-that defines the item: when the parent re-exports `Foo` from a child (`pub use a::Foo`, or a glob
-`pub use a::*` of a file that defines `Foo`), the edge goes to that child's file, else to the
-parent itself. `mod.rs` is treated exactly as lib.rs is, one level down.
+code (a function calling a child's function, a private `use` of a child's type, a name it
+re-exports used in its own code) does count, and so does any file's re-export of an item that is
+not its descendant's (`pub use crate::pace::Cadence` in planner.rs depends on pace.rs). A child
+that names an item through its parent (`crate::Foo`, `super::Foo`) depends on the file that
+defines the item: when the parent re-exports `Foo` from a child (`pub use a::Foo`, or a glob
+`pub use a::*` of a file that defines or re-exports `Foo`), the edge goes to that child's file,
+else to the parent itself. `mod.rs` is treated exactly as lib.rs is, one level down.
 
 Usage: python3 scripts/check_layout.py [REPO]   (default: the repository this script is in)
 """
@@ -292,20 +294,35 @@ class Crate:
         out = []
         for rel, text in self.text.items():
             use_spans = []
+            exported = []
             for m in USE_DECL.finditer(text):
                 use_spans.append((m.start(), m.end()))
                 here = self.module_at(rel, m.start())
                 public = bool(m.group(1))
-                for segs, _ in expand_use(m.group(2)):
+                for segs, alias in expand_use(m.group(2)):
                     p = "::".join(segs)
                     absp = self.absolute(segs, here)
                     if absp is None:
                         continue
                     if public and self.is_descendant_export(absp, self.file_module[rel]):
-                        continue  # a parent's re-export of its child's item
+                        # A parent's re-export of its child's item: no edge, unless the
+                        # parent's own code uses the name.
+                        if alias != "*":
+                            exported.append((alias, absp, m.end()))
+                        continue
                     dst = self.target(absp)
                     if dst and dst != rel:
                         out.append((rel, line_of(text, m.start()), dst, p))
+            for alias, absp, after in exported:
+                for u in re.finditer(r"(?<![A-Za-z0-9_:.])" + alias + r"\b", text):
+                    before = text[max(0, u.start() - 8):u.start()]
+                    if re.search(r"\b(mod|fn|struct|enum|trait|type|const|static)\s+$", before):
+                        continue  # the declaration of a name, not a use of the export
+                    if not any(s <= u.start() < e for s, e in use_spans):
+                        dst = self.target(absp)
+                        if dst and dst != rel:
+                            out.append((rel, line_of(text, u.start()), dst, alias))
+                        break
             for m in CODE_PATH.finditer(text):
                 if any(s <= m.start() < e for s, e in use_spans):
                     continue
