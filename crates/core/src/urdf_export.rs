@@ -70,7 +70,21 @@ pub enum ExportError {
         #[source]
         source: MeshError,
     },
-    /// A mesh file was found but could not be read or has no usable triangles.
+    /// A mesh file was found but its format reader could not read it.
+    #[error("link `{link}`, {element} mesh `{uri}` ({}): {source}", path.display())]
+    Parse {
+        /// The link whose `<visual>` or `<collision>` names the mesh.
+        link: String,
+        /// `visual` or `collision`.
+        element: &'static str,
+        /// The `filename` as the URDF has it.
+        uri: String,
+        /// The file it resolved to.
+        path: PathBuf,
+        /// What mesh-loader said.
+        source: std::io::Error,
+    },
+    /// A mesh file was read but has no usable triangles.
     #[error("link `{link}`, {element} mesh `{uri}` ({}): {message}", path.display())]
     Convert {
         /// The link whose `<visual>` or `<collision>` names the mesh.
@@ -162,12 +176,21 @@ pub fn export_resolved(urdf_path: &Path, out_dir: &Path) -> Result<PathBuf, Expo
             which.push(i);
             continue;
         }
-        let convert_err = |message: String| ExportError::Convert {
-            link: a.link.clone(),
-            element: a.element,
-            uri: a.uri.clone(),
-            path: canon.clone(),
-            message,
+        let convert_err = |fault: Fault| match fault {
+            Fault::Read(source) => ExportError::Parse {
+                link: a.link.clone(),
+                element: a.element,
+                uri: a.uri.clone(),
+                path: canon.clone(),
+                source,
+            },
+            Fault::Bad(message) => ExportError::Convert {
+                link: a.link.clone(),
+                element: a.element,
+                uri: a.uri.clone(),
+                path: canon.clone(),
+                message,
+            },
         };
         let bytes = read_limited(&canon).map_err(|source| ExportError::Mesh {
             link: a.link.clone(),
@@ -268,34 +291,38 @@ pub fn is_binary_stl(bytes: &[u8]) -> bool {
     84 + 50 * n == bytes.len() as u64
 }
 
+/// Why [`to_binary_stl`] failed: the reader's error, or what is wrong with the triangles it read.
+enum Fault {
+    Read(std::io::Error),
+    Bad(String),
+}
+
 /// A binary STL of the mesh file `bytes` (read from `path`, whose extension names the format):
 /// the bytes themselves for a binary STL whose vertices are all finite, else the triangles
 /// `mesh-loader` reads.
-fn to_binary_stl(bytes: Vec<u8>, path: &Path) -> Result<Vec<u8>, String> {
+fn to_binary_stl(bytes: Vec<u8>, path: &Path) -> Result<Vec<u8>, Fault> {
     let loader = mesh_loader::Loader::default().merge_meshes(true);
-    let scene = loader
-        .load_from_slice(&bytes, path)
-        .map_err(|e| e.to_string())?;
+    let scene = loader.load_from_slice(&bytes, path).map_err(Fault::Read)?;
     let mut triangles: Vec<[[f32; 3]; 3]> = Vec::new();
     for m in &scene.meshes {
         for f in &m.faces {
             let mut t = [[0.0f32; 3]; 3];
             for (k, &i) in f.iter().enumerate() {
                 t[k] = *m.vertices.get(i as usize).ok_or_else(|| {
-                    format!(
+                    Fault::Bad(format!(
                         "a face names vertex {i} of a mesh of {} vertices",
                         m.vertices.len()
-                    )
+                    ))
                 })?;
             }
             triangles.push(t);
         }
     }
     if triangles.is_empty() {
-        return Err("no triangles".into());
+        return Err(Fault::Bad("no triangles".into()));
     }
     if triangles.iter().flatten().flatten().any(|v| !v.is_finite()) {
-        return Err("a vertex is NaN or infinite".into());
+        return Err(Fault::Bad("a vertex is NaN or infinite".into()));
     }
     let is_stl = path
         .extension()
@@ -304,10 +331,10 @@ fn to_binary_stl(bytes: Vec<u8>, path: &Path) -> Result<Vec<u8>, String> {
         return Ok(bytes);
     }
     if triangles.len() > u32::MAX as usize {
-        return Err(format!(
+        return Err(Fault::Bad(format!(
             "{} triangles, more than an STL holds",
             triangles.len()
-        ));
+        )));
     }
     Ok(binary_stl(&triangles))
 }
