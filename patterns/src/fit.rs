@@ -222,6 +222,52 @@ fn mm_floor(v: f64) -> f64 {
     (v * 1e3).floor() * 1e-3
 }
 
+/// Builds only the patterns that stand on no corner of the grid (stepping in place, starting and
+/// stopping in place, on each foot the robot needs), with the same bounds as [`build_fitted`]:
+/// the first that fails is the error [`build_fitted`] would end with whatever it shrinks, in a
+/// few seconds instead of a whole catalogue's build. `Ok` says nothing of the corners.
+pub fn check_in_place(
+    model: &RobotModel,
+    settings: &Settings,
+    threads: usize,
+) -> Result<(), FitError> {
+    let models = Models::of(model)?;
+    let constants = derive_constants(model, &settings.grid)?;
+    let nominal: Vec<Spec> = models
+        .catalogue(&settings.grid)
+        .into_iter()
+        .filter(|s| axis(s).is_none())
+        .collect();
+    let mut specs = nominal.clone();
+    for (t, f) in settings.other_paces(model) {
+        specs.extend(crate::catalogue::paced(&nominal, f, t * 1e3));
+    }
+    let results = build_specs(
+        &models,
+        &constants,
+        &specs,
+        settings,
+        threads,
+        &|_, _, _| {},
+    );
+    for (spec, r) in specs.iter().zip(results) {
+        let reason = match r {
+            Ok(b) => match quality(&b, settings) {
+                Ok(()) => continue,
+                Err(m) => m.to_string(),
+            },
+            Err(BuildError::Eval { error, .. }) => error.to_string(),
+            Err(e) => e.to_string(),
+        };
+        return Err(FitError::NotTheGrid {
+            pattern: spec.name.clone(),
+            fix: fix_for(&reason),
+            reason,
+        });
+    }
+    Ok(())
+}
+
 /// Builds the library on the grid of `settings`, shrinking corners whose patterns fail or miss
 /// the bounds (see the module docs). With `allow_misses`, patterns that miss the quality bounds
 /// (but build) are kept and reported instead of shrinking for them. `progress` is called once

@@ -128,15 +128,39 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
             "next: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR` (it fits the grid to the robot)",
             out.display()
         )?,
-        Some(Ok(found)) => outln!(
-            "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward) and keeps `verify`'s bounds on both feet at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)\nnext: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR`",
-            found.build_s,
-            found.forward * 1e3,
-            found.sideward * 1e3,
-            found.worst_avg * 1e3,
-            found.worst_max * 1e3,
-            out.display()
-        )?,
+        Some(Ok(found)) => {
+            if let Some(why) = &found.guess_failed {
+                outln!(
+                    "NOTE: the first guess does not build ({why}); the timing and posture above are what the search found instead"
+                )?;
+            }
+            outln!(
+                "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward) and keeps `verify`'s bounds on both feet at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)",
+                found.build_s,
+                found.forward * 1e3,
+                found.sideward * 1e3,
+                found.worst_avg * 1e3,
+                found.worst_max * 1e3,
+            )?;
+            // The balancer moves the torso by its offset: a joint that the patterns leave near
+            // its limit leaves it less room than its largest offset (about the joint margin
+            // times the torso's height above the soles, for a hip joint).
+            let room = found.joint_margin * m.params.torso_height;
+            if let Some(b) = &loaded.balancer
+                && room < b.max_offset
+            {
+                outln!(
+                    "WARNING: the patterns leave a leg joint only {:.2} deg from its limit, about {:.0} mm of torso travel at this height, less than the balancer's largest offset ({:.0} mm): where the balancer moves the torso further, the legs' IK fails; a gentler [balancer] gain keeps the offset smaller (docs/results.md, Published robots)",
+                    found.joint_margin.to_degrees(),
+                    room * 1e3,
+                    b.max_offset * 1e3
+                )?;
+            }
+            outln!(
+                "next: check the GUESSED values, then `gaitmix build-patterns --robot {} --out DIR`",
+                out.display()
+            )?
+        }
         Some(Err(why)) => outln!(
             "WARNING: the robot.toml written is the first guess: {why}\n(the fixes the builder names are the robot's to choose: they change what it can do)"
         )?,
@@ -159,6 +183,10 @@ const MIN_REACH: f64 = 0.5;
 
 /// What `robot init`'s search found.
 struct Found {
+    /// Why the first guess did not build, when the search chose other timing or posture.
+    guess_failed: Option<String>,
+    /// The smallest distance of any pattern's leg joint from its limit, rad.
+    joint_margin: f64,
     build_s: f64,
     forward: f64,
     sideward: f64,
@@ -171,9 +199,18 @@ struct Found {
 /// start and stop steps as shares of the normal step (`gaitmix_robots::init::Choices`). Quicker
 /// steps sway the centre of mass less (less hip roll in single support), longer double support
 /// and start steps move the ZMP between the soles more gently.
-const PACES: [f64; 5] = [1.0, 0.8, 0.65, 0.55, 0.45];
+const PACES: [f64; 6] = [1.0, 0.8, 0.65, 0.6, 0.55, 0.45];
 const DOUBLE_SUPPORTS: [f64; 3] = [0.2, 0.3, 0.4];
 const START_STOPS: [f64; 2] = [1.2, 1.5];
+
+/// The postures `robot init` tries, in order, when no timing builds on the one before: the
+/// torso's drop below straight legs (a share of the hip-to-ankle length) and the proposed sole
+/// frame's move towards the other foot (a share of the sole's half width;
+/// `gaitmix_robots::init::Choices`). The first is the guess. The second is for hips short of
+/// adduction (Fourier GR1T2: 5.2 degrees): straighter legs carry the pelvis further over the
+/// stance foot within the hip's range, and a single-support ZMP nearer the inner edge asks the
+/// centre of mass to sway less.
+const POSTURES: [(f64, f64); 2] = [(0.06, 0.0), (0.03, 0.6)];
 
 /// `robot init`'s search: first a timing whose library builds (the guess, else the one of
 /// [`PACES`] x [`DOUBLE_SUPPORTS`] x [`START_STOPS`] whose fitted grid is largest), then the
@@ -189,44 +226,78 @@ fn search(
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     // 1. A timing that builds.
     let mut choices = Choices::default();
+    let mut guess_failed = None;
     eprintln!("robot init: building the library of the first guess ...");
     let (mut fitted, mut build_s) = match build(&first, threads) {
         (Ok(f), t) => (f, t),
         (Err(e), _) => {
             eprintln!(
-                "  it does not build: {e}\nrobot init: trying quicker steps, longer double support ..."
+                "  it does not build: {e}\nrobot init: trying quicker steps, longer double support, then a straighter posture ..."
             );
+            guess_failed = Some(e.to_string());
             let mut best: Option<(Choices, gaitmix::patterns::fit::Fitted, f64)> = None;
-            for pace in PACES {
-                for double_support in DOUBLE_SUPPORTS {
-                    for start_stop in START_STOPS {
-                        let c = Choices {
-                            pace,
-                            double_support,
-                            start_stop,
-                            ..Choices::default()
-                        };
-                        if c == Choices::default() {
-                            continue;
-                        }
-                        let p = propose_with(urdf, dir, &c)?;
-                        if let (Ok(f), t) = build(&p, threads) {
-                            let area = f.grid.x * f.grid.y;
-                            eprintln!(
-                                "  step {:.0} ms, double support {:.0} %, start/stop x{start_stop}: builds on a grid of {:.0} x {:.0} mm",
-                                p.robot.model.params.normal_step * 1e3,
-                                double_support * 100.0,
-                                f.grid.x * 1e3,
-                                f.grid.y * 1e3
-                            );
-                            if best
-                                .as_ref()
-                                .is_none_or(|(_, b, _)| area > b.grid.x * b.grid.y)
+            let mut tried = 0;
+            for (torso_drop, sole_inset) in POSTURES {
+                for pace in PACES {
+                    for double_support in DOUBLE_SUPPORTS {
+                        for start_stop in START_STOPS {
+                            let c = Choices {
+                                pace,
+                                double_support,
+                                start_stop,
+                                torso_drop,
+                                sole_inset,
+                                ..Choices::default()
+                            };
+                            if c == Choices::default() {
+                                continue;
+                            }
+                            tried += 1;
+                            let p = propose_with(urdf, dir, &c)?;
+                            // Stepping in place first (seconds): no grid helps when it fails.
+                            let settings = gaitmix::patterns::build::Settings::for_robot(&p.robot);
+                            if gaitmix::patterns::fit::check_in_place(
+                                &p.robot.model,
+                                &settings,
+                                threads,
+                            )
+                            .is_err()
                             {
-                                best = Some((c, f, t));
+                                continue;
+                            }
+                            match build(&p, threads) {
+                                (Ok(f), t) => {
+                                    let area = f.grid.x * f.grid.y;
+                                    eprintln!(
+                                        "  torso {:.0} mm, sole frame {:.0} % inwards, step {:.0} ms, double support {:.0} %, start/stop x{start_stop}: builds on a grid of {:.0} x {:.0} mm",
+                                        p.robot.model.params.torso_height * 1e3,
+                                        sole_inset * 100.0,
+                                        p.robot.model.params.normal_step * 1e3,
+                                        double_support * 100.0,
+                                        f.grid.x * 1e3,
+                                        f.grid.y * 1e3
+                                    );
+                                    if best
+                                        .as_ref()
+                                        .is_none_or(|(_, b, _)| area > b.grid.x * b.grid.y)
+                                    {
+                                        best = Some((c, f, t));
+                                    }
+                                }
+                                (Err(e), _) => eprintln!(
+                                    "  torso {:.0} mm, sole frame {:.0} % inwards, step {:.0} ms, double support {:.0} %, start/stop x{start_stop}: {e}",
+                                    p.robot.model.params.torso_height * 1e3,
+                                    sole_inset * 100.0,
+                                    p.robot.model.params.normal_step * 1e3,
+                                    double_support * 100.0,
+                                ),
                             }
                         }
                     }
+                }
+                // A later posture is only for a robot on which this one builds nothing.
+                if best.is_some() {
+                    break;
                 }
             }
             match best {
@@ -238,7 +309,8 @@ fn search(
                     return Ok((
                         first,
                         Err(format!(
-                            "the first guess's library does not build ({e}), and no timing tried ({} step times, {} double supports, {} start and stop steps) builds either",
+                            "the first guess's library does not build ({e}), and none of the {tried} other postures and timings tried ({} postures, {} step times, {} double supports, {} start and stop steps) builds either",
+                            POSTURES.len(),
                             PACES.len(),
                             DOUBLE_SUPPORTS.len(),
                             START_STOPS.len()
@@ -274,9 +346,17 @@ fn search(
         let (bad, worst) = domain_misses(&p.robot.model, &fitted, threads)?;
         if bad.is_empty() {
             let g = fitted.grid;
+            let joint_margin = fitted
+                .library
+                .patterns
+                .iter()
+                .map(|b| b.eval.min_joint_margin)
+                .fold(f64::INFINITY, f64::min);
             return Ok((
                 p,
                 Ok(Found {
+                    guess_failed,
+                    joint_margin,
                     build_s,
                     forward: g.x,
                     sideward: g.y,

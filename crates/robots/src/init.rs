@@ -21,7 +21,9 @@
 //!   bottoms, each cylinder rim's lowest point, mesh vertices). Mesh files are found as ROS tools
 //!   find them (`gaitmix_core::mesh::resolve`);
 //! - **posture**: the torso `0.06 L` lower than with straight legs (`L` the hip-to-ankle length at
-//!   zero angles), the stance width of the sole frames at zero angles;
+//!   zero angles), the stance width of the sole frames at zero angles; `robot init`'s search may
+//!   straighten the legs and move a proposed sole frame towards the other foot
+//!   ([`Choices::torso_drop`], [`Choices::sole_inset`]);
 //! - **limits**: forward and backward `0.3 L`, sideward `0.15 L`, turns 10 and 20 degrees;
 //! - **timing**: H6's (1.2 s start and stop, 1.0 s normal, 0.2 s double support) scaled by
 //!   `sqrt(L / 0.5 m)`, the swing height `0.06 L`;
@@ -468,6 +470,16 @@ pub struct Choices {
     /// The grid the pattern builder fitted (forward, sideward, turning stride, m): the limits
     /// are then these (times `reach`), and `[patterns] turn_stride_mm` the stride.
     pub fitted: Option<[f64; 3]>,
+    /// How far the walking torso stands below straight legs, as a share of the hip-to-ankle
+    /// length `L` (guess 0.06), in [0.01, 0.15]. Straighter legs lengthen the lever of the hip
+    /// roll: the stance hip can then carry the pelvis further over the foot within its range.
+    pub torso_drop: f64,
+    /// A proposed sole frame (a foot without a `*sole*` frame) moved towards the other foot by
+    /// this share of the sole's half width (guess 0), in [0, 0.8]. In single support the
+    /// designed ZMP stays at the sole frame (`gaitmix_patterns::design`): moved inwards, the
+    /// centre of mass sways less towards the stance foot, which a hip short of adduction needs.
+    /// The rectangle itself stays where the foot is.
+    pub sole_inset: f64,
 }
 
 impl Default for Choices {
@@ -478,6 +490,8 @@ impl Default for Choices {
             double_support: 0.2,
             start_stop: 1.2,
             fitted: None,
+            torso_drop: 0.06,
+            sole_inset: 0.0,
         }
     }
 }
@@ -492,6 +506,8 @@ impl Choices {
             && within(self.pace, 0.3, 2.0)
             && within(self.double_support, 0.1, 0.45)
             && within(self.start_stop, 1.0, 2.5)
+            && within(self.torso_drop, 0.01, 0.15)
+            && within(self.sole_inset, 0.0, 0.8)
             && fitted_ok
         {
             Ok(())
@@ -548,7 +564,19 @@ pub fn propose_with(
         let Some((link, chain)) = found.as_ref().filter(|(l, _)| z_of(l) <= 0.8 * lowest) else {
             return Err(no_leg(&tree, &root, &poses, side));
         };
-        legs.push(find_foot(&tree, link, chain, &poses)?);
+        let mut leg = find_foot(&tree, link, chain, &poses)?;
+        if leg.sole_frame.is_none() && choices.sole_inset > 0.0 {
+            // Towards the other foot: -y for the left foot, +y for the right one.
+            let half = (leg.extent[2] + leg.extent[3]) / 2.0;
+            let dy = choices.sole_inset * half * if side == 0 { -1.0 } else { 1.0 };
+            let foot = poses[&leg.foot];
+            let mut world = foot * leg.sole;
+            world.translation.vector.y += dy;
+            leg.sole = foot.inverse() * world;
+            leg.extent[2] -= dy;
+            leg.extent[3] += dy;
+        }
+        legs.push(leg);
     }
     let (left, right) = (&legs[0], &legs[1]);
     // Lengths at zero angles: a joint's frame is its child link's frame there.
@@ -565,7 +593,8 @@ pub fn propose_with(
     let sole_r = (poses[&right.foot] * right.sole).translation.vector;
     let leg_len = (hip - ankle).norm();
     let straight = -sole_l.z;
-    let torso_h = straight - 0.06 * leg_len;
+    let torso_drop = choices.torso_drop;
+    let torso_h = straight - torso_drop * leg_len;
     let stance = sole_l.y - sole_r.y;
     let mass = tree.mass();
     let scale_t = (leg_len / 0.5).sqrt();
@@ -601,16 +630,30 @@ pub fn propose_with(
                 let v = leg.sole.translation.vector;
                 let _ = writeln!(
                     t,
-                    "sole_origin_mm = [{}, {}, {}]   # in the foot link {}: the centre of its lowest points",
+                    "sole_origin_mm = [{}, {}, {}]   # in the foot link {}: {}",
                     mm(v.x),
                     mm(v.y),
                     mm(v.z),
-                    leg.foot
+                    leg.foot,
+                    if choices.sole_inset > 0.0 {
+                        "moved inwards from the centre of its lowest points"
+                    } else {
+                        "the centre of its lowest points"
+                    }
                 );
-                notes.push(format!(
-                    "{side} sole: no frame named *sole* on {}; PROPOSED sole_origin_mm at the centre of its {} lowest points",
-                    leg.foot, leg.contacts
-                ));
+                notes.push(if choices.sole_inset > 0.0 {
+                    format!(
+                        "{side} sole: no frame named *sole* on {}; PROPOSED sole_origin_mm {:.0} % of the sole's half width from the centre of its {} lowest points towards the other foot (the single-support ZMP stands there: the hips cannot carry the centre of mass over the foot's centre)",
+                        leg.foot,
+                        choices.sole_inset * 100.0,
+                        leg.contacts
+                    )
+                } else {
+                    format!(
+                        "{side} sole: no frame named *sole* on {}; PROPOSED sole_origin_mm at the centre of its {} lowest points",
+                        leg.foot, leg.contacts
+                    )
+                });
             }
         }
         if !leg.sensors.is_empty() {
@@ -641,14 +684,19 @@ pub fn propose_with(
     let clipped = ((e[0] + e[1]) - g[0]).abs() > 1e-6 || ((e[2] + e[3]) - g[1]).abs() > 1e-6;
     notes.push(if clipped {
         format!(
-            "sole: {:.0} x {:.0} mm: the left foot's lowest points span {:.0} x {:.0} mm, but its ankle holds the robot's weight with {:.0} % of its efforts only within {:.0} mm fore and aft and {:.0} mm sideways of the ankle axes (the sole frame at the centre of what is left)",
+            "sole: {:.0} x {:.0} mm: the left foot's lowest points span {:.0} x {:.0} mm, but its ankle holds the robot's weight with {:.0} % of its efforts only within {:.0} mm fore and aft and {:.0} mm sideways of the ankle axes (the sole frame at the centre of what is left{})",
             (e[0] + e[1]) * 1e3,
             (e[2] + e[3]) * 1e3,
             g[0] * 1e3,
             g[1] * 1e3,
             ANKLE_EFFORT_SHARE * 100.0,
             left.reach[0] * 1e3,
-            left.reach[1] * 1e3
+            left.reach[1] * 1e3,
+            if left.sole_frame.is_none() && choices.sole_inset > 0.0 {
+                ", then moved inwards"
+            } else {
+                ""
+            }
         )
     } else {
         format!(
@@ -667,9 +715,10 @@ pub fn propose_with(
     );
     let _ = writeln!(t, "stance_width_mm = {}\n", mm(stance));
     notes.push(format!(
-        "posture: torso {:.0} mm above the soles (0.06 L lower than straight legs), stance {:.0} mm (the sole frames at zero angles): GUESSED",
+        "posture: torso {:.0} mm above the soles ({torso_drop:.2} L lower than straight legs), stance {:.0} mm (the sole frames at zero angles){}",
         torso_h * 1e3,
-        stance * 1e3
+        stance * 1e3,
+        if torso_drop == 0.06 { ": GUESSED" } else { "" }
     ));
     let (base_fwd, base_side) = match choices.fitted {
         Some([f, s, _]) => (f, s),

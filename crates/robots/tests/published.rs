@@ -139,3 +139,39 @@ fn gr1t2_is_proposed_from_its_cylinder_feet() {
         assert!((got - want).abs() <= 0.5e-4 + 1e-12, "{s:?}, r {r}");
     }
 }
+
+#[test]
+fn gr1t2s_second_posture_moves_the_sole_frames_inwards_and_keeps_the_feet() {
+    // The posture `robot init` tries when no timing builds on the guess (hips short of
+    // adduction): the torso 0.03 L below straight legs and each proposed sole frame moved 60 %
+    // of the sole's 20 mm half width (12 mm) towards the other foot. The rectangle stays where
+    // the foot's contact lines are: 8 mm inside, 32 mm outside the frame.
+    let urdf = published("gr1t2/fourier_robot_descriptions/assets/urdf/gr1t2.urdf");
+    let guess = propose(&urdf);
+    let choices = gaitmix_robots::init::Choices {
+        torso_drop: 0.03,
+        sole_inset: 0.6,
+        ..Default::default()
+    };
+    let p = gaitmix_robots::init::propose_with(&urdf, &std::env::temp_dir(), &choices)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let (m, g) = (&p.robot.model, &guess.robot.model);
+    for (side, dy) in [(Side::Left, -0.012), (Side::Right, 0.012)] {
+        let o = m.leg(side).sole.translation.vector;
+        assert!(
+            (o - nalgebra::Vector3::new(0.0, dy, -0.055)).norm() < 1e-6,
+            "{side:?}: {o:?}"
+        );
+    }
+    let s = m.params.sole;
+    for (got, want) in [(s.inner, 0.008), (s.outer, 0.032)] {
+        assert!((got - want).abs() <= 0.5e-4 + 1e-12, "{s:?}");
+    }
+    assert_eq!((s.front, s.back), (g.params.sole.front, g.params.sole.back));
+    // The frames are 24 mm nearer each other; the feet stand where they stood.
+    let (w, w0) = (m.params.stance_width, g.params.stance_width);
+    assert!((w0 - w - 0.024).abs() <= 1e-4, "{w} against {w0}");
+    // 0.03 L higher than the guess's 0.06 L below straight legs (L = 840.2 mm; to 0.1 mm).
+    let rise = m.params.torso_height - g.params.torso_height;
+    assert!((rise - 0.03 * 0.8402).abs() <= 2e-4, "{rise}");
+}
