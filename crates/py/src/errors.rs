@@ -10,6 +10,7 @@ use gaitmix_core::load::LoadError;
 use gaitmix_core::posture::LegsError;
 use gaitmix_core::urdf_export::ExportError;
 use gaitmix_mixer::footprint::StepError as RsStepError;
+use gaitmix_mixer::planner::InputError;
 use gaitmix_mixer::push_bound::BoundError;
 use gaitmix_mixer::scenario::ScenarioError as RsScenarioError;
 use gaitmix_mixer::walker::WalkerError;
@@ -93,6 +94,13 @@ pub(crate) enum Error {
     NotUtf8(PathBuf),
     /// A leg cannot reach the pose: `IkError`.
     Legs(LegsError),
+    /// An input vector's component is not a number in [-1, 1]: `ValueError`.
+    Input {
+        /// Which input: `plan`, `inputs[3]`.
+        at: String,
+        /// Which component, and its value.
+        source: InputError,
+    },
     /// A scenario is unreadable or invalid: `ScenarioError`.
     Scenario(RsScenarioError),
     /// A closed-loop run could not happen: `LibraryError` for a library that does not fit the
@@ -116,6 +124,7 @@ impl fmt::Display for Error {
             Error::Export(e) => e.fmt(f),
             Error::NotUtf8(path) => write!(f, "{}: not UTF-8", path.display()),
             Error::Legs(e) => e.fmt(f),
+            Error::Input { at, source } => write!(f, "{at}: {source}"),
             Error::Scenario(e) => e.fmt(f),
             Error::Loop(e) => e.fmt(f),
         }
@@ -127,6 +136,7 @@ impl std::error::Error for Error {
         match self {
             Error::ReadLibrary { source, .. } => Some(source),
             Error::Library { source, .. } => Some(source),
+            Error::Input { source, .. } => Some(source),
             _ => None,
         }
     }
@@ -149,6 +159,7 @@ impl From<Error> for PyErr {
             }
             Error::Export(_) => RobotError::new_err(message),
             Error::Legs(_) => IkError::new_err(message),
+            Error::Input { .. } => PyValueError::new_err(message),
             Error::Scenario(_) => ScenarioError::new_err(message),
             Error::Loop(_) => SimError::new_err(message),
         }

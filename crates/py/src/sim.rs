@@ -158,9 +158,10 @@ pub(crate) fn simulate(
         return Err(PyValueError::new_err("input times must be finite"));
     }
     for (k, i) in timeline.iter().enumerate() {
-        i.input
-            .check()
-            .map_err(|e| PyValueError::new_err(format!("inputs[{k}]: {e}")))?;
+        i.input.check().map_err(|source| Error::Input {
+            at: format!("inputs[{k}]"),
+            source,
+        })?;
     }
     if timeline.windows(2).any(|w| w[1].t < w[0].t) {
         return Err(PyValueError::new_err(

@@ -308,9 +308,10 @@ impl Walker {
             sideward,
             turn,
         };
-        input
-            .check()
-            .map_err(|e| PyValueError::new_err(format!("plan: {e}")))?;
+        input.check().map_err(|source| Error::Input {
+            at: "plan".into(),
+            source,
+        })?;
         Ok(self
             .walker
             .plan(&input)
