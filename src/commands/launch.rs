@@ -57,12 +57,6 @@ fn sigterm(child: &Child) {
 pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
-    if args.common.push_stepping {
-        anyhow::bail!(
-            "--push-stepping runs in one process (`gaitmix sim`); the processes of `launch` do \
-             not move footprints for pushes"
-        );
-    }
     let ns = namespace(args.run.ns.as_deref(), robot.model.name.as_str())?;
     // A run of this namespace must not be alive; the files of a killed one are removed here.
     {

@@ -117,6 +117,7 @@ pub(crate) fn teleop(args: &ScenarioArgs) -> anyhow::Result<()> {
         clamp: false,
         cadence: gaitmix::mixer::Cadence::Fixed,
         commands: Commands::Timeline(Vec::new()),
+        pushes: Vec::new(),
     };
     let (stop, which) = super::sim::stop_on_signals()?;
     let mut cfg = super::sim::config(&robot, &sc, &args.common, &stop)?;

@@ -127,22 +127,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
-    // The wire's step message carries the nominal library's timing only (the pace
-    // families run in one process): refuse rather than walk a natural cadence at a fixed one.
-    if sc.cadence != gaitmix::mixer::Cadence::Fixed {
-        anyhow::bail!(
-            "{}: cadence = \"natural\" needs the pace families in one process (`gaitmix sim` or \
-             `run`); the processes of `node` / `launch` walk at [walk]'s step time only",
-            args.scenario.display()
-        );
-    }
-    // The mid-step move needs the sequence manager and the robot's sensors in one process.
-    if args.common.push_stepping {
-        anyhow::bail!(
-            "--push-stepping runs in one process (`gaitmix sim`); the processes of `node` / \
-             `launch` do not move footprints for pushes"
-        );
-    }
     let mut opts = NodeOptions::new(namespace(
         args.run.ns.as_deref(),
         robot.model.name.as_str(),
@@ -164,6 +148,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &gaitmix::sim::closed_loop::StopFlag::new(),
     )?;
     cfg.max_s = args.run.max_s;
+    // The pace families, for every module that plans or reads steps.
+    let pace_bytes = cfg.paces.clone();
+    let paces: Vec<&[u8]> = pace_bytes.iter().map(|p| p.as_ref()).collect();
     if let Some(p) = args.run.rt_priority {
         gaitmix_ipc::clock::realtime(p).context("real-time scheduling")?;
     }
@@ -177,14 +164,29 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             );
         }
         Module::Generator => {
-            let c = gaitmix_nodes::generator::GeneratorNode::new(&opts, &robot, &lib)?.run()?;
+            let c = gaitmix_nodes::generator::GeneratorNode::new(
+                &opts,
+                &robot,
+                &lib,
+                &paces,
+                sc.cadence,
+                cfg.capture,
+            )?
+            .run()?;
             eprintln!(
                 "[{name}] done: {} requests answered, {} refused",
                 c.handled, c.refused
             );
         }
         Module::SequenceManager => {
-            let mut n = gaitmix_nodes::sequence::SequenceNode::new(&opts, &robot, &lib, sc.first)?;
+            let mut n = gaitmix_nodes::sequence::SequenceNode::new(
+                &opts,
+                &robot,
+                &lib,
+                &paces,
+                sc.first,
+                cfg.capture,
+            )?;
             let c = n.run()?;
             eprintln!(
                 "[{name}] done: {} steps queued, {} requests unanswered, {} refused",
@@ -213,7 +215,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ro.hold_s = args.run.hold_s;
             ro.deadline = Duration::from_micros(args.run.deadline_us);
             ro.inprocess_balancer = args.run.inprocess_balancer;
-            let summary = gaitmix_nodes::robot::RobotNode::new(&opts, &robot, &lib, ro)?.run()?;
+            let summary =
+                gaitmix_nodes::robot::RobotNode::new(&opts, &robot, &lib, &paces, ro)?.run()?;
             print_summary(&summary, &sc, &args.run, dt)?;
             if let Some(p) = &args.run.report {
                 gaitmix::output::write_file(p, report_json(&summary).to_string().as_bytes())

@@ -36,7 +36,7 @@ pub struct SimArgs {
     no_balancer: bool,
     /// Step to catch a push: when the capture point (from the torso's tilt and rate) leaves
     /// the balancer's range, the step being played and the next ones move towards the fall,
-    /// within the step limits (beyond the paper). One process only (not `launch`).
+    /// within the step limits (beyond the paper).
     #[arg(long)]
     pub(crate) push_stepping: bool,
     /// Seed of the sensor noise (--noise-n) and, in `demo`, of the times and directions of the
@@ -163,6 +163,9 @@ impl SimArgs {
         if self.servo_all {
             v.push("--servo-all".to_string());
         }
+        if self.push_stepping {
+            v.push("--push-stepping".to_string());
+        }
         if self.noise_n > 0.0 {
             v.extend(["--noise-n".to_string(), self.noise_n.to_string()]);
         }
@@ -239,6 +242,7 @@ pub(crate) fn config(
         paces: gaitmix::robots::paces(args.library.as_deref())
             .context("reading the pattern library's pace families")?,
         cadence: sc.cadence,
+        pushes: sc.pushes.clone(),
         ..LoopConfig::for_robot(robot)
     };
     super::warn_unpaced("the scenario", sc.cadence, cfg.paces.len());
@@ -399,11 +403,7 @@ fn pushes(seed: u64, end: f64) -> Vec<Push> {
         .map(|k| {
             let t = end * (k as f64 + 0.2 + 0.6 * rng.unit()) / 3.0;
             let a = rng.unit() * std::f64::consts::TAU;
-            Push {
-                t,
-                duration: 0.1,
-                force: [30.0 * a.cos(), 30.0 * a.sin(), 0.0],
-            }
+            Push::at_com(t, 0.1, [30.0 * a.cos(), 30.0 * a.sin(), 0.0])
         })
         .collect()
 }
@@ -457,10 +457,9 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
             .into(),
             r,
         ));
-        let pushed = LoopConfig {
-            pushes: pushes(args.common.seed, main.sim_s),
-            ..cfg.clone()
-        };
+        // The scenario's own pushes and three more.
+        let mut pushed = cfg.clone();
+        pushed.pushes.extend(pushes(args.common.seed, main.sim_s));
         let r = simulate(&robot, &lib, &sc, &pushed, None, "pushes", Live::default())?;
         if r.interrupted {
             return Err(interrupted(&which, &r, None).into());

@@ -54,13 +54,23 @@ fn by_topic(log: &Path) -> Topics {
 
 /// Runs `scenario` both ways and compares the logs topic by topic.
 fn same_log(scenario: &str, name: &str) {
+    same_log_with(scenario, name, &[]);
+}
+
+/// [`same_log`] with the options `extra` given to both runs.
+fn same_log_with(scenario: &str, name: &str, extra: &[&str]) -> Topics {
     let (dir, ns) = scratch(name);
     let a = dir.join("a.mcap");
     let b = dir.join("b.mcap");
     let (a_s, b_s) = (a.to_str().expect("utf-8"), b.to_str().expect("utf-8"));
-    gaitmix(&["launch", scenario, "--log", a_s, "--ns", &ns, "--quiet"]);
+    let with = |args: &[&str]| -> Vec<String> {
+        args.iter().chain(extra).map(|s| s.to_string()).collect()
+    };
+    let launch = with(&["launch", scenario, "--log", a_s, "--ns", &ns, "--quiet"]);
+    gaitmix(&launch.iter().map(String::as_str).collect::<Vec<_>>());
     purge(&ns);
-    gaitmix(&["sim", scenario, "--log", b_s]);
+    let sim = with(&["sim", scenario, "--log", b_s]);
+    gaitmix(&sim.iter().map(String::as_str).collect::<Vec<_>>());
     let (ta, tb) = (by_topic(&a), by_topic(&b));
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(
@@ -81,6 +91,7 @@ fn same_log(scenario: &str, name: &str) {
             );
         }
     }
+    ta
 }
 
 #[test]
@@ -91,4 +102,32 @@ fn lockstep_launch_logs_what_sim_logs_forward() {
 #[test]
 fn lockstep_launch_logs_what_sim_logs_demo() {
     same_log("examples/demo.toml", "demo");
+}
+
+/// A scenario's `[[push]]` (250 N forwards late in the fourth step of stepping in place) with
+/// push stepping: the sequence manager's process moves the next footprint and the step being
+/// played as the one-process loop does, on the lean the robot's clock carries.
+#[test]
+fn lockstep_launch_logs_what_sim_logs_push_stepping() {
+    let topics = same_log_with("examples/push.toml", "push", &["--push-stepping"]);
+    // The push moved a step mid-step: a step logs a second event without `achieved` when it is
+    // moved (the case exercises push stepping, not only the walk).
+    let mut unlanded: BTreeMap<u64, usize> = BTreeMap::new();
+    for (_, m) in &topics["/step_events"] {
+        let v: serde_json::Value = serde_json::from_slice(m).expect("a JSON step event");
+        if v["achieved"].is_null() {
+            *unlanded
+                .entry(v["index"].as_u64().expect("an index"))
+                .or_default() += 1;
+        }
+    }
+    let moved = unlanded.values().filter(|n| **n >= 2).count();
+    assert!(moved >= 1, "no step was moved for the push");
+}
+
+/// The natural cadence of a joystick timeline (`cadence = "natural"`): steps mixed between the
+/// pace families travel between the processes with their pace mixture and step time.
+#[test]
+fn lockstep_launch_logs_what_sim_logs_natural_cadence() {
+    same_log("examples/turns_and_pace.toml", "pace");
 }

@@ -41,6 +41,15 @@ impl SensorReadings<'_> {
         torso_rate: Vector3::new(0.0, 0.0, 0.0),
         q: &[],
     };
+
+    /// The torso's lean as the IMU reads it: the horizontal part of the torso's up axis (world
+    /// x, y) and of its rate of change `ω × up` (1/s), `[up_x, up_y, rate_x, rate_y]`. What push
+    /// stepping estimates the capture point from (`gaitmix_mixer::capture::capture_deviation`).
+    pub fn lean(&self) -> [f64; 4] {
+        let up = self.torso_rotation * Vector3::z();
+        let rate = self.torso_rate.cross(&up);
+        [up.x, up.y, rate.x, rate.y]
+    }
 }
 
 /// The controller's parameters (robot.toml `[balancer]`).

@@ -125,6 +125,25 @@ pub struct CorrectionMsg {
     pub land: u32,
 }
 
+/// The mixture of two pace families of a step at another step time than the nominal library's
+/// (`gaitmix_mixer::pace::PaceMix`), meaningful when `has` is 1.
+#[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
+#[repr(C)]
+pub struct PaceMsg {
+    /// 1 when the step is mixed between pace families; 0: the nominal library's timing.
+    pub has: u8,
+    /// The shorter family's index in the pace set.
+    pub lo: u8,
+    /// The longer family's index.
+    pub hi: u8,
+    /// Zero.
+    pub _pad: [u8; 5],
+    /// Weight of `hi`, in [0, 1].
+    pub a: f64,
+    /// `z_c / (g Δt²)`.
+    pub zmp_k: f64,
+}
+
 /// Step kind codes of [`StepMsg::kind`] (`gaitmix_mixer::StepKind`; 0 is "none" where a field
 /// may be empty).
 pub mod step_kind {
@@ -187,6 +206,8 @@ pub struct StepMsg {
     pub footprint: FootprintValue,
     /// The connection correction (see `has_correction`).
     pub correction: CorrectionMsg,
+    /// The pace families' mixture (see [`PaceMsg::has`]).
+    pub pace: PaceMsg,
 }
 
 /// Generator mode codes of [`GenStateMsg::mode`].
@@ -300,7 +321,7 @@ pub struct CommandQueryMsg {
 /// own between requests, so a restarted generator answers the next request as the old one would.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.StepRequest/v2")]
+#[type_name("gaitmix.StepRequest/v3")]
 pub struct StepRequestMsg {
     /// `seq`: the request counter (1, 2, …); `stamp_ns`: the tick's time.
     pub header: Header,
@@ -315,6 +336,12 @@ pub struct StepRequestMsg {
     pub cursor: u64,
     /// The generator state after the last queued step (or after the stopping step being played).
     pub state: GenStateMsg,
+    /// 1: move the footprint by `shift` to catch a push (`gaitmix_mixer::capture::Capturing`).
+    pub has_shift: u8,
+    /// Zero.
+    pub _pad: [u8; 7],
+    /// The move, (forward, outward), m.
+    pub shift: [f64; 2],
 }
 
 /// Outcome codes of [`MixedStepMsg::outcome`].
@@ -331,7 +358,7 @@ pub mod outcome {
 /// bytes), with the stopping steps that follow it, so the sequence manager always holds one.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.MixedStep/v2")]
+#[type_name("gaitmix.MixedStep/v3")]
 pub struct MixedStepMsg {
     /// `seq`: the request answered; `stamp_ns`: its time.
     pub header: Header,
@@ -343,14 +370,23 @@ pub struct MixedStepMsg {
     pub outcome: u8,
     /// 1 when the main planner has played its script (at the request's time).
     pub done: u8,
+    /// 1 when `step_time` holds the step time the step was planned with.
+    pub has_step_time: u8,
+    /// 1 when the footprint was moved to catch a push: `moved_from` holds it as asked.
+    pub moved: u8,
     /// Zero.
-    pub _pad: [u8; 6],
+    pub _pad: [u8; 4],
     /// The step.
     pub step: StepMsg,
     /// The stopping steps after it.
     pub stopping: StoppingMsg,
     /// The generator state after the step.
     pub after: GenStateMsg,
+    /// The normal step time the step was planned with, s (see `has_step_time`; none: the
+    /// nominal library's).
+    pub step_time: f64,
+    /// The footprint as asked, before the move (see `moved`).
+    pub moved_from: FootprintValue,
 }
 
 /// Flags of [`ReferenceMsg::flags`].
@@ -365,13 +401,16 @@ pub mod ref_flags {
     pub const FINISHED: u8 = 8;
     /// At rest with no command source (generator or main planner gone).
     pub const STRANDED: u8 = 16;
+    /// The step being played took another footprint on this tick (stepping to catch a push):
+    /// `step` is the moved step.
+    pub const MOVED: u8 = 32;
 }
 
 /// Sequence manager → balancer (and robot): the body reference of one 1 ms tick and the tick's
 /// flags (`gaitmix_mixer::Tick`), with the step being played.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.Reference/v2")]
+#[type_name("gaitmix.Reference/v3")]
 pub struct ReferenceMsg {
     /// `seq`: the tick; `stamp_ns`: its time.
     pub header: Header,
@@ -449,7 +488,7 @@ pub struct SensorsMsg {
 /// tick's reference while the robot steps, off the sensors → balancer → targets path.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.Tick/v1")]
+#[type_name("gaitmix.Tick/v2")]
 pub struct TickMsg {
     /// `seq`: the tick being stepped; `stamp_ns`: its time.
     pub header: Header,
@@ -457,8 +496,14 @@ pub struct TickMsg {
     pub run: u64,
     /// 1: the run has ended (the last message of a run).
     pub end: u8,
+    /// 1: `lean` holds a reading (none before the robot's first step).
+    pub has_lean: u8,
     /// Zero.
-    pub _pad: [u8; 7],
+    pub _pad: [u8; 6],
+    /// The torso's lean the controller read on this tick
+    /// (`gaitmix_core::controller::SensorReadings::lean`): what push stepping in the sequence
+    /// manager decides the next tick on.
+    pub lean: [f64; 4],
 }
 
 /// Balancer → robot (servo): the joint targets of one tick and their rates.
@@ -501,6 +546,9 @@ pub mod event {
     /// The step being played took another footprint mid-step, stepping to catch a push
     /// (`commanded` and `footprint` the moved ones).
     pub const MOVED: u8 = 6;
+    /// The generator moved the next footprint to catch a push (`from` as asked, `footprint` as
+    /// made).
+    pub const CAPTURED: u8 = 7;
 }
 
 /// Step events, for the log and the operator: the robot's (a step started, a step landed, with
@@ -638,19 +686,20 @@ const _: () = assert!(size_of::<BodyReferenceMsg>() == 120);
 const _: () = assert!(size_of::<FootprintValue>() == 24);
 const _: () = assert!(size_of::<CorrectionMsg>() == 64);
 const _: () = assert!(size_of::<MixMsg>() == 168);
-const _: () = assert!(size_of::<StepMsg>() == 528);
+const _: () = assert!(size_of::<PaceMsg>() == 24);
+const _: () = assert!(size_of::<StepMsg>() == 552);
 const _: () = assert!(size_of::<GenStateMsg>() == 96);
-const _: () = assert!(size_of::<StoppingMsg>() == 1256);
+const _: () = assert!(size_of::<StoppingMsg>() == 1304);
 const _: () = assert!(size_of::<InputMsg>() == 48);
 const _: () = assert!(size_of::<FootprintMsg>() == 56);
 const _: () = assert!(size_of::<CommandQueryMsg>() == 32);
-const _: () = assert!(size_of::<StepRequestMsg>() == 144);
-const _: () = assert!(size_of::<MixedStepMsg>() == 1920);
-const _: () = assert!(size_of::<ReferenceMsg>() == 696);
+const _: () = assert!(size_of::<StepRequestMsg>() == 168);
+const _: () = assert!(size_of::<MixedStepMsg>() == 2024);
+const _: () = assert!(size_of::<ReferenceMsg>() == 720);
 const _: () = assert!(size_of::<FootMsg>() == 136);
 const _: () = assert!(size_of::<SensorsMsg>() == 1136);
 const _: () = assert!(size_of::<JointTargetsMsg>() == 1592);
-const _: () = assert!(size_of::<TickMsg>() == 32);
+const _: () = assert!(size_of::<TickMsg>() == 64);
 const _: () = assert!(size_of::<StepEventMsg>() == 208);
 const _: () = assert!(size_of::<FrameMsg>() == 7168);
 const _: () = assert!(size_of::<LoggerStatusMsg>() == 56);

@@ -212,6 +212,14 @@ pub fn step(s: &Step) -> StepMsg {
                 lift: c.lift as u32,
                 land: c.land as u32,
             }),
+        pace: s.pace.map_or(PaceMsg::default(), |m| PaceMsg {
+            has: 1,
+            lo: m.lo,
+            hi: m.hi,
+            _pad: [0; 5],
+            a: m.a,
+            zmp_k: m.zmp_k,
+        }),
     }
 }
 
@@ -232,7 +240,21 @@ pub fn step_of(s: &StepMsg, p: &Patterns) -> Result<Step, WireError> {
     } else {
         None
     };
-    let samples = p.samples(&x_mix);
+    let pace = pace_of(&s.pace, p, &x_mix)?;
+    // A step of the nominal library's timing has its patterns' samples; a paced one lies
+    // between its two families' (both boundaries included).
+    let samples = match pace {
+        None => p.samples(&x_mix),
+        Some(m) => {
+            let n_lo = p.family_samples(m.lo as usize, &x_mix);
+            let n_hi = p.family_samples(m.hi as usize, &x_mix);
+            let given = usize::try_from(s.samples).unwrap_or(0);
+            if given < n_lo.min(n_hi) || given > n_lo.max(n_hi) {
+                return Err(WireError::BadStep("step.samples"));
+            }
+            given
+        }
+    };
     if samples < 2 || s.samples != samples as u64 {
         return Err(WireError::BadStep("step.samples"));
     }
@@ -272,10 +294,34 @@ pub fn step_of(s: &StepMsg, p: &Patterns) -> Result<Step, WireError> {
         end: ground_of("step.end", &s.end)?,
         footprint: footprint_of(f),
         correction,
-        // The wire carries steps of the nominal library's timing (a paced step's sample count
-        // differs from its patterns' and is refused above).
-        pace: None,
+        pace,
     })
+}
+
+/// The pace families' mixture of a step from the wire: families the library has, a weight in
+/// [0, 1], a finite ZMP factor.
+fn pace_of(
+    m: &PaceMsg,
+    p: &Patterns,
+    x_mix: &Mix,
+) -> Result<Option<gaitmix_mixer::pace::PaceMix>, WireError> {
+    if !flag("step.pace.has", m.has)? {
+        return Ok(None);
+    }
+    let n = p.paces.count;
+    if m.lo as usize >= n || m.hi as usize >= n || !(0.0..=1.0).contains(&m.a) {
+        return Err(WireError::BadStep("step.pace"));
+    }
+    finite("step.pace", &[m.zmp_k])?;
+    if p.family_samples(m.lo as usize, x_mix) < 2 || p.family_samples(m.hi as usize, x_mix) < 2 {
+        return Err(WireError::BadStep("step.pace"));
+    }
+    Ok(Some(gaitmix_mixer::pace::PaceMix {
+        lo: m.lo,
+        hi: m.hi,
+        a: m.a,
+        zmp_k: m.zmp_k,
+    }))
 }
 
 /// The wire form of a generator state.

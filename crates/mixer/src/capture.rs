@@ -28,7 +28,7 @@
 use gaitmix_core::model::Side;
 
 use crate::footprint::{Footprint, StepError};
-use crate::generator::Clamp;
+use crate::generator::{Clamp, Generator};
 use crate::main_planner::StepSink;
 use crate::planner::Input;
 use crate::sequence::Tick;
@@ -162,14 +162,14 @@ pub fn footprint_shift(
     Some([k * fwd, k * p.lateral * outward.max(0.0)])
 }
 
-/// `fp` moved by `shift` (forward, outward, m) and clamped into the walker's limits.
-fn moved(walker: &Walker, fp: &Footprint, shift: [f64; 2], k: f64) -> Footprint {
+/// `fp` moved by `shift` (forward, outward, m) and clamped into the sink's limits.
+fn moved<S: StepSink + ?Sized>(sink: &S, fp: &Footprint, shift: [f64; 2], k: f64) -> Footprint {
     let want = Footprint {
         forward: fp.forward + k * shift[0],
         sideward: fp.sideward + k * shift[1],
         turn: fp.turn,
     };
-    walker.clamp(&want).0
+    sink.clamp(&want).0
 }
 
 /// The state of stepping to catch a push: the push episode and the mid-step half.
@@ -283,7 +283,7 @@ impl CaptureState {
             let tau = (margin + over) as f64 * dt;
             let shift = footprint_shift(&pm, step.stance.yaw, step.swing, dev, tau)?;
             for k in [1.0, 0.5] {
-                let to = moved(walker, &step.footprint, shift, k);
+                let to = moved(&*walker, &step.footprint, shift, k);
                 if walker.retarget_paced(&to, step_time, over).is_ok() {
                     self.moved_step = tick.steps_started;
                     return Some((step.footprint, to));
@@ -305,13 +305,21 @@ fn quick_time(p: &CaptureParams, walker: &Walker, samples: usize) -> Option<f64>
     (p.quick && shortest < played - 1e-9).then_some(shortest)
 }
 
-/// The walker as the step planner's sink with the next footprint moved by `shift` (forward,
-/// outward, m; [`footprint_shift`]), clamped into the limits. A moved footprint the generator
-/// refuses (a step outside the covered domain) falls back to half the move, then to the
-/// footprint as asked, so a push never costs the walk its step.
-pub struct Capturing<'w, 'a> {
-    /// The walker.
-    pub walker: &'w mut Walker<'a>,
+/// The step time of a moved next step with `p.quick`: the shortest the generator's pace
+/// families cover, when it is shorter than its nominal step time (else `None`: as asked).
+pub fn quick_step_time(p: &CaptureParams, g: &Generator) -> Option<f64> {
+    let (shortest, _) = g.step_time_range();
+    (p.quick && shortest < g.nominal_step_time() - 1e-9).then_some(shortest)
+}
+
+/// A step planner's sink (the [`Walker`] in one process, a generator planning from a sequence
+/// manager's state in another) with the next footprint moved by `shift` (forward, outward, m;
+/// [`footprint_shift`]), clamped into the limits. A moved footprint the generator refuses (a
+/// step outside the covered domain) falls back to half the move, then to the footprint as
+/// asked, so a push never costs the walk its step.
+pub struct Capturing<'w, S: StepSink + ?Sized> {
+    /// The sink the steps are made by.
+    pub sink: &'w mut S,
     /// The move, (forward, outward), m.
     pub shift: [f64; 2],
     /// The step time of a moved step (s; `None`: as asked).
@@ -320,15 +328,20 @@ pub struct Capturing<'w, 'a> {
     pub moved: Option<(Footprint, Footprint)>,
 }
 
-impl<'w, 'a> Capturing<'w, 'a> {
+impl<'w, 'a> Capturing<'w, Walker<'a>> {
     /// The sink for `walker` and the move `shift`; with `p.quick` a moved step takes the
-    /// shortest step time the walker's pace families cover.
+    /// shortest step time the walker's pace families cover ([`quick_step_time`]).
     pub fn new(walker: &'w mut Walker<'a>, p: &CaptureParams, shift: [f64; 2]) -> Self {
-        let (shortest, _) = walker.generator().step_time_range();
-        let step_time = (p.quick && shortest < walker.generator().nominal_step_time() - 1e-9)
-            .then_some(shortest);
+        let step_time = quick_step_time(p, walker.generator());
+        Capturing::with_step_time(walker, shift, step_time)
+    }
+}
+
+impl<'w, S: StepSink + ?Sized> Capturing<'w, S> {
+    /// The sink `sink` with the move `shift`, a moved step at `step_time` (s; `None`: as asked).
+    pub fn with_step_time(sink: &'w mut S, shift: [f64; 2], step_time: Option<f64>) -> Self {
         Capturing {
-            walker,
+            sink,
             shift,
             step_time,
             moved: None,
@@ -337,31 +350,97 @@ impl<'w, 'a> Capturing<'w, 'a> {
 
     fn make(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
         for k in [1.0, 0.5] {
-            let to = moved(self.walker, fp, self.shift, k);
-            if let Ok(step) = self.walker.command_paced(&to, self.step_time.or(step_time)) {
+            let to = moved(&*self.sink, fp, self.shift, k);
+            if let Ok(step) = self.sink.command_paced(&to, self.step_time.or(step_time)) {
                 self.moved = Some((*fp, to));
                 return Ok(step);
             }
         }
-        self.walker.command_paced(fp, step_time)
+        self.sink.command_paced(fp, step_time)
     }
 }
 
-impl StepSink for Capturing<'_, '_> {
+impl<S: StepSink + ?Sized> StepSink for Capturing<'_, S> {
     fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
-        self.walker.clamp(fp)
+        self.sink.clamp(fp)
     }
     fn plan(&self, input: &Input) -> Option<Footprint> {
         // A push while the input says stop still gets its step.
-        Some(self.walker.plan(input).unwrap_or_default())
+        Some(self.sink.plan(input).unwrap_or_default())
     }
     fn command(&mut self, fp: &Footprint) -> Result<Step, StepError> {
         self.make(fp, None)
     }
     fn pace(&self, input: &Input) -> Option<f64> {
-        self.walker.pace(input)
+        self.sink.pace(input)
     }
     fn command_paced(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
         self.make(fp, step_time)
+    }
+}
+
+/// Push stepping as one task of the loop of Figure 8, the same wherever the sequence manager
+/// runs (in the one-process loop, or in its own process one tick ahead of the robot): on each
+/// tick it decides from the torso's lean the controller read on the tick before
+/// ([`observe`](Self::observe)), which is what a sequence manager one tick ahead has when it
+/// computes a tick. It moves the next footprint at the sequence manager's request
+/// ([`next_shift`](Self::next_shift), given to [`Capturing`]) and the step being played
+/// ([`on_tick`](Self::on_tick), [`CaptureState::on_tick`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PushStepping {
+    /// Its parameters ([`CaptureParams::enabled`] off: it never moves a footprint).
+    pub params: CaptureParams,
+    state: CaptureState,
+    /// The capture point deviation from the last lean observed (world x, y, m).
+    dev: Option<[f64; 2]>,
+}
+
+impl PushStepping {
+    /// The task with `params`, no lean observed yet.
+    pub fn new(params: CaptureParams) -> Self {
+        PushStepping {
+            params,
+            state: CaptureState::default(),
+            dev: None,
+        }
+    }
+
+    /// Takes the torso's lean the controller read on this tick
+    /// (`gaitmix_core::controller::SensorReadings::lean`; `None` before the robot's first
+    /// reading), for the next tick's decisions.
+    pub fn observe(&mut self, lean: Option<[f64; 4]>) {
+        self.dev = lean.map(|l| capture_deviation([l[0], l[1]], [l[2], l[3]], self.params.height));
+    }
+
+    /// The capture point deviation the next decisions take (world x, y, m).
+    pub fn deviation(&self) -> Option<[f64; 2]> {
+        self.dev
+    }
+
+    /// The move of the footprint the sequence manager asks for at `tick` (forward, outward, m),
+    /// when the tick asks, nothing is queued and a push episode is under way: carried forward to
+    /// the next step's touchdown (the rest of this step, then about the swing of the next, its
+    /// shortest step time less the double support: taken as 80 %).
+    pub fn next_shift(&self, walker: &Walker, tick: &Tick) -> Option<[f64; 2]> {
+        if !(tick.request_next && walker.queued() == 0 && self.state.active()) {
+            return None;
+        }
+        let dt = walker.dt();
+        let rest = walker.current().map_or(0.0, |c| {
+            c.samples.saturating_sub(tick.index + 1) as f64 * dt
+        });
+        let tau = rest + 0.8 * walker.generator().step_time_range().0;
+        let st = walker.state();
+        footprint_shift(&self.params, st.stance.yaw, st.swing, self.dev?, tau)
+    }
+
+    /// After the main planner's answer on `tick`: moves the step being played when the push
+    /// calls for it; returns the footprint as it was and as it now is.
+    pub fn on_tick(&mut self, walker: &mut Walker, tick: &Tick) -> Option<(Footprint, Footprint)> {
+        if !self.params.enabled {
+            return None;
+        }
+        let dev = self.dev?;
+        self.state.on_tick(&self.params, walker, tick, dev)
     }
 }

@@ -19,11 +19,17 @@
 //! # forward = 1.0
 //! # sideward = 0.0
 //! # turn = 0.0
+//!
+//! [[push]]                # optional, any number: a force on the torso (the simulators apply it)
+//! t_s = 3.5               # start, s
+//! duration_s = 0.1        # how long, s (> 0)
+//! force_n = [250, 0, 0]   # world frame, N
+//! point_mm = [0, 0, 100]  # optional: where, in the torso link's frame (default: its centre of mass)
 //! ```
 //!
 //! Refused here, with the entry named: both or neither of `[[step]]` and `[[input]]`, unknown
 //! keys, non-finite numbers, input components outside [-1, 1], input times that are negative
-//! or out of order. Footprints beyond the robot's limits are the generator's to refuse (or
+//! or out of order, pushes with a negative start or a duration that is not positive. Footprints beyond the robot's limits are the generator's to refuse (or
 //! clamp), step by step, since the limits belong to the robot.
 
 use std::path::Path;
@@ -46,6 +52,39 @@ pub enum Commands {
     Timeline(Vec<TimedInput>),
 }
 
+/// A push on the torso: a force held for a while, the disturbance a scenario's `[[push]]` gives
+/// the simulators (the walk itself does not see it coming).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Push {
+    /// Start, s.
+    pub t: f64,
+    /// Duration, s.
+    pub duration: f64,
+    /// Force, N, world frame.
+    pub force: [f64; 3],
+    /// Where it acts, m, in the torso link's frame; `None`: at the torso's centre of mass (no
+    /// moment about it).
+    pub point: Option<[f64; 3]>,
+}
+
+impl Push {
+    /// A push of `force` (N, world frame) at the torso's centre of mass from `t` for `duration`
+    /// (s).
+    pub const fn at_com(t: f64, duration: f64, force: [f64; 3]) -> Self {
+        Push {
+            t,
+            duration,
+            force,
+            point: None,
+        }
+    }
+
+    /// True while the push acts at time `t` (s): from its start, for its duration.
+    pub fn acts_at(&self, t: f64) -> bool {
+        t >= self.t && t < self.t + self.duration
+    }
+}
+
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scenario {
@@ -57,6 +96,8 @@ pub struct Scenario {
     pub cadence: crate::planner::Cadence,
     /// The footprints or the timeline.
     pub commands: Commands,
+    /// Pushes on the torso (`[[push]]`), in file order.
+    pub pushes: Vec<Push>,
 }
 
 /// Why a scenario cannot run.
@@ -77,7 +118,7 @@ pub enum ScenarioError {
     /// A number that is NaN or infinite, or out of its range.
     #[error("{entry} {index}: {key} = {value} {expected}")]
     Value {
-        /// `step` or `input`.
+        /// `step`, `input` or `push`.
         entry: &'static str,
         /// 1-based index of the entry in the file.
         index: usize,
@@ -115,6 +156,8 @@ struct ScenarioToml {
     step: Vec<StepToml>,
     #[serde(default)]
     input: Vec<InputToml>,
+    #[serde(default)]
+    push: Vec<PushToml>,
 }
 
 #[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
@@ -159,6 +202,16 @@ struct InputToml {
     turn: f64,
 }
 
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct PushToml {
+    t_s: f64,
+    duration_s: f64,
+    force_n: [f64; 3],
+    #[serde(default)]
+    point_mm: Option<[f64; 3]>,
+}
+
 impl Scenario {
     /// Parses and validates a scenario.
     pub fn parse(text: &str) -> Result<Self, ScenarioError> {
@@ -181,6 +234,7 @@ impl Scenario {
                 CadenceToml::Natural => crate::planner::Cadence::Natural,
             },
             commands,
+            pushes: pushes(&s.push)?,
         })
     }
 
@@ -319,6 +373,56 @@ fn timeline(inputs: &[InputToml]) -> Result<Vec<TimedInput>, ScenarioError> {
             });
         }
         out.push(TimedInput { t: s.t_s, input });
+    }
+    Ok(out)
+}
+
+fn pushes(list: &[PushToml]) -> Result<Vec<Push>, ScenarioError> {
+    let mut out = Vec::with_capacity(list.len());
+    for (i, p) in list.iter().enumerate() {
+        let index = i + 1;
+        check(
+            "push",
+            index,
+            "t_s",
+            p.t_s,
+            p.t_s.is_finite() && p.t_s >= 0.0,
+            "must be finite and >= 0",
+        )?;
+        check(
+            "push",
+            index,
+            "duration_s",
+            p.duration_s,
+            p.duration_s.is_finite() && p.duration_s > 0.0,
+            "must be finite and > 0",
+        )?;
+        for v in p.force_n {
+            check(
+                "push",
+                index,
+                "force_n",
+                v,
+                v.is_finite(),
+                "is not a finite number",
+            )?;
+        }
+        for v in p.point_mm.iter().flatten() {
+            check(
+                "push",
+                index,
+                "point_mm",
+                *v,
+                v.is_finite(),
+                "is not a finite number",
+            )?;
+        }
+        out.push(Push {
+            t: p.t_s,
+            duration: p.duration_s,
+            force: p.force_n,
+            point: p.point_mm.map(|m| m.map(|v| v * 1e-3)),
+        });
     }
     Ok(out)
 }

@@ -106,6 +106,25 @@ impl<'a> Walker<'a> {
         Ok(step)
     }
 
+    /// Queues `step`, planned elsewhere from [`state`](Self::state) (a generator in another
+    /// process: [`Generator::plan_paced_from`] at step time `step_time`), with the `stopping` steps
+    /// after it and `after`, the state after it: the walker is then where
+    /// [`command_paced`](Self::command_paced) of the same footprint would have left it, and can
+    /// [`retarget`](Self::retarget) the step. On error (the queue full) nothing changes.
+    pub fn push_planned(
+        &mut self,
+        step: Step,
+        stopping: Stopping,
+        after: GenState,
+        step_time: Option<f64>,
+    ) -> Result<(), StepError> {
+        let before = *self.generator.state();
+        self.sequence.push(step, stopping)?;
+        self.generator.set_state(after);
+        self.before_last = Some((before, step_time));
+        Ok(())
+    }
+
     /// Gives the step being played another footprint, mid-step (beyond the paper:
     /// stepping to catch a push within the step it hits): the step is planned again from
     /// where it started with `fp` and the same step time, and the sequence manager blends the
@@ -167,12 +186,7 @@ impl<'a> Walker<'a> {
         model: &Model<N>,
         first: Side,
     ) -> Result<Self, WalkerError> {
-        let lib = PatternLibrary::parse_for(bytes, model.hash()).map_err(WalkerError::Library)?;
-        let mut patterns = Patterns::new(lib).map_err(WalkerError::Index)?;
-        for b in paces {
-            let l = PatternLibrary::parse_for(b, model.hash()).map_err(WalkerError::Library)?;
-            patterns.add_pace(l).map_err(WalkerError::Pace)?;
-        }
+        let patterns = patterns_of(bytes, paces, model)?;
         let g = Generator::new(patterns, &model.params, first, GroundPose::default());
         Ok(Walker::new(g, NOTICE_S))
     }
@@ -244,6 +258,23 @@ impl<'a> Walker<'a> {
     pub fn state(&self) -> &GenState {
         self.generator.state()
     }
+}
+
+/// The indexed library `bytes` with its pace families `paces`, each checked against `model`'s
+/// hash ([`Patterns::add_pace`]): what a walker mixes from, and what a process that only reads
+/// steps (a sequence manager, a robot booking them) checks them against.
+pub fn patterns_of<'a, const N: usize>(
+    bytes: &'a [u8],
+    paces: &[&'a [u8]],
+    model: &Model<N>,
+) -> Result<Patterns<'a>, WalkerError> {
+    let lib = PatternLibrary::parse_for(bytes, model.hash()).map_err(WalkerError::Library)?;
+    let mut patterns = Patterns::new(lib).map_err(WalkerError::Index)?;
+    for b in paces {
+        let l = PatternLibrary::parse_for(b, model.hash()).map_err(WalkerError::Library)?;
+        patterns.add_pace(l).map_err(WalkerError::Pace)?;
+    }
+    Ok(patterns)
 }
 
 /// The pose at rest before the first step (what a [`SequenceManager`] holds until its first

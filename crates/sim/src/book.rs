@@ -72,6 +72,11 @@ impl StepBook {
         })
     }
 
+    /// The step being played, as booked.
+    pub fn current(&self) -> Option<Step> {
+        self.current.map(|(_, s)| s)
+    }
+
     /// True while a step is being played.
     pub fn in_step(&self) -> bool {
         self.current.is_some()

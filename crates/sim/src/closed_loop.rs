@@ -14,112 +14,22 @@
 use std::path::Path;
 use std::time::{Duration, Instant};
 
-use gaitmix_core::balancer::BalancerParams;
 use gaitmix_core::controller::{Controller, ControllerParams};
 use gaitmix_core::load::LoadedRobot;
-use gaitmix_core::model::Side;
-use gaitmix_core::posture::LegsError;
-use gaitmix_mixer::capture::{
-    CaptureParams, CaptureState, Capturing, capture_deviation, footprint_shift,
-};
+use gaitmix_mixer::capture::{Capturing, PushStepping};
 use gaitmix_mixer::main_planner::{MainPlanner, PlannerEvent, Script, TimedInput};
 use gaitmix_mixer::planner::Input;
 use gaitmix_mixer::walker::Walker;
 
 use crate::book::log_book_event;
+pub use crate::config::LoopConfig;
+pub use crate::error::LoopError;
 use crate::evaluate::write_frame;
 use crate::log::{McapLog, Tee};
 use crate::plant::{Plant, initial_posture};
 use crate::report::Report;
 pub use crate::stop::StopFlag;
-use crate::world::SimConfig;
-
-/// A push on the torso.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Push {
-    /// Start, s.
-    pub t: f64,
-    /// Duration, s.
-    pub duration: f64,
-    /// Force, N, world frame.
-    pub force: [f64; 3],
-}
-
-/// Settings of a closed-loop run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoopConfig {
-    /// Simulation.
-    pub sim: SimConfig,
-    /// Balancer.
-    pub balancer: BalancerParams,
-    /// Pushes on the torso.
-    pub pushes: Vec<Push>,
-    /// Stepping to catch a push (off by default; [`gaitmix_mixer::capture`]).
-    pub capture: CaptureParams,
-    /// Log a frame every this many ticks.
-    pub log_every: usize,
-    /// Longest run, s.
-    pub max_s: f64,
-    /// Which foot swings first.
-    pub first: Side,
-    /// The pattern library's pace families (`gaitmix_robots::paces`), for steps at other step
-    /// times than the library's own; none by default.
-    pub paces: Vec<std::borrow::Cow<'static, [u8]>>,
-    /// How the step planner chooses step times (a scenario's `cadence`).
-    pub cadence: gaitmix_mixer::Cadence,
-    /// Raised (by a signal handler, another thread) to end the run early: the loop checks it
-    /// every tick, finishes the log and returns a [`Report`] with `interrupted` set.
-    pub stop: StopFlag,
-}
-
-impl LoopConfig {
-    /// The defaults with the robot's own `[servo]` and `[balancer]` sections.
-    pub fn for_robot(robot: &LoadedRobot) -> Self {
-        LoopConfig {
-            sim: SimConfig::for_robot(robot),
-            balancer: robot.balancer.unwrap_or_default(),
-            capture: CaptureParams {
-                height: robot.model.params.torso_height,
-                ..CaptureParams::default()
-            },
-            ..LoopConfig::default()
-        }
-    }
-}
-
-impl Default for LoopConfig {
-    fn default() -> Self {
-        LoopConfig {
-            sim: SimConfig::default(),
-            balancer: BalancerParams::default(),
-            pushes: Vec::new(),
-            capture: CaptureParams::default(),
-            log_every: 20,
-            max_s: 300.0,
-            first: Side::Left,
-            paces: Vec::new(),
-            cadence: gaitmix_mixer::Cadence::Fixed,
-            stop: StopFlag::default(),
-        }
-    }
-}
-
-/// Why a run could not happen (a fall is a result, not an error).
-#[derive(Debug, thiserror::Error)]
-pub enum LoopError {
-    /// The pattern library does not fit the robot or the mixer.
-    #[error("pattern library: {0}")]
-    Library(String),
-    /// The simulation could not be built.
-    #[error(transparent)]
-    Sim(#[from] crate::world::SimError),
-    /// The log could not be written.
-    #[error(transparent)]
-    Log(#[from] crate::log::LogError),
-    /// The initial posture has no IK solution.
-    #[error("initial posture: {0}")]
-    Posture(LegsError),
-}
+pub use gaitmix_mixer::scenario::Push;
 
 /// The joystick of a run driven live: the main planner's input vector, read every tick, in
 /// place of a script's timeline (what the paper's Figure 9 experiment does by hand).
@@ -168,8 +78,7 @@ pub fn run_live(
 ) -> Result<Report, LoopError> {
     let m = &robot.model;
     let paces: Vec<&[u8]> = cfg.paces.iter().map(|p| p.as_ref()).collect();
-    let mut walker = Walker::from_paces(library, &paces, m, cfg.first)
-        .map_err(|e| LoopError::Library(e.to_string()))?;
+    let mut walker = Walker::from_paces(library, &paces, m, cfg.first)?;
     walker.set_cadence(cfg.cadence);
     let dt = walker.dt();
     let mut planner = MainPlanner::new(&script);
@@ -194,10 +103,7 @@ pub fn run_live(
         ..Report::default()
     };
     let nominal_h = m.params.torso_height;
-    // The pendulum's height for the capture point (the torso's by default, where most of the
-    // mass is).
-    let h_com = cfg.capture.height;
-    let mut capture = CaptureState::default();
+    let mut stepping = PushStepping::new(cfg.capture);
     let t0 = Instant::now();
     let max_ticks = (cfg.max_s / dt) as usize;
     let mut tick = first;
@@ -231,22 +137,9 @@ pub fn run_live(
             PlannerEvent::Clamped { at, from, to } => report.clamped.push((at, from, to)),
             PlannerEvent::Queued(_) => {}
         };
-        // The capture point deviation from the last sensor reading, once per tick: for the next
-        // footprint here and for the step being played below.
-        let dev = plant.last_sensors().map(|s| deviation(s, h_com));
-        let shift = if tick.request_next && walker.queued() == 0 && capture.active() {
-            // To the next step's touchdown: the rest of this step, then about the swing of
-            // the next (its step time less the double support: taken as 80 %).
-            let rest = walker.current().map_or(0.0, |c| {
-                c.samples.saturating_sub(tick.index + 1) as f64 * dt
-            });
-            let tau = rest + 0.8 * walker.generator().step_time_range().0;
-            let st = walker.state();
-            dev.and_then(|d| footprint_shift(&cfg.capture, st.stance.yaw, st.swing, d, tau))
-        } else {
-            None
-        };
-        match shift {
+        // Push stepping decides on the lean the controller read on the tick before (what a
+        // sequence manager one tick ahead of the robot has).
+        match stepping.next_shift(&walker, &tick) {
             Some(shift) => {
                 let mut sink = Capturing::new(&mut walker, &cfg.capture, shift);
                 planner.answer(&script, &mut sink, &tick, k, &mut on_event);
@@ -271,13 +164,10 @@ pub fn run_live(
         }
         // Stepping to catch a push, within the step it hits: the step being played moved (after
         // the bookkeeping, which has just booked a step that starts on this tick).
-        if let Some(d) = dev {
+        if let Some(d) = stepping.deviation() {
             report.max_capture_deviation = report.max_capture_deviation.max(d[0].hypot(d[1]));
         }
-        if cfg.capture.enabled
-            && let Some(d) = dev
-            && let Some((asked, made)) = capture.on_tick(&cfg.capture, &mut walker, &tick, d)
-        {
+        if let Some((asked, made)) = stepping.on_tick(&mut walker, &tick) {
             report.captured.push((t, asked, made));
             // The log's step event again, with the footprint it now lands on.
             if let Some(e) = plant.retarget(walker.current()) {
@@ -290,7 +180,9 @@ pub fn run_live(
         // The controller: the measured ZMP from the load cells read after the last step, the
         // balancer's torso correction, both legs' IK into the joint targets.
         let s = &tick.sample;
-        let status = controller.step(m, &params, s, &plant.readings(), &mut q, &mut rates);
+        let readings = plant.readings();
+        let status = controller.step(m, &params, s, &readings, &mut q, &mut rates);
+        stepping.observe(plant.last_sensors().map(|_| readings.lean()));
         if let Err(e) = status.legs {
             report.ik_failures += 1;
             report.first_ik_failure.get_or_insert((t, e));
@@ -345,12 +237,4 @@ pub fn run_live(
         lg.close()?;
     }
     Ok(report)
-}
-
-/// The capture point deviation (world x, y, m) that the torso's tilt and rate of `s` give, for
-/// a pendulum of height `h` ([`capture_deviation`]).
-fn deviation(s: &crate::sensors::Sensors, h: f64) -> [f64; 2] {
-    let up = s.torso_rotation * nalgebra::Vector3::z();
-    let rate = s.torso_rate.cross(&up);
-    capture_deviation([up.x, up.y], [rate.x, rate.y], h)
 }

@@ -16,12 +16,14 @@ use gaitmix_mixer::step::Step;
 use nalgebra::{Isometry3, Vector3};
 
 use crate::book::{BookEvent, StepBook};
-use crate::closed_loop::{LoopConfig, LoopError, Push};
+use crate::config::LoopConfig;
+use crate::error::Error;
 use crate::evaluate::{Evaluator, FrameParts, TickEval, pose3};
 use crate::log::Pose3;
 use crate::report::Report;
 use crate::sensors::Sensors;
 use crate::world::Sim;
+use gaitmix_mixer::scenario::Push;
 
 /// The joint vector of the robot's first pose: the nominal posture with both legs solved (knee
 /// bent) for the sequence manager's first reference. The robot starts in it and the controller's
@@ -62,7 +64,7 @@ impl<'r> Plant<'r> {
         first: &BodyReference,
         q0: &[f64],
         contact_threshold_n: f64,
-    ) -> Result<Self, LoopError> {
+    ) -> Result<Self, Error> {
         let sim = Sim::new(robot, &cfg.sim, &first.torso.iso(), q0)?;
         Ok(Plant {
             robot,
@@ -116,6 +118,11 @@ impl<'r> Plant<'r> {
         events
     }
 
+    /// The step being played, as booked (the footprint it lands on).
+    pub fn booked(&self) -> Option<Step> {
+        self.book.current()
+    }
+
     /// The step being played took another footprint mid-step (`Walker::retarget`): its landing
     /// is booked against the new one. Returns the event to log and record
     /// ([`BookEvent::Moved`]).
@@ -141,9 +148,12 @@ impl<'r> Plant<'r> {
     pub fn actuate(&mut self, t: f64, q: &[f64], rates: &[f64]) {
         self.sim.command(q, rates);
         for p in &self.pushes {
-            if t >= p.t && t < p.t + p.duration {
-                self.sim
-                    .push_torso(&Vector3::new(p.force[0], p.force[1], p.force[2]));
+            if p.acts_at(t) {
+                let force = Vector3::from(p.force);
+                match p.point {
+                    None => self.sim.push_torso(&force),
+                    Some(at) => self.sim.push_torso_at(&force, &Vector3::from(at)),
+                }
             }
         }
         self.sim.step();

@@ -197,6 +197,8 @@ pub struct Sim {
     /// The sole sensors and the IMU.
     pub(crate) sensors: SensorSet,
     pub(crate) torso: RigidBodyHandle,
+    /// The torso link's frame in its body's.
+    torso_rel: Isometry3<f64>,
     n_q: usize,
     dt: f64,
 }
@@ -428,13 +430,14 @@ impl Sim {
         }
         servo.move_to_start(&mut world, q0);
         let sensors = SensorSet::new(m, feet, ground, cfg.noise);
-        let torso = link_body[m.torso()].0;
+        let (torso, torso_rel) = link_body[m.torso()];
         let mut sim = Sim {
             world,
             link_body,
             servo,
             sensors,
             torso,
+            torso_rel,
             n_q: m.n_q(),
             dt: cfg.dt,
         };
@@ -462,6 +465,25 @@ impl Sim {
     pub fn push_torso(&mut self, force: &Vector3<f64>) {
         if let Some(rb) = self.world.bodies.get_mut(self.torso) {
             rb.add_force(v3(force), true);
+        }
+    }
+
+    /// [`push_torso`](Self::push_torso) at the point `at` (m, in the torso link's frame): the
+    /// force at the torso body's centre of mass and its moment about it.
+    ///
+    /// rapier 0.36.1 takes a user torque on the multibody's root link (the torso) as 1/dt times
+    /// too strong: measured standing, 0.01 N·m moved the centre of pressure 19 mm (statics:
+    /// 0.02 mm) while a force of 100 N adds its 100 N to the soles. The moment is given scaled
+    /// by dt so that it acts as it should; `a_push_at_a_point_is_a_force_and_its_moment`
+    /// (crates/sim/tests/it/sim.rs) checks the statics and fails if rapier changes.
+    pub fn push_torso_at(&mut self, force: &Vector3<f64>, at: &Vector3<f64>) {
+        let dt = self.dt;
+        if let Some(rb) = self.world.bodies.get_mut(self.torso) {
+            let point = iso(rb.position()) * self.torso_rel * Point3::from(*at);
+            let c = rb.center_of_mass();
+            let com = Vector3::new(f64::from(c.x), f64::from(c.y), f64::from(c.z));
+            rb.add_force(v3(force), true);
+            rb.add_torque(v3(&((point.coords - com).cross(force) * dt)), true);
         }
     }
 

@@ -88,10 +88,12 @@ impl<'r> BalancerNode<'r> {
         })?;
         let q = initial_posture(robot, &body).map_err(NodeError::Posture)?;
         if q.len() > MAX_JOINTS {
-            return Err(NodeError::Library(format!(
-                "{} joints, the messages carry {MAX_JOINTS}",
-                q.len()
-            )));
+            return Err(NodeError::TooLarge {
+                joints: q.len(),
+                links: robot.model.n_links(),
+                max_joints: MAX_JOINTS,
+                max_links: gaitmix_ipc::msg::MAX_LINKS,
+            });
         }
         let mut kept = [None; KEPT];
         kept[0] = Some(first);

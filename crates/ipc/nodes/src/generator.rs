@@ -5,6 +5,10 @@
 //! it ([`respond`], the same logic as in one process). It keeps no state between requests: a
 //! restarted generator answers the next request as the old one would.
 //!
+//! A request that carries a move (push stepping in the sequence manager:
+//! [`gaitmix_mixer::capture::PushStepping::next_shift`]) has its footprint moved as in one process
+//! ([`Capturing`]), and the answer says so.
+//!
 //! No main planner (dead, or never started): the answer is "no command", and the sequence manager
 //! plays its stopping step.
 
@@ -21,11 +25,11 @@ use gaitmix_ipc::topic::{
     StepEventStreamWriter, StepRequestReader,
 };
 use gaitmix_ipc::{Ipc, topics, wire};
+use gaitmix_mixer::capture::{CaptureParams, Capturing, quick_step_time};
 use gaitmix_mixer::footprint::{Footprint, StepError};
 use gaitmix_mixer::generator::{Clamp, GenState, Generator};
 use gaitmix_mixer::main_planner::{Command, PlannerEvent, StepSink, respond};
-use gaitmix_mixer::mix::Patterns;
-use gaitmix_mixer::planner::{Input, plan_step};
+use gaitmix_mixer::planner::{Cadence, Input, plan_step};
 use gaitmix_mixer::step::Step;
 
 use crate::{Counters, GIVE_UP, NodeError, NodeOptions, RunWatch, Status, Wait, Waiter, wait_for};
@@ -35,6 +39,8 @@ struct Planning<'g, 'a> {
     g: &'g Generator<'a>,
     state: GenState,
     after: Option<GenState>,
+    /// The step time the step was planned with.
+    step_time: Option<f64>,
 }
 
 impl StepSink for Planning<'_, '_> {
@@ -53,6 +59,7 @@ impl StepSink for Planning<'_, '_> {
     fn command_paced(&mut self, fp: &Footprint, step_time: Option<f64>) -> Result<Step, StepError> {
         let (step, after) = self.g.plan_paced_from(&self.state, fp, step_time)?;
         self.after = Some(after);
+        self.step_time = step_time;
         Ok(step)
     }
 }
@@ -163,6 +170,7 @@ impl MainPlannerLink {
 pub struct GeneratorNode<'a> {
     ipc: Ipc,
     generator: Generator<'a>,
+    capture: CaptureParams,
     requests: StepRequestReader,
     steps: MixedStepWriter,
     events: StepEventStreamWriter,
@@ -177,22 +185,25 @@ pub struct GeneratorNode<'a> {
 }
 
 impl<'a> GeneratorNode<'a> {
-    /// Opens the topics of `opts.ns`; plans with `robot`'s limits on the `library` bytes.
+    /// Opens the topics of `opts.ns`; plans with `robot`'s limits on the `library` bytes and
+    /// its pace families `paces`, step times by `cadence`, moved footprints with `capture`.
     pub fn new(
         opts: &NodeOptions,
         robot: &LoadedRobot,
         library: &'a [u8],
+        paces: &[&'a [u8]],
+        cadence: Cadence,
+        capture: CaptureParams,
     ) -> Result<Self, NodeError> {
-        let lib = gaitmix_core::library::PatternLibrary::parse_for(library, robot.model.hash())
-            .map_err(|e| NodeError::Library(e.to_string()))?;
-        let patterns = Patterns::new(lib).map_err(|e| NodeError::Library(e.to_string()))?;
+        let patterns = gaitmix_mixer::walker::patterns_of(library, paces, &robot.model)?;
         // The state is the request's; `first` and the origin only seed an unused default.
-        let generator = Generator::new(
+        let mut generator = Generator::new(
             patterns,
             &robot.model.params,
             Side::Left,
             GroundPose::default(),
         );
+        generator.cadence = cadence;
         let ipc = Ipc::new(&opts.ns, "generator")?;
         let requests = StepRequestReader::open(&ipc, topics::STEP_REQUEST)?;
         let steps = MixedStepWriter::open(&ipc, topics::MIXED_STEP)?;
@@ -206,6 +217,7 @@ impl<'a> GeneratorNode<'a> {
         Ok(GeneratorNode {
             ipc,
             generator,
+            capture,
             requests,
             steps,
             events,
@@ -257,7 +269,11 @@ impl<'a> GeneratorNode<'a> {
             g: &self.generator,
             state,
             after: None,
+            step_time: None,
         };
+        // Push stepping's move of the footprint, as in one process.
+        let shift = (r.has_shift == 1 && r.shift.iter().all(|v| v.is_finite())).then_some(r.shift);
+        let quick = quick_step_time(&self.capture, &self.generator);
         let mut cursor = r.cursor as usize;
         let (ipc, link, events, liveness) =
             (&self.ipc, &mut self.link, &mut self.events, self.liveness);
@@ -265,25 +281,51 @@ impl<'a> GeneratorNode<'a> {
         let mut ask_error = None;
         let mut event_error = None;
         let mut seq = events.count();
-        let made = respond(
-            &mut cursor,
-            r.t,
-            r.tick as usize,
-            &mut |next, t| match link.ask(ipc, liveness, stamp_ns, next, t) {
-                Ok(c) => c,
-                Err(e) => {
-                    ask_error.get_or_insert(e);
-                    None
-                }
-            },
-            &mut planning,
-            &mut |e| {
-                seq += 1;
-                if let Err(e) = events.push(&planner_event(&e, seq, stamp_ns, r.t)) {
-                    event_error.get_or_insert(NodeError::Ipc(e));
-                }
-            },
-        );
+        let mut source = |next, t| match link.ask(ipc, liveness, stamp_ns, next, t) {
+            Ok(c) => c,
+            Err(e) => {
+                ask_error.get_or_insert(e);
+                None
+            }
+        };
+        let mut on_event = |e: PlannerEvent| {
+            seq += 1;
+            if let Err(e) = events.push(&planner_event(&e, seq, stamp_ns, r.t)) {
+                event_error.get_or_insert(NodeError::Ipc(e));
+            }
+        };
+        let mut answer = |sink: &mut dyn StepSink| {
+            respond(
+                &mut cursor,
+                r.t,
+                r.tick as usize,
+                &mut source,
+                sink,
+                &mut on_event,
+            )
+        };
+        let (made, moved) = match shift {
+            Some(shift) => {
+                let mut c = Capturing::with_step_time(&mut planning, shift, quick);
+                let made = answer(&mut c);
+                (made, c.moved)
+            }
+            None => (answer(&mut planning), None),
+        };
+        if let Some((asked, made)) = moved {
+            seq += 1;
+            let mut m = StepEventMsg {
+                header: Header { seq, stamp_ns },
+                t: r.t,
+                event: event::CAPTURED,
+                ..StepEventMsg::default()
+            };
+            m.from = wire::footprint(&asked);
+            m.footprint = wire::footprint(&made);
+            if let Err(e) = events.push(&m) {
+                event_error.get_or_insert(NodeError::Ipc(e));
+            }
+        }
         if let Some(e) = ask_error.or(event_error) {
             return Err(e);
         }
@@ -302,6 +344,12 @@ impl<'a> GeneratorNode<'a> {
                 msg.step = wire::step(&step);
                 msg.stopping = wire::stopping(&self.generator.stopping_from(&after));
                 msg.after = wire::gen_state(&after);
+                msg.has_step_time = u8::from(planning.step_time.is_some());
+                msg.step_time = planning.step_time.unwrap_or(0.0);
+                if let Some((asked, _)) = moved {
+                    msg.moved = 1;
+                    msg.moved_from = wire::footprint(&asked);
+                }
             }
             Ok(None) => msg.outcome = outcome::NONE,
             Err(_) => {

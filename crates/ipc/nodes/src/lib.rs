@@ -81,11 +81,23 @@ pub enum NodeError {
     #[error(transparent)]
     Ipc(#[from] IpcError),
     /// The pattern library does not fit the robot or the mixer.
-    #[error("pattern library: {0}")]
-    Library(String),
+    #[error(transparent)]
+    Library(#[from] gaitmix_mixer::walker::WalkerError),
+    /// The robot has more joints or links than the messages carry.
+    #[error("{joints} joints and {links} links; the messages carry {max_joints} and {max_links}")]
+    TooLarge {
+        /// The robot's joints.
+        joints: usize,
+        /// The robot's links.
+        links: usize,
+        /// The messages' joints.
+        max_joints: usize,
+        /// The messages' links.
+        max_links: usize,
+    },
     /// The robot's first posture has no IK solution.
     #[error("initial posture: {0}")]
-    Posture(gaitmix_core::posture::LegsError),
+    Posture(#[source] gaitmix_core::posture::LegsError),
     /// The simulation or the closed loop could not be set up.
     #[error(transparent)]
     Loop(#[from] gaitmix_sim::closed_loop::LoopError),
@@ -101,11 +113,12 @@ pub enum NodeError {
         /// Which message.
         what: &'static str,
         /// Why.
+        #[source]
         error: WireError,
     },
     /// A file could not be written.
     #[error("{0}: {1}")]
-    Io(String, std::io::Error),
+    Io(String, #[source] std::io::Error),
     /// A logger given neither a file nor a live view.
     #[error("the logger has nothing to write to: give it a log file, a live view or both")]
     NoOutput,

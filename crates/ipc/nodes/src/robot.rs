@@ -171,17 +171,16 @@ pub struct RobotNode<'r> {
 }
 
 impl<'r> RobotNode<'r> {
-    /// Opens the topics of `opts.ns` for `robot` with its pattern library `library` (to check
-    /// the steps the sequence manager reports).
+    /// Opens the topics of `opts.ns` for `robot` with its pattern library `library` and pace
+    /// families `paces` (to check the steps the sequence manager reports).
     pub fn new(
         node: &NodeOptions,
         robot: &'r LoadedRobot,
         library: &'r [u8],
+        paces: &[&'r [u8]],
         opts: RobotOptions,
     ) -> Result<Self, NodeError> {
-        let lib = gaitmix_core::library::PatternLibrary::parse_for(library, robot.model.hash())
-            .map_err(|e| NodeError::Library(e.to_string()))?;
-        let patterns = Patterns::new(lib).map_err(|e| NodeError::Library(e.to_string()))?;
+        let patterns = gaitmix_mixer::walker::patterns_of(library, paces, &robot.model)?;
         let dt = patterns.lib.sample_period;
         let ipc = Ipc::new(&node.ns, "robot")?;
         let sensors = SensorsWriter::open(&ipc, topics::SENSORS)?;
@@ -198,11 +197,12 @@ impl<'r> RobotNode<'r> {
         let refs_waiter = Waiter::new(&[refs.fd()])?;
         let logger_waiter = Waiter::new(&[logger.fd()])?;
         if robot.model.n_q() > MAX_JOINTS || robot.model.n_links() > MAX_LINKS {
-            return Err(NodeError::Library(format!(
-                "{} joints and {} links; the messages carry {MAX_JOINTS} and {MAX_LINKS}",
-                robot.model.n_q(),
-                robot.model.n_links()
-            )));
+            return Err(NodeError::TooLarge {
+                joints: robot.model.n_q(),
+                links: robot.model.n_links(),
+                max_joints: MAX_JOINTS,
+                max_links: MAX_LINKS,
+            });
         }
         Ok(RobotNode {
             ipc,
@@ -314,8 +314,10 @@ impl<'r> RobotNode<'r> {
         }
     }
 
-    /// The clock of the sequence manager: tick `k` is being stepped.
-    fn publish_tick(&mut self, k: u64, end: bool) -> Result<(), NodeError> {
+    /// The clock of the sequence manager: tick `k` is being stepped; with it the torso's lean
+    /// the controller read on this tick (push stepping decides the next tick on it).
+    fn publish_tick(&mut self, k: u64, plant: &Plant, end: bool) -> Result<(), NodeError> {
+        let lean = plant.last_sensors().map(|_| plant.readings().lean());
         self.clock.write(&TickMsg {
             header: Header {
                 seq: k,
@@ -323,7 +325,9 @@ impl<'r> RobotNode<'r> {
             },
             run: self.run_id,
             end: u8::from(end),
-            _pad: [0; 7],
+            has_lean: u8::from(lean.is_some()),
+            _pad: [0; 6],
+            lean: lean.unwrap_or_default(),
         })?;
         Ok(())
     }
@@ -538,7 +542,7 @@ impl<'r> RobotNode<'r> {
                 }
             }
             // The sequence manager computes tick k + 1 while this one steps.
-            self.publish_tick(k, false)?;
+            self.publish_tick(k, &plant, false)?;
             let use_rates = if got.is_some() || self.opts.inprocess_balancer {
                 &rates
             } else {
@@ -598,6 +602,21 @@ impl<'r> RobotNode<'r> {
                 let msg = book_event(e, self.step_events.count() + 1, k * self.dt_ns, t);
                 self.step_events.push(&msg)?;
             }
+            // The sequence manager moved the step being played to catch a push: its landing is
+            // booked against the new footprint, as in one process.
+            if r.flags & ref_flags::MOVED != 0
+                && let Some(step) = started
+            {
+                let asked = plant.booked().map(|s| s.footprint);
+                if let Some(e) = plant.retarget(Some(step)) {
+                    report.record(&e);
+                    if let Some(asked) = asked {
+                        report.captured.push((t, asked, step.footprint));
+                    }
+                    let msg = book_event(&e, self.step_events.count() + 1, k * self.dt_ns, t);
+                    self.step_events.push(&msg)?;
+                }
+            }
             plant.actuate(t, &q, use_rates);
             let eval = plant.sense(&body, &mut report);
             if k.is_multiple_of(self.opts.cfg.log_every.max(1) as u64) {
@@ -646,7 +665,7 @@ impl<'r> RobotNode<'r> {
         report.wall_s = wall0.elapsed().as_secs_f64();
         // The last message of the run: the others end with it.
         self.publish_sensors(k, &plant, true)?;
-        self.publish_tick(k, true)?;
+        self.publish_tick(k, &plant, true)?;
         let frames = self.frames.count();
         let events = self.step_events.count();
         plant.finish(&mut report);
@@ -735,6 +754,11 @@ fn planner_event(e: &StepEventMsg, report: &mut Report) {
         }
         event::CLAMPED => report.clamped.push((
             e.index as usize,
+            wire::footprint_of(&e.from),
+            wire::footprint_of(&e.footprint),
+        )),
+        event::CAPTURED => report.captured.push((
+            e.t,
             wire::footprint_of(&e.from),
             wire::footprint_of(&e.footprint),
         )),

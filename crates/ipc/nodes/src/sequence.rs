@@ -7,22 +7,27 @@
 //! From 100 ms before a step's end it requests the next step from the generator, with the state
 //! to plan from; in lockstep it waits for the answer before its next tick (a step answered at tick
 //! `k` is played from tick `k + 1`, as in one process). With no generator, or a main planner gone,
-//! nothing is queued and it plays the stopping step it holds ([`SequenceManager::stopping`]).
+//! nothing is queued and it plays the stopping step it holds
+//! ([`gaitmix_mixer::sequence::SequenceManager::stopping`]).
+//!
+//! It holds a [`Walker`] (the sequence manager with a generator for the state, the stopping steps
+//! and mid-step moves) whose steps come planned from the generator node
+//! ([`Walker::push_planned`]), so push stepping runs here as in one process ([`PushStepping`]): it
+//! decides each tick on the torso's lean the robot's clock carries, moves the next footprint in
+//! the request and the step being played on its own.
 
 use std::time::Duration;
 
 use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::Side;
-use gaitmix_core::pose::GroundPose;
 use gaitmix_ipc::msg::{
     Header, MixedStepMsg, ReferenceMsg, StepMsg, StepRequestMsg, outcome, ref_flags,
 };
 use gaitmix_ipc::topic::{MixedStepReader, ReferenceStreamWriter, StepRequestWriter, TickReader};
 use gaitmix_ipc::{Bell, Ipc, WireError, bells, topics, wire};
-use gaitmix_mixer::generator::{GenState, Generator};
+use gaitmix_mixer::capture::{CaptureParams, PushStepping};
 use gaitmix_mixer::mix::Patterns;
-use gaitmix_mixer::sequence::{NOTICE_S, SequenceManager};
-use gaitmix_mixer::walker::rest_pose;
+use gaitmix_mixer::walker::Walker;
 
 use crate::{
     Counters, GIVE_UP, NodeError, NodeOptions, RunWatch, Status, Timing, Wait, Waiter, alive,
@@ -32,8 +37,8 @@ use crate::{
 /// The sequence manager as a process.
 pub struct SequenceNode<'a> {
     ipc: Ipc,
-    generator: Generator<'a>,
-    seq: SequenceManager,
+    walker: Walker<'a>,
+    stepping: PushStepping,
     clock: TickReader,
     requests: StepRequestWriter,
     answers: MixedStepReader,
@@ -42,8 +47,6 @@ pub struct SequenceNode<'a> {
     balancer_bell: Bell,
     waiter: Waiter,
     answer_waiter: Waiter,
-    /// The state after the last queued step (or the stopping step being played).
-    basis_state: GenState,
     basis: u64,
     cursor: u64,
     done: bool,
@@ -67,19 +70,18 @@ pub struct SequenceNode<'a> {
 
 impl<'a> SequenceNode<'a> {
     /// Opens the topics of `opts.ns`; the robot at rest at the origin with the `first` foot to
-    /// swing first, the pattern library `library` (as `Walker::from_library`).
+    /// swing first, the pattern library `library` and its pace families `paces` (as
+    /// `Walker::from_paces`), push stepping with `capture`.
     pub fn new(
         opts: &NodeOptions,
         robot: &LoadedRobot,
         library: &'a [u8],
+        paces: &[&'a [u8]],
         first: Side,
+        capture: CaptureParams,
     ) -> Result<Self, NodeError> {
-        let lib = gaitmix_core::library::PatternLibrary::parse_for(library, robot.model.hash())
-            .map_err(|e| NodeError::Library(e.to_string()))?;
-        let patterns = Patterns::new(lib).map_err(|e| NodeError::Library(e.to_string()))?;
-        let generator = Generator::new(patterns, &robot.model.params, first, GroundPose::default());
-        let dt = generator.patterns.lib.sample_period;
-        let seq = SequenceManager::new(rest_pose(&generator), generator.stopping(), dt, NOTICE_S);
+        let walker = Walker::from_paces(library, paces, &robot.model, first)?;
+        let dt = walker.dt();
         let ipc = Ipc::new(&opts.ns, "sequence-manager")?;
         let clock = TickReader::open(&ipc, topics::TICK)?;
         let requests = StepRequestWriter::open(&ipc, topics::STEP_REQUEST)?;
@@ -89,10 +91,9 @@ impl<'a> SequenceNode<'a> {
         let waiter = Waiter::new(&[clock.fd(), answers.fd()])?;
         let answer_waiter = Waiter::new(&[answers.fd()])?;
         Ok(SequenceNode {
-            basis_state: *generator.state(),
             ipc,
-            generator,
-            seq,
+            walker,
+            stepping: PushStepping::new(capture),
             clock,
             requests,
             answers,
@@ -119,7 +120,7 @@ impl<'a> SequenceNode<'a> {
     }
 
     fn patterns(&self) -> &Patterns<'a> {
-        &self.generator.patterns
+        self.walker.patterns()
     }
 
     /// In lockstep, waits until a generator is there (so the first request is answered as in
@@ -174,6 +175,9 @@ impl<'a> SequenceNode<'a> {
                 self.counters.refused += 1;
             } else {
                 self.counters.handled += 1;
+                // Push stepping decides the next tick on the lean the controller read on this
+                // one.
+                self.stepping.observe((s.has_lean == 1).then_some(s.lean));
                 // One tick ahead of the robot; after a gap (real time) catch up.
                 while self.next_tick <= s.header.seq + 1 {
                     self.compute_tick()?;
@@ -192,23 +196,26 @@ impl<'a> SequenceNode<'a> {
     fn compute_tick(&mut self) -> Result<(), NodeError> {
         let j = self.next_tick;
         self.next_tick += 1;
-        let tick = self.seq.tick(&self.generator.patterns);
-        if let Some(after) = tick.fallback {
+        let tick = self.walker.tick();
+        if tick.fallback.is_some() {
             // A stopping step started on its own: the generator continues from after it.
-            self.basis_state = after;
             self.basis += 1;
         }
         let stamp_ns = j.saturating_mul(self.dt_ns);
-        if tick.request_next && self.seq.queued() == 0 {
+        if tick.request_next && self.walker.queued() == 0 {
             self.request_seq += 1;
             let seq = self.request_seq;
+            let shift = self.stepping.next_shift(&self.walker, &tick);
             self.requests.write(&StepRequestMsg {
                 header: Header { seq, stamp_ns },
                 tick: j,
                 t: tick.t,
                 basis: self.basis,
                 cursor: self.cursor,
-                state: wire::gen_state(&self.basis_state),
+                state: wire::gen_state(self.walker.state()),
+                has_shift: u8::from(shift.is_some()),
+                _pad: [0; 7],
+                shift: shift.unwrap_or_default(),
             })?;
             if self.timing == Timing::RealTime {
                 self.pending_since
@@ -232,8 +239,13 @@ impl<'a> SequenceNode<'a> {
                 }
             }
         }
+        // The step being played moved to catch a push (the robot books it anew).
+        let moved = self.stepping.on_tick(&mut self.walker, &tick).is_some();
         let at_rest = tick.kind.is_none();
         let mut flags = 0;
+        if moved {
+            flags |= ref_flags::MOVED;
+        }
         if tick.step_started {
             flags |= ref_flags::STEP_STARTED;
         }
@@ -243,14 +255,14 @@ impl<'a> SequenceNode<'a> {
         if tick.stopping {
             flags |= ref_flags::STOPPING;
         }
-        if self.done && at_rest && self.seq.queued() == 0 {
+        if self.done && at_rest && self.walker.queued() == 0 {
             flags |= ref_flags::FINISHED;
         }
         if at_rest && (self.no_command || self.answers.writers() == 0) {
             flags |= ref_flags::STRANDED;
         }
         let step = self
-            .seq
+            .walker
             .current()
             .map_or(StepMsg::default(), |s| wire::step(&s));
         self.refs.push(&ReferenceMsg {
@@ -288,11 +300,15 @@ impl<'a> SequenceNode<'a> {
                 let step = wire::step_of(&a.step, self.patterns())?;
                 let stopping = wire::stopping_of(&a.stopping, self.patterns())?;
                 let after = wire::gen_state_of(&a.after)?;
-                self.seq
-                    .push(step, stopping)
+                let step_time = match a.has_step_time {
+                    0 => None,
+                    1 if a.step_time.is_finite() => Some(a.step_time),
+                    _ => return Err(WireError::BadStep("step_time")),
+                };
+                self.walker
+                    .push_planned(step, stopping, after, step_time)
                     .map_err(|_| WireError::BadStep("queue full"))?;
                 self.queued += 1;
-                self.basis_state = after;
                 self.basis += 1;
                 self.cursor = a.cursor;
                 self.done = false;

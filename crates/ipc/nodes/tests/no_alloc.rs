@@ -87,8 +87,15 @@ fn walk(scenario_text: &'static str, tag: &str) {
         threads.push((
             "generator",
             std::thread::spawn(move || {
-                let mut n = gaitmix_nodes::generator::GeneratorNode::new(&opts, robot, lib)
-                    .expect("generator");
+                let mut n = gaitmix_nodes::generator::GeneratorNode::new(
+                    &opts,
+                    robot,
+                    lib,
+                    &[],
+                    gaitmix_mixer::Cadence::Fixed,
+                    capture(robot),
+                )
+                .expect("generator");
                 counted(&tick, || n.step(timeout).expect("generator step"))
             }),
         ));
@@ -98,8 +105,15 @@ fn walk(scenario_text: &'static str, tag: &str) {
         threads.push((
             "sequence manager",
             std::thread::spawn(move || {
-                let mut n = gaitmix_nodes::sequence::SequenceNode::new(&opts, robot, lib, sc.first)
-                    .expect("sequence manager");
+                let mut n = gaitmix_nodes::sequence::SequenceNode::new(
+                    &opts,
+                    robot,
+                    lib,
+                    &[],
+                    sc.first,
+                    capture(robot),
+                )
+                .expect("sequence manager");
                 assert!(n.start().expect("start"));
                 counted(&tick, || n.step(timeout).expect("sequence manager step"))
             }),
@@ -123,7 +137,7 @@ fn walk(scenario_text: &'static str, tag: &str) {
         first: sc.first,
         ..LoopConfig::for_robot(robot)
     };
-    let mut node = RobotNode::new(&opts, robot, lib, RobotOptions::new(cfg)).expect("robot");
+    let mut node = RobotNode::new(&opts, robot, lib, &[], RobotOptions::new(cfg)).expect("robot");
     let t = tick.clone();
     let summary = node
         .run_with(&mut |k| t.store(k, Ordering::Relaxed))
@@ -149,4 +163,11 @@ fn control_nodes_allocate_nothing_after_start_up_forward() {
 #[test]
 fn control_nodes_allocate_nothing_after_start_up_demo_timeline() {
     walk(DEMO, "alloc-demo");
+}
+
+/// Push stepping on (it watches the lean every tick; nothing pushes the robot here).
+fn capture(robot: &gaitmix_core::load::LoadedRobot) -> gaitmix_mixer::capture::CaptureParams {
+    let mut c = LoopConfig::for_robot(robot).capture;
+    c.enabled = true;
+    c
 }

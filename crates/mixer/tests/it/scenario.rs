@@ -82,3 +82,67 @@ fn the_cadence_is_fixed_unless_natural_is_asked_for() {
         other => panic!("expected a parse error, got {other:?}"),
     }
 }
+
+/// `[[push]]`: pushes on the torso, in file order, SI units (the point from mm to m); none by
+/// default; a negative start, a duration that is not positive, a non-finite force or point, a
+/// force of other than three components and unknown keys are refused with the push named.
+#[test]
+fn pushes_are_read_in_si_units_and_bad_ones_refused() {
+    use gaitmix_mixer::scenario::Push;
+    let steps = "[[step]]\n[[step]]\n";
+    assert!(Scenario::parse(steps).expect("valid").pushes.is_empty());
+    let text = format!(
+        "{steps}[[push]]\nt_s = 3.5\nduration_s = 0.1\nforce_n = [250, 0, 0]\n\
+         [[push]]\nt_s = 1.0\nduration_s = 0.2\nforce_n = [0, -30, 5]\npoint_mm = [10, 0, 100]\n"
+    );
+    let sc = Scenario::parse(&text).expect("valid");
+    assert_eq!(
+        sc.pushes,
+        vec![
+            Push::at_com(3.5, 0.1, [250.0, 0.0, 0.0]),
+            Push {
+                t: 1.0,
+                duration: 0.2,
+                force: [0.0, -30.0, 5.0],
+                point: Some([0.01, 0.0, 0.1]),
+            },
+        ]
+    );
+    assert!(sc.pushes[0].acts_at(3.5) && sc.pushes[0].acts_at(3.59));
+    assert!(!sc.pushes[0].acts_at(3.6) && !sc.pushes[0].acts_at(3.49));
+    let bad = [
+        (
+            "t_s = -1.0\nduration_s = 0.1\nforce_n = [1, 0, 0]",
+            "push 1: t_s = -1",
+        ),
+        (
+            "t_s = 1.0\nduration_s = 0.0\nforce_n = [1, 0, 0]",
+            "push 1: duration_s = 0",
+        ),
+        (
+            "t_s = 1.0\nduration_s = nan\nforce_n = [1, 0, 0]",
+            "push 1: duration_s = NaN",
+        ),
+        (
+            "t_s = 1.0\nduration_s = 0.1\nforce_n = [inf, 0, 0]",
+            "push 1: force_n = inf",
+        ),
+        (
+            "t_s = 1.0\nduration_s = 0.1\nforce_n = [1, 0, 0]\npoint_mm = [0, nan, 0]",
+            "push 1: point_mm = NaN",
+        ),
+        (
+            "t_s = 1.0\nduration_s = 0.1\nforce_n = [1, 0]",
+            "invalid length 2",
+        ),
+        (
+            "t_s = 1.0\nduration_s = 0.1\nforce = [1, 0, 0]",
+            "unknown field `force`",
+        ),
+    ];
+    for (push, expected) in bad {
+        let text = format!("{steps}[[push]]\n{push}\n");
+        let msg = Scenario::parse(&text).expect_err(&text).to_string();
+        assert!(msg.contains(expected), "{push:?}: {msg:?}");
+    }
+}

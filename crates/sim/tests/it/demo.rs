@@ -155,11 +155,11 @@ fn the_balancer_keeps_h6_up_under_three_30_n_pushes() {
     for k in 0..3 {
         let u = rng.unit();
         let a = u * std::f64::consts::TAU;
-        cfg.pushes.push(Push {
-            t: 4.0 + 14.0 * k as f64 + 6.0 * u,
-            duration: 0.1,
-            force: [30.0 * a.cos(), 30.0 * a.sin(), 0.0],
-        });
+        cfg.pushes.push(Push::at_com(
+            4.0 + 14.0 * k as f64 + 6.0 * u,
+            0.1,
+            [30.0 * a.cos(), 30.0 * a.sin(), 0.0],
+        ));
     }
     let r = run(&robot, H6_LIBRARY, demo().script(), &cfg, None, &mut |_| {}).expect("runs");
     println!(

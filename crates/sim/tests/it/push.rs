@@ -11,19 +11,11 @@ use gaitmix_sim::report::Report;
 
 /// The push: 250 N forward for 0.1 s at 3.85 s, late in the fourth step of stepping in place
 /// (the balancer alone survives 200 N from this side: docs/results.md).
-const PUSH: Push = Push {
-    t: 3.85,
-    duration: 0.1,
-    force: [250.0, 0.0, 0.0],
-};
+const PUSH: Push = Push::at_com(3.85, 0.1, [250.0, 0.0, 0.0]);
 
 /// 250 N forwards at 3.4 s: the fourth step of stepping in place (3.2-4.2 s) has just lifted its
 /// foot.
-const EARLY: Push = Push {
-    t: 3.4,
-    duration: 0.1,
-    force: [250.0, 0.0, 0.0],
-};
+const EARLY: Push = Push::at_com(3.4, 0.1, [250.0, 0.0, 0.0]);
 
 fn walk(robot: &LoadedRobot, stepping: bool, pushes: Vec<Push>, fps: &[Footprint]) -> Report {
     walk_logged(robot, stepping, pushes, fps, None)
@@ -126,11 +118,7 @@ fn an_early_push_is_caught_by_a_quicker_step_and_a_side_push_by_a_step_out() {
     let fps = [Footprint::default(); 10];
     let early = EARLY;
     // To the right, 300 N at 3.5 s, while the right foot swings.
-    let side = Push {
-        t: 3.5,
-        duration: 0.1,
-        force: [0.0, -300.0, 0.0],
-    };
+    let side = Push::at_com(3.5, 0.1, [0.0, -300.0, 0.0]);
     for (name, push) in [("early forward", early), ("right", side)] {
         let alone = walk(&robot, false, vec![push], &fps);
         let stepping = walk(&robot, true, vec![push], &fps);
@@ -259,10 +247,12 @@ fn above_the_pendulum_bound_stepping_falls_as_the_balancer_alone_does() {
     let (p, tau) = (&robot.model.params, rb.worst_touchdown());
     let bound = rb.pendulum;
     let above = ((FAILS + bound.extra_force(tau)) / 10.0).floor() * 10.0 + 10.0;
-    let at = |force: f64| Push {
-        t: 3.2 + p.normal_step - 0.5 * p.double_support,
-        duration: 0.1,
-        force: [force, 0.0, 0.0],
+    let at = |force: f64| {
+        Push::at_com(
+            3.2 + p.normal_step - 0.5 * p.double_support,
+            0.1,
+            [force, 0.0, 0.0],
+        )
     };
     let fps = [Footprint::default(); 10];
     let alone = walk(&robot, false, vec![at(FAILS)], &fps);

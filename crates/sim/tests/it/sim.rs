@@ -21,14 +21,20 @@ fn h6() -> (LoadedRobot, Vec<u8>) {
     (robot, lib)
 }
 
+/// The simulated robot in its nominal posture over its soles, and that posture's joint angles.
+fn nominal(robot: &LoadedRobot) -> (Sim, Vec<f64>) {
+    let m = &robot.model;
+    let mut q = vec![0.0; m.n_q()];
+    nominal_q(m, &mut q).expect("posture");
+    let sim = Sim::new(robot, &SimConfig::for_robot(robot), &nominal_torso(m), &q).expect("sim");
+    (sim, q)
+}
+
 #[test]
 fn h6_stands_on_its_soles() {
     let (robot, _) = h6();
     let m = &robot.model;
-    let mut q = vec![0.0; m.n_q()];
-    nominal_q(m, &mut q).expect("posture");
-    let mut sim =
-        Sim::new(&robot, &SimConfig::for_robot(&robot), &nominal_torso(m), &q).expect("sim");
+    let (mut sim, q) = nominal(&robot);
     for _ in 0..1000 {
         sim.set_targets(&q);
         sim.step();
@@ -152,4 +158,56 @@ fn same_inputs_give_identical_logs() {
     assert_eq!(runs[0].1, runs[1].1, "message streams differ");
     assert_eq!(runs[0].0.footprints, runs[1].0.footprints);
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `Sim::push_torso_at`: standing, 100 N pressing the torso down at a point P 100 mm in front of
+/// the torso link's centre of mass (P given in the torso link's frame) is carried by the soles,
+/// and moves their centre of pressure towards P by statics, `100 N (x_P - x_0) / (m g + 100 N)`
+/// from where it stood (`x_0`), within the contact solver's settling (the standing test's 5 %
+/// of the weight, 3 mm).
+#[test]
+fn a_push_at_a_point_is_a_force_and_its_moment() {
+    let (robot, _) = h6();
+    let m = &robot.model;
+    let (mut sim, q) = nominal(&robot);
+    let settle = |sim: &mut Sim, push: Option<nalgebra::Vector3<f64>>| {
+        // 1 s, as the standing test (rapier puts a body at rest to sleep soon after).
+        for _ in 0..1000 {
+            sim.set_targets(&q);
+            if let Some(at) = push {
+                sim.push_torso_at(&nalgebra::Vector3::new(0.0, 0.0, -100.0), &at);
+            }
+            sim.step();
+        }
+        let s = sim.sensors(&robot);
+        let total = s.soles[0].total + s.soles[1].total;
+        let z = sim.link_poses()[m.torso()].translation.vector.z;
+        (
+            total,
+            s.cop_world
+                .unwrap_or_else(|| panic!("standing: {total} N, torso at {z} m")),
+        )
+    };
+    let (f0, cop0) = settle(&mut sim, None);
+    let torso = m.links().nth(m.torso()).expect("the torso link");
+    let pose = sim.link_poses()[m.torso()];
+    // 100 mm ahead (world x) of the torso link's centre of mass, in the torso link's frame.
+    let com_world = pose * nalgebra::Point3::from(torso.com);
+    let at = pose.inverse() * (com_world + nalgebra::Vector3::new(0.1, 0.0, 0.0));
+    println!("standing: {f0:.1} N at {cop0:?}; pushed at {at:?} (torso frame)");
+    let (f1, cop1) = settle(&mut sim, Some(at.coords));
+    let weight = m.total_mass() * gaitmix_core::GRAVITY;
+    let expected = 100.0 * (com_world.x + 0.1 - cop0[0]) / (weight + 100.0);
+    println!(
+        "soles {f0:.1} -> {f1:.1} N; centre of pressure moved {:.1} mm (statics: {:.1} mm)",
+        (cop1[0] - cop0[0]) * 1e3,
+        expected * 1e3
+    );
+    assert!((f1 - f0 - 100.0).abs() < 0.05 * weight, "{f0} -> {f1} N");
+    assert!(
+        (cop1[0] - cop0[0] - expected).abs() < 3e-3,
+        "CoP moved {:.1} mm",
+        (cop1[0] - cop0[0]) * 1e3
+    );
+    assert!((cop1[1] - cop0[1]).abs() < 3e-3, "CoP moved sideways");
 }
