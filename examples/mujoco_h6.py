@@ -399,6 +399,19 @@ class MujocoRobot:
         self.clamped = signs
         self.torque = np.where(signs != 0, signs * self.effort, law)
 
+    def push(self, pushes: list[tuple[np.ndarray, np.ndarray | None]]) -> None:
+        """The forces on the torso for the next steps: each (force N, world frame; point m in
+        the torso link's frame, or None for its centre of mass), as one wrench at the centre of
+        mass (``xfrc_applied``); an empty list: none."""
+        wrench = np.zeros(6)
+        com = self.data.xipos[self._torso]
+        for force, point in pushes:
+            wrench[:3] += force
+            if point is not None:
+                at = self.data.xpos[self._torso] + self.torso_rotation() @ point
+                wrench[3:] += np.cross(at - com, force)
+        self.data.xfrc_applied[self._torso] = wrench
+
     def q(self) -> np.ndarray:
         """Joint angles, rad, gaitmix order."""
         return self.data.qpos[self._qpos].copy()
@@ -624,6 +637,12 @@ def walk(
 
     report = WalkReport()
     names = sim.joint_names
+    # The scenario's pushes (``[[push]]``): (start s, end s, force N, point m or None).
+    pushes = [
+        (t, t + duration, np.asarray(force, dtype=float),
+         None if point is None else np.asarray(point, dtype=float) * 1e-3)
+        for t, duration, force, point in scenario.pushes
+    ]
     torque_ticks = np.zeros(len(names), dtype=np.int64)
     velocity_ticks = np.zeros(len(names), dtype=np.int64)
     errors: list[float] = []
@@ -668,6 +687,9 @@ def walk(
             if status.ik_error is not None:
                 report.ik_failures += 1
             sim.command(targets, rates)
+            if pushes:
+                t = k * dt
+                sim.push([(f, p) for start, end, f, p in pushes if start <= t < end])
             sim.step()
             wrenches = [sim.foot_wrench(0), sim.foot_wrench(1)]
             readings.append((wrenches, sim.torso_quat(), sim.torso_rate(), sim.q()))

@@ -85,6 +85,12 @@ class Scenario:
     def timeline(self) -> Optional[list[tuple[float, float, float, float]]]:
         """(t s, forward, sideward, turn) per entry, or None for footprints."""
     @property
+    def pushes(
+        self,
+    ) -> list[tuple[float, float, tuple[float, float, float], Optional[tuple[float, float, float]]]]:
+        """(t s, duration s, (fx, fy, fz) N, point in the torso link's frame mm or None for its
+        centre of mass) per ``[[push]]`` entry; ``simulate(scenario=...)`` applies them."""
+    @property
     def expected_duration(self) -> float:
         """A rough duration, s."""
 

@@ -73,6 +73,22 @@ impl Scenario {
         }
     }
 
+    /// The pushes on the torso (`[[push]]`): (t s, duration s, (fx, fy, fz) N, point in the
+    /// torso link's frame in mm or None for its centre of mass), in file order.
+    #[getter]
+    #[allow(clippy::type_complexity)]
+    fn pushes(&self) -> Vec<(f64, f64, (f64, f64, f64), Option<(f64, f64, f64)>)> {
+        self.inner
+            .pushes
+            .iter()
+            .map(|p| {
+                let [fx, fy, fz] = p.force;
+                let point = p.point.map(|[x, y, z]| (x * 1e3, y * 1e3, z * 1e3));
+                (p.t, p.duration, (fx, fy, fz), point)
+            })
+            .collect()
+    }
+
     /// A rough duration, s: the timeline's last time or 1.1 s per footprint, plus 4 s.
     #[getter]
     fn expected_duration(&self) -> f64 {

@@ -189,11 +189,7 @@ pub(crate) fn simulate(
     let pushes: Vec<Push> = pushes
         .unwrap_or_default()
         .into_iter()
-        .map(|(t, duration, fx, fy, fz)| Push {
-            t,
-            duration,
-            force: [fx, fy, fz],
-        })
+        .map(|(t, duration, fx, fy, fz)| Push::at_com(t, duration, [fx, fy, fz]))
         .collect();
     if pushes.iter().any(|p| {
         !(p.t.is_finite() && p.duration.is_finite() && p.force.iter().all(|f| f.is_finite()))
@@ -222,7 +218,11 @@ pub(crate) fn simulate(
             force_std: noise_n,
         });
     }
-    cfg.pushes = pushes;
+    // The scenario's own pushes, then those given here.
+    cfg.pushes = match scenario {
+        Some(sc) => sc.inner.pushes.iter().copied().chain(pushes).collect(),
+        None => pushes,
+    };
     cfg.max_s = max_s;
     if !(capture_gain.is_finite() && (0.0..=10.0).contains(&capture_gain)) {
         return Err(PyValueError::new_err("capture_gain must be in [0, 10]"));

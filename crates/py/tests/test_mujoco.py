@@ -269,3 +269,58 @@ def test_h6_walks_with_model_errors_and_a_sensor_delay():
     assert r.steps == 6
     assert r.max_footprint_error <= 0.010
     assert r.max_torque_ratio <= 1.0 + 1e-12
+
+
+def test_a_push_on_the_torso_is_carried_by_the_feet():
+    """`MujocoRobot.push`: standing at rest, 100 N pressing the torso down at a point P 100 mm
+    in front of the torso's centre of mass (P given in the torso link's frame) is carried by the
+    feet: their normal forces sum to the weight plus 100 N once settled, and their centre of
+    pressure moves towards P by statics, 100 N (x_P - x_0) / (m g + 100 N) from where it stood
+    (x_0), to the solver's settling."""
+    robot = gaitmix.Robot()
+    walker = gaitmix.Walker(robot)
+    sim = mujoco_h6.MujocoRobot(robot.joint_names)
+    tick = walker.tick()
+    sim.set_rest(tick.torso, robot.legs_ik(tick.torso, tick.left, tick.right))
+
+    def settled():
+        for _ in range(1500):
+            sim.step()
+        forces, cop = 0.0, np.zeros(2)
+        for side in (0, 1):
+            origin, rotation = sim.sole_frame(side)
+            w = sim.foot_wrench(side)
+            local = np.array([-w[4] / w[2], w[3] / w[2], 0.0])
+            cop += w[2] * (origin + rotation @ local)[:2]
+            forces += w[2]
+        return forces, cop / forces
+
+    weight = robot.mass * 9.81
+    f0, cop0 = settled()
+    assert f0 == pytest.approx(weight, rel=1e-4)
+    com = sim.data.xipos[sim._torso].copy()
+    # The point 100 mm ahead of the torso's centre of mass, in the torso link's frame.
+    ahead = sim.torso_rotation().T @ (com + np.array([0.1, 0.0, 0.0]) - sim.data.xpos[sim._torso])
+    sim.push([(np.array([0.0, 0.0, -100.0]), ahead)])
+    f1, cop1 = settled()
+    assert f1 == pytest.approx(weight + 100.0, rel=1e-4)
+    expected = 100.0 * (com[0] + 0.1 - cop0[0]) / (weight + 100.0)
+    assert cop1[0] - cop0[0] == pytest.approx(expected, abs=1e-3)
+    assert abs(cop1[1] - cop0[1]) < 1e-3
+    sim.push([])
+    f2, _ = settled()
+    assert f2 == pytest.approx(weight, rel=1e-4)
+
+
+def test_the_scenarios_pushes_reach_the_mujoco_walk():
+    """examples/push.toml (stepping in place, 250 N forwards for 0.1 s at 3.85 s, more than the
+    balancer alone holds in rapier): its `[[push]]` is applied by `walk`. The pushed walk tilts
+    the torso further than the same walk without the push (25 N s on 55 kg is 0.45 m/s of the
+    centre of mass), or falls."""
+    text = (ROOT / "examples" / "push.toml").read_text()
+    pushed = mujoco_h6.walk(gaitmix.Scenario.parse(text))
+    calm = mujoco_h6.walk(gaitmix.Scenario.parse(text.split("[[push]]")[0]))
+    assert not calm.fell
+    assert gaitmix.Scenario.parse(text).pushes == [(3.85, 0.1, (250.0, 0.0, 0.0), None)]
+    assert pushed.fell or pushed.max_tilt_deg > calm.max_tilt_deg + 1.0, (
+        pushed.max_tilt_deg, calm.max_tilt_deg)
