@@ -73,7 +73,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            if let Some(i) = e.downcast_ref::<commands::sim::Interrupted>() {
+            if let Some(i) = e.downcast_ref::<commands::interrupt::Interrupted>() {
                 eprintln!("{i}");
                 return ExitCode::from(i.exit_code());
             }

@@ -13,7 +13,7 @@ use anyhow::Context;
 use gaitmix_ipc::Ipc;
 
 use super::node::{Module, RunArgs, namespace};
-use super::sim::SimArgs;
+use super::sim_args::SimArgs;
 
 /// Arguments of `gaitmix launch`.
 #[derive(clap::Args)]
@@ -241,7 +241,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             (Some(l), _) => format!("; the logger did not finish {}", l.display()),
             (None, _) => String::new(),
         };
-        return Err(super::sim::Interrupted::of_processes(sig, log).into());
+        return Err(super::interrupt::Interrupted::of_processes(sig, log).into());
     }
     Ok(())
 }

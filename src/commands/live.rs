@@ -6,8 +6,8 @@ use gaitmix::core::load::LoadedRobot;
 use gaitmix::sim::closed_loop::Live;
 
 #[cfg(feature = "live")]
-use super::sim::ScenarioArgs;
-use super::sim::SimArgs;
+use super::sim_args::ScenarioArgs;
+use super::sim_args::SimArgs;
 
 /// Default limit of a drive by hand, s (an hour; `--max-s` sets another, at most a day).
 #[cfg(feature = "live")]
@@ -110,7 +110,7 @@ pub(crate) fn teleop(args: &ScenarioArgs) -> anyhow::Result<()> {
     use gaitmix::mixer::scenario::{Commands, Scenario};
 
     let robot = super::load_robot(args.common.robot.as_deref())?;
-    let lib = super::sim::library(&args.common)?;
+    let lib = super::sim_args::library(&args.common)?;
     // No script: the keyboard is the timeline.
     let sc = Scenario {
         first: Side::Left,
@@ -119,8 +119,8 @@ pub(crate) fn teleop(args: &ScenarioArgs) -> anyhow::Result<()> {
         commands: Commands::Timeline(Vec::new()),
         pushes: Vec::new(),
     };
-    let (stop, which) = super::sim::stop_on_signals()?;
-    let mut cfg = super::sim::config(&robot, &sc, &args.common, &stop)?;
+    let (stop, which) = super::interrupt::stop_on_signals()?;
+    let mut cfg = super::sim_args::config(&robot, &sc, &args.common, &stop)?;
     cfg.max_s = match args.max_s {
         Some(s) if s.is_finite() && s > 0.0 && s <= TELEOP_MAX_MAX_S => s,
         Some(s) => {
@@ -151,9 +151,9 @@ pub(crate) fn teleop(args: &ScenarioArgs) -> anyhow::Result<()> {
     drop(reader);
     let r = r?;
     if r.interrupted {
-        return Err(super::sim::interrupted(&which, &r, log).into());
+        return Err(super::interrupt::interrupted(&which, &r, log).into());
     }
-    super::sim::print_table(&[("teleop", &r)])?;
+    super::table::print_table(&[("teleop", &r)])?;
     outln!("steps: {}", r.kinds.join(" "))?;
     if let Some(l) = log {
         outln!("log: {} ({} messages)", l.display(), r.log_messages)?;

@@ -25,6 +25,7 @@ macro_rules! outln {
 }
 
 pub mod build_patterns;
+pub mod interrupt;
 pub mod launch;
 pub mod live;
 pub mod log;
@@ -37,6 +38,8 @@ pub mod robot;
 pub mod robot_export;
 pub mod run;
 pub mod sim;
+pub mod sim_args;
+pub mod table;
 pub mod verify;
 
 /// The robot of `--robot PATH` (its robot.toml), or the built-in H6; an error names which.

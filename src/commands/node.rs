@@ -11,7 +11,7 @@ use gaitmix_ipc::Namespace;
 use gaitmix_nodes::robot::{End, RobotOptions, RobotSummary};
 use gaitmix_nodes::{NodeOptions, Timing};
 
-use super::sim::SimArgs;
+use super::sim_args::SimArgs;
 
 /// The modules.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -125,7 +125,7 @@ pub fn namespace(ns: Option<&str>, robot_name: &str) -> anyhow::Result<Namespace
 pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
-    let lib = super::sim::library(&args.common)?;
+    let lib = super::sim_args::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
     let mut opts = NodeOptions::new(namespace(
         args.run.ns.as_deref(),
@@ -141,7 +141,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         opts.status_every = None;
     }
     // A node ends on its own signals (gaitmix_ipc::signal), not on the closed loop's stop flag.
-    let mut cfg = super::sim::config(
+    let mut cfg = super::sim_args::config(
         &robot,
         &sc,
         &args.common,
@@ -251,8 +251,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 }
 
 fn print_summary(s: &RobotSummary, sc: &Scenario, run: &RunArgs, dt: f64) -> anyhow::Result<()> {
-    super::sim::print_table(&[("scenario (processes)", &s.report)])?;
-    super::sim::print_rejected(&s.report, sc, dt)?;
+    super::table::print_table(&[("scenario (processes)", &s.report)])?;
+    super::table::print_rejected(&s.report, sc, dt)?;
     outln!("steps: {}", s.report.kinds.join(" "))?;
     println!(
         "ended: {:?} after {} ticks; targets held {} (late {}), timer overruns {}, references missing {}, refused {}",

@@ -2,176 +2,26 @@
 //! robot, logged to MCAP.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
-use super::check_range;
+use super::interrupt::{interrupted, stop_on_signals};
 use super::progress::Progress;
+pub use super::sim_args::{ScenarioArgs, SimArgs};
+use super::sim_args::{config, library};
+use super::table::{print_rejected, print_saturation, print_table};
 use anyhow::{Context, bail};
 use gaitmix::core::load::LoadedRobot;
 use gaitmix::core::rng::SplitMix64;
 use gaitmix::mixer::scenario::Scenario;
-use gaitmix::sim::closed_loop::{Live, LoopConfig, Push, StopFlag, run_live};
+use gaitmix::sim::closed_loop::{Live, LoopConfig, Push, run_live};
 use gaitmix::sim::report::Report;
 
 /// The demo walk (examples/demo.toml), built in.
 pub const DEMO: &str = include_str!("../../examples/demo.toml");
 
-/// Arguments shared by `demo` and `sim`.
-#[derive(clap::Args)]
-pub struct SimArgs {
-    /// The robot's robot.toml; the built-in H6 when omitted.
-    #[arg(long)]
-    pub(crate) robot: Option<PathBuf>,
-    /// A pattern-library folder; the built-in H6 library when omitted.
-    #[arg(long)]
-    pub(crate) library: Option<PathBuf>,
-    /// MCAP log to write, and its picture beside it (`walk.mcap` -> `walk.svg`). `demo`'s
-    /// default names the run: demo.mcap, or demo-no-balancer.mcap, demo-servo-all.mcap, ... for
-    /// the options that change it.
-    #[arg(long)]
-    pub(crate) log: Option<PathBuf>,
-    /// Switch the online balancer off.
-    #[arg(long)]
-    no_balancer: bool,
-    /// Step to catch a push: when the capture point (from the torso's tilt and rate) leaves
-    /// the balancer's range, the step being played and the next ones move towards the fall,
-    /// within the step limits (beyond the paper).
-    #[arg(long)]
-    pub(crate) push_stepping: bool,
-    /// Seed of the sensor noise (--noise-n) and, in `demo`, of the times and directions of the
-    /// pushes of its comparison run.
-    #[arg(long, default_value_t = 7)]
-    seed: u64,
-    /// Servo every joint on its own PD motor (arms, head and toes too) instead of holding the
-    /// joints outside the legs at their targets as an ideally stiff servo; about half as fast.
-    #[arg(long)]
-    servo_all: bool,
-    /// Standard deviation of the noise on each sole sensor force, N (0: none; at most 1e4).
-    #[arg(long, default_value_t = 0.0)]
-    noise_n: f64,
-    /// Serve a live view to Foxglove (its WebSocket protocol) on HOST:PORT, default
-    /// 127.0.0.1:8765 (`--live=0.0.0.0:9000`; port 0: any free one, printed); the run then keeps
-    /// to the wall clock. See docs/live.md.
-    #[cfg(feature = "live")]
-    #[arg(long, value_name = "HOST:PORT", num_args = 0..=1, require_equals = true,
-          default_missing_value = gaitmix::live::DEFAULT_ADDR)]
-    pub(crate) live: Option<String>,
-    /// With --live: start the run once a Foxglove client has subscribed.
-    #[cfg(feature = "live")]
-    #[arg(long, requires = "live")]
-    pub(crate) wait_client: bool,
-}
-
-/// Largest `--noise-n`, N (a hundred times the robot's weight on one sensor is no sensor).
-const MAX_NOISE_N: f64 = 1e4;
 /// Default limit of a `sim` run, s.
 const DEFAULT_MAX_S: f64 = 300.0;
 /// Largest `--max-s` of `sim`, s (a day).
 const MAX_MAX_S: f64 = 86_400.0;
-
-/// A run stopped by SIGINT or SIGTERM: its log was finished; the process exits with
-/// 128 + the signal number, as a shell reports a process the signal ended.
-#[derive(Debug, thiserror::Error)]
-#[error("interrupted by {name}{at}{log}")]
-pub struct Interrupted {
-    /// `SIGINT` or `SIGTERM`.
-    name: &'static str,
-    /// The signal number.
-    signal: i32,
-    /// Where the run was (the simulated time reached), as text.
-    at: String,
-    /// What became of the log, as text (empty without a log).
-    log: String,
-}
-
-impl Interrupted {
-    /// A run of processes (`gaitmix launch`) that `signal` stopped; `log` as in the message.
-    pub(crate) fn of_processes(signal: i32, log: String) -> Self {
-        Interrupted {
-            name: signal_name(signal),
-            signal,
-            at: ": the nodes were stopped in order".to_string(),
-            log,
-        }
-    }
-
-    /// The exit code: 128 + the signal number (130 for SIGINT, 143 for SIGTERM).
-    pub fn exit_code(&self) -> u8 {
-        u8::try_from(128 + self.signal).unwrap_or(1)
-    }
-}
-
-/// The stop flag of the closed loop, raised by SIGINT (Ctrl-C) and SIGTERM, and which of them
-/// came. A second signal while the run finishes its log ends the process at once (exit 130).
-pub(crate) fn stop_on_signals() -> anyhow::Result<(StopFlag, Arc<AtomicUsize>)> {
-    use signal_hook::consts::{SIGINT, SIGTERM};
-    let stop = StopFlag::new();
-    let which = Arc::new(AtomicUsize::new(0));
-    for sig in [SIGINT, SIGTERM] {
-        // Registered first, so that only a signal arriving after the flag is raised exits.
-        signal_hook::flag::register_conditional_shutdown(sig, 130, Arc::clone(stop.as_atomic()))
-            .context("installing the signal handlers")?;
-        signal_hook::flag::register_usize(sig, Arc::clone(&which), sig as usize)
-            .context("installing the signal handlers")?;
-        signal_hook::flag::register(sig, Arc::clone(stop.as_atomic()))
-            .context("installing the signal handlers")?;
-    }
-    Ok((stop, which))
-}
-
-/// `SIGTERM` or `SIGINT`.
-fn signal_name(signal: i32) -> &'static str {
-    if signal == signal_hook::consts::SIGTERM {
-        "SIGTERM"
-    } else {
-        "SIGINT"
-    }
-}
-
-/// The error of a run that `which` (a signal number) interrupted.
-pub(crate) fn interrupted(which: &AtomicUsize, r: &Report, log: Option<&Path>) -> Interrupted {
-    let signal = which.load(Ordering::Relaxed) as i32;
-    Interrupted {
-        name: signal_name(signal),
-        signal,
-        at: format!(" at t = {:.3} s simulated", r.sim_s),
-        log: log.map_or(String::new(), |l| {
-            format!(
-                "; the log {} is complete ({} messages)",
-                l.display(),
-                r.log_messages
-            )
-        }),
-    }
-}
-
-impl SimArgs {
-    /// These options as command-line arguments (without `--log`), for the nodes `gaitmix launch`
-    /// starts.
-    pub(crate) fn forwarded(&self) -> Vec<String> {
-        let mut v = vec!["--seed".to_string(), self.seed.to_string()];
-        if let Some(r) = &self.robot {
-            v.extend(["--robot".to_string(), r.display().to_string()]);
-        }
-        if let Some(l) = &self.library {
-            v.extend(["--library".to_string(), l.display().to_string()]);
-        }
-        if self.no_balancer {
-            v.push("--no-balancer".to_string());
-        }
-        if self.servo_all {
-            v.push("--servo-all".to_string());
-        }
-        if self.push_stepping {
-            v.push("--push-stepping".to_string());
-        }
-        if self.noise_n > 0.0 {
-            v.extend(["--noise-n".to_string(), self.noise_n.to_string()]);
-        }
-        v
-    }
-}
 
 /// Arguments of `gaitmix demo`.
 #[derive(clap::Args)]
@@ -181,35 +31,6 @@ pub struct DemoArgs {
     /// Only the main run (skip the balancer-off and push comparisons).
     #[arg(long)]
     quick: bool,
-}
-
-/// Arguments of `gaitmix sim`.
-#[derive(clap::Args)]
-pub struct ScenarioArgs {
-    /// The scenario (the `gaitmix run` format); none with --teleop.
-    #[cfg_attr(feature = "live", arg(required_unless_present = "teleop"))]
-    pub(crate) scenario: Option<PathBuf>,
-    #[command(flatten)]
-    pub(crate) common: SimArgs,
-    /// Longest simulated walk, s (at most a day). Default: 300 s, and a scenario that may be
-    /// longer is refused; with --max-s a longer walk is cut there, with a warning.
-    #[arg(long)]
-    pub(crate) max_s: Option<f64>,
-    /// Drive the robot by hand from the keyboard (arrows or W/A/S/D walk, Q/E turn, space
-    /// stops, Esc ends) in real time instead of a scenario, with the live view (--live, on its
-    /// default address unless given).
-    #[cfg(feature = "live")]
-    #[arg(long, conflicts_with = "scenario")]
-    pub(crate) teleop: bool,
-    /// With --teleop: drive from a gamepad (left stick walks, right stick turns, South stops,
-    /// Start ends) instead of the keyboard.
-    #[cfg(feature = "gamepad")]
-    #[arg(long, requires = "teleop")]
-    pub(crate) gamepad: bool,
-}
-
-pub(crate) fn library(args: &SimArgs) -> anyhow::Result<std::borrow::Cow<'static, [u8]>> {
-    gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")
 }
 
 fn simulate(
@@ -227,122 +48,6 @@ fn simulate(
     });
     progress.finish(r.as_ref().map_or(0.0, |r| r.sim_s));
     Ok(r?)
-}
-
-pub(crate) fn config(
-    robot: &LoadedRobot,
-    sc: &Scenario,
-    args: &SimArgs,
-    stop: &StopFlag,
-) -> anyhow::Result<LoopConfig> {
-    check_range("--noise-n", args.noise_n, 0.0, MAX_NOISE_N)?;
-    let mut cfg = LoopConfig {
-        first: sc.first,
-        stop: stop.clone(),
-        paces: gaitmix::robots::paces(args.library.as_deref())
-            .context("reading the pattern library's pace families")?,
-        cadence: sc.cadence,
-        pushes: sc.pushes.clone(),
-        ..LoopConfig::for_robot(robot)
-    };
-    super::warn_unpaced("the scenario", sc.cadence, cfg.paces.len());
-    cfg.balancer.enabled = !args.no_balancer;
-    cfg.capture.enabled = args.push_stepping;
-    cfg.sim.weld_upper_body = !args.servo_all;
-    if args.noise_n > 0.0 {
-        cfg.sim.noise = Some(gaitmix::sim::sensors::SensorNoise {
-            seed: args.seed,
-            force_std: args.noise_n,
-        });
-    }
-    Ok(cfg)
-}
-
-/// What the columns of the run table mean (printed under it, and in docs/simulation.md).
-pub const TABLE_LEGEND: &str = "\
-steps:           steps played; fell: when the robot fell, s of simulated time (torso below 80 % of its height or tilted over 15 deg), or no
-fp mm / fp deg:  largest footprint error: the landed swing sole relative to the landed stance sole, against the commanded footprint
-drift mm/deg:    largest distance (and yaw) of a landing from where it was planned in the world: the slip of all steps so far
-ZMP mean/p95 mm: closed loop: |measured centre of pressure - reference ZMP| over the ticks in contact, mean and 95th percentile,
-                 each foot's exact centre of pressure on its planned sole (not `verify`'s whole-body error of the mixed pattern itself, 0.26 mm)
-in 10mm %:       share of the ticks in contact whose centre of pressure lies 10 mm or more inside the support polygon
-min h mm:        lowest torso height; tilt deg: largest torso tilt
-RTF:             real-time factor: simulated seconds per wall-clock second (logging included)";
-
-pub(crate) fn print_table(rows: &[(&str, &Report)]) -> anyhow::Result<()> {
-    outln!(
-        "{:<26} {:>5} {:>5} {:>6} {:>6} {:>12} {:>11} {:>10} {:>9} {:>8} {:>8} {:>6}",
-        "run",
-        "steps",
-        "fell",
-        "fp mm",
-        "fp deg",
-        "drift mm/deg",
-        "ZMP mean mm",
-        "ZMP p95 mm",
-        "in 10mm %",
-        "min h mm",
-        "tilt deg",
-        "RTF"
-    )?;
-    for (name, r) in rows {
-        let fell = match r.fell_at {
-            Some(t) if r.fell => format!("{t:.1}s"),
-            _ => "no".to_string(),
-        };
-        outln!(
-            "{:<26} {:>5} {:>5} {:>6.1} {:>6.2} {:>12} {:>11.1} {:>10.1} {:>9.2} {:>8.0} {:>8.2} {:>6.1}",
-            name,
-            r.steps,
-            fell,
-            r.max_footprint_error() * 1e3,
-            r.max_footprint_yaw_error().to_degrees(),
-            format!(
-                "{:.1}/{:.2}",
-                r.max_world_drift() * 1e3,
-                r.max_world_yaw_drift().to_degrees()
-            ),
-            r.zmp_error_avg * 1e3,
-            r.zmp_error_p95 * 1e3,
-            r.zmp_inside * 100.0,
-            r.min_torso_height * 1e3,
-            r.max_tilt.to_degrees(),
-            r.real_time_factor()
-        )?;
-    }
-    outln!("{TABLE_LEGEND}")?;
-    Ok(())
-}
-
-/// Each run's servo steps at the actuator limits (the URDF efforts times `[servo]
-/// torque_scale`, the URDF velocity limits), with the three joints that spent the most there.
-pub(crate) fn print_saturation(
-    robot: &LoadedRobot,
-    rows: &[(&str, &Report)],
-) -> anyhow::Result<()> {
-    for (name, r) in rows {
-        let s = &r.saturation;
-        outln!(
-            "servo limits, {name}: joint-steps at the torque limit {}, at the velocity limit {} (of {} steps); worst: {}",
-            s.torque_total(),
-            s.velocity_total(),
-            s.ticks,
-            s.summary(&robot.joint_names, 3)
-        )?;
-    }
-    Ok(())
-}
-
-/// The footprints the generator refused: by scenario index (footprints) or time (joystick).
-pub(crate) fn print_rejected(r: &Report, sc: &Scenario, dt: f64) -> anyhow::Result<()> {
-    for x in &r.rejected {
-        if sc.is_timeline() {
-            outln!("rejected footprint at t = {:.3} s {x}", x.at as f64 * dt)?;
-        } else {
-            outln!("rejected footprint {} {x}", x.at + 1)?;
-        }
-    }
-    Ok(())
 }
 
 /// Draws the log's picture beside it (`walk.mcap` -> `walk.svg`).

@@ -20,6 +20,7 @@
 pub mod book;
 pub mod closed_loop;
 pub mod config;
+mod convert;
 pub mod error;
 pub mod evaluate;
 pub mod log;

@@ -12,10 +12,10 @@ use gaitmix_core::load::LoadedRobot;
 use gaitmix_core::model::{MAX_SENSORS, RobotModel, Side};
 use gaitmix_core::rng::SplitMix64;
 use gaitmix_core::sole::{FootSensing, load_cell_forces};
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use crate::world::{Sim, iso};
+use crate::convert::iso;
 
 /// Seeded noise on the sole sensors.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -90,14 +90,20 @@ impl SensorSet {
     }
 }
 
-impl Sim {
-    /// Reads the sensors: sole forces at the sensor points, the centre of pressure, the torso
-    /// IMU, the joints.
-    pub fn sensors(&mut self, robot: &LoadedRobot) -> Sensors {
-        let poses = self.link_poses();
-        let dt = self.dt();
-        let world = &self.world;
-        let set = &mut self.sensors;
+impl SensorSet {
+    /// Reads the sensors of `robot` after a physics step of `dt` s in `world`: sole forces at
+    /// the sensor points, the centre of pressure, the IMU of the `torso` body, the joint angles
+    /// `q` (read from the bodies by the caller); `poses` the links' world poses.
+    pub(crate) fn read(
+        &mut self,
+        world: &PhysicsWorld,
+        torso: RigidBodyHandle,
+        robot: &LoadedRobot,
+        poses: &[Isometry3<f64>],
+        dt: f64,
+        q: Vec<f64>,
+    ) -> Sensors {
+        let set = self;
         let mut soles: [SoleReading; 2] = Default::default();
         let mut cells = [FootSensing::None; 2];
         let mut truth = [FootSensing::None; 2];
@@ -194,7 +200,7 @@ impl Sim {
         } else {
             None
         };
-        let (rot, rate) = match world.bodies.get(self.torso) {
+        let (rot, rate) = match world.bodies.get(torso) {
             Some(rb) => {
                 let w = rb.angvel();
                 (
@@ -211,7 +217,7 @@ impl Sim {
             cop_world,
             torso_rotation: rot,
             torso_rate: rate,
-            q: self.joint_angles(robot),
+            q,
         }
     }
 }

@@ -93,8 +93,8 @@ fn impulse_state(world: &PhysicsWorld, h: ImpulseJointHandle) -> Option<(f64, f6
     let j = world.impulse_joints.get(h)?;
     let b1 = world.bodies.get(j.body1())?;
     let b2 = world.bodies.get(j.body2())?;
-    let f1 = crate::world::iso(b1.position()) * crate::world::iso(&j.data.local_frame1);
-    let f2 = crate::world::iso(b2.position()) * crate::world::iso(&j.data.local_frame2);
+    let f1 = crate::convert::iso(b1.position()) * crate::convert::iso(&j.data.local_frame1);
+    let f2 = crate::convert::iso(b2.position()) * crate::convert::iso(&j.data.local_frame2);
     let rel: UnitQuaternion<f64> = f1.rotation.inverse() * f2.rotation;
     let angle = 2.0 * rel.quaternion().vector().x.atan2(rel.quaternion().scalar());
     let w = |v: Vector| Vector3::new(v.x as f64, v.y as f64, v.z as f64);

@@ -11,10 +11,11 @@ use gaitmix_core::load::{LoadedRobot, LowestRect, Shape};
 use gaitmix_core::model::{JointKind, RobotModel, Side};
 use gaitmix_core::rng::SplitMix64;
 use gaitmix_core::servo::ServoGains;
-use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 
-use crate::sensors::{SensorNoise, SensorSet};
+use crate::convert::{iso, pose, v3};
+use crate::sensors::{SensorNoise, SensorSet, Sensors};
 use crate::servo::{JointLimits, Servo, ServoJoint};
 
 /// Simulation settings.
@@ -132,30 +133,6 @@ pub enum SimError {
         /// Given.
         got: usize,
     },
-}
-
-pub(crate) fn v3(v: &Vector3<f64>) -> Vector {
-    Vector::new(v.x as f32, v.y as f32, v.z as f32)
-}
-
-fn quat(q: &UnitQuaternion<f64>) -> Rotation {
-    let c = q.coords;
-    Rotation::from_xyzw(c.x as f32, c.y as f32, c.z as f32, c.w as f32).normalize()
-}
-
-fn pose(iso: &Isometry3<f64>) -> Pose {
-    Pose::from_parts(v3(&iso.translation.vector), quat(&iso.rotation))
-}
-
-pub(crate) fn iso(p: &Pose) -> Isometry3<f64> {
-    let t = p.translation;
-    let r = p.rotation;
-    Isometry3::from_parts(
-        Translation3::new(t.x as f64, t.y as f64, t.z as f64),
-        UnitQuaternion::new_normalize(Quaternion::new(
-            r.w as f64, r.x as f64, r.y as f64, r.z as f64,
-        )),
-    )
 }
 
 /// A mesh foot's contact shape: the box, 10 mm high and level in the foot link's frame, over
@@ -518,6 +495,15 @@ impl Sim {
                     .map_or(Isometry3::identity(), |rb| iso(rb.position()) * rel)
             })
             .collect()
+    }
+
+    /// Reads the sensors: sole forces at the sensor points, the centre of pressure, the torso
+    /// IMU, the joints ([`SensorSet::read`]).
+    pub fn sensors(&mut self, robot: &LoadedRobot) -> Sensors {
+        let poses = self.link_poses();
+        let q = self.joint_angles(robot);
+        self.sensors
+            .read(&self.world, self.torso, robot, &poses, self.dt, q)
     }
 
     /// Joint angles from the bodies' relative orientations (joint-vector order).
