@@ -19,24 +19,13 @@
 //! and its ZMP has no spike at the junction. Rest boundaries keep `a = 0` (the robot stands).
 
 use gaitmix_core::model::RobotModel;
-use gaitmix_core::posture::LegsError;
 
 use crate::cart::{self, Boundary};
+pub use crate::catalogue::Grid;
 pub use crate::catalogue::{catalogue, table1, turning};
 pub use crate::constants::{Constants, boundary_state, derive_constants, posture_constants};
 use crate::design::{self, Spec};
 use crate::wholebody::{EvalError, Evaluation, Motion, evaluate_motion};
-
-/// Grid of the pattern catalogue, m and rad.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Grid {
-    /// Forward/backward corner offset `X` (Eq. (11)), m.
-    pub x: f64,
-    /// Sideward corner offset `Y` from neutral (Eq. (9)), m.
-    pub y: f64,
-    /// Forward stride of regular turning along the path, m.
-    pub turn_stride: f64,
-}
 
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -112,12 +101,9 @@ impl Settings {
 /// Why a pattern could not be built.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum BuildError {
-    /// The nominal posture has no IK solution.
-    #[error("the nominal posture is unreachable: {0}")]
-    Posture(LegsError),
-    /// Forward kinematics of the nominal posture failed.
-    #[error("the nominal posture: forward kinematics: {0}")]
-    PostureFk(gaitmix_core::kinematics::FkError),
+    /// The boundary constants of the nominal posture could not be derived.
+    #[error(transparent)]
+    Constants(#[from] crate::constants::ConstantsError),
     /// The robot's mirror image (for its right-foot patterns) is not a valid model.
     #[error("the robot's mirror image: {0}")]
     Mirror(gaitmix_core::model::ModelError),

@@ -4,8 +4,18 @@
 use gaitmix_core::model::RobotModel;
 use gaitmix_core::pose::GroundPose as Foot;
 
-use crate::build::Grid;
 use crate::design::{Family, Group, Spec, Timing, TurnType};
+
+/// Grid of the pattern catalogue, m and rad.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Grid {
+    /// Forward/backward corner offset `X` (Eq. (11)), m.
+    pub x: f64,
+    /// Sideward corner offset `Y` from neutral (Eq. (9)), m.
+    pub y: f64,
+    /// Forward stride of regular turning along the path, m.
+    pub turn_stride: f64,
+}
 
 fn timings(model: &RobotModel) -> [Timing; 3] {
     let p = &model.params;

@@ -6,10 +6,24 @@ use gaitmix_core::model::RobotModel;
 use gaitmix_core::pose::GroundPose as Foot;
 use gaitmix_core::posture::{nominal_q, nominal_torso};
 
-use crate::build::{BuildError, Grid};
+use gaitmix_core::kinematics::FkError;
+use gaitmix_core::posture::LegsError;
+
 use crate::cart;
+use crate::catalogue::Grid;
 use crate::catalogue::group_timing;
 use crate::design::{self, Family, Group, Spec};
+
+/// Why the boundary constants of a robot could not be derived.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ConstantsError {
+    /// The nominal posture has no IK solution.
+    #[error("the nominal posture is unreachable: {0}")]
+    Posture(#[source] LegsError),
+    /// Forward kinematics of the nominal posture failed.
+    #[error("the nominal posture: forward kinematics: {0}")]
+    PostureFk(#[source] FkError),
+}
 
 /// The boundary constants of Eqs. (3)–(6) and the cart-table height, derived per robot: the same
 /// record the library file stores.
@@ -47,11 +61,11 @@ pub fn boundary_state(k: &Constants, f: Foot, at_end: bool, rest: bool) -> ([f64
 /// moved over the feet until the CoM of the nominal posture is over the soles' midpoint (the map
 /// contracts by the legs' share of the mass); laterally only when the CoM is off the mid-plane
 /// by more than a nanometre (a mirror-symmetric robot keeps `y_T = 0` exactly).
-pub fn posture_constants(model: &RobotModel) -> Result<(f64, f64, f64), BuildError> {
+pub fn posture_constants(model: &RobotModel) -> Result<(f64, f64, f64), ConstantsError> {
     use gaitmix_core::model::Side;
     use gaitmix_core::posture::{Seed, neutral_sole, solve_legs};
     let mut q = vec![0.0; model.n_q()];
-    nominal_q(model, &mut q).map_err(BuildError::Posture)?;
+    nominal_q(model, &mut q).map_err(ConstantsError::Posture)?;
     let mut torso = nominal_torso(model);
     let mut lp: Box<LinkPoses<{ gaitmix_core::DEFAULT_CAPACITY }>> = Box::default();
     let soles = [
@@ -68,8 +82,8 @@ pub fn posture_constants(model: &RobotModel) -> Result<(f64, f64, f64), BuildErr
             Seed::KneeBent,
             &mut q,
         )
-        .map_err(BuildError::Posture)?;
-        forward_kinematics(model, &torso, &q, &mut lp).map_err(BuildError::PostureFk)?;
+        .map_err(ConstantsError::Posture)?;
+        forward_kinematics(model, &torso, &q, &mut lp).map_err(ConstantsError::PostureFk)?;
         com = model.com(&lp.poses);
         if k == 0 {
             lateral = com.y.abs() > 1e-9;
@@ -93,7 +107,7 @@ pub fn posture_constants(model: &RobotModel) -> Result<(f64, f64, f64), BuildErr
 /// takes by itself; `K_y` and `V_y` fit the same natural boundary speeds of the normal sideward
 /// steps `(0, 0)` and `(Y, Y)`. With these, the symmetric patterns need no ZMP bumps at all and
 /// the others only small ones.
-pub fn derive_constants(model: &RobotModel, grid: &Grid) -> Result<Constants, BuildError> {
+pub fn derive_constants(model: &RobotModel, grid: &Grid) -> Result<Constants, ConstantsError> {
     let (z_c, x_t, y_t) = posture_constants(model)?;
     let dt = model.params.sample_period;
     let c = cart::cart_constant(z_c, dt);

@@ -232,7 +232,7 @@ pub fn check_in_place(
     threads: usize,
 ) -> Result<(), FitError> {
     let models = Models::of(model)?;
-    let constants = derive_constants(model, &settings.grid)?;
+    let constants = derive_constants(model, &settings.grid).map_err(BuildError::from)?;
     let nominal: Vec<Spec> = models
         .catalogue(&settings.grid)
         .into_iter()
@@ -287,7 +287,7 @@ pub fn build_fitted(
     loop {
         attempt += 1;
         let s = Settings { grid, ..*settings };
-        let constants = derive_constants(model, &grid)?;
+        let constants = derive_constants(model, &grid).map_err(BuildError::from)?;
         // Every pace family on the same grid with the same constants (the mixer mixes them at
         // equal phase): the nominal catalogue first, then each other pace's, in one build.
         let nominal = models.catalogue(&grid);

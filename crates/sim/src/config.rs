@@ -33,7 +33,7 @@ pub struct LoopConfig {
     /// How the step planner chooses step times (a scenario's `cadence`).
     pub cadence: gaitmix_mixer::Cadence,
     /// Raised (by a signal handler, another thread) to end the run early: the loop checks it
-    /// every tick, finishes the log and returns a [`Report`] with `interrupted` set.
+    /// every tick, finishes the log and returns a [`Report`](crate::report::Report) with `interrupted` set.
     pub stop: StopFlag,
 }
 

@@ -498,7 +498,7 @@ impl Sim {
     }
 
     /// Reads the sensors: sole forces at the sensor points, the centre of pressure, the torso
-    /// IMU, the joints ([`SensorSet::read`]).
+    /// IMU, the joints.
     pub fn sensors(&mut self, robot: &LoadedRobot) -> Sensors {
         let poses = self.link_poses();
         let q = self.joint_angles(robot);

@@ -1,4 +1,4 @@
-//! The sequence manager node: [`SequenceManager`] on the robot's clock (the `tick` topic). It runs
+//! The sequence manager node: [`SequenceManager`](gaitmix_mixer::sequence::SequenceManager) on the robot's clock (the `tick` topic). It runs
 //! one tick ahead of the robot: when the robot steps tick `k` it computes tick `k + 1` and appends
 //! its body reference to the `reference` stream, so the balancer finds the reference of a tick
 //! ready when that tick's sensors come (the robot → balancer → robot round trip has no third hop,
