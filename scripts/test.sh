@@ -47,7 +47,9 @@ step "cargo test"
 # Two published humanoid URDFs (JVRC-1, GR1T2) for the tests of `robot init` and the loader on
 # URDFs gaitmix was not made for: fetched at pinned versions once, cached in target/.
 bash scripts/fetch-robots.sh >/dev/null
-cargo test --workspace --release --locked
+# Four tests at a time on two cores: a third of the CLI's test time is real-time runs of
+# `gaitmix launch` (the kill tests: 21 walks at the wall clock's pace) that mostly wait.
+cargo test --workspace --release --locked -- --test-threads=4
 
 # The allocation-free crates build for a bare-metal Cortex-M target without alloc. The target is
 # installed when rustup can; a machine that cannot build for it fails here.
@@ -97,7 +99,10 @@ rm -rf target/wheels
 "$venv/bin/maturin" build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl
 # The CLI that `cargo test` above built, for the test that compares a Python walk with it.
-GAITMIX_EXE="$PWD/target/release/gaitmix" "$venv/bin/python" -m pytest -q crates/py/tests
+# JVRC-1's robot.toml and library: those tests/it/published.rs made above (the same two
+# commands on the same URDF), not made a second time.
+GAITMIX_EXE="$PWD/target/release/gaitmix" GAITMIX_PUBLISHED_JVRC1="$PWD/target/test-published/jvrc1" \
+    "$venv/bin/python" -m pytest -q crates/py/tests
 # The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
 (cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 

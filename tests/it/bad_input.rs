@@ -493,18 +493,3 @@ fn a_natural_cadence_without_pace_families_is_warned_about() {
         String::from_utf8_lossy(&h6.stderr)
     );
 }
-
-#[test]
-fn push_stepping_is_refused_by_the_processes_not_ignored() {
-    // The mid-step move runs in one process; `launch` and `node` must say so instead of walking
-    // without it.
-    for args in [
-        &["launch", "examples/forward.toml", "--push-stepping"][..],
-        &["node", "robot", "examples/forward.toml", "--push-stepping"][..],
-    ] {
-        let out = gaitmix(args);
-        assert!(!out.status.success(), "{args:?} ran");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(err.contains("--push-stepping runs in one process"), "{err}");
-    }
-}

@@ -36,8 +36,16 @@ def _exe() -> Path:
 
 @pytest.fixture(scope="module")
 def jvrc1(tmp_path_factory):
-    """robot.toml and pattern library of JVRC-1 from `robot init` and `build-patterns`."""
+    """robot.toml and pattern library of JVRC-1 from `robot init` and `build-patterns`: made
+    here, or, with GAITMIX_PUBLISHED_JVRC1 set to a folder, those the same commands wrote there
+    in this run (scripts/test.sh points it at tests/it/published.rs's, which `cargo test` has
+    just made from the same URDF with the same two commands)."""
     assert URDF.is_file(), f"{URDF} is missing: run `bash scripts/fetch-robots.sh` (scripts/test.sh does)"
+    made = os.environ.get("GAITMIX_PUBLISHED_JVRC1")
+    if made:
+        d = Path(made)
+        assert (d / "robot.toml").is_file() and (d / "lib").is_dir(), f"{d}: no robot.toml and lib/"
+        return d / "robot.toml", d / "lib"
     d = tmp_path_factory.mktemp("jvrc1")
     exe = _exe()
     subprocess.run([str(exe), "robot", "init", str(URDF), "--out", str(d / "robot.toml")], check=True,
