@@ -422,7 +422,7 @@ impl PushStepping {
     /// the next step's touchdown (the rest of this step, then about the swing of the next, its
     /// shortest step time less the double support: taken as 80 %).
     pub fn next_shift(&self, walker: &Walker, tick: &Tick) -> Option<[f64; 2]> {
-        if !(tick.request_next && walker.queued() == 0 && self.state.active()) {
+        if !(walker.wants_step(tick) && self.state.active()) {
             return None;
         }
         let dt = walker.dt();

@@ -274,7 +274,7 @@ impl MainPlanner {
         tick_index: usize,
         events: &mut dyn FnMut(PlannerEvent),
     ) {
-        if !(tick.request_next && walker.queued() == 0) {
+        if !walker.wants_step(tick) {
             return;
         }
         self.answer(script, walker, tick, tick_index, events);

@@ -254,6 +254,13 @@ impl<'a> Walker<'a> {
         self.sequence.queued()
     }
 
+    /// True when `tick` (this walker's last) asks for the next step and none is queued: the
+    /// moment the main planner answers (Section 6.3: 100 ms before the step's end), wherever it
+    /// runs.
+    pub fn wants_step(&self, tick: &Tick) -> bool {
+        tick.request_next && self.sequence.queued() == 0
+    }
+
     /// The generator state after the last queued step.
     pub fn state(&self) -> &GenState {
         self.generator.state()

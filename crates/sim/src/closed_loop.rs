@@ -97,11 +97,7 @@ pub fn run_live(
     let names: Vec<String> = m.links().map(|l| l.name.to_string()).collect();
     let mut controller: Controller<{ gaitmix_core::DEFAULT_CAPACITY }> = Controller::new(&q);
     let mut rates = vec![0.0; m.n_q()];
-    let mut report = Report {
-        min_torso_height: f64::INFINITY,
-        cut: true,
-        ..Report::default()
-    };
+    let mut report = Report::starting();
     let nominal_h = m.params.torso_height;
     let mut stepping = PushStepping::new(cfg.capture);
     let t0 = Instant::now();

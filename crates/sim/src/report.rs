@@ -204,6 +204,16 @@ pub struct Report {
 }
 
 impl Report {
+    /// The report of a run about to start: nothing measured yet, the lowest torso height at
+    /// infinity, cut (by the time limit) until the run says how it ended.
+    pub fn starting() -> Self {
+        Report {
+            min_torso_height: f64::INFINITY,
+            cut: true,
+            ..Report::default()
+        }
+    }
+
     /// Largest footprint position error, m.
     pub fn max_footprint_error(&self) -> f64 {
         self.footprints

@@ -403,11 +403,7 @@ impl<'r> RobotNode<'r> {
         let mut q = q0.clone();
         let mut rates = vec![0.0; q.len()];
         let zero_rates = vec![0.0; q.len()];
-        let mut report = Report {
-            min_torso_height: f64::INFINITY,
-            cut: true,
-            ..Report::default()
-        };
+        let mut report = Report::starting();
         if !self.wait_peers() {
             return Err(NodeError::PeerLost("balancer (stopped before it came)"));
         }

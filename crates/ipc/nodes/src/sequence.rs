@@ -202,7 +202,7 @@ impl<'a> SequenceNode<'a> {
             self.basis += 1;
         }
         let stamp_ns = j.saturating_mul(self.dt_ns);
-        if tick.request_next && self.walker.queued() == 0 {
+        if self.walker.wants_step(&tick) {
             self.request_seq += 1;
             let seq = self.request_seq;
             let shift = self.stepping.next_shift(&self.walker, &tick);
