@@ -245,6 +245,9 @@ impl<'a> SequenceNode<'a> {
         let mut flags = 0;
         if moved {
             flags |= ref_flags::MOVED;
+            // The state to plan from has changed: an answer to a request made before (real
+            // time: still on its way) is refused by its basis and asked again.
+            self.basis += 1;
         }
         if tick.step_started {
             flags |= ref_flags::STEP_STARTED;
