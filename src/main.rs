@@ -77,6 +77,10 @@ fn main() -> ExitCode {
                 eprintln!("{i}");
                 return ExitCode::from(i.exit_code());
             }
+            if let Some(r) = e.downcast_ref::<commands::SomeRefused>() {
+                eprintln!("{r}");
+                return ExitCode::from(commands::SomeRefused::EXIT_CODE);
+            }
             // As `fn main() -> anyhow::Result<()>` prints it.
             eprintln!("Error: {e:?}");
             ExitCode::FAILURE

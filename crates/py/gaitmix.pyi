@@ -85,6 +85,10 @@ class Scenario:
     def timeline(self) -> Optional[list[tuple[float, float, float, float]]]:
         """(t s, forward, sideward, turn) per entry, or None for footprints."""
     @property
+    def step_ms(self) -> Optional[list[Optional[float]]]:
+        """The normal step time of each footprint (``[[step]] step_ms``), ms, None where a
+        step takes the nominal one; None for a timeline."""
+    @property
     def pushes(
         self,
     ) -> list[tuple[float, float, tuple[float, float, float], Optional[tuple[float, float, float]]]]:
@@ -185,9 +189,12 @@ class Walker:
         sideward_mm: float = 0.0,
         turn_deg: float = 0.0,
         clamp: bool = False,
+        step_ms: Optional[float] = None,
     ) -> Step:
-        """Queues the step to this footprint of the swing sole relative to the stance sole.
-        Raises StepError (walker unchanged); with `clamp`, brings it inside the limits first."""
+        """Queues the step to this footprint of the swing sole relative to the stance sole,
+        at normal step time `step_ms` (None: the nominal one; mixed from the library's pace
+        families). Raises StepError (walker unchanged); with `clamp`, brings it inside the
+        limits first."""
     def plan(self, forward: float, sideward: float = 0.0, turn: float = 0.0) -> Optional[tuple[float, float, float]]:
         """The step planner: the footprint for a joystick input (components in [-1, 1]; NaN or
         anything beyond raises ValueError)."""

@@ -197,6 +197,13 @@ struct Case {
     pace: Option<f64>,
 }
 
+/// The turning walk's own footprint at `turn` (rad) for the foot that swings next from `st`
+/// ([`Generator::turning_walk_footprint`]): a turning step commanded there is the segments' own
+/// mixture (Section 6.2), with no displacement.
+fn own(g: &Generator, st: &GenState, turn: f64, backward: bool) -> Option<Footprint> {
+    g.turning_walk_footprint(st, turn, backward)
+}
+
 fn samples_of(g: &Generator, step: &Step) -> Vec<BodyReference> {
     (0..step.samples)
         .map(|i| step.sample(&g.patterns, i))
@@ -403,13 +410,13 @@ pub fn sweeps_paced(
                     let role = if inner { "inner" } else { "outer" };
                     let t = if left { angle } else { -angle };
                     let name = format!("{pre}turn {:.0} {kind} {role}", angle.to_degrees());
+                    // Every turning step lands on the turning walk's own footprint: the
+                    // segments of Section 6.2 as they are.
                     defs.push(grid(
                         &format!("{name}: start (x1, y1)"),
                         &|a, b| {
-                            case(
-                                state(foot, Mode::Walking, a, b, 0.0, w0),
-                                fp(dir * 1e-3, 0.0, t),
-                            )
+                            let st = state(foot, Mode::Walking, a, b, 0.0, w0);
+                            case(st, own(g, &st, t, backward)?)
                         },
                         &xs,
                         &sy,
@@ -417,8 +424,8 @@ pub fn sweeps_paced(
                     // Regular turning and end of turning start from the regular footprint.
                     let tstate = {
                         let s0 = state(foot, Mode::Walking, 0.0, 0.0, 0.0, w0);
-                        g.plan_from(&s0, &fp(dir * 1e-3, 0.0, t))
-                            .ok()
+                        own(g, &s0, t, backward)
+                            .and_then(|f| g.plan_from(&s0, &f).ok())
                             .map(|(_, after)| after)
                     };
                     let mode = Mode::Turning {
@@ -436,9 +443,8 @@ pub fn sweeps_paced(
                     // After a start-turn step by this foot the other one is next; this foot's own
                     // turning start is the mirror image, which the regular step's start is.
                     let reg = reg.and_then(|s| {
-                        let (step, _) = g
-                            .plan_from(&GenState { mode, ..s }, &fp(0.0, 0.0, t))
-                            .ok()?;
+                        let st = GenState { mode, ..s };
+                        let (step, _) = g.plan_from(&st, &own(g, &st, t, backward)?).ok()?;
                         Some(GenState {
                             start: step.start,
                             ..s
@@ -449,7 +455,7 @@ pub fn sweeps_paced(
                         vec![(
                             "regular".to_string(),
                             [0.0, 0.0],
-                            reg.and_then(|s| case(s, fp(0.0, 0.0, t))),
+                            reg.and_then(|s| case(s, own(g, &s, t, backward)?)),
                         )],
                     ));
                     defs.push(grid(
@@ -459,6 +465,34 @@ pub fn sweeps_paced(
                         &sy,
                     ));
                 }
+            }
+        }
+        // Turning with any footprint (x2, y2) at the library's angles and halfway between
+        // them, either way (the direction of the walk is the stride's): a turning step from a
+        // turning walk of that stride, the other foot's last step turning by the same angle.
+        let mid = 0.5 * (c.angles[0] + c.angles[1]);
+        for angle in [c.angles[0], mid, c.angles[1]] {
+            for left in [true, false] {
+                let inner = left == (foot == Side::Left);
+                let role = if inner { "inner" } else { "outer" };
+                let t = if left { angle } else { -angle };
+                defs.push(grid(
+                    &format!(
+                        "{pre}turn {:.0} {role}: any footprint (x2, y2)",
+                        angle.to_degrees()
+                    ),
+                    &|a, b| {
+                        let before = state(foot.other(), Mode::Walking, -a, 0.0, 0.0, w0);
+                        let (_, st) = g.plan_from(&before, &fp(a, 0.0, t)).ok()?;
+                        let st = GenState {
+                            stance: GroundPose::default(),
+                            ..st
+                        };
+                        case(st, fp(a, b, t))
+                    },
+                    &fx,
+                    &sy,
+                ));
             }
         }
         feet.resize(defs.len(), foot);
@@ -661,26 +695,29 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
                 if t1 == 0.0 {
                     return Some(walking(foot, -s));
                 }
-                let fp = Footprint::from_mm_deg(dir, 0.0, sg * t1);
-                let (_, after) = g.plan_from(&walking(foot.other(), -s), &fp).ok()?;
+                let before = walking(foot.other(), -s);
+                let fp = own(g, &before, (sg * t1).to_radians(), backward)?;
+                let (_, after) = g.plan_from(&before, &fp).ok()?;
                 Some(GenState {
                     stance: GroundPose::default(),
                     ..after
                 })
             };
-            let to = |t2: f64, x2: f64| {
+            // A turn lands on the turning walk's own footprint for its angle.
+            let to = |st: &GenState, t2: f64, x2: f64| {
                 if t2 == 0.0 {
-                    Footprint {
+                    Some(Footprint {
                         forward: x2,
                         sideward: 0.0,
                         turn: 0.0,
-                    }
+                    })
                 } else {
-                    Footprint::from_mm_deg(dir, 0.0, sg * t2)
+                    own(g, st, (sg * t2).to_radians(), backward)
                 }
             };
-            let case = |st: Option<GenState>, fp: Footprint| -> Option<Case> {
+            let case = |st: Option<GenState>, t2: f64, x2: f64| -> Option<Case> {
                 let st = st?;
+                let fp = to(&st, t2, x2)?;
                 g.plan_from(&st, &fp).ok().map(|_| Case {
                     state: st,
                     fp,
@@ -693,7 +730,7 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
                     cells.push((
                         format!("({t1:.0} deg, {t2:.0} deg)"),
                         [t1 * 1e-3, t2 * 1e-3],
-                        case(from(t1), to(t2, s)),
+                        case(from(t1), t2, s),
                     ));
                 }
             }
@@ -705,7 +742,7 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
                     cells.push((
                         format!("({t2:.0} deg, {:+.0})", x1 * 1e3),
                         [t2 * 1e-3, x1],
-                        case(Some(walking(foot, x1)), to(t2, s)),
+                        case(Some(walking(foot, x1)), t2, s),
                     ));
                 }
             }
@@ -717,7 +754,7 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
                     cells.push((
                         format!("({t1:.0} deg, {:+.0})", x2 * 1e3),
                         [t1 * 1e-3, x2],
-                        case(from(t1), to(0.0, x2)),
+                        case(from(t1), 0.0, x2),
                     ));
                 }
             }
@@ -788,8 +825,8 @@ fn pace_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
         if deg == 0.0 {
             return Some(walking(-s, 0.0));
         }
-        let fp = Footprint::from_mm_deg(1.0, 0.0, deg);
         let before = state(foot.other(), Mode::Walking, -s, 0.0, 0.0, w0);
+        let fp = own(g, &before, deg.to_radians(), false)?;
         let (_, after) = g.plan_from(&before, &fp).ok()?;
         Some(GenState {
             stance: GroundPose::default(),
@@ -821,12 +858,13 @@ fn pace_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
         grid(
             "pace: turning (T, θ2 deg)",
             &|t, d| {
+                let st = turning(d * 1e3)?;
                 let to = if d == 0.0 {
                     fp(s, 0.0, 0.0)
                 } else {
-                    Footprint::from_mm_deg(1.0, 0.0, d * 1e3)
+                    own(g, &st, (d * 1e3).to_radians(), false)?
                 };
-                case(turning(d * 1e3), to, t)
+                case(Some(st), to, t)
             },
             &degs.iter().map(|d| d * 1e-3).collect::<Vec<_>>(),
             true,

@@ -214,9 +214,16 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ns.as_str()
         );
     }
+    // The robot's own exit code for a walk that went on without some footprints: the run
+    // itself ended well.
+    let refused = |c: &Running| {
+        c.module == Module::Robot
+            && c.status
+                .is_some_and(|s| s.code() == Some(i32::from(super::SomeRefused::EXIT_CODE)))
+    };
     let failed: Vec<String> = children
         .iter()
-        .filter(|c| !c.stopped && c.status.is_some_and(|s| !s.success()))
+        .filter(|c| !c.stopped && c.status.is_some_and(|s| !s.success()) && !refused(c))
         .map(|c| {
             format!(
                 "{} ({})",
@@ -242,6 +249,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             (None, _) => String::new(),
         };
         return Err(super::interrupt::Interrupted::of_processes(sig, log).into());
+    }
+    if children.iter().any(refused) {
+        // The robot node printed the refusals; the count is in its report.
+        return Err(super::SomeRefused {
+            scenario: args.scenario.display().to_string(),
+            what: "footprints".to_string(),
+        }
+        .into());
     }
     Ok(())
 }

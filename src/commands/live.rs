@@ -117,6 +117,7 @@ pub(crate) fn teleop(args: &ScenarioArgs) -> anyhow::Result<()> {
         clamp: false,
         cadence: gaitmix::mixer::Cadence::Fixed,
         commands: Commands::Timeline(Vec::new()),
+        step_times: Vec::new(),
         pushes: Vec::new(),
     };
     let (stop, which) = super::interrupt::stop_on_signals()?;

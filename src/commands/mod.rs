@@ -92,6 +92,35 @@ pub fn time_limit(
     }
 }
 
+/// A walk that went on without some of its footprints: every output was written and the
+/// refusals listed; the process exits with [`SomeRefused::EXIT_CODE`] so that a script notices
+/// the walk is not the one commanded.
+#[derive(Debug, thiserror::Error)]
+#[error("{scenario}: {what} refused (listed above); the walk went on without them")]
+pub struct SomeRefused {
+    /// The scenario file, as text.
+    pub scenario: String,
+    /// What was refused: "3 footprint(s)".
+    pub what: String,
+}
+
+impl SomeRefused {
+    /// The exit code of a walk with refused footprints (1 is an error, 2 a bad command line).
+    pub const EXIT_CODE: u8 = 3;
+}
+
+/// After a walk that played: `Err(SomeRefused)` when the generator refused any footprint.
+pub fn check_refused(refused: usize, scenario: &Path) -> anyhow::Result<()> {
+    if refused == 0 {
+        return Ok(());
+    }
+    Err(SomeRefused {
+        scenario: scenario.display().to_string(),
+        what: format!("{refused} footprint(s)"),
+    }
+    .into())
+}
+
 /// After a walk: a cut one is an error unless `--max-s` asked for the limit (then a warning).
 pub fn check_cut(cut: bool, path: &Path, limit: f64, given: bool) -> anyhow::Result<()> {
     if !cut {

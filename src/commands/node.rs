@@ -228,6 +228,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     summary.report.fell_at.unwrap_or(0.0)
                 );
             }
+            super::check_refused(summary.report.rejected.len(), &args.scenario)?;
         }
         Module::Logger => {
             // The live view, when asked for, is fed by the logger: it sees every message the log

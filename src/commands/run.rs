@@ -144,7 +144,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             .with_context(|| format!("writing {}", path.display()))?;
         outln!("exported {} rows to {}", walk.ticks.len(), path.display())?;
     }
-    Ok(())
+    super::check_refused(walk.rejected.len(), &args.scenario)
 }
 
 /// The footprints the generator refused or clamped.

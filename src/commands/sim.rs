@@ -281,5 +281,6 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
             r.rejected.len()
         );
     }
-    super::check_cut(r.cut, scenario, cfg.max_s, args.max_s.is_some())
+    super::check_cut(r.cut, scenario, cfg.max_s, args.max_s.is_some())?;
+    super::check_refused(r.rejected.len(), scenario)
 }

@@ -12,6 +12,7 @@ mod ipc_lockstep;
 mod live;
 mod plot;
 mod published;
+mod refusals;
 mod reports;
 mod run_csv;
 mod signals;

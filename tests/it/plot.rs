@@ -32,6 +32,7 @@ fn the_picture_of_a_walk_holds_its_footprints_and_zmp() {
         Script::Footprints {
             list: &fps,
             clamp: false,
+            step_times: &[],
         },
         &LoopConfig::for_robot(&robot),
         Some(&log),
@@ -235,7 +236,8 @@ fn a_long_walk_is_cut_into_even_panels() {
 fn the_sweep_heat_maps_draw_every_grid_point() {
     // `gaitmix verify --svg` on a 3 x 3 grid: one rectangle per grid point of every multi-cell
     // sweep (evaluated or skipped), the colour bar's bands and its grey swatch, 1 for the
-    // background. The twelve turning-angle sweeps here every 5 deg over 0..20 deg:
+    // background. Per foot 5 straight sweeps, 4 x 2 x 2 of the turning segments and 6 of
+    // turning to any footprint; the twelve turning-angle sweeps here every 5 deg over 0..20 deg:
     // 5 x 5 points each.
     let robot = gaitmix::robots::h6::robot().expect("H6");
     let all =
@@ -246,7 +248,7 @@ fn the_sweep_heat_maps_draw_every_grid_point() {
         .filter(|s| s.grid.len() > 1)
         .map(|s| s.grid.len())
         .sum();
-    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 9 + 12 * 5 * 5);
+    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2 + 6) * 9 + 12 * 5 * 5);
     assert_eq!(
         text.matches("<rect").count(),
         grid_points + gaitmix::plot::COLOUR_STEPS + 1 + 1

@@ -286,7 +286,7 @@ pub struct InputMsg {
 /// (the answer to [`CommandQueryMsg`] for a footprint script).
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.Footprint/v1")]
+#[type_name("gaitmix.Footprint/v2")]
 pub struct FootprintMsg {
     /// `seq`: the query answered; `stamp_ns`: its time.
     pub header: Header,
@@ -298,8 +298,12 @@ pub struct FootprintMsg {
     pub clamp: u8,
     /// 1: the script has no footprint at `at` (it has been played).
     pub end: u8,
+    /// 1: the step takes `step_time`; 0: the nominal library's step time.
+    pub has_step_time: u8,
     /// Zero.
-    pub _pad: [u8; 6],
+    pub _pad: [u8; 5],
+    /// The step's normal step time, s (meaningful when `has_step_time` is 1).
+    pub step_time: f64,
 }
 
 /// Generator → main planner: which command the step planner needs (the script position and
@@ -358,7 +362,7 @@ pub mod outcome {
 /// bytes), with the stopping steps that follow it, so the sequence manager always holds one.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.MixedStep/v3")]
+#[type_name("gaitmix.MixedStep/v4")]
 pub struct MixedStepMsg {
     /// `seq`: the request answered; `stamp_ns`: its time.
     pub header: Header,
@@ -410,7 +414,7 @@ pub mod ref_flags {
 /// flags (`gaitmix_mixer::Tick`), with the step being played.
 #[derive(Debug, Clone, Copy, Default, PartialEq, ZeroCopySend)]
 #[repr(C)]
-#[type_name("gaitmix.Reference/v3")]
+#[type_name("gaitmix.Reference/v4")]
 pub struct ReferenceMsg {
     /// `seq`: the tick; `stamp_ns`: its time.
     pub header: Header,
@@ -685,17 +689,17 @@ const _: () = assert!(size_of::<LevelPoseMsg>() == 32);
 const _: () = assert!(size_of::<BodyReferenceMsg>() == 120);
 const _: () = assert!(size_of::<FootprintValue>() == 24);
 const _: () = assert!(size_of::<CorrectionMsg>() == 64);
-const _: () = assert!(size_of::<MixMsg>() == 168);
+const _: () = assert!(size_of::<MixMsg>() == 328);
 const _: () = assert!(size_of::<PaceMsg>() == 24);
-const _: () = assert!(size_of::<StepMsg>() == 552);
+const _: () = assert!(size_of::<StepMsg>() == 872);
 const _: () = assert!(size_of::<GenStateMsg>() == 96);
-const _: () = assert!(size_of::<StoppingMsg>() == 1304);
+const _: () = assert!(size_of::<StoppingMsg>() == 1944);
 const _: () = assert!(size_of::<InputMsg>() == 48);
-const _: () = assert!(size_of::<FootprintMsg>() == 56);
+const _: () = assert!(size_of::<FootprintMsg>() == 64);
 const _: () = assert!(size_of::<CommandQueryMsg>() == 32);
 const _: () = assert!(size_of::<StepRequestMsg>() == 168);
-const _: () = assert!(size_of::<MixedStepMsg>() == 2024);
-const _: () = assert!(size_of::<ReferenceMsg>() == 720);
+const _: () = assert!(size_of::<MixedStepMsg>() == 2984);
+const _: () = assert!(size_of::<ReferenceMsg>() == 1040);
 const _: () = assert!(size_of::<FootMsg>() == 136);
 const _: () = assert!(size_of::<SensorsMsg>() == 1136);
 const _: () = assert!(size_of::<JointTargetsMsg>() == 1592);

@@ -545,7 +545,6 @@ pub fn step_error_code(e: &StepError) -> (u8, [f64; 3]) {
             end_mm,
             limit_mm,
         } => (5, [start_mm, end_mm, limit_mm]),
-        StepError::TurnDirection => (6, [0.0; 3]),
         StepError::QueueFull => (7, [0.0; 3]),
         StepError::NotRetargetable => (9, [0.0; 3]),
         StepError::UnsupportedPace {
@@ -579,7 +578,6 @@ pub fn step_error_of(code: u8, v: [f64; 3]) -> Result<StepError, WireError> {
             end_mm: v[1],
             limit_mm: v[2],
         },
-        6 => StepError::TurnDirection,
         7 => StepError::QueueFull,
         9 => StepError::NotRetargetable,
         8 => StepError::UnsupportedPace {

@@ -44,11 +44,11 @@ fn render() -> String {
     table!(s, StoppingMsg, "", { n: "u8", _pad: "u8[7]", steps: "StepMsg[2]", after_first: "GenStateMsg", after: "GenStateMsg" });
     table!(s, FootMsg, "", { kind: "u8", _pad: "u8[7]", values: "f64[16]" });
     table!(s, InputMsg, ", `gaitmix.Input/v1`", { header: "Header", forward: "f64", sideward: "f64", turn: "f64", done: "u8", _pad: "u8[7]" });
-    table!(s, FootprintMsg, ", `gaitmix.Footprint/v1`", { header: "Header", at: "u64", footprint: "FootprintValue", clamp: "u8", end: "u8", _pad: "u8[6]" });
+    table!(s, FootprintMsg, ", `gaitmix.Footprint/v2`", { header: "Header", at: "u64", footprint: "FootprintValue", clamp: "u8", end: "u8", has_step_time: "u8", _pad: "u8[5]", step_time: "f64" });
     table!(s, CommandQueryMsg, ", `gaitmix.CommandQuery/v1`", { header: "Header", cursor: "u64", t: "f64" });
     table!(s, StepRequestMsg, ", `gaitmix.StepRequest/v3`", { header: "Header", tick: "u64", t: "f64", basis: "u64", cursor: "u64", state: "GenStateMsg", has_shift: "u8", _pad: "u8[7]", shift: "f64[2]" });
-    table!(s, MixedStepMsg, ", `gaitmix.MixedStep/v3`", { header: "Header", basis: "u64", cursor: "u64", outcome: "u8", done: "u8", has_step_time: "u8", moved: "u8", _pad: "u8[4]", step: "StepMsg", stopping: "StoppingMsg", after: "GenStateMsg", step_time: "f64", moved_from: "FootprintValue" });
-    table!(s, ReferenceMsg, ", `gaitmix.Reference/v3`", { header: "Header", t: "f64", body: "BodyReferenceMsg", index: "u64", steps_started: "u64", flags: "u8", _pad: "u8[7]", step: "StepMsg" });
+    table!(s, MixedStepMsg, ", `gaitmix.MixedStep/v4`", { header: "Header", basis: "u64", cursor: "u64", outcome: "u8", done: "u8", has_step_time: "u8", moved: "u8", _pad: "u8[4]", step: "StepMsg", stopping: "StoppingMsg", after: "GenStateMsg", step_time: "f64", moved_from: "FootprintValue" });
+    table!(s, ReferenceMsg, ", `gaitmix.Reference/v4`", { header: "Header", t: "f64", body: "BodyReferenceMsg", index: "u64", steps_started: "u64", flags: "u8", _pad: "u8[7]", step: "StepMsg" });
     table!(s, SensorsMsg, ", `gaitmix.Sensors/v1`", { header: "Header", sent_mono_ns: "u64", run: "u64", valid: "u8", end: "u8", _pad: "u8[2]", n_q: "u32", feet: "FootMsg[2]", torso_rotation: "f64[4]", torso_rate: "f64[3]", q: "f64[96]" });
     table!(s, TickMsg, ", `gaitmix.Tick/v2`", { header: "Header", run: "u64", end: "u8", has_lean: "u8", _pad: "u8[6]", lean: "f64[4]" });
     table!(s, JointTargetsMsg, ", `gaitmix.JointTargets/v1`", { header: "Header", sensors_mono_ns: "u64", sent_mono_ns: "u64", n_q: "u32", legs_ok: "u8", _pad: "u8[3]", offset: "f64[2]", q: "f64[96]", rates: "f64[96]" });

@@ -205,7 +205,6 @@ fn every_step_error_crosses_exactly() {
             end_mm: -100.0,
             limit_mm: 180.0,
         },
-        StepError::TurnDirection,
         StepError::QueueFull,
         StepError::NotRetargetable,
         StepError::UnsupportedPace {

@@ -89,9 +89,6 @@ pub enum StepError {
         /// The library's corner `X`, mm.
         limit_mm: f64,
     },
-    /// Turning in the other direction than the walk (e.g. a forward turn while the swing foot
-    /// starts ahead): walk one straight step first.
-    TurnDirection,
     /// The step queue is full.
     QueueFull,
     /// The step being played cannot take another footprint mid-step: none is played, it is a
@@ -166,10 +163,6 @@ impl fmt::Display for StepError {
             } => write!(
                 f,
                 "step from {start_mm:.1} mm to {end_mm:.1} mm stays on one side by more than {limit_mm:.1} mm in total; step beside the stance foot first"
-            ),
-            StepError::TurnDirection => write!(
-                f,
-                "turning direction opposite to the walk; take a straight step first"
             ),
             StepError::QueueFull => write!(f, "the step queue is full"),
             StepError::NotRetargetable => write!(

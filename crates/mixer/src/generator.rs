@@ -4,12 +4,26 @@
 //!
 //! State machine: `Rest` → (start step) → `Walking` ⇄ (normal steps) … A turn command while
 //! walking gives a start-of-turning step and `Turning`; a turn the same way again gives a turning
-//! step from the last angle to the new one (regular turning when they are equal); anything else
-//! gives an end-of-turning step back to `Walking`. A stop step leads to `Rest`. A turn commanded
-//! at rest starts with a straight start step; turning begins on the next step. Turning steps
-//! land on the turning walk's own footprint for their angle (Section 6.2), which the returned
-//! [`Step`] reports. Any angle up to the library's largest is mixed from the library's turning
-//! segments and the straight patterns ([`crate::turn`]).
+//! step from the last angle to the new one (regular turning when they are equal); a turn the
+//! other way, or in the other walking direction, gives one step that ends the one turning walk
+//! and starts the other (their segments superposed through the feet side by side); a straight
+//! footprint gives an end-of-turning step back to `Walking`. A stop step leads to `Rest`. A turn
+//! commanded at rest starts with a straight start step (the start patterns have their own
+//! timing); turning begins on the next step. Any angle up to the library's largest is mixed from
+//! the library's turning segments and the straight patterns ([`crate::turn`]).
+//!
+//! **Every footprint as commanded.** A turning segment lands on the turning walk's own
+//! footprint for its angle (Section 6.2). A turning step commanded anywhere else inside the
+//! limits, or started from anywhere else, adds the straight walk's difference between the
+//! commanded step and the one the segment stands for: the x-z mixture of Eq. (11) and the y-z
+//! mixture of Eq. (9) at the commanded corners minus those at the segment's, weights summing to
+//! zero (the superposition of Section 5.2 applied to the turning segments). The step then starts
+//! exactly where the walk is and lands exactly on the command, with the segments' turn; its
+//! boundaries keep Eqs. (3)–(6) to the second order, and the next step's
+//! [`Correction`] fades out the rest. The walking direction of a turning step is its stride's,
+//! so a forward turn after a backward step, a reversal while turning and a turn the other way
+//! are single steps like any other. A step that, seen as a straight one, is a reversal beyond
+//! the triangle the patterns cover (`|x₁| + |x₂| ≤ X`, [`StepError::Reversal`]) is refused.
 //!
 //! Every function here is allocation-free and panic-free; a rejected footprint leaves the state
 //! untouched ([`Generator::plan`] is pure, [`Generator::next_step`] commits only on success).
@@ -19,7 +33,7 @@ use gaitmix_core::model::{RobotParams, Side};
 use gaitmix_core::pose::GroundPose;
 
 use crate::footprint::{Axis, Footprint, StepError};
-use crate::mix::{self, Mix, Patterns};
+use crate::mix::{self, Corners, Mix, Patterns};
 use crate::pace::Cadence;
 use crate::step::{Correction, Step, StepKind};
 use crate::turn::{self, Segments};
@@ -54,7 +68,8 @@ pub struct GenState {
     /// Start of the next swing relative to the stance sole, left-step frame (y outward).
     pub start: GroundPose,
     /// The torso where the last step ended, in the next step's left-step frame: x, y (m) and
-    /// their rates (m/s). Set only after a turning step that ends between the library's angles
+    /// their rates (m/s). Set only after a step that ends off the library's corners: a turning
+    /// angle between the library's, or a turning step displaced onto its commanded footprint
     /// (the next step's [`crate::step::Correction`] needs it); zero otherwise.
     pub torso: [f64; 4],
 }
@@ -68,6 +83,9 @@ pub struct Limits {
     pub backward: f64,
     /// Sideward from neutral.
     pub sideward: f64,
+    /// How far inside the neutral width a turning footprint may land, m (≥ 0): the turning
+    /// walk's own regular footprints of the inner foot stand up to this far inside it.
+    pub turn_inside: f64,
 }
 
 /// How a footprint was clamped to the limits.
@@ -115,6 +133,82 @@ pub struct Generator<'a> {
 
 const TURN_TOL: f64 = 1e-6;
 
+/// A turning mixture's start and end within this of the walk's start and the commanded
+/// footprint (m) need no displacement: the step is the segments' own.
+const SAME_POSE: f64 = 1e-9;
+
+/// A step's mixtures before the displacement to the commanded footprint.
+// A value on the stack of one plan, never stored: no_std without alloc cannot box it.
+#[allow(clippy::large_enum_variant)]
+enum Mixed {
+    /// The perpendicular mixture of Section 5.2: x-z and y-z mixtures (start and normal steps).
+    Straight(Mix, Mix),
+    /// A turning mixture (start, regular or end of turning, Section 6.2).
+    Turning(Mix),
+}
+
+/// The swing sole at the start and at the end of mixture `m`, relative to the stance sole
+/// (left-step frame): the mixture of its patterns' boundary footprints (the mixed motion is
+/// linear in the weights). Weights summing to zero give the change they make.
+pub fn ends(p: &Patterns, m: &Mix) -> (GroundPose, GroundPose) {
+    let (mut a, mut b) = (GroundPose::default(), GroundPose::default());
+    for k in 0..m.n {
+        if let Some(info) = p.info(m.idx[k]) {
+            let w = m.w[k];
+            a.x += w * info.start.x;
+            a.y += w * info.start.y;
+            a.yaw += w * info.start.yaw;
+            b.x += w * info.end.x;
+            b.y += w * info.end.y;
+            b.yaw += w * info.end.yaw;
+        }
+    }
+    (a, b)
+}
+
+/// What moves a step standing for the straight step `eq = [x₁, y₁, x₂, y₂]` (m, `y` outward
+/// from the neutral width) so that it starts `delta[0..2]` and ends `delta[2..4]` further: the
+/// straight walk's x-z mixture (Eq. (11)) and y-z mixture (Eq. (9)) at the moved corners minus
+/// those at `eq`, weights summing to zero (the superposition of Section 5.2). `None` when the
+/// moved step leaves the domain of Eq. (11) (a reversal beyond `|x₁| + |x₂| ≤ X`): the
+/// commanded step, seen as a straight one, is a reversal the patterns do not cover.
+fn displacement(c: &Corners, eq: [f64; 4], delta: [f64; 4]) -> Option<Mix> {
+    let mut m = mix::normal_x(c, eq[0] + delta[0], eq[2] + delta[2])?;
+    // The straight step at `eq`; where it is a reversal beyond the triangle (a turning step
+    // mixed from the end of one turning walk and the start of another), the sum of its two
+    // halves through the feet side by side, as the turning mixture itself is made.
+    let base = match mix::normal_x(c, eq[0], eq[2]) {
+        Some(b) => b,
+        None => {
+            let mut b = mix::normal_x(c, eq[0], 0.0)?;
+            b.add(&mix::normal_x(c, 0.0, eq[2])?, 1.0).ok()?;
+            b.add(&Mix::single(c.normal_x[0]), -1.0).ok()?;
+            b
+        }
+    };
+    m.add(&base, -1.0).ok()?;
+    let ny = |a: f64, b: f64| mix::bilinear(c.normal_y, a / c.y, b / c.y);
+    m.add(&ny(eq[1] + delta[1], eq[3] + delta[3]), 1.0).ok()?;
+    m.add(&ny(eq[1], eq[3]), -1.0).ok()?;
+    Some(m)
+}
+
+/// The swing sole's start `start` (relative to the stance sole, left-step frame) seen without
+/// the turn it starts from: where it would start had the walk not turned, `(x, y)` in m (`x`
+/// is minus the previous stride, `y` the neutral width plus the previous sideward offset).
+/// A straight start is its own.
+pub fn unturned_start(start: &GroundPose) -> (f64, f64) {
+    let (sn, cs) = (libm::sin(start.yaw), libm::cos(start.yaw));
+    (cs * start.x + sn * start.y, cs * start.y - sn * start.x)
+}
+
+/// Whether a step from `s` needs a [`Correction`]: the step before it ended off the library's
+/// corners (a turning angle between the library's, or a displaced footprint), so its torso
+/// need not be where the next mixture starts.
+fn needs_correction(s: &GenState) -> bool {
+    s.torso != [0.0; 4]
+}
+
 /// The inverse of a relative footprint mirrored into the other foot's left-step frame: where the
 /// next swing foot starts, given where this one landed.
 pub fn next_start(end: GroundPose) -> GroundPose {
@@ -132,10 +226,20 @@ impl<'a> Generator<'a> {
     /// A generator at rest with the midpoint of the feet at `at`, `first` foot to swing first.
     pub fn new(patterns: Patterns<'a>, params: &RobotParams, first: Side, at: GroundPose) -> Self {
         let c = patterns.corners;
+        // The innermost regular turning footprint of the library (either foot's patterns).
+        let mut inside = 0.0f64;
+        for corners in [Some(&c), patterns.right.as_ref()].into_iter().flatten() {
+            for set in corners.turn.iter().flatten().flatten() {
+                if let Some(p) = patterns.info(set.regular) {
+                    inside = inside.max(corners.w0 - p.end.y);
+                }
+            }
+        }
         let limits = Limits {
             forward: params.forward_limit.min(c.x),
             backward: params.backward_limit.min(c.x),
             sideward: params.sideward_limit.min(c.y),
+            turn_inside: inside,
         };
         let half = match first {
             Side::Left => -c.w0 / 2.0,
@@ -213,7 +317,12 @@ impl<'a> Generator<'a> {
                 limit_mm: -l.backward * 1e3,
             });
         }
-        if fp.sideward < 0.0 {
+        let inside = if fp.turn.abs() < TURN_TOL {
+            0.0
+        } else {
+            l.turn_inside + 1e-12
+        };
+        if fp.sideward < -inside {
             return Err(StepError::CrossingFeet {
                 requested_mm: fp.sideward * 1e3,
             });
@@ -240,16 +349,21 @@ impl<'a> Generator<'a> {
             c.forward_from = Some(fp.forward);
             out.forward = f;
         }
-        let s = fin(fp.sideward).clamp(0.0, l.sideward);
-        if s != fp.sideward {
-            c.sideward_from = Some(fp.sideward);
-            out.sideward = s;
-        }
         let a1 = self.patterns.corners.angles[1];
         let t = fin(fp.turn).clamp(-a1, a1);
         if (t - fp.turn).abs() >= TURN_TOL || !fp.turn.is_finite() {
             c.turn_from = Some(fp.turn);
             out.turn = t;
+        }
+        let inside = if t.abs() < TURN_TOL {
+            0.0
+        } else {
+            l.turn_inside
+        };
+        let s = fin(fp.sideward).clamp(-inside, l.sideward);
+        if s != fp.sideward {
+            c.sideward_from = Some(fp.sideward);
+            out.sideward = s;
         }
         (out, c)
     }
@@ -352,86 +466,150 @@ impl<'a> Generator<'a> {
             requested_deg: fp.turn.to_degrees(),
             limit_deg: c.angles[1].to_degrees(),
         };
-        let mut correct = false;
-        let (kind, x_mix, y_mix, end, mode) = match (s.mode, turn) {
+        let (fwd, side) = (fp.forward, fp.sideward);
+        let left = fp.turn > 0.0;
+        // The turning walk's direction: the commanded stride's; a zero stride keeps the walk's.
+        let backward_of = |was: bool| {
+            if fwd < 0.0 {
+                true
+            } else if fwd > 0.0 {
+                false
+            } else {
+                was
+            }
+        };
+        let (kind, mixed, end, mode) = match (s.mode, turn) {
             (Mode::Rest, _) => {
-                let xm = mix::lin3(c.start_x, fp.forward, c.x);
-                let ym = mix::lin2(c.start_y, fp.sideward, c.y);
-                (StepKind::Start, xm, ym, straight_end, Mode::Walking)
+                // A turn commanded at rest starts with a straight start step (the start
+                // patterns' timing is not the turning segments'); turning begins on the next
+                // step. The step's footprint says what is played.
+                let side = side.max(0.0);
+                let xm = mix::lin3(c.start_x, fwd, c.x);
+                let ym = mix::lin2(c.start_y, side, c.y);
+                let end = GroundPose {
+                    y: c.w0 + side,
+                    ..straight_end
+                };
+                (StepKind::Start, Mixed::Straight(xm, ym), end, Mode::Walking)
             }
             (Mode::Walking, None) => {
-                let xm = mix::normal_x(c, x1, fp.forward).ok_or(StepError::Reversal {
+                let xm = mix::normal_x(c, x1, fwd).ok_or(StepError::Reversal {
                     start_mm: x1 * 1e3,
-                    end_mm: fp.forward * 1e3,
+                    end_mm: fwd * 1e3,
                     limit_mm: c.x * 1e3,
                 })?;
-                let ym = mix::bilinear(c.normal_y, y1 / c.y, fp.sideward / c.y);
-                (StepKind::Normal, xm, ym, straight_end, Mode::Walking)
+                let ym = mix::bilinear(c.normal_y, y1 / c.y, side / c.y);
+                (
+                    StepKind::Normal,
+                    Mixed::Straight(xm, ym),
+                    straight_end,
+                    Mode::Walking,
+                )
             }
             (Mode::Walking, Some(theta)) => {
-                let backward = fp.forward < 0.0 || (fp.forward == 0.0 && x1 > 0.0);
-                if (backward && x1 < -1e-12) || (!backward && x1 > 1e-12) {
-                    return Err(StepError::TurnDirection);
-                }
-                let left = fp.turn > 0.0;
+                let backward = backward_of(x1 > 1e-12);
                 let seg = self.segments(backward, left, s.swing);
-                // Section 6.2 at a library angle; between them, mixed (crate::turn).
-                let m = seg.start(x1, y1, theta).ok_or(refused)?;
-                let end = self.turn_footprint(&seg, theta);
-                (
-                    StepKind::StartTurn,
-                    m,
-                    m,
-                    end,
-                    Mode::Turning {
-                        angle: theta,
-                        backward,
-                        left,
-                    },
-                )
+                // Section 6.2 from the start area (the part of the start outside it is moved
+                // by the displacement below); between the library's angles, mixed
+                // (crate::turn).
+                let (ax1, ay1) = seg.start_area(x1, y1);
+                let m = seg.start(ax1, ay1, theta).ok_or(refused)?;
+                let mode = Mode::Turning {
+                    angle: theta,
+                    backward,
+                    left,
+                };
+                (StepKind::StartTurn, Mixed::Turning(m), straight_end, mode)
             }
             (
                 Mode::Turning {
                     angle,
-                    backward,
-                    left,
+                    backward: was_back,
+                    left: was_left,
                 },
                 t,
             ) => {
-                let seg = self.segments(backward, left, s.swing);
-                correct = !turn::is_corner(c, angle);
+                let from = self.segments(was_back, was_left, s.swing);
                 match t {
-                    Some(theta) if (fp.turn > 0.0) == left => {
-                        // Regular turning (theta = angle) or a change of angle on the way.
-                        let m = seg.turning(angle, theta).ok_or(refused)?;
-                        let end = self.turn_footprint(&seg, theta);
+                    None => {
+                        // End of turning into the end area (the rest of the footprint by the
+                        // displacement below).
+                        let (ax2, ay2) = from.end_area(fwd, side);
+                        let m = from.end(angle, ax2, ay2).ok_or(refused)?;
+                        (
+                            StepKind::EndTurn,
+                            Mixed::Turning(m),
+                            straight_end,
+                            Mode::Walking,
+                        )
+                    }
+                    Some(theta) => {
+                        let backward = backward_of(was_back);
                         let mode = Mode::Turning {
                             angle: theta,
                             backward,
                             left,
                         };
-                        (StepKind::RegularTurn, m, m, end, mode)
-                    }
-                    _ => {
-                        // End of turning into the end area; a new turn starts on the next step.
-                        let (fx, fy) = if t.is_none() {
-                            (fp.forward, fp.sideward)
+                        let to = self.segments(backward, left, s.swing);
+                        let m = if left == was_left && backward == was_back {
+                            // Regular turning (theta = angle) or a change of angle on the way.
+                            from.turning(angle, theta).ok_or(refused)?
                         } else {
-                            (0.0, 0.0)
+                            // The other way or the other direction: the end of this turning
+                            // walk to the feet side by side, plus the start of the new one
+                            // from there, minus the step in place they share (the corner
+                            // superposition of crate::turn at the end-area and start-area
+                            // corner (0, 0)).
+                            let mut m = from.end(angle, 0.0, 0.0).ok_or(refused)?;
+                            m.add(&to.start(0.0, 0.0, theta).ok_or(refused)?, 1.0)
+                                .map_err(|_| refused)?;
+                            m.add(&Mix::single(c.normal_x[0]), -1.0)
+                                .map_err(|_| refused)?;
+                            m
                         };
-                        let x2 = if backward {
-                            fx.clamp(-c.x, 0.0)
-                        } else {
-                            fx.clamp(0.0, c.x)
-                        };
-                        let m = seg.end(angle, x2, fy).ok_or(refused)?;
-                        let end = GroundPose {
-                            x: x2,
-                            y: c.w0 + fy,
-                            yaw: 0.0,
-                        };
-                        (StepKind::EndTurn, m, m, end, Mode::Walking)
+                        (StepKind::RegularTurn, Mixed::Turning(m), straight_end, mode)
                     }
+                }
+            }
+        };
+        // Every footprint as commanded: a turning step whose mixture starts or ends elsewhere
+        // than the walk's start and the commanded footprint gets the straight walk's
+        // difference between the two (Section 5.2: x-z and y-z mixtures superposed on the
+        // turning segments). The turn stays the segments' own; at their own footprints the
+        // displacement is zero and the step is exactly Section 6.2's.
+        let (x_mix, y_mix, end, displaced) = match mixed {
+            Mixed::Straight(xm, ym) => (xm, ym, end, false),
+            Mixed::Turning(m) => {
+                let (m0, m1) = ends(&self.patterns, &m);
+                let at = [m0.x, m0.y - c.w0, m1.x, m1.y - c.w0];
+                let to = [x1, y1, fwd, side];
+                let end = GroundPose { yaw: m1.yaw, ..end };
+                let mut delta = [0.0; 4];
+                for k in 0..4 {
+                    delta[k] = to[k] - at[k];
+                }
+                if delta.iter().all(|d| d.abs() <= SAME_POSE) {
+                    (m, m, end, false)
+                } else {
+                    // The commanded step seen as a straight one: from the walk's start
+                    // without the turn it starts from (the previous stride and width) to the
+                    // commanded footprint. The displacement moves the mixture's start and
+                    // end exactly onto the walk's, from the straight step that far back.
+                    let (ux, uy) = unturned_start(&s.start);
+                    let eq = [
+                        ux - delta[0],
+                        uy - c.w0 - delta[1],
+                        fwd - delta[2],
+                        side - delta[3],
+                    ];
+                    let d = displacement(c, eq, delta).ok_or(StepError::Reversal {
+                        start_mm: x1 * 1e3,
+                        end_mm: fwd * 1e3,
+                        limit_mm: c.x * 1e3,
+                    })?;
+                    let mut m = m;
+                    m.add(&d, 1.0).map_err(|_| refused)?;
+                    (m, m, end, true)
                 }
             }
         };
@@ -444,10 +622,10 @@ impl<'a> Generator<'a> {
         if let Some(t) = step_time {
             self.apply_pace(&mut step, t)?;
         }
-        if correct {
+        if needs_correction(s) {
             step.correction = Some(self.correction(s, &step));
         }
-        Ok((step, self.after(s, &step, mode)))
+        Ok((step, self.after(s, &step, mode, displaced)))
     }
 
     fn segments(&self, backward: bool, left: bool, swing: Side) -> Segments<'_> {
@@ -462,36 +640,55 @@ impl<'a> Generator<'a> {
         }
     }
 
-    /// The regular footprint of a turning walk of angle `theta`, mixed as [`turn::bracket`]
-    /// mixes the patterns: at a library angle, the regular segment's own; at 0, `(s, 0)`.
-    fn turn_footprint(&self, seg: &Segments, theta: f64) -> GroundPose {
-        let c = seg.corners;
-        let s = if seg.backward {
-            -c.turn_stride
-        } else {
-            c.turn_stride
+    /// The world pose where footprint `fp` puts the sole of the foot that swings next from `s`.
+    pub fn landing_for(&self, s: &GenState, fp: &Footprint) -> GroundPose {
+        let w0 = self.patterns.corners_for(s.swing).w0;
+        let m = match s.swing {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
         };
-        let mut out = GroundPose::default();
-        let [(k0, w0), (k1, w1)] = turn::bracket(c, theta);
-        let at = |k: usize| -> GroundPose {
-            if k == 0 {
-                return GroundPose {
-                    x: s,
+        s.stance
+            .compose(fp.forward, m * (w0 + fp.sideward), fp.turn)
+    }
+
+    /// The footprint of the turning walk's own regular step at `turn` (rad, signed; `backward`
+    /// for a backward turning walk) for the foot that swings next from `s`: the regular
+    /// segment's landing at a library angle, mixed between them as [`turn::bracket`] mixes
+    /// the segments, `(±s, 0)` at 0. A turning step commanded there needs no displacement:
+    /// it is the paper's own (Section 6.2). `None` beyond the library's largest angle.
+    pub fn turning_walk_footprint(
+        &self,
+        s: &GenState,
+        turn: f64,
+        backward: bool,
+    ) -> Option<Footprint> {
+        let theta = self.turn_angle(turn).ok()?.unwrap_or(0.0);
+        let seg = self.segments(backward, turn > 0.0, s.swing);
+        let c = seg.corners;
+        let mut e = GroundPose::default();
+        for (k, w) in turn::bracket(c, theta) {
+            let at = if k == 0 {
+                GroundPose {
+                    x: seg.stride(),
                     y: c.w0,
                     yaw: 0.0,
-                };
-            }
-            let p = self.patterns.info(seg.sets[k - 1].regular);
-            p.map_or(GroundPose::default(), |p| p.end)
-        };
-        if w1 == 0.0 {
-            return at(k0);
+                }
+            } else {
+                self.patterns.info(seg.sets[k - 1].regular)?.end
+            };
+            e.x += w * at.x;
+            e.y += w * at.y;
+            e.yaw += w * at.yaw;
         }
-        let (a, b) = (at(k0), at(k1));
-        out.x = w0 * a.x + w1 * b.x;
-        out.y = w0 * a.y + w1 * b.y;
-        out.yaw = w0 * a.yaw + w1 * b.yaw;
-        out
+        let turn = match s.swing {
+            Side::Left => e.yaw,
+            Side::Right => -e.yaw,
+        };
+        Some(Footprint {
+            forward: e.x,
+            sideward: e.y - c.w0,
+            turn,
+        })
     }
 
     /// The correction of a step from state `s` whose mixture starts off the exact inverse of
@@ -508,8 +705,12 @@ impl<'a> Generator<'a> {
         let t = n.saturating_sub(1) as f64 * dt;
         // The swing window of the nominal normal step, scaled to this step's duration (every
         // phase of a pace family is scaled alike).
-        let [mut w0, mut w1] = p.swing_window;
-        let s_nom = p.paces.step_samples[p.paces.nominal];
+        // A stop step has the stop patterns' timing; every other step the normal steps'.
+        let ([mut w0, mut w1], s_nom) = if step.kind == StepKind::Stop {
+            (p.stop_window, p.stop_samples)
+        } else {
+            (p.swing_window, p.paces.step_samples[p.paces.nominal])
+        };
         if step.pace.is_some() && s_nom > 0 {
             let r = n.saturating_sub(1) as f64 / s_nom as f64;
             w0 = libm::round(w0 as f64 * r) as usize;
@@ -566,16 +767,18 @@ impl<'a> Generator<'a> {
         }
     }
 
-    fn after(&self, s: &GenState, step: &Step, mode: Mode) -> GenState {
+    fn after(&self, s: &GenState, step: &Step, mode: Mode, displaced: bool) -> GenState {
         let mode = if step.kind == StepKind::Stop {
             Mode::Rest
         } else {
             mode
         };
         let torso = match mode {
+            Mode::Rest => [0.0; 4],
             Mode::Turning { angle, .. } if !turn::is_corner(&self.patterns.corners, angle) => {
                 self.torso_after(step)
             }
+            _ if displaced => self.torso_after(step),
             _ => [0.0; 4],
         };
         GenState {
@@ -642,7 +845,7 @@ impl<'a> Generator<'a> {
         let c = self.patterns.corners_for(s.swing);
         let xm = mix::lin3(c.stop_x, s.start.x.clamp(-c.x, c.x), c.x);
         let ym = mix::lin2(c.stop_y, (s.start.y - c.w0).clamp(0.0, c.y), c.y);
-        let step = self.make(
+        let mut step = self.make(
             StepKind::Stop,
             s,
             xm,
@@ -654,7 +857,10 @@ impl<'a> Generator<'a> {
                 yaw: 0.0,
             },
         );
-        (step, self.after(s, &step, Mode::Rest))
+        if needs_correction(s) {
+            step.correction = Some(self.correction(s, &step));
+        }
+        (step, self.after(s, &step, Mode::Rest, false))
     }
 
     /// The stopping steps from state `s`.

@@ -32,6 +32,8 @@ pub enum Command {
         footprint: Footprint,
         /// Clamp instead of refusing.
         clamp: bool,
+        /// The step's normal step time, s (`None`: the nominal library's).
+        step_time: Option<f64>,
     },
     /// The input vector in force (a timeline).
     Input(Input),
@@ -96,6 +98,7 @@ pub fn respond(
                 at,
                 footprint: given,
                 clamp,
+                step_time,
             } => {
                 *next = at + 1;
                 let mut fp = given;
@@ -110,7 +113,7 @@ pub fn respond(
                     }
                     fp = to;
                 }
-                match sink.command(&fp) {
+                match sink.command_paced(&fp, step_time) {
                     Ok(step) => {
                         events(PlannerEvent::Queued(step));
                         return Ok(Some(step));
@@ -166,6 +169,9 @@ pub enum Script<'a> {
         list: &'a [Footprint],
         /// Clamp instead of refusing.
         clamp: bool,
+        /// The normal step time of each footprint, s (`None`: the nominal library's); empty,
+        /// or shorter than `list`, for the nominal step time of the rest (scenario `step_ms`).
+        step_times: &'a [Option<f64>],
     },
     /// A timeline of input vectors, sorted by time; the one in force is the last whose time has
     /// come.
@@ -227,11 +233,16 @@ impl<'a> Script<'a> {
     /// `next`, or the input in force at `t`.
     pub fn command(&self, next: usize, t: f64) -> Command {
         match *self {
-            Script::Footprints { list, clamp } => match list.get(next) {
+            Script::Footprints {
+                list,
+                clamp,
+                step_times,
+            } => match list.get(next) {
                 Some(&footprint) => Command::Footprint {
                     at: next,
                     footprint,
                     clamp,
+                    step_time: step_times.get(next).copied().flatten(),
                 },
                 None => Command::End,
             },

@@ -25,8 +25,9 @@ use crate::pace::{PaceError, PaceSet};
 pub const MAX_PATTERNS: usize = 256;
 
 /// Most terms of a [`Mix`]: four for the paper's mixtures (Eqs. (9), (11)); up to fifteen for
-/// a turning step between the library's angles ([`crate::turn`]).
-pub const MIX_TERMS: usize = 16;
+/// a turning step between the library's angles ([`crate::turn`]), and up to eight more for the
+/// displacement that lands it on any commanded footprint ([`crate::generator`]).
+pub const MIX_TERMS: usize = 32;
 
 /// A linear combination of at most [`MIX_TERMS`] patterns.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -208,6 +209,10 @@ pub struct Patterns<'a> {
     /// first one after touchdown (from the in-place x-z pattern; every normal-timed pattern,
     /// turning segments included, shares the timing of robot.toml `[walk]`).
     pub swing_window: [usize; 2],
+    /// The same for the stop steps (from the stop pattern in place).
+    pub stop_window: [usize; 2],
+    /// Samples of the nominal library's stop steps, less one.
+    pub stop_samples: usize,
     /// The pace families: this library (the nominal one) and any others added with
     /// [`Patterns::add_pace`] ([`crate::pace`]).
     pub paces: PaceSet<'a>,
@@ -245,6 +250,9 @@ impl<'a> Patterns<'a> {
         } else {
             None
         };
+        let stop = infos[corners.stop_x[1] as usize].as_ref();
+        let stop_window = stop.map_or([0, 0], |p| swing_window(&lib, p));
+        let stop_samples = stop.map_or(0, |p| p.samples.saturating_sub(1));
         let swing_window = infos[corners.normal_x[0] as usize]
             .as_ref()
             .map_or([0, 0], |p| swing_window(&lib, p));
@@ -257,6 +265,8 @@ impl<'a> Patterns<'a> {
             corners,
             right,
             swing_window,
+            stop_window,
+            stop_samples,
             paces: PaceSet::single(step_samples),
         })
     }

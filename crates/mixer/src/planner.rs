@@ -134,19 +134,10 @@ pub fn plan_step(g: &Generator, s: &GenState, input: &Input) -> Option<Footprint
     };
     let sideward = if out { sw.abs() * l.sideward } else { 0.0 };
     let c = &g.patterns.corners;
-    let x1 = s.start.x;
-    let turning = matches!(s.mode, Mode::Turning { .. });
-    if turn != 0.0 && !turning && s.mode != Mode::Rest {
-        // The turn type follows the walk: forward turning needs the swing foot behind or beside.
-        if (x1 > 0.0 && forward >= 0.0) || (x1 < 0.0 && forward < 0.0) {
-            forward = 0.0;
-        }
-    }
-    if s.mode == Mode::Walking
-        && turn == 0.0
-        && x1 * forward > 0.0
-        && x1.abs() + forward.abs() > c.x
-    {
+    // The previous stride, seen without any turn: a step back after a long stride forward (or
+    // the reverse) stays inside the triangle Eq. (11) covers, |x₁| + |x₂| ≤ X.
+    let x1 = crate::generator::unturned_start(&s.start).0;
+    if s.mode != Mode::Rest && x1 * forward > 0.0 && x1.abs() + forward.abs() > c.x {
         forward = (c.x - x1.abs()).max(0.0).copysign(forward);
     }
     Some(Footprint {

@@ -96,6 +96,9 @@ pub struct Scenario {
     pub cadence: crate::planner::Cadence,
     /// The footprints or the timeline.
     pub commands: Commands,
+    /// The normal step time of each footprint (`[[step]] step_ms`), s; `None` where the step
+    /// takes the nominal one. Empty for a timeline.
+    pub step_times: Vec<Option<f64>>,
     /// Pushes on the torso (`[[push]]`), in file order.
     pub pushes: Vec<Push>,
 }
@@ -188,6 +191,8 @@ struct StepToml {
     sideward_mm: f64,
     #[serde(default)]
     turn_deg: f64,
+    #[serde(default)]
+    step_ms: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -234,6 +239,7 @@ impl Scenario {
                 CadenceToml::Natural => crate::planner::Cadence::Natural,
             },
             commands,
+            step_times: step_times(&s.step)?,
             pushes: pushes(&s.push)?,
         })
     }
@@ -251,6 +257,7 @@ impl Scenario {
             Commands::Footprints(list) => Script::Footprints {
                 list,
                 clamp: self.clamp,
+                step_times: &self.step_times,
             },
             Commands::Timeline(list) => Script::Timeline(list),
         }
@@ -333,6 +340,29 @@ fn footprints(steps: &[StepToml]) -> Result<Vec<Footprint>, ScenarioError> {
             s.sideward_mm,
             s.turn_deg,
         ));
+    }
+    Ok(out)
+}
+
+/// Each `[[step]]`'s `step_ms` as seconds: a finite, positive number (whether the library's
+/// pace families cover it is the generator's to say, per step).
+fn step_times(steps: &[StepToml]) -> Result<Vec<Option<f64>>, ScenarioError> {
+    let mut out = Vec::with_capacity(steps.len());
+    for (i, s) in steps.iter().enumerate() {
+        if let Some(ms) = s.step_ms {
+            check(
+                "step",
+                i + 1,
+                "step_ms",
+                ms,
+                ms.is_finite() && ms > 0.0,
+                "must be a finite number of milliseconds > 0",
+            )?;
+        }
+        out.push(s.step_ms.map(|ms| ms / 1e3));
+    }
+    if out.iter().all(Option::is_none) {
+        out.clear();
     }
     Ok(out)
 }

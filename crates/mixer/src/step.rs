@@ -60,8 +60,9 @@ pub struct Step {
     pub end: GroundPose,
     /// The footprint this step realises, in the command's convention.
     pub footprint: Footprint,
-    /// The connection correction of a step that starts from a turning angle between the
-    /// library's ([`crate::turn`]); `None` for every other step.
+    /// The connection correction of a step that starts off the library's corners: from a
+    /// turning angle between the library's ([`crate::turn`]) or after a step displaced onto its
+    /// commanded footprint ([`crate::generator`]); `None` for every other step.
     pub correction: Option<Correction>,
     /// The mixture of two pace families of a step at another step time than the nominal
     /// library's ([`crate::pace`]); `None`: the nominal library's own timing.

@@ -69,7 +69,8 @@ pub struct Segments<'c> {
 }
 
 impl Segments<'_> {
-    fn stride(&self) -> f64 {
+    /// The turning walk's stride along its path, signed: negative for a backward walk.
+    pub fn stride(&self) -> f64 {
         let s = self.corners.turn_stride;
         if self.backward { -s } else { s }
     }
@@ -105,6 +106,30 @@ impl Segments<'_> {
         m.add(&self.start_at(j, -s, 0.0)?, 1.0).ok()?;
         m.add(&self.q(0, 0)?, -1.0).ok()?;
         Some(m)
+    }
+
+    /// The point of the start area (forward walk: `x₁ ∈ [−X, 0]`, backward: `[0, X]`;
+    /// `y₁ ∈ [0, Y]`) nearest to `(x₁, y₁)`.
+    pub fn start_area(&self, x1: f64, y1: f64) -> (f64, f64) {
+        let c = self.corners;
+        let x = if self.backward {
+            x1.clamp(0.0, c.x)
+        } else {
+            x1.clamp(-c.x, 0.0)
+        };
+        (x, y1.clamp(0.0, c.y))
+    }
+
+    /// The point of the end area (forward walk: `x₂ ∈ [0, X]`, backward: `[−X, 0]`;
+    /// `y₂ ∈ [0, Y]`) nearest to `(x₂, y₂)`.
+    pub fn end_area(&self, x2: f64, y2: f64) -> (f64, f64) {
+        let c = self.corners;
+        let x = if self.backward {
+            x2.clamp(-c.x, 0.0)
+        } else {
+            x2.clamp(0.0, c.x)
+        };
+        (x, y2.clamp(0.0, c.y))
     }
 
     /// Start of turning from the start area `(x₁, y₁)` to the turning angle `theta` (rad).

@@ -288,6 +288,7 @@ fn capture_walk_does_not_allocate(robot: &gaitmix_core::load::LoadedRobot) {
     let script = Script::Footprints {
         list: &list,
         clamp: false,
+        step_times: &[],
     };
     let mut planner = MainPlanner::new(&script);
     let mut mid = CaptureState::default();

@@ -38,11 +38,26 @@ pub(crate) fn library_bytes(path: Option<&Path>) -> PyResult<&'static [u8]> {
         path: file.clone(),
         source,
     })?;
-    /// Kept library contents by (length, checksum).
-    type Cache = Mutex<HashMap<(usize, u64), Vec<&'static [u8]>>>;
-    static CACHE: OnceLock<Cache> = OnceLock::new();
     // Refuse what is not a library before keeping anything.
     PatternLibrary::parse(&bytes).map_err(|source| Error::Library { path: file, source })?;
+    keep(bytes)
+}
+
+/// The pace families beside a library (`pace-<ms>ms.gmp`), for the life of the process: the
+/// built-in H6 library's, or those of the folder `path` (none beside a library file).
+pub(crate) fn pace_bytes(path: Option<&Path>) -> PyResult<Vec<&'static [u8]>> {
+    let Some(path) = path else {
+        return Ok(gaitmix_robots::h6::PACES.to_vec());
+    };
+    let paces = gaitmix_robots::paces(Some(path)).map_err(Error::Paces)?;
+    paces.into_iter().map(|p| keep(p.into_owned())).collect()
+}
+
+/// `bytes` kept for the life of the process, once per distinct content.
+fn keep(bytes: Vec<u8>) -> PyResult<&'static [u8]> {
+    /// Kept contents by (length, checksum).
+    type Cache = Mutex<HashMap<(usize, u64), Vec<&'static [u8]>>>;
+    static CACHE: OnceLock<Cache> = OnceLock::new();
     let key = (bytes.len(), checksum(&bytes));
     let mut cache = CACHE
         .get_or_init(|| Mutex::new(HashMap::new()))

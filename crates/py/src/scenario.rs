@@ -73,6 +73,27 @@ impl Scenario {
         }
     }
 
+    /// The normal step time of each footprint (`[[step]] step_ms`), ms, None where a step takes
+    /// the nominal one; None for a timeline.
+    #[getter]
+    fn step_ms(&self) -> Option<Vec<Option<f64>>> {
+        match &self.inner.commands {
+            Commands::Footprints(v) => Some(
+                (0..v.len())
+                    .map(|i| {
+                        self.inner
+                            .step_times
+                            .get(i)
+                            .copied()
+                            .flatten()
+                            .map(|t| t * 1e3)
+                    })
+                    .collect(),
+            ),
+            Commands::Timeline(_) => None,
+        }
+    }
+
     /// The pushes on the torso (`[[push]]`): (t s, duration s, (fx, fy, fz) N, point in the
     /// torso link's frame in mm or None for its centre of mass), in file order.
     #[getter]

@@ -174,6 +174,7 @@ pub(crate) fn simulate(
         Script::Footprints {
             list: &list,
             clamp: false,
+            step_times: &[],
         }
     } else {
         Script::Timeline(&timeline)

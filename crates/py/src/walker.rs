@@ -242,7 +242,8 @@ impl Walker {
         };
         let robot = robot_or_h6(robot)?;
         let lib = library_bytes(library.as_deref())?;
-        let w = RsWalker::from_library(lib, &robot.model, side).map_err(Error::Walker)?;
+        let paces = crate::robot::pace_bytes(library.as_deref())?;
+        let w = RsWalker::from_paces(lib, &paces, &robot.model, side).map_err(Error::Walker)?;
         let dt = w.dt();
         let playing = scenario.map(|s| Playing {
             planner: MainPlanner::new(&s.inner.script()),
@@ -280,21 +281,26 @@ impl Walker {
 
     /// Queues the step to the footprint of the swing sole relative to the stance sole: forward
     /// mm, sideward mm outward from the neutral stance, turn degrees (+ left). With `clamp`, an
-    /// out-of-range footprint is brought inside the limits first. Raises `StepError` when the
-    /// generator refuses it; the walker is then unchanged.
-    #[pyo3(signature = (forward_mm, sideward_mm=0.0, turn_deg=0.0, clamp=false))]
+    /// out-of-range footprint is brought inside the limits first. `step_ms`: the step's normal
+    /// step time, mixed from the library's pace families (None: the nominal one). Raises
+    /// `StepError` when the generator refuses it; the walker is then unchanged.
+    #[pyo3(signature = (forward_mm, sideward_mm=0.0, turn_deg=0.0, clamp=false, step_ms=None))]
     fn command(
         &mut self,
         forward_mm: f64,
         sideward_mm: f64,
         turn_deg: f64,
         clamp: bool,
+        step_ms: Option<f64>,
     ) -> PyResult<Step> {
         let mut fp = Footprint::from_mm_deg(forward_mm, sideward_mm, turn_deg);
         if clamp {
             fp = self.walker.clamp(&fp).0;
         }
-        let s = self.walker.command(&fp).map_err(Error::Step)?;
+        let s = self
+            .walker
+            .command_paced(&fp, step_ms.map(|ms| ms / 1e3))
+            .map_err(Error::Step)?;
         Ok(Step::from_rs(&s, self.dt))
     }
 

@@ -132,8 +132,9 @@ def test_narrow_feet_walk_in_mujoco():
     the mid-plane, right-foot patterns of its own) in the same loop: its whole footprint range
     (160 mm strides, its 44 mm side steps, 10 and 20 degree turns forward and backward), no
     fall, footprints within 10 mm; the ZMP within what was measured (mean 19.8 mm, p95 41.2 mm)
-    plus 15 %. Its PD law asks up to twice the URDF efforts at touchdowns (1.96x measured): the
-    servos are clamped to them, and the walk holds."""
+    plus 15 %. The servos are clamped to the URDF efforts; since its turning steps land on the
+    footprints commanded (not the turning walk's own), the walk asks at most 0.91 of them
+    (1.96x before, at touchdowns), so the clamp itself is checked by the free-fall tests below."""
     sc = gaitmix.Scenario.read(ROOT / "crates" / "sim" / "tests" / "fixtures" / "tern_range.toml")
     r = mujoco_h6.walk(sc, ROOT / "models" / "tern" / "robot.toml", library=ROOT / "patterns" / "tern")
     print(
@@ -149,9 +150,7 @@ def test_narrow_feet_walk_in_mujoco():
     assert r.max_footprint_yaw_error <= math.radians(2.0)
     assert r.zmp_error_avg <= 0.0198 * 1.15
     assert r.zmp_error_p95 <= 0.0412 * 1.15
-    # The clamp acted, and held every servo at its effort.
-    assert r.max_demanded_ratio > 1.0
-    assert sum(r.torque_ticks.values()) > 0
+    # No servo beyond its effort.
     assert r.max_torque_ratio <= 1.0 + 1e-12
 
 

@@ -126,6 +126,7 @@ pub fn run_live(
             }
             None => script,
         };
+        let (refused_before, state_before) = (report.rejected.len(), *walker.state());
         // Main planner + step planner + walking pattern generator, when the sequence manager
         // asks; the footprint moved to catch a push when the capture point says so.
         let mut on_event = |e| match e {
@@ -144,6 +145,15 @@ pub fn run_live(
                 }
             }
             None => planner.on_tick(&script, &mut walker, &tick, k, &mut on_event),
+        }
+        // Refused footprints on /step_events: where they would have landed and why.
+        if let Some(lg) = logger.as_mut() {
+            for r in &report.rejected[refused_before..] {
+                let at = walker.generator().landing_for(&state_before, &r.footprint);
+                let foot = crate::book::foot_name(state_before.swing);
+                let reason = r.error.to_string();
+                lg.refused_event(t, r.at, foot, [at.x, at.y, at.yaw], &reason)?;
+            }
         }
         // Step bookkeeping: footprints achieved at the end of each step, events in the log.
         let events = plant.book(

@@ -1,6 +1,7 @@
 //! gaitmix-patterns' integration tests on H6, one binary: the built library against the paper's
 //! conditions, adversarial libraries, the paper's checks and the sweeps.
 
+mod commanded_walk;
 mod library_fuzz;
 mod pattern_library;
 mod tern;

@@ -16,9 +16,9 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
         .filter(|s| s.grid.len() > 1)
         .map(|s| s.grid.len())
         .sum();
-    // The footprint sweeps on the 10 x 10 grid, and the twelve turning-angle sweeps at 1 deg
-    // over 0..20 deg (21 x 21) whatever the grid.
-    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2) * 100 + 12 * 21 * 21);
+    // The footprint sweeps on the 10 x 10 grid (six of them turning with any footprint), and
+    // the twelve turning-angle sweeps at 1 deg over 0..20 deg (21 x 21) whatever the grid.
+    assert_eq!(grid_points, 2 * (5 + 4 * 2 * 2 + 6) * 100 + 12 * 21 * 21);
     for s in &all {
         assert_eq!(s.grid.len(), s.cells.len() + s.skipped, "{}", s.name);
     }
@@ -71,13 +71,13 @@ fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let all = sweeps_at(&robot.model, lib, 10, angle_step_deg, threads).expect("sweeps run");
-    // Forward, sideward, combined, start, stop, and each turning type x foot x phase; both feet;
-    // and the turning-angle sweeps (change, start, end x walking direction x turning
-    // direction), of left-foot steps.
-    assert_eq!(all.len(), 2 * (5 + 4 * 2 * 3) + 12);
+    // Forward, sideward, combined, start, stop, each turning type x foot x phase, and turning
+    // to any footprint at three angles both ways; both feet; and the turning-angle sweeps
+    // (change, start, end x walking direction x turning direction), of left-foot steps.
+    assert_eq!(all.len(), 2 * (5 + 4 * 2 * 3 + 6) + 12);
     assert_eq!(
         all.iter().filter(|s| s.foot == Side::Right).count(),
-        5 + 4 * 2 * 3
+        5 + 4 * 2 * 3 + 6
     );
     // The library's two turning angles (H6: 10 and 20 deg), the corners of the angle mixture.
     let w = gaitmix_mixer::Walker::from_library(lib, &robot.model, Side::Left).expect("walker");

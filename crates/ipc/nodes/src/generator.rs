@@ -129,15 +129,18 @@ impl MainPlannerLink {
                         *done = true;
                         return Some(Some(Command::End));
                     }
-                    if f.end != 0 || f.clamp > 1 || f.at > usize::MAX as u64 {
+                    if f.end != 0 || f.clamp > 1 || f.has_step_time > 1 || f.at > usize::MAX as u64
+                    {
                         *refused += 1;
                         return Some(None);
                     }
                     *done = false;
+                    // A garbled step time is the generator's to refuse (UnsupportedPace).
                     return Some(Some(Command::Footprint {
                         at: f.at as usize,
                         footprint: wire::footprint_of(&f.footprint),
                         clamp: f.clamp == 1,
+                        step_time: (f.has_step_time == 1).then_some(f.step_time),
                     }));
                 }
                 if let Some(i) = a.input.take()
@@ -288,9 +291,17 @@ impl<'a> GeneratorNode<'a> {
                 None
             }
         };
+        let g = &self.generator;
         let mut on_event = |e: PlannerEvent| {
             seq += 1;
-            if let Err(e) = events.push(&planner_event(&e, seq, stamp_ns, r.t)) {
+            let mut m = planner_event(&e, seq, stamp_ns, r.t);
+            if let PlannerEvent::Rejected(r) = &e {
+                // Where the refused footprint would have landed, for the log.
+                let at = g.landing_for(&state, &r.footprint);
+                m.foot = wire::side_code(state.swing);
+                m.commanded = [at.x, at.y, at.yaw];
+            }
+            if let Err(e) = events.push(&m) {
                 event_error.get_or_insert(NodeError::Ipc(e));
             }
         };

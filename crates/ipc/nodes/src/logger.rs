@@ -149,6 +149,25 @@ impl<'r> LoggerNode<'r> {
         let achieved = match e.event {
             event::STARTED | event::MOVED => None,
             event::LANDED => Some(e.achieved),
+            event::REJECTED => {
+                // A refused footprint, as the one-process loop logs it.
+                let (Ok(error), Ok(foot)) = (
+                    wire::step_error_of(e.error, e.error_values),
+                    wire::side_of("foot", e.foot),
+                ) else {
+                    self.counters.refused += 1;
+                    return Ok(());
+                };
+                log.refused_event(
+                    e.t,
+                    e.index as usize,
+                    gaitmix_sim::book::foot_name(foot),
+                    e.commanded,
+                    &error.to_string(),
+                )?;
+                self.counters.handled += 1;
+                return Ok(());
+            }
             _ => {
                 self.counters.refused += 1;
                 return Ok(());

@@ -86,13 +86,16 @@ impl<'s> MainPlannerNode<'s> {
                 at,
                 footprint,
                 clamp,
+                step_time,
             } => self.footprint.write(&FootprintMsg {
                 header,
                 at: at as u64,
                 footprint: wire::footprint(&footprint),
                 clamp: u8::from(clamp),
                 end: 0,
-                _pad: [0; 6],
+                has_step_time: u8::from(step_time.is_some()),
+                _pad: [0; 5],
+                step_time: step_time.unwrap_or(0.0),
             })?,
             Command::End => self.footprint.write(&FootprintMsg {
                 header,

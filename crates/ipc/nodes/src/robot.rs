@@ -575,6 +575,12 @@ impl<'r> RobotNode<'r> {
             // The generator's refusals and clamps, for the report.
             for e in self.planner_events.by_ref() {
                 planner_event(&e, &mut report);
+                if e.event == event::REJECTED {
+                    // On to the logger's /step_events.
+                    let mut m = e;
+                    m.header.seq = self.step_events.count() + 1;
+                    self.step_events.push(&m)?;
+                }
             }
             let started = if r.step.kind != step_kind::NONE {
                 match wire::step_of(&r.step, &self.patterns) {

@@ -109,14 +109,8 @@ fn every_degree_connects_and_library_angles_are_section_6_2() {
         for sign in [1.0, -1.0] {
             for deg in 1..=20 {
                 let t = sign * deg as f64;
-                let fps = [
-                    Footprint::from_mm_deg(60.0, 0.0, t),
-                    Footprint::from_mm_deg(60.0, 0.0, t),
-                    Footprint::from_mm_deg(60.0, 0.0, t),
-                    Footprint::from_mm_deg(60.0, 0.0, t),
-                    Footprint::from_mm_deg(90.0, 40.0, 0.0),
-                ];
-                let (g, steps) = chain(first, &fps).expect("accepted");
+                // The turning walk's own footprints (Section 6.2): no displacement.
+                let (g, steps) = own_chain(first, t, 4, Footprint::from_mm_deg(90.0, 40.0, 0.0));
                 let kinds: Vec<StepKind> = steps.iter().map(|s| s.kind).collect();
                 assert_eq!(
                     &kinds[..7],
@@ -154,6 +148,26 @@ fn every_degree_connects_and_library_angles_are_section_6_2() {
         worst.0, worst.1
     );
     assert!(worst.0 <= 1e-6 && worst.1 <= 1e-4, "{worst:?}");
+}
+
+/// The steps from rest (a start step in place first) of `n` turning steps at `deg` each on
+/// the turning walk's own footprint, then `last` and the stopping steps.
+fn own_chain(first: Side, deg: f64, n: usize, last: Footprint) -> (Generator<'static>, Vec<Step>) {
+    let mut g = walker(first).generator().clone();
+    let mut steps = vec![
+        g.next_step(&Footprint::from_mm_deg(0.0, 0.0, 0.0))
+            .expect("start"),
+    ];
+    for _ in 0..n {
+        let fp = g
+            .turning_walk_footprint(g.state(), deg.to_radians(), false)
+            .expect("an angle of the range");
+        steps.push(g.next_step(&fp).expect("the turning walk's own footprint"));
+    }
+    steps.push(g.next_step(&last).expect("end of turning"));
+    let stop = g.stopping();
+    steps.extend(stop.steps.iter().flatten().copied());
+    (g, steps)
 }
 
 /// A turn commanded while turning the same way changes the angle on that step: no end of

@@ -36,6 +36,7 @@ fn each_foot_mixes_its_own_patterns_and_the_feet_connect() {
         Script::Footprints {
             list: &fps,
             clamp: false,
+            step_times: &[],
         },
         60_000,
     );

@@ -81,8 +81,9 @@ fn random_footprint(
     if run.is_none() && (force || rng.unit() < 0.12) {
         let turns = [10.0, -10.0, 20.0, -20.0];
         let x1 = w.state().start.x;
-        // Mostly follow the walk (forward turning with the swing foot behind); sometimes not,
-        // which the generator rejects with TurnDirection.
+        // Mostly follow the walk (forward turning with the swing foot behind); sometimes not
+        // (a forward turn after a backward step, or the reverse), which the generator plans
+        // as any other step.
         let dir = if force || rng.unit() < 0.8 {
             if x1 > 1e-9 { -1.0 } else { 1.0 }
         } else if rng.unit() < 0.5 {
@@ -166,13 +167,7 @@ fn run_walk(seed: u64, turns: Turns) -> (Walker<'static>, Record) {
                             }
                             break;
                         }
-                        Err(e) => {
-                            rec.rejected.push(e);
-                            // A turning run the generator refuses here is given up.
-                            if matches!(e, StepError::TurnDirection) {
-                                run = None;
-                            }
-                        }
+                        Err(e) => rec.rejected.push(e),
                     }
                 }
                 if !ok {

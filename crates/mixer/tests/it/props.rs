@@ -511,13 +511,6 @@ fn run_planner(allowed: &[&str]) -> PlannerStats {
     stats
 }
 
-/// Only `Reversal` and `TurnDirection` may ever come back from a planned footprint.
-#[test]
-fn planner_footprints_are_accepted_or_only_reversal_or_turn_direction() {
-    let stats = run_planner(&["Reversal", "TurnDirection"]);
-    assert!(stats.accepted > 10_000, "too few accepted: {stats:?}");
-}
-
 /// Ideally the generator accepts every footprint the planner gives.
 #[test]
 fn planner_footprints_are_always_accepted() {

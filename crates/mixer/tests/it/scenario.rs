@@ -12,7 +12,7 @@ fn a_footprint_scenario_becomes_its_script() {
     )
     .expect("valid");
     assert_eq!(sc.first, Side::Right);
-    let Script::Footprints { list, clamp } = sc.script() else {
+    let Script::Footprints { list, clamp, .. } = sc.script() else {
         panic!("footprints")
     };
     assert!(clamp);
@@ -145,4 +145,68 @@ fn pushes_are_read_in_si_units_and_bad_ones_refused() {
         let msg = Scenario::parse(&text).expect_err(&text).to_string();
         assert!(msg.contains(expected), "{push:?}: {msg:?}");
     }
+}
+
+/// A step time per step (`[[step]] step_ms`): each footprint is walked at its own step time,
+/// mixed from H6's pace families, as commanded; one the families do not cover is refused with
+/// `UnsupportedPace` naming their range, and the walk goes on.
+#[test]
+fn each_step_takes_its_own_step_time() {
+    use gaitmix_mixer::footprint::StepError;
+    use gaitmix_mixer::play::play;
+    use gaitmix_mixer::step::StepKind;
+    let sc = Scenario::parse(
+        "[[step]]\nforward_mm = 60\n\
+         [[step]]\nforward_mm = 120\nstep_ms = 800\n\
+         [[step]]\nforward_mm = 100\nturn_deg = 12\nstep_ms = 950\n\
+         [[step]]\nforward_mm = 80\nsideward_mm = 50\nturn_deg = -7\nstep_ms = 1100\n\
+         [[step]]\nforward_mm = 80\nstep_ms = 1500\n\
+         [[step]]\nforward_mm = 40\nsideward_mm = 30\n",
+    )
+    .expect("valid");
+    assert_eq!(
+        sc.step_times,
+        [None, Some(0.8), Some(0.95), Some(1.1), Some(1.5), None]
+    );
+    let robot = gaitmix_robots::h6::robot().expect("H6");
+    let mut w = gaitmix_mixer::Walker::from_paces(
+        gaitmix_robots::h6::LIBRARY,
+        gaitmix_robots::h6::PACES,
+        &robot.model,
+        sc.first,
+    )
+    .expect("walker");
+    let walk = play(&mut w, sc.script(), 60_000);
+    assert!(!walk.cut);
+    // Footprint 5 (index 4): 1.5 s is beyond H6's families.
+    assert_eq!(walk.rejected.len(), 1, "{:?}", walk.rejected);
+    assert_eq!(walk.rejected[0].at, 4);
+    let (lo, hi) = w.generator().step_time_range();
+    assert!(matches!(
+        walk.rejected[0].error,
+        StepError::UnsupportedPace { min_ms, max_ms, .. }
+            if (min_ms, max_ms) == (lo * 1e3, hi * 1e3)
+    ));
+    let dt = w.dt();
+    // Start (1.2 s of [walk]), then 0.8, 0.95, 1.1 s and the nominal 1.0 s; then the stop.
+    let commanded = [(0, 1.2), (1, 0.8), (2, 0.95), (3, 1.1), (5, 1.0)];
+    for (p, (i, t)) in walk.played.iter().zip(commanded) {
+        let d = p.step.duration(dt);
+        assert!((d - t).abs() <= dt, "footprint {i}: {d} s, commanded {t} s");
+        let fp = match &sc.commands {
+            gaitmix_mixer::scenario::Commands::Footprints(l) => l[i],
+            _ => unreachable!(),
+        };
+        let f = p.step.footprint;
+        assert!(
+            (f.forward - fp.forward).abs() < 1e-9
+                && (f.sideward - fp.sideward).abs() < 1e-9
+                && (f.turn - fp.turn).abs() < 1e-9,
+            "footprint {i}: {f:?} against {fp:?}"
+        );
+    }
+    assert_eq!(
+        walk.played.last().map(|p| p.step.kind),
+        Some(StepKind::Stop)
+    );
 }

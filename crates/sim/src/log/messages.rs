@@ -242,6 +242,20 @@ pub struct StepEventMsg<'a> {
     pub commanded: XyYaw,
     /// Where it landed (once it has), world frame.
     pub achieved: Option<XyYaw>,
+    /// A footprint the generator refused (kind `refused`, index 0: no step played it): which
+    /// one and why. Absent on every other event.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refused: Option<RefusedMsg<'a>>,
+}
+
+/// Why a footprint of a `/step_events` refusal was not walked.
+#[derive(Serialize, Deserialize, Clone, Debug, PartialEq)]
+pub struct RefusedMsg<'a> {
+    /// The footprint's place in its script: its 0-based index in the scenario's `[[step]]`
+    /// list, or the tick at which a timeline's step planner gave it.
+    pub footprint: usize,
+    /// The generator's reason, as `StepError` prints it.
+    pub reason: Cow<'a, str>,
 }
 
 /// `foxglove.LineType.LINE_LOOP`.

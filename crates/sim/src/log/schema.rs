@@ -93,6 +93,19 @@ pub(crate) fn schema_for(name: &str) -> Value {
                 "achieved": {
                     "oneOf": [footprint_schema("Achieved footprint"), { "type": "null" }],
                     "description": "Achieved footprint, null until the foot has landed"
+                },
+                "refused": {
+                    "type": "object",
+                    "description": "A refused footprint (kind \"refused\", index 0): which and why",
+                    "properties": {
+                        "footprint": {
+                            "type": "integer",
+                            "minimum": 0,
+                            "description": "0-based [[step]] index, or the tick of a timeline's footprint"
+                        },
+                        "reason": { "type": "string", "description": "Why the generator refused it" }
+                    },
+                    "required": ["footprint", "reason"]
                 }
             },
             "required": ["timestamp", "index", "kind", "foot", "commanded", "achieved"]

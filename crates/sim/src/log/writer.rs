@@ -276,6 +276,33 @@ impl<W: Write + Seek> McapLog<W> {
         self.write_json(CH_SUPPORT, ns, &support)
     }
 
+    /// A footprint the generator refused, on `/step_events` (no footprint cube: nothing was
+    /// walked): `footprint` as [`RefusedMsg::footprint`], the swing foot and the world pose it
+    /// would have landed on, and the reason.
+    pub fn refused_event(
+        &mut self,
+        t: f64,
+        footprint: usize,
+        foot: &str,
+        commanded: [f64; 3],
+        reason: &str,
+    ) -> Result<(), LogError> {
+        let ns = time_ns(t)?;
+        let msg = StepEventMsg {
+            timestamp: Time::from_ns(ns),
+            index: 0,
+            kind: Cow::Borrowed("refused"),
+            foot: Cow::Borrowed(foot),
+            commanded: XyYaw::from(commanded),
+            achieved: None,
+            refused: Some(RefusedMsg {
+                footprint,
+                reason: Cow::Borrowed(reason),
+            }),
+        };
+        self.write_json(CH_STEPS, ns, &msg)
+    }
+
     /// Logs a step event: [`MESSAGES_PER_STEP_EVENT`] messages, the event on
     /// [`TOPIC_STEP_EVENTS`] and a `foxglove.SceneUpdate` on [`TOPIC_FOOTPRINTS`] holding every
     /// footprint so far, one entity `step_<index>` per step with a blue cube for the commanded
@@ -291,6 +318,7 @@ impl<W: Write + Seek> McapLog<W> {
             foot: Cow::Borrowed(e.foot),
             commanded: XyYaw::from(e.commanded),
             achieved: e.achieved.map(XyYaw::from),
+            refused: None,
         };
         self.write_json(CH_STEPS, ns, &msg)?;
 

@@ -53,6 +53,7 @@ fn walk(robot: &LoadedRobot, lib: &[u8], cfg: &LoopConfig) -> Report {
         Script::Footprints {
             list: &fps,
             clamp: false,
+            step_times: &[],
         },
         cfg,
         None,

@@ -40,6 +40,7 @@ fn walk_logged(
         Script::Footprints {
             list: fps,
             clamp: false,
+            step_times: &[],
         },
         &cfg,
         log,

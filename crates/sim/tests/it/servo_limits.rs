@@ -162,6 +162,7 @@ fn the_report_counts_every_step_of_a_walk() {
         Script::Footprints {
             list: &fps,
             clamp: false,
+            step_times: &[],
         },
         &cfg,
         None,

@@ -99,6 +99,7 @@ fn h6_walks_six_steps_in_the_closed_loop() {
         Script::Footprints {
             list: &fps,
             clamp: false,
+            step_times: &[],
         },
         &LoopConfig::for_robot(&robot),
         None,
@@ -145,6 +146,7 @@ fn same_inputs_give_identical_logs() {
             Script::Footprints {
                 list: &fps,
                 clamp: false,
+                step_times: &[],
             },
             &cfg,
             Some(&p),
