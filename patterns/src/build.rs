@@ -17,6 +17,38 @@
 //! the two feet (and, through Eqs. (5)–(6), the velocity), so the next step, whose boundary is
 //! the same configuration, has the same `a`: the motion is continuous in position and velocity
 //! and its ZMP has no spike at the junction. Rest boundaries keep `a = 0` (the robot stands).
+//!
+//! **Reshaping** (beyond the paper, for pace families far from the nominal step time). The
+//! boundary states of Eqs. (3)–(6) do not depend on the step time (the pace families meet at
+//! every boundary, [`gaitmix_mixer::pace`]), and neither does the cart-table's time constant
+//! `√(z_c / g)` (0.25 s for H6), so a step much shorter or longer than the one the constants were
+//! derived at asks more of the design (Section 4.1: ZMP at the stance centre in single support,
+//! the two bumps in the double supports) than the support polygon and the joints give:
+//!
+//! - *Short steps* (H6 at 0.6 s: 60 ms on each side of a boundary). The torso must cover the
+//!   same stride between the same boundary velocities in less time; over a ZMP held at the
+//!   stance centre it falls behind, and the bumps, squeezed into 60 ms, carry the difference: at
+//!   `normal.x(-180,+0)` the last one puts the ZMP 165 mm ahead of the stance centre, 55 mm
+//!   outside the soles, and a turning segment 151 mm outside. Reshaped, part of that work moves
+//!   into the single support, where it has 480 ms: the ZMP travels along the stance sole from the
+//!   centre plus `a` to the centre plus `b` ([`design::support_shift`]), with `(a, b)` per axis
+//!   the least-squares choice of bumps and shift together (both in metres of ZMP), scaled by the
+//!   least `s ∈ [0, 1]` whose whole-body ZMP keeps the required margin. It is the heel-to-toe
+//!   roll of a quick step: the ZMP behind the centre pushes the torso on at the start, ahead of
+//!   it brakes it at the end.
+//! - *Long steps* (H6 from 1.2 s on). The torso comes in with the lateral velocity of Eq. (6)
+//!   and the longer single support lets it coast farther over the stance foot (at the sideward
+//!   corner `normal.y(+140,+140)`, 32 mm from the stance centre at 1.0 s, 14 mm at 1.2 s), while
+//!   the swing foot is 316 mm out: its hip roll reaches the 30° limit. Reshaped, the ZMP in
+//!   single support moves inward on the stance sole by the least shift that gives the joints
+//!   their margin; the cart-table pushes the torso away from its ZMP, so it turns back sooner.
+//!
+//! Each reshaping serves only the families it is made for (quicker, resp. slower than `[walk]
+//! normal_step_ms`, the step time the constants are derived at) and only the patterns whose
+//! paper design misses its bound; every other pattern is built as before, with the same
+//! arithmetic, so the nominal library and the families that build without reshaping (H6: 0.8
+//! and 1.1 s) keep their bytes, and a robot's grid still shrinks where its nominal steps need
+//! more than its joints or soles give ([`crate::fit`]).
 
 use gaitmix_core::model::RobotModel;
 
@@ -50,7 +82,7 @@ pub struct Settings {
 
 impl Default for Settings {
     /// H6's settings: a 180 / 140 mm grid with an 80 mm turning stride, margins 5 mm and 1 deg,
-    /// pace families at 0.8, 1.0 and 1.1 s.
+    /// pace families at 0.6, 0.8, 1.0, 1.1 and 1.4 s.
     fn default() -> Self {
         Settings {
             target_avg_error: 1e-6,
@@ -62,8 +94,9 @@ impl Default for Settings {
             },
             zmp_margin: 0.005,
             joint_margin: 1f64.to_radians(),
-            step_times: [0.8, 1.0, 1.1, 0.0, 0.0],
-            step_time_count: 3,
+            // As robot.toml's milliseconds load (1400 × 1e-3 is not the literal 1.4).
+            step_times: [600.0, 800.0, 1000.0, 1100.0, 1400.0].map(|ms| ms * 1e-3),
+            step_time_count: 5,
         }
     }
 }
@@ -143,9 +176,8 @@ fn eval_err(spec: &Spec, error: EvalError) -> BuildError {
 }
 
 /// Builds one pattern: design, cart-table solution with the four boundary conditions, whole-body
-/// correction loop.
-// `axis` indexes several parallel per-axis arrays (torso, ZMP, accelerations) at once.
-#[allow(clippy::needless_range_loop)]
+/// correction loop; where the paper's design misses the ZMP or the joint margin, the least
+/// reshaping of it that keeps them (see the module docs, *Reshaping*).
 pub fn build_pattern(
     model: &RobotModel,
     k: &Constants,
@@ -159,6 +191,16 @@ pub fn build_pattern(
         model.params.torso_height,
         model.params.swing_height,
     );
+    let first = solve_design(model, k, spec, settings, &d);
+    reshape(model, k, spec, settings, d, first)
+}
+
+/// The cart-table solution of the design `d` with the four boundary conditions of Eqs. (3)-(6)
+/// on each axis: the torso's x, y and the reference ZMP (the designed ZMP with its two bumps).
+// `axis` indexes several parallel per-axis arrays (torso, ZMP, boundary states) at once.
+#[allow(clippy::needless_range_loop)]
+fn cart_solution(k: &Constants, spec: &Spec, d: &design::Design) -> Result<CartDesign, BuildError> {
+    let dt = d.dt;
     let n = d.phi.len() - 1;
     let c = cart::cart_constant(k.z_c, dt);
     let (p0, v0) = boundary_state(k, spec.start, false, spec.starts_at_rest());
@@ -188,6 +230,7 @@ pub fn build_pattern(
     };
     let mut torso_xy: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut zmp_ref: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    let mut bumps = [[0.0; 2]; 2];
     for axis in 0..2 {
         let bc = Boundary {
             x0: p0[axis] - off(0, axis),
@@ -199,11 +242,47 @@ pub fn build_pattern(
         };
         let sol = cart::solve(&d.zmp[axis], &d.phi, &d.psi, bc, dt, c)
             .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
+        bumps[axis] = [sol.alpha, sol.beta];
         torso_xy[axis] = (0..=n).map(|i| sol.x[i] + off(i, axis)).collect();
         zmp_ref[axis] = (0..=n)
             .map(|i| d.zmp[axis][i] + sol.alpha * d.phi[i] + sol.beta * d.psi[i])
             .collect();
     }
+    Ok(CartDesign {
+        torso_xy,
+        zmp: zmp_ref,
+        bumps,
+    })
+}
+
+/// What [`cart_solution`] gives.
+struct CartDesign {
+    /// Torso x, y per sample.
+    torso_xy: [Vec<f64>; 2],
+    /// Reference ZMP x, y per sample.
+    zmp: [Vec<f64>; 2],
+    /// The bumps' amplitudes `[axis][α, β]`.
+    bumps: [[f64; 2]; 2],
+}
+
+/// The cart-table solution and the whole-body correction loop of the design `d`.
+// `axis` indexes several parallel per-axis arrays (torso, ZMP, accelerations) at once.
+#[allow(clippy::needless_range_loop)]
+fn solve_design(
+    model: &RobotModel,
+    k: &Constants,
+    spec: &Spec,
+    settings: &Settings,
+    d: &design::Design,
+) -> Result<Built, BuildError> {
+    let dt = model.params.sample_period;
+    let n = d.phi.len() - 1;
+    let c = cart::cart_constant(k.z_c, dt);
+    let CartDesign {
+        torso_xy,
+        zmp: zmp_ref,
+        ..
+    } = cart_solution(k, spec, d)?;
     let [tx, ty] = torso_xy;
     let mut motion = Motion {
         dt,
@@ -419,4 +498,215 @@ pub fn build_specs(
         .zip(results)
         .map(|(spec, r)| r.unwrap_or_else(|| Err(BuildError::Singular(spec.name.clone()))))
         .collect()
+}
+
+/// Smallest margin of the reference ZMP `zmp` to the support polygon of the design's soles over
+/// the interior samples, m: the whole-body ZMP follows the reference to a micrometre, so this is
+/// the margin the built pattern will have, up to what the correction loop moves the bumps.
+fn reference_margin(model: &RobotModel, d: &design::Design, zmp: &[Vec<f64>; 2]) -> f64 {
+    let n = d.phi.len() - 1;
+    let motion = Motion {
+        dt: d.dt,
+        torso: [
+            vec![0.0; n + 1],
+            vec![0.0; n + 1],
+            d.torso_z.clone(),
+            d.torso_yaw.clone(),
+        ],
+        swing: d.swing.clone(),
+        zmp: zmp.clone(),
+    };
+    (1..n)
+        .map(|i| {
+            let p = nalgebra::Vector2::new(zmp[0][i], zmp[1][i]);
+            crate::wholebody::support_margin(model, &motion.reference(i), p)
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Halvings of the reshaping searches' intervals (to 1/4096 of the range).
+const BISECTIONS: usize = 12;
+
+/// Golden-section steps of the search for the cart-table reference's largest margin.
+const GOLDEN_STEPS: usize = 30;
+
+/// The paper's design where it builds; where it misses the quality bounds, the least reshaping
+/// of it that meets them (see the module docs, *Reshaping*). `first` is the build of the
+/// paper's design `d`.
+fn reshape(
+    model: &RobotModel,
+    k: &Constants,
+    spec: &Spec,
+    settings: &Settings,
+    d: design::Design,
+    first: Result<Built, BuildError>,
+) -> Result<Built, BuildError> {
+    let zmp_miss = matches!(&first, Ok(b) if !(b.eval.min_zmp_margin >= settings.zmp_margin));
+    let joint_miss = match &first {
+        Ok(b) => !(b.eval.min_joint_margin >= settings.joint_margin),
+        Err(BuildError::Eval {
+            error: EvalError::Legs { .. },
+            ..
+        }) => true,
+        Err(_) => false,
+    };
+    // Every phase of a pace family's step is the nominal one's times T / T_walk: the
+    // reshapings serve the families quicker and slower than the step time the boundary
+    // constants were derived at; at that step time the design is always the paper's.
+    let pace = spec.timing.ss / (model.params.normal_step - model.params.double_support);
+    if zmp_miss && pace < 1.0 - 1e-9 {
+        shift_along_sole(model, k, spec, settings, &d)
+    } else if joint_miss && !zmp_miss && pace > 1.0 + 1e-9 {
+        shift_inward(model, k, spec, settings, &d).unwrap_or(first)
+    } else {
+        first
+    }
+}
+
+/// Short steps: part of the bumps' work moved into the single support, along the stance sole
+/// (see the module docs, *Reshaping*).
+fn shift_along_sole(
+    model: &RobotModel,
+    k: &Constants,
+    spec: &Spec,
+    settings: &Settings,
+    d: &design::Design,
+) -> Result<Built, BuildError> {
+    let g = design::support_shift(spec, d.dt);
+    let base = cart_solution(k, spec, d)?;
+    let c = cart::cart_constant(k.z_c, d.dt);
+    // The bumps that cancel each shape's effect on the boundary conditions: with zero boundary
+    // values the solver returns exactly the bumps' response to the shape.
+    let zero = Boundary {
+        x0: 0.0,
+        v0: 0.0,
+        xn: 0.0,
+        vn: 0.0,
+        a0: 0.0,
+        an: 0.0,
+    };
+    let mut response = [[0.0; 2]; 2];
+    for (j, shape) in g.iter().enumerate() {
+        let sol = cart::solve(shape, &d.phi, &d.psi, zero, d.dt, c)
+            .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
+        response[j] = [sol.alpha, sol.beta];
+    }
+    // Per axis, the bumps of shift (a, b) are c0 + M (a, b); the least-squares amplitudes
+    // minimise |c0 + M (a, b)|² + |(a, b)|²: (MᵀM + I) (a, b) = −Mᵀ c0.
+    let m = [
+        [response[0][0], response[1][0]],
+        [response[0][1], response[1][1]],
+    ];
+    let a11 = m[0][0] * m[0][0] + m[1][0] * m[1][0] + 1.0;
+    let a12 = m[0][0] * m[0][1] + m[1][0] * m[1][1];
+    let a22 = m[0][1] * m[0][1] + m[1][1] * m[1][1] + 1.0;
+    let det = a11 * a22 - a12 * a12;
+    let mut full = [vec![0.0; g[0].len()], vec![0.0; g[0].len()]];
+    for (axis, shift) in full.iter_mut().enumerate() {
+        let c0 = base.bumps[axis];
+        let b1 = -(m[0][0] * c0[0] + m[1][0] * c0[1]);
+        let b2 = -(m[0][1] * c0[0] + m[1][1] * c0[1]);
+        let a = (b1 * a22 - a12 * b2) / det;
+        let b = (a11 * b2 - a12 * b1) / det;
+        for (i, v) in shift.iter_mut().enumerate() {
+            *v = a * g[0][i] + b * g[1][i];
+        }
+    }
+    // The design with `s` of the least-squares shift: the bumps of every `s` meet the same
+    // boundary conditions (the solution is linear in the designed ZMP).
+    let at = |s: f64| -> design::Design {
+        let mut e = d.clone();
+        for (zmp, shift) in e.zmp.iter_mut().zip(&full) {
+            for (z, v) in zmp.iter_mut().zip(shift) {
+                *z += s * v;
+            }
+        }
+        e
+    };
+    let proxy = |s: f64| -> Result<f64, BuildError> {
+        let e = at(s);
+        Ok(reference_margin(
+            model,
+            &e,
+            &cart_solution(k, spec, &e)?.zmp,
+        ))
+    };
+    // The reference's margin is concave in `s` (a minimum of concave functions of an affine
+    // ZMP): its largest on [0, 1] by golden section.
+    let r = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..GOLDEN_STEPS {
+        let (x1, x2) = (hi - r * (hi - lo), lo + r * (hi - lo));
+        if proxy(x1)? >= proxy(x2)? {
+            hi = x2;
+        } else {
+            lo = x1;
+        }
+    }
+    let best = 0.5 * (lo + hi);
+    let meets = |b: &Result<Built, BuildError>| {
+        b.as_ref()
+            .is_ok_and(|b| b.eval.min_zmp_margin >= settings.zmp_margin)
+    };
+    let mut built = solve_design(model, k, spec, settings, &at(best));
+    if !meets(&built) {
+        // Not even the best shift keeps the margin: the pattern misses it, and the grid fit
+        // shrinks its corner.
+        return built;
+    }
+    // The least `s` whose whole-body ZMP keeps the margin.
+    let (mut lo, mut hi) = (0.0, best);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        let b = solve_design(model, k, spec, settings, &at(mid));
+        if meets(&b) {
+            hi = mid;
+            built = b;
+        } else {
+            lo = mid;
+        }
+    }
+    built
+}
+
+/// Long steps: the single-support ZMP moved inward on the stance sole, so that the torso turns
+/// back from the stance foot sooner (see the module docs, *Reshaping*). `None` when no shift
+/// inside the sole gives the joints their margin.
+fn shift_inward(
+    model: &RobotModel,
+    k: &Constants,
+    spec: &Spec,
+    settings: &Settings,
+    d: &design::Design,
+) -> Option<Result<Built, BuildError>> {
+    let g = design::support_shift(spec, d.dt);
+    // The stance (right) sole's inner edge is at +y in the pattern frame.
+    let at = |shift: f64| -> design::Design {
+        let mut e = d.clone();
+        for (i, z) in e.zmp[1].iter_mut().enumerate() {
+            *z += shift * (g[0][i] + g[1][i]);
+        }
+        e
+    };
+    let meets = |b: &Result<Built, BuildError>| {
+        b.as_ref()
+            .is_ok_and(|b| b.eval.min_joint_margin >= settings.joint_margin)
+    };
+    let most = model.params.sole.inner - settings.zmp_margin;
+    let mut built = solve_design(model, k, spec, settings, &at(most));
+    if !(most > 0.0) || !meets(&built) {
+        return None;
+    }
+    let (mut lo, mut hi) = (0.0, most);
+    for _ in 0..BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        let b = solve_design(model, k, spec, settings, &at(mid));
+        if meets(&b) {
+            hi = mid;
+            built = b;
+        } else {
+            lo = mid;
+        }
+    }
+    Some(built)
 }

@@ -187,3 +187,30 @@ pub fn design(spec: &Spec, dt: f64, z_t: f64, h: f64) -> Design {
     }
     d
 }
+
+/// The two shapes of a shifted single-support ZMP (see [`crate::build`], *Reshaping*), sampled
+/// like [`design`]: `g_a` rises from 0 to 1 over the first double support (with the designed
+/// blend from the soles' midpoint) and falls back over the single support; `g_b` rises over the
+/// single support and falls over the last double support. `a g_a + b g_b` added to the designed
+/// ZMP moves it from the midpoint to the stance centre plus `a`, along the stance sole to its
+/// centre plus `b`, and back to the end midpoint: both are zero at both boundaries, so the
+/// boundary ZMP (the midpoint of the soles) stays as Eqs. (3)-(6) need it.
+pub fn support_shift(spec: &Spec, dt: f64) -> [Vec<f64>; 2] {
+    let tm = spec.timing;
+    let n = (tm.total() / dt).round() as usize;
+    let t_ss1 = tm.ds0 + tm.ss;
+    let (mut ga, mut gb) = (vec![0.0; n + 1], vec![0.0; n + 1]);
+    for (i, (a, b)) in ga.iter_mut().zip(gb.iter_mut()).enumerate() {
+        let t = i as f64 * dt;
+        let rise = sigma((t - tm.ds0) / tm.ss);
+        if t <= tm.ds0 {
+            *a = sigma(t / tm.ds0);
+        } else if t <= t_ss1 {
+            *a = 1.0 - rise;
+            *b = rise;
+        } else {
+            *b = 1.0 - sigma((t - t_ss1) / tm.ds1);
+        }
+    }
+    [ga, gb]
+}

@@ -162,7 +162,7 @@ pub fn evaluate(
 }
 
 /// Margin of `p` to the support polygon of the soles of `s` on the ground, m (−∞ with none).
-fn support_margin(model: &RobotModel, s: &BodyReference, p: Vector2<f64>) -> f64 {
+pub(crate) fn support_margin(model: &RobotModel, s: &BodyReference, p: Vector2<f64>) -> f64 {
     let mut soles: [(Side, Isometry3<f64>); 2] = [(Side::Left, Isometry3::identity()); 2];
     let mut k = 0;
     for side in Side::BOTH {

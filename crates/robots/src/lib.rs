@@ -32,11 +32,13 @@ pub mod h6 {
     pub const URDF: &str = include_str!("../../../models/h6/h6.urdf");
     /// Its pattern library (format version 1, 1 ms samples).
     pub static LIBRARY: &[u8] = include_bytes!("../../../patterns/h6/library.gmp");
-    /// Its other pace families (robot.toml `[patterns] step_times_ms`: 800 and 1100 ms beside
-    /// the 1000 ms of [`LIBRARY`]), ascending: `patterns/h6/pace-<ms>ms.gmp`.
+    /// Its other pace families (robot.toml `[patterns] step_times_ms`: 600, 800, 1100 and
+    /// 1400 ms beside the 1000 ms of [`LIBRARY`]), ascending: `patterns/h6/pace-<ms>ms.gmp`.
     pub static PACES: &[&[u8]] = &[
+        include_bytes!("../../../patterns/h6/pace-600ms.gmp"),
         include_bytes!("../../../patterns/h6/pace-800ms.gmp"),
         include_bytes!("../../../patterns/h6/pace-1100ms.gmp"),
+        include_bytes!("../../../patterns/h6/pace-1400ms.gmp"),
     ];
 
     /// The loaded and validated H6.

@@ -138,7 +138,7 @@ fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
 }
 
 /// A step time per step: the step-time sweeps (every 50 ms over H6's pace families,
-/// 0.8 to 1.1 s: forward, sideward, start and turning steps) have every cell between the
+/// 0.6 to 1.4 s: forward, sideward, start and turning steps) have every cell between the
 /// families within 2x of the worst cell at a family's own step time, and inside the bounds of
 /// every swept cell.
 #[test]
@@ -148,10 +148,11 @@ fn step_time_sweeps_are_within_2x_of_the_pace_families() {
     let paces = gaitmix_robots::h6::PACES;
     let all = step_time_sweeps(&robot.model, H6_LIBRARY, paces, threads).expect("sweeps run");
     assert_eq!(all.len(), 4);
-    let family_s = [0.8, 1.0, 1.1];
+    let family_s = [0.6, 0.8, 1.0, 1.1, 1.4];
     for s in &all {
-        // 0.8 to 1.1 s every 50 ms: 7 step times x 7 footprint points.
-        assert_eq!(s.grid.len(), 49, "{}", s.name);
+        // 0.6 to 1.4 s every 50 ms: 17 step times (5 of them the families') x 17 footprint
+        // points.
+        assert_eq!(s.grid.len(), 289, "{}", s.name);
         assert_eq!(s.skipped, 0, "{}: cells outside the domain", s.name);
         let f = s.pace_figures(&family_s).expect("a step-time sweep");
         println!(
@@ -163,7 +164,7 @@ fn step_time_sweeps_are_within_2x_of_the_pace_families() {
             f.mixed_worst * 1e3,
             f.ratio()
         );
-        assert_eq!((f.corners, f.mixed), (21, 28), "{}", s.name);
+        assert_eq!((f.corners, f.mixed), (85, 204), "{}", s.name);
         assert!(
             f.ratio() <= PACE_RATIO,
             "{}: ratio {:.2}",

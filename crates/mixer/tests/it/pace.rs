@@ -52,12 +52,12 @@ proptest! {
     #![proptest_config(ProptestConfig { failure_persistence: None, ..ProptestConfig::with_cases(300) })]
 
     /// A walk from rest of straight and turning steps, each of its own step time in the
-    /// families' range (0.8 to 1.1 s), then the stopping steps: every boundary connects, and
+    /// families' range (0.6 to 1.4 s), then the stopping steps: every boundary connects, and
     /// each step lasts its step time (the start step its group's share, 1.2 / 1.0 of it).
     #[test]
     fn walks_of_changing_pace_and_angle_connect(
         right_first in any::<bool>(),
-        steps in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, -20.0f64..20.0, 0.8f64..=1.1, 0u8..3), 1..7),
+        steps in prop::collection::vec((0.0f64..1.0, 0.0f64..1.0, -20.0f64..20.0, 0.6f64..=1.4, 0u8..3), 1..7),
     ) {
         let first = if right_first { Side::Right } else { Side::Left };
         let mut fps = vec![(Footprint::from_mm_deg(60.0, 0.0, 0.0), 0.9)];
@@ -98,7 +98,7 @@ proptest! {
 /// and through the mixed range, straight, sideward and turning (printed, and bounded as above).
 #[test]
 fn pace_changes_connect_at_every_boundary() {
-    let paces = [0.8, 1.1, 0.85, 1.05, 0.9, 1.0, 0.95, 1.1, 0.8, 1.1];
+    let paces = [0.6, 1.4, 0.65, 1.35, 0.7, 1.0, 0.95, 1.25, 0.6, 1.4];
     let fps = [
         Footprint::from_mm_deg(0.0, 0.0, 0.0),
         Footprint::from_mm_deg(160.0, 0.0, 0.0),
@@ -140,7 +140,7 @@ fn a_family_step_time_is_its_own_patterns() {
     assert_eq!(plain, nominal, "the nominal step time changes nothing");
     assert!(nominal.pace.is_none());
     let p = &g.patterns;
-    for (t, family) in [(0.8, 0), (1.1, 2)] {
+    for (t, family) in [(0.6, 0), (0.8, 1), (1.1, 3), (1.4, 4)] {
         let (s, _) = g.plan_paced_from(g.state(), &fp, Some(t)).expect("start");
         let lib = p.paces.lib(family).expect("a pace family");
         let n = lib.samples_of(s.x_mix.idx[0] as usize).expect("pattern");
@@ -171,7 +171,7 @@ fn a_family_step_time_is_its_own_patterns() {
     }
 }
 
-/// NaN, infinity and step times beyond the families (0.8 to 1.1 s) are `UnsupportedPace`; the
+/// NaN, infinity and step times beyond the families (0.6 to 1.4 s) are `UnsupportedPace`; the
 /// walker's state, queue and stopping steps stay as they were.
 #[test]
 fn bad_step_times_are_refused_and_change_nothing() {
@@ -179,10 +179,10 @@ fn bad_step_times_are_refused_and_change_nothing() {
     w.command_paced(&Footprint::from_mm_deg(80.0, 0.0, 0.0), Some(0.9))
         .expect("start");
     let (state, queued, stopping) = (*w.state(), w.queued(), *w.stopping());
-    for t in [f64::NAN, f64::INFINITY, -1.0, 0.0, 0.79, 1.11, 1e300] {
+    for t in [f64::NAN, f64::INFINITY, -1.0, 0.0, 0.59, 1.41, 1e300] {
         match w.command_paced(&Footprint::from_mm_deg(80.0, 0.0, 0.0), Some(t)) {
             Err(StepError::UnsupportedPace { min_ms, max_ms, .. }) => {
-                assert!((min_ms - 800.0).abs() < 1e-9 && (max_ms - 1100.0).abs() < 1e-9);
+                assert!((min_ms - 600.0).abs() < 1e-9 && (max_ms - 1400.0).abs() < 1e-9);
             }
             other => panic!("{t} s: {other:?}"),
         }

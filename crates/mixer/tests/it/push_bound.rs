@@ -3,8 +3,8 @@
 
 use gaitmix_mixer::push_bound::{PushBound, first_touchdown, worst_touchdown};
 
-/// About H6's figures (55 kg, its centre of mass 0.635 m up, its 160 mm step limit, its 0.8 s
-/// pace family) and the sweep's 0.1 s push.
+/// About H6's figures (55 kg, its centre of mass 0.635 m up, its 160 mm step limit) with a 0.8 s
+/// quickest pace, and the sweep's 0.1 s push.
 const H6: PushBound = PushBound {
     mass: 55.0,
     height: 0.65,
@@ -52,9 +52,9 @@ fn balancer_alone(b: &PushBound, a: f64) -> f64 {
 
 #[test]
 fn the_closed_form_is_the_edge_between_standing_and_falling_in_the_integrated_pendulum() {
-    // Touchdowns after 0.05 s (a foot about to land), 0.3 s, H6's quickest swing (0.64 s) and
-    // its worst wait (0.82 s); margins of 30 and 80 mm. Six touchdowns fit before the end; the
-    // closed form's later ones add e^(-ω (τ + 6 T)) < 1e-9 of the bound.
+    // Touchdowns after 0.05 s (a foot about to land), 0.3 s, the swing of a 0.8 s step
+    // (0.64 s) and its worst wait (0.82 s); margins of 30 and 80 mm. Six touchdowns fit before
+    // the end; the closed form's later ones add e^(-ω (τ + 6 T)) < 1e-9 of the bound.
     for tau in [0.05, 0.3, 0.64, 0.82] {
         for a in [0.03, 0.08] {
             let edge = balancer_alone(&H6, a) + H6.extra_force(tau);
@@ -137,9 +137,9 @@ fn the_first_touchdown_follows_the_walks_timeline() {
 fn h6s_bound_takes_its_figures_from_its_robot_files() {
     let robot = gaitmix_robots::h6::robot().expect("H6");
     let rb = gaitmix_mixer::push_bound::RobotBound::new(&robot, 0.1).expect("H6's pendulum");
-    // robot.toml: 1.0 s steps, 0.2 s double support, pace families 0.8 and 1.1 s; limits 160 mm
-    // forwards and backwards, 140 mm sideward; the URDF's 55 kg (its masses to 10 mg).
-    assert_eq!((rb.normal, rb.double_support, rb.quick), (1.0, 0.2, 0.8));
+    // robot.toml: 1.0 s steps, 0.2 s double support, pace families from 0.6 to 1.4 s; limits
+    // 160 mm forwards and backwards, 140 mm sideward; the URDF's 55 kg (its masses to 10 mg).
+    assert_eq!((rb.normal, rb.double_support, rb.quick), (1.0, 0.2, 0.6));
     assert!(
         (rb.pendulum.mass - 55.0).abs() < 1e-3,
         "{}",
@@ -171,9 +171,12 @@ fn h6s_bound_takes_its_figures_from_its_robot_files() {
             "{deg} deg: {got} m, want {want} m"
         );
     }
-    assert!((rb.worst_touchdown() - 0.82).abs() < 1e-12);
-    assert!((rb.swing() - 0.64).abs() < 1e-12);
-    // Forwards, the extra force is the pendulum's at the first touchdown.
+    // The worst wait: the last double support's 0.1 s, then the 0.6 s step less its own 0.06 s;
+    // the quick swing is 0.6 s less its 0.12 s of double support.
+    assert!((rb.worst_touchdown() - 0.64).abs() < 1e-12);
+    assert!((rb.swing() - 0.48).abs() < 1e-12);
+    // Forwards, the extra force is the pendulum's at the first touchdown: 0.3 s into the step,
+    // the quick step lands at 0.54 s.
     let e = rb.extra_force(0.3, 0.0);
-    assert!((e - rb.pendulum.extra_force(0.42)).abs() < 1e-9, "{e}");
+    assert!((e - rb.pendulum.extra_force(0.24)).abs() < 1e-9, "{e}");
 }
