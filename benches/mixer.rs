@@ -12,7 +12,7 @@
 //! | `control_cycle_1ms` | the whole 1 ms controller cycle: `sequence_tick_1ms` + the balancer (filtered ZMP, offset law) + both legs' IK into the joint targets |
 //! | `generate_step_mixture_paced` | `generate_step_mixture` at a 0.9 s step time, between H6's 0.8 and 1.0 s pace families (a step time per step, beyond the paper) |
 //! | `sample_step_paced_901` | every 1 ms sample (901) of that 0.9 s step: both families at the same phase, four samples each (cubic interpolation), mixed |
-//! | `sequence_tick_1ms_paced` | `sequence_tick_1ms` with H6's pace families and the natural cadence (the step time falls with the stride, 0.8 to 1.1 s) |
+//! | `sequence_tick_1ms_paced` | `sequence_tick_1ms` with H6's pace families and the natural cadence (the step time falls with the stride, 0.6 to 1.4 s) |
 //! | `control_cycle_1ms_paced` | `control_cycle_1ms` on that walk |
 
 use criterion::{Criterion, criterion_group, criterion_main};

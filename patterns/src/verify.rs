@@ -483,8 +483,8 @@ pub fn sweeps_paced(
 }
 
 /// The step-time sweeps alone (left foot) on the library `lib` with its pace families `paces`:
-/// none for a library of one family. Every [`PACE_STEP_S`] over the families' range (H6: 0.8 to
-/// 1.1 s) against one footprint coordinate at as many points: `pace: forward (T, x2)` (a normal
+/// none for a library of one family. Every [`PACE_STEP_S`] over the families' range (H6: 0.6 to
+/// 1.4 s) against one footprint coordinate at as many points: `pace: forward (T, x2)` (a normal
 /// step from `x1 = −x2` to `x2`), `pace: sideward (T, y2)` (from the neutral stance out to
 /// `y2`), `pace: start (T, x2)` (the start step) and `pace: turning (T, θ2 deg)` (regular
 /// turning at `θ2` from `θ2`).
@@ -728,7 +728,7 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
 }
 
 /// The step-time sweeps for steps of `foot`, every [`PACE_STEP_S`] over the pace
-/// families' range (H6: 0.8 to 1.1 s) against one footprint coordinate at as many points (none
+/// families' range (H6: 0.6 to 1.4 s) against one footprint coordinate at as many points (none
 /// for a library of one family):
 ///
 /// - `pace: forward (T, x2)`: a normal step from `x1 = −x2` (steady walking) to `x2`;
