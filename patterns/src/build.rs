@@ -265,10 +265,12 @@ struct CartDesign {
     bumps: [[f64; 2]; 2],
 }
 
-/// The cart-table solution and the whole-body correction loop of the design `d`.
+/// The cart-table solution and the whole-body correction loop of the design `d` as it is, with
+/// no reshaping: with [`design::design`], the paper's design of `spec` (what [`build_pattern`]
+/// builds where that meets the bounds).
 // `axis` indexes several parallel per-axis arrays (torso, ZMP, accelerations) at once.
 #[allow(clippy::needless_range_loop)]
-fn solve_design(
+pub fn solve_design(
     model: &RobotModel,
     k: &Constants,
     spec: &Spec,

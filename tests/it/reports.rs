@@ -220,7 +220,7 @@ fn the_compact_manifest_holds_the_compact_librarys_own_figures() {
 }
 
 /// `robot push-bound` on H6: the touchdown timeline it reports is H6's robot.toml (1.0 s steps,
-/// 0.2 s of double support, the 0.8 s pace family: 0.1 + 0.8 - 0.08 = 0.82 s at worst, 0.64 s of
+/// 0.2 s of double support, the 0.6 s pace family: 0.1 + 0.6 - 0.06 = 0.64 s at worst, 0.48 s of
 /// quick single support), each row's bound is its own columns' sum and ratio, what stepping adds
 /// falls as the touchdown recedes (the pendulum's `e^(-ω τ)`), and a balancer limit below the
 /// survived push is refused.
@@ -244,8 +244,8 @@ fn push_bound_reports_h6s_timeline_and_rows_that_add_up() {
             .unwrap_or_else(|| panic!("no line starting {start:?} in\n{text}"))
     };
     let head = numbers(line("steps of"));
-    // steps of 1.00 s, 0.20 s double support, quickest 0.80 s: 0.82 s at worst, 0.64 s at once.
-    assert_eq!(head, vec![1.0, 0.2, 0.8, 0.82, 0.64], "{text}");
+    // steps of 1.00 s, 0.20 s double support, quickest 0.60 s: 0.64 s at worst, 0.48 s at once.
+    assert_eq!(head, vec![1.0, 0.2, 0.6, 0.64, 0.48], "{text}");
     for dir in ["forward", "backward", "sideward"] {
         let v = numbers(line(dir));
         let [reach, worst, at_once, most, ratio, needs] = v[..] else {
@@ -258,7 +258,7 @@ fn push_bound_reports_h6s_timeline_and_rows_that_add_up() {
         );
         assert!((most - (250.0 + worst)).abs() <= 0.5, "{dir}: {v:?}");
         assert!((ratio - most / 200.0).abs() <= 0.006, "{dir}: {v:?}");
-        assert!(needs > 0.0 && needs < 0.82, "{dir}: {v:?}");
+        assert!(needs > 0.0 && needs < 0.64, "{dir}: {v:?}");
     }
     // The phase table: touchdown and added force, by push time; the force falls as τ grows.
     let rows: Vec<Vec<f64>> = text
@@ -275,7 +275,7 @@ fn push_bound_reports_h6s_timeline_and_rows_that_add_up() {
         }
     }
     let longest = rows.iter().map(|r| r[1]).fold(0.0, f64::max);
-    assert!((longest - 0.82).abs() < 1e-9, "{text}");
+    assert!((longest - 0.64).abs() < 1e-9, "{text}");
 
     let refused = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
         .args([

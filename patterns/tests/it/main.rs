@@ -3,5 +3,6 @@
 
 mod library_fuzz;
 mod pattern_library;
+mod reshape;
 mod tern;
 mod verify_bounds;

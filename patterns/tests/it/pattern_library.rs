@@ -265,6 +265,11 @@ fn expected_boundary(lib: &PatternLibrary, f: [f64; 3], at_end: bool) -> ([f64; 
 #[test]
 fn eqs_3_to_6_hold_at_both_boundaries_of_every_pattern() {
     check_boundaries(&library_bytes());
+    // Every pace family too, the reshaped 600 and 1400 ms patterns among them: the families
+    // meet at the same boundary states (`gaitmix_mixer::pace`).
+    for pace in gaitmix_robots::h6::PACES {
+        check_boundaries(pace);
+    }
 }
 
 fn check_boundaries(bytes: &[u8]) {

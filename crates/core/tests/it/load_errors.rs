@@ -311,15 +311,17 @@ fn non_finite_or_negative_servo_and_balancer_numbers_are_bad_params() {
     }
 }
 
-/// `[patterns] step_times_ms` (the pace families: a step time per step): H6's three, ascending; a list that
+/// `[patterns] step_times_ms` (the pace families: a step time per step): H6's five, ascending; a list that
 /// is empty, too long, unordered, without `walk.normal_step_ms`, out of [100, 10000] ms, NaN, or
 /// that scales a `[walk]` time to a fraction of a sample is `BadParam`; without the key, the one
 /// family of `[walk]`.
 #[test]
 fn pace_family_step_times_are_checked() {
-    let key = "step_times_ms = [800.0, 1000.0, 1100.0]";
+    let key = "step_times_ms = [600.0, 800.0, 1000.0, 1100.0, 1400.0]";
     let r = load(H6_ROBOT_TOML, H6_URDF).expect("H6 loads");
-    assert_eq!(r.patterns.step_times(), &[0.8, 1.0, 1.1]);
+    // Milliseconds to seconds as the loader takes them (1400 × 1e-3 is not the literal 1.4).
+    let h6 = [600.0, 800.0, 1000.0, 1100.0, 1400.0].map(|ms: f64| ms * 1e-3);
+    assert_eq!(r.patterns.step_times(), &h6);
     let r = load(&edit(H6_ROBOT_TOML, key, ""), H6_URDF).expect("loads without the key");
     assert_eq!(r.patterns.step_times(), &[1.0]);
     for bad in [
