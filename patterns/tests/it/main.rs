@@ -4,5 +4,6 @@
 mod commanded_walk;
 mod library_fuzz;
 mod pattern_library;
+mod reshape;
 mod tern;
 mod verify_bounds;
