@@ -8,7 +8,8 @@ Each footprint: forward in [-forward, forward] mm with consecutive strides at mo
 apart, sideward in [0, sideward] mm, and, for half of the steps (chosen at random), a turn in
 [-turn, turn] deg (at least 1 deg either way); the other half side-step. The first footprint is
 straight (a turn commanded at rest starts with a straight start step). The defaults are H6's
-limits; `examples/random_walk.toml` is the default output.
+limits; `examples/random_walk.toml` is the default output, `examples/random_paced_walk.toml`
+the same with `--step-ms 600 1400`.
 """
 import argparse
 import random
@@ -22,11 +23,14 @@ def main() -> None:
     ap.add_argument("--sideward", type=float, default=140.0)
     ap.add_argument("--turn", type=float, default=20.0)
     ap.add_argument("--apart", type=float, default=160.0)
+    ap.add_argument("--step-ms", type=float, nargs=2, metavar=("LO", "HI"), default=None,
+                    help="give each step a step time drawn from [LO, HI] ms (whole 10 ms)")
     a = ap.parse_args()
     rng = random.Random(a.seed)
     print(f"# A seeded random walk over the footprint domain (python3 scripts/random_walk.py "
           f"--seed {a.seed} --steps {a.steps} --forward {a.forward:g} --sideward {a.sideward:g} "
-          f"--turn {a.turn:g} --apart {a.apart:g}):")
+          f"--turn {a.turn:g} --apart {a.apart:g}"
+          + (f" --step-ms {a.step_ms[0]:g} {a.step_ms[1]:g}" if a.step_ms else "") + "):")
     print("# forward strides at most that far apart, half of the steps turning, the other half")
     print("# side-stepping, in random order. Every footprint is walked as commanded.")
     print('first = "left"')
@@ -40,6 +44,8 @@ def main() -> None:
         print("\n[[step]]")
         print(f"forward_mm = {forward}")
         print(f"sideward_mm = {sideward}")
+        if a.step_ms is not None:
+            print(f"step_ms = {round(rng.uniform(*a.step_ms), -1):.0f}")
         if k in turning:
             turn = round(rng.uniform(1.0, a.turn), 1) * rng.choice([-1, 1])
             print(f"turn_deg = {turn}")

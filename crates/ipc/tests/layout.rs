@@ -36,7 +36,7 @@ fn render() -> String {
     table!(s, LevelPoseMsg, "", { x: "f64", y: "f64", z: "f64", yaw: "f64" });
     table!(s, BodyReferenceMsg, "", { torso: "LevelPoseMsg", left: "LevelPoseMsg", right: "LevelPoseMsg", zmp: "f64[2]", single_support: "u8", _pad: "u8[7]" });
     table!(s, FootprintValue, "", { forward: "f64", sideward: "f64", turn: "f64" });
-    table!(s, MixMsg, "", { idx: "u16[16]", n: "u32", _pad: "u32", w: "f64[16]" });
+    table!(s, MixMsg, "", { idx: "u16[32]", n: "u32", _pad: "u32", w: "f64[32]" });
     table!(s, CorrectionMsg, "", { torso: "f64[2]", torso_vt: "f64[2]", swing: "f64[2]", zmp_k: "f64", lift: "u32", land: "u32" });
     table!(s, PaceMsg, "", { has: "u8", lo: "u8", hi: "u8", _pad: "u8[5]", a: "f64", zmp_k: "f64" });
     table!(s, StepMsg, "", { kind: "u8", swing: "u8", has_base: "u8", has_correction: "u8", base: "u16", _pad2: "u16", samples: "u64", stance: "GroundPoseMsg", stance_sc: "f64[2]", x_mix: "MixMsg", y_mix: "MixMsg", start: "GroundPoseMsg", end: "GroundPoseMsg", footprint: "FootprintValue", correction: "CorrectionMsg", pace: "PaceMsg" });

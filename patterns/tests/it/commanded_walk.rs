@@ -6,7 +6,8 @@
 //! landed as commanded, the steps must connect (the bounds of the mixer's connection tests), and
 //! the walk's whole-body ZMP (Eq. (2) through IK, at 1 ms) must follow its reference as the
 //! paper's mixtures do: mean at most 0.6 mm (the paper's forward figure) and at most 3 mm
-//! anywhere (the bound of every cell of `verify`).
+//! anywhere (the bound of every cell of `verify`). And the same with a step time per step,
+//! 600..1400 ms (`examples/random_paced_walk.toml`).
 
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::{BodyReference, GroundPose};
@@ -21,14 +22,14 @@ use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 const POS_TOL: f64 = 0.5e-3;
 const YAW_TOL: f64 = 0.1 * std::f64::consts::PI / 180.0;
 
-/// The walk's footprints.
-fn footprints() -> (Side, Vec<Footprint>) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/random_walk.toml");
-    let text = std::fs::read_to_string(path).expect("examples/random_walk.toml");
+/// The walk's footprints and their step times (s; empty: the nominal one).
+fn footprints(file: &str) -> (Side, Vec<Footprint>, Vec<Option<f64>>) {
+    let path = format!("{}/../examples/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("the example");
     let s = Scenario::parse(&text).expect("a valid scenario");
     match s.commands {
-        Commands::Footprints(f) => (s.first, f),
-        Commands::Timeline(_) => panic!("random_walk.toml is a list of footprints"),
+        Commands::Footprints(f) => (s.first, f, s.step_times),
+        Commands::Timeline(_) => panic!("{file} is a list of footprints"),
     }
 }
 
@@ -49,9 +50,22 @@ fn yaw_diff(a: f64, b: f64) -> f64 {
 
 #[test]
 fn a_random_walk_over_the_whole_domain_lands_every_footprint_as_commanded() {
+    walk("random_walk.toml");
+}
+
+/// The same over H6's step times: each step at its own `step_ms`, 600..1400 ms, mixed from the
+/// pace families (`examples/random_paced_walk.toml`, `scripts/random_walk.py --step-ms 600
+/// 1400`), each step lasting its step time to the millisecond.
+#[test]
+fn a_random_walk_at_any_step_time_lands_every_footprint_as_commanded() {
+    walk("random_paced_walk.toml");
+}
+
+fn walk(file: &str) {
     let robot = gaitmix_robots::h6::robot().expect("H6");
-    let (first, fps) = footprints();
-    let mut w = Walker::from_library(H6_LIBRARY, &robot.model, first).expect("walker");
+    let (first, fps, times) = footprints(file);
+    let mut w = Walker::from_paces(H6_LIBRARY, gaitmix_robots::h6::PACES, &robot.model, first)
+        .expect("walker");
     let turning = fps.iter().filter(|f| f.turn != 0.0).count();
     println!("{} footprints, {turning} turning", fps.len());
     assert_eq!((fps.len(), turning), (200, 100));
@@ -69,7 +83,8 @@ fn a_random_walk_over_the_whole_domain_lands_every_footprint_as_commanded() {
         }
         samples.push(t.sample);
         if t.request_next && w.queued() == 0 && next < fps.len() {
-            if let Err(e) = w.command(&fps[next]) {
+            let pace = times.get(next).copied().flatten();
+            if let Err(e) = w.command_paced(&fps[next], pace) {
                 panic!("footprint {next} {:?} refused: {e}", fps[next]);
             }
             next += 1;
@@ -89,6 +104,15 @@ fn a_random_walk_over_the_whole_domain_lands_every_footprint_as_commanded() {
     for (k, fp) in fps.iter().enumerate() {
         let (_, step) = &played[k];
         let expect = *fp;
+        if let Some(t) = times.get(k).copied().flatten() {
+            // A normal step of its step time (a start step keeps its group's share of it).
+            let share = if k == 0 { 1.2 } else { 1.0 };
+            let d = step.duration(dt);
+            assert!(
+                (d - share * t).abs() <= dt + 1e-9,
+                "step {k}: {d} s, commanded {t} s"
+            );
+        }
         // What the generator reports and where the swing sole really is at the step's end.
         let f = step.footprint;
         let d = (f.forward - expect.forward)
