@@ -254,19 +254,20 @@ def test_plan_refuses_joystick_values_that_are_nan_or_beyond_one():
 
 
 def test_push_bound_follows_the_walks_timeline_and_refuses_nonsense():
-    """`Robot.push_bound` on H6 (1.0 s steps, 0.2 s double support, its 0.8 s pace family): a
-    push just after a touchdown (0.901 s into a step) waits 0.819 s for the next one; mid-swing a
+    """`Robot.push_bound` on H6 (1.0 s steps, 0.2 s double support, its 0.6 s pace family): a
+    push just after a touchdown (0.901 s into a step) waits 0.639 s for the next one (0.099 s to
+    the step's end, then 0.6 s less its 0.06 s of double support); mid-swing a
     sooner touchdown lets a step add more; forwards and backwards reach the same 160 mm, sideways
     the foot in the air lands 176 + 140 mm out (its outer edge 316 mm beyond the stance sole's
     inner one); a diagonal reaches the edge of that rectangle."""
     r = gaitmix.Robot()
     td, reach, late = r.push_bound(0.901, 0.0)
-    assert td == pytest.approx(0.819) and reach == pytest.approx(0.16)
+    assert td == pytest.approx(0.639) and reach == pytest.approx(0.16)
     assert r.push_bound(0.901, 180.0) == pytest.approx((td, reach, late))
     assert r.push_bound(0.901, 90.0)[1] == pytest.approx(0.316)
     assert r.push_bound(0.901, 45.0)[1] == pytest.approx(0.16 / math.cos(math.radians(45.0)))
     early = r.push_bound(0.5, 0.0)
-    assert early[0] == pytest.approx(0.22) and early[2] > late
+    assert early[0] == pytest.approx(0.04) and early[2] > late
     # A longer push of the same force uses more of the margin per newton: it gains less.
     assert r.push_bound(0.901, 0.0, 0.2)[2] < late
     for bad in [(math.nan, 0.0), (0.5, math.inf)]:

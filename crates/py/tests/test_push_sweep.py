@@ -158,7 +158,7 @@ def test_the_pendulum_bound_is_the_balancers_failing_force_plus_a_steps_most(swe
         d = float(cells[0].rstrip("°"))
         t = next(float(r["push_t_s"]) for r in rows if float(r["direction_deg"]) == d)
         touchdown, reach, extra = robot.push_bound(round(t - start, 6), d, 0.1)
-        assert 0.0 <= touchdown <= 0.82 + 1e-9 and 0.0 < reach <= 0.316 + 1e-9 and extra > 0.0
+        assert 0.0 <= touchdown <= 0.64 + 1e-9 and 0.0 < reach <= 0.316 + 1e-9 and extra > 0.0
         assert float(cells[-1]) == pytest.approx(1500.0 + extra, abs=0.5)
     assert "Stepping runs that stood above their seed's bound: none." in text
     root = ET.parse(sweep / "push_sweep.svg").getroot()
@@ -168,7 +168,8 @@ def test_the_pendulum_bound_is_the_balancers_failing_force_plus_a_steps_most(swe
 
 def test_a_run_above_its_seeds_bound_is_listed():
     """A made-up sweep: the balancer fell to 200 N in seed 0; stepping stood at 400 N there,
-    beyond 200 N plus what any step adds just after a touchdown (17 N forwards on H6)."""
+    beyond 200 N plus what any step adds just after a touchdown (37 N forwards on H6, whose
+    quickest step, 0.6 s, lands 0.64 s after it)."""
     window = push_sweep.push_window()
     t = round(window[0] + 0.9, 3)  # just after the fourth step's touchdown
     rows = [{"mode": m, "direction_deg": 0.0, "force_n": f, "seed": 0, "push_t_s": t, "fell": fell,
@@ -178,7 +179,7 @@ def test_a_run_above_its_seeds_bound_is_listed():
     sweep = push_sweep.Sweep(["balancer", "stepping"], [0.0], [200.0, 400.0], [0], rows)
     bounds = push_sweep.pendulum_bounds(sweep, {"window": window, "duration": 0.1})
     assert bounds[0.0][0] == pytest.approx(200.0 + push_sweep.gaitmix.Robot().push_bound(0.9, 0.0)[2])
-    assert 210.0 < bounds[0.0][0] < 230.0
+    assert 235.0 < bounds[0.0][0] < 240.0
     assert [(r["mode"], r["force_n"]) for r in push_sweep.above_bound(sweep, bounds)] == [("stepping", 400.0)]
 
 

@@ -110,7 +110,7 @@ fn without_a_push_capture_stepping_changes_nothing() {
 }
 
 /// A push early in a step and one from the side: the step the push hits is taken again at the
-/// quickest pace (0.8 s on the same clock, so it lands 0.2 s sooner) and, its foot in the air,
+/// quickest pace (0.6 s on the same clock, so it lands 0.36 s sooner) and, its foot in the air,
 /// steps out sideways towards the fall.
 #[test]
 fn an_early_push_is_caught_by_a_quicker_step_and_a_side_push_by_a_step_out() {
@@ -233,11 +233,11 @@ fn a_step_moved_mid_step_is_logged_again_with_its_moved_footprint() {
 
 /// The pendulum's bound (`gaitmix robot push-bound`, `gaitmix_mixer::push_bound`) against the
 /// simulated H6: a push just after a touchdown (4.1 s: the fourth step's swing foot landed at
-/// 0.9 s of its 1.0 s) waits longest for the next one (0.82 s, the next step at its quickest
-/// pace), so stepping can add at most `ΔF(0.82 s)` to the push the balancer alone falls to.
+/// 0.9 s of its 1.0 s) waits longest for the next one (0.64 s, the next step at its quickest
+/// pace), so stepping can add at most `ΔF(0.64 s)` to the push the balancer alone falls to.
 /// The balancer alone falls to `FAILS` forwards then; stepping, which the bound says cannot
 /// stand above `FAILS + ΔF`, falls to the first 10 N above it. The pendulum's figures are H6's:
-/// its mass, its centre of mass at the nominal posture, its forward step limit, its 0.8 s pace.
+/// its mass, its centre of mass at the nominal posture, its forward step limit, its 0.6 s pace.
 #[test]
 fn above_the_pendulum_bound_stepping_falls_as_the_balancer_alone_does() {
     use gaitmix_mixer::push_bound::RobotBound;

@@ -113,7 +113,7 @@ fn a_timeline_of_changing_angle_and_stride_walks_without_a_fall() {
 }
 
 /// A step time per step (beyond the paper): the same timeline with `cadence = "natural"` (as the file
-/// says), the step time falling with the stride over H6's pace families (0.8 to 1.1 s), walks
+/// says), the step time falling with the stride over H6's pace families (0.6 to 1.4 s), walks
 /// without a fall, its footprints within the bounds of `check`, with steps of at least five
 /// durations, some between the families; quicker steps are harder to track, so its ZMP is held
 /// to the fixed-pace walk's plus the 15 % of the simulation's sensitivity (measured 2026-12-16:
