@@ -36,12 +36,13 @@
 //!   least `s ∈ [0, 1]` whose whole-body ZMP keeps the required margin. It is the heel-to-toe
 //!   roll of a quick step: the ZMP behind the centre pushes the torso on at the start, ahead of
 //!   it brakes it at the end.
-//! - *Long steps* (H6 from 1.2 s on). The torso comes in with the lateral velocity of Eq. (6)
-//!   and the longer single support lets it coast farther over the stance foot (at the sideward
-//!   corner `normal.y(+140,+140)`, 32 mm from the stance centre at 1.0 s, 14 mm at 1.2 s), while
-//!   the swing foot is 316 mm out: its hip roll reaches the 30° limit. Reshaped, the ZMP in
-//!   single support moves inward on the stance sole by the least shift that gives the joints
-//!   their margin; the cart-table pushes the torso away from its ZMP, so it turns back sooner.
+//! - *Long steps* (H6 at 1.4 s; the paper's design falls short from 1.2 s on). The torso comes
+//!   in with the lateral velocity of Eq. (6) and the longer single support lets it coast
+//!   farther over the stance foot (at the sideward corner `normal.y(+140,+140)`, 32 mm from the
+//!   stance centre at 1.0 s, 14 mm at 1.2 s), while the swing foot is 316 mm out: its hip roll
+//!   reaches the 30° limit. Reshaped, the ZMP in single support moves inward on the stance sole
+//!   by the least shift that gives the joints their margin; the cart-table pushes the torso away
+//!   from its ZMP, so it turns back sooner.
 //!
 //! Each reshaping serves only the families it is made for (quicker, resp. slower than `[walk]
 //! normal_step_ms`, the step time the constants are derived at) and only the patterns whose
