@@ -92,9 +92,15 @@ proptest! {
             prop_assert!(pos <= 1e-6, "boundary {} {:?} -> {:?}: position {pos:.3e} m", i + 1, pair[0].kind, pair[1].kind);
             prop_assert!(vel <= 1e-4, "boundary {} {:?} -> {:?}: velocity {vel:.3e} m/s", i + 1, pair[0].kind, pair[1].kind);
         }
-        // Each turning step lands on the turn commanded.
+        // Each turning step lands on the turn commanded; within 1e-6 rad of a library angle the
+        // generator takes the library angle itself (its segments unmixed).
+        let lib = g.patterns.corners.angles.map(f64::to_degrees);
         for (s, a) in steps[1..].iter().zip(&angles) {
-            prop_assert!((s.footprint.turn.abs().to_degrees() - a).abs() < 1e-9, "{:?} turn {} vs {a}", s.kind, s.footprint.turn.to_degrees());
+            let want = lib
+                .into_iter()
+                .find(|l| (l - a).abs().to_radians() < 1e-6)
+                .unwrap_or(*a);
+            prop_assert!((s.footprint.turn.abs().to_degrees() - want).abs() < 1e-9, "{:?} turn {} vs {a}", s.kind, s.footprint.turn.to_degrees());
         }
     }
 }
