@@ -277,8 +277,8 @@ impl<W: Write + Seek> McapLog<W> {
     }
 
     /// A footprint the generator refused, on `/step_events` (no footprint cube: nothing was
-    /// walked): `footprint` as [`RefusedMsg::footprint`], the swing foot and the world pose it
-    /// would have landed on, and the reason.
+    /// walked): `footprint` as the message's `refused.footprint`, the swing foot and the world
+    /// pose it would have landed on, and the reason.
     pub fn refused_event(
         &mut self,
         t: f64,
