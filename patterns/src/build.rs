@@ -651,17 +651,34 @@ fn shift_along_sole(
         b.as_ref()
             .is_ok_and(|b| b.eval.min_zmp_margin >= settings.zmp_margin)
     };
-    let mut built = solve_design(model, k, spec, settings, &at(best));
+    let built = solve_design(model, k, spec, settings, &at(best));
     if !meets(&built) {
         // Not even the best shift keeps the margin: the pattern misses it, and the grid fit
         // shrinks its corner.
         return built;
     }
     // The least `s` whose whole-body ZMP keeps the margin.
-    let (mut lo, mut hi) = (0.0, best);
+    least_meeting(
+        best,
+        built,
+        |s| solve_design(model, k, spec, settings, &at(s)),
+        meets,
+    )
+}
+
+/// Bisection over `[0, hi]` for the least parameter whose build `meets` its bound, starting from
+/// `built`, the build at `hi` (which meets it): [`BISECTIONS`] halvings, the last build that met
+/// the bound returned.
+fn least_meeting(
+    hi: f64,
+    mut built: Result<Built, BuildError>,
+    build: impl Fn(f64) -> Result<Built, BuildError>,
+    meets: impl Fn(&Result<Built, BuildError>) -> bool,
+) -> Result<Built, BuildError> {
+    let (mut lo, mut hi) = (0.0, hi);
     for _ in 0..BISECTIONS {
         let mid = 0.5 * (lo + hi);
-        let b = solve_design(model, k, spec, settings, &at(mid));
+        let b = build(mid);
         if meets(&b) {
             hi = mid;
             built = b;
@@ -696,20 +713,14 @@ fn shift_inward(
             .is_ok_and(|b| b.eval.min_joint_margin >= settings.joint_margin)
     };
     let most = model.params.sole.inner - settings.zmp_margin;
-    let mut built = solve_design(model, k, spec, settings, &at(most));
+    let built = solve_design(model, k, spec, settings, &at(most));
     if !(most > 0.0) || !meets(&built) {
         return None;
     }
-    let (mut lo, mut hi) = (0.0, most);
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        let b = solve_design(model, k, spec, settings, &at(mid));
-        if meets(&b) {
-            hi = mid;
-            built = b;
-        } else {
-            lo = mid;
-        }
-    }
-    Some(built)
+    Some(least_meeting(
+        most,
+        built,
+        |s| solve_design(model, k, spec, settings, &at(s)),
+        meets,
+    ))
 }
