@@ -18,7 +18,7 @@ use gaitmix_core::model::{JointKind, RobotModel, Side};
 use gaitmix_core::pose::{BodyReference, LevelPose};
 use gaitmix_core::posture::{LegsError, Seed, fill_nominal, solve_legs};
 use gaitmix_core::support::SupportPolygon;
-use gaitmix_core::zmp::{ZmpError, zmp_of_poses};
+use gaitmix_core::zmp::{ZmpError, ZmpTrack};
 use nalgebra::{Isometry3, Vector2};
 
 /// Link poses of a model of the default capacity.
@@ -119,23 +119,48 @@ pub fn evaluate(
     dt: f64,
 ) -> Result<Evaluation, EvalError> {
     let q = joint_vectors(model, samples)?;
-    let poses = link_poses(model, samples, &q)?;
     let n = samples.len();
     let mut zmp: Vec<[f64; 2]> = samples.iter().map(|s| s.zmp).collect();
     let mut error = vec![0.0; n];
     let (mut sum, mut sx, mut sy, mut max) = (0.0, 0.0, 0.0, 0.0f64);
     let mut min_margin = f64::INFINITY;
-    for i in 1..n.saturating_sub(1) {
-        let p = zmp_of_poses(
-            model,
-            [
-                &poses[i - 1].poses[..],
-                &poses[i].poses[..],
-                &poses[i + 1].poses[..],
-            ],
-            dt,
-        )
-        .map_err(|error| EvalError::Zmp { sample: i, error })?;
+    // The link poses sample after sample into the ZMP's sliding window (bit for bit
+    // `zmp_of_poses` of each three samples). Errors come as from the poses of every sample
+    // first, then the ZMP: a forward-kinematics failure anywhere before the first sample
+    // without a ZMP.
+    let mut track = ZmpTrack::new(dt);
+    let mut zmp_error: Option<EvalError> = None;
+    let mut lp = Poses::default();
+    for (k, (s, qk)) in samples.iter().zip(&q).enumerate() {
+        forward_kinematics(model, &s.torso.iso(), qk, &mut lp)
+            .map_err(|error| EvalError::Fk { sample: k, error })?;
+        if zmp_error.is_some() {
+            continue;
+        }
+        let p = match &mut track {
+            Ok(track) => match track.push(model, &lp.poses[..]) {
+                None => continue,
+                Some(p) => p,
+            },
+            // A bad period: no ZMP at the first interior sample (if there is one).
+            Err(e) => {
+                if n >= 3 {
+                    zmp_error = Some(EvalError::Zmp {
+                        sample: 1,
+                        error: *e,
+                    });
+                }
+                continue;
+            }
+        };
+        let i = k - 1;
+        let p = match p {
+            Ok(p) => p,
+            Err(error) => {
+                zmp_error = Some(EvalError::Zmp { sample: i, error });
+                continue;
+            }
+        };
         zmp[i] = [p.x, p.y];
         let s = &samples[i];
         let (ex, ey) = (p.x - s.zmp[0], p.y - s.zmp[1]);
@@ -146,6 +171,9 @@ pub fn evaluate(
         sy += ey.abs();
         max = max.max(e);
         min_margin = min_margin.min(support_margin(model, s, p));
+    }
+    if let Some(e) = zmp_error {
+        return Err(e);
     }
     let m = n.saturating_sub(2).max(1) as f64;
     Ok(Evaluation {

@@ -73,7 +73,7 @@ pub use model::{
 };
 pub use pose::{BodyReference, GroundPose, LevelPose};
 pub use support::{SupportError, SupportPolygon};
-pub use zmp::{ZmpError, ZmpSum, cart_table_zmp, whole_body_zmp};
+pub use zmp::{ZmpError, ZmpSum, ZmpTrack, cart_table_zmp, whole_body_zmp};
 
 /// Standard gravity used throughout gaitmix, m/s² (the ground is z = 0, gravity points along -z).
 pub const GRAVITY: f64 = 9.81;

@@ -105,13 +105,36 @@ pub fn angular_momentum_rate(
     inertia_local: &Matrix3<f64>,
     dt: f64,
 ) -> Vector3<f64> {
-    let w0 = (rot[1] * rot[0].inverse()).scaled_axis() / dt;
-    let w1 = (rot[2] * rot[1].inverse()).scaled_axis() / dt;
+    let w0 = half_step_rate(rot[0], rot[1], dt);
+    let w1 = half_step_rate(rot[1], rot[2], dt);
+    angular_momentum_rate_between(&w0, &w1, rot[1], inertia_local, dt)
+}
+
+/// A body's angular velocity between two consecutive orientations `dt` apart,
+/// `ω_{k+½} = log(R_{k+1} R_kᵀ) / dt` (world frame).
+pub fn half_step_rate(r0: &UnitQuaternion<f64>, r1: &UnitQuaternion<f64>, dt: f64) -> Vector3<f64> {
+    (r1 * r0.inverse()).scaled_axis() / dt
+}
+
+/// [`angular_momentum_rate`] at orientation `rot` from the half-step rates `w0 = ω_{k−½}` and
+/// `w1 = ω_{k+½}` either side of it ([`half_step_rate`]).
+pub fn angular_momentum_rate_between(
+    w0: &Vector3<f64>,
+    w1: &Vector3<f64>,
+    rot: &UnitQuaternion<f64>,
+    inertia_local: &Matrix3<f64>,
+    dt: f64,
+) -> Vector3<f64> {
     let w = 0.5 * (w0 + w1);
     let wdot = (w1 - w0) / dt;
-    let r: Matrix3<f64> = rot[1].to_rotation_matrix().into_inner();
+    let r: Matrix3<f64> = rot.to_rotation_matrix().into_inner();
     let i_world = r * inertia_local * r.transpose();
     i_world * wdot + w.cross(&(i_world * w))
+}
+
+/// CoM acceleration by the central difference of three CoM positions `dt` apart.
+fn com_acceleration(c: [&Vector3<f64>; 3], dt: f64) -> Vector3<f64> {
+    (c[2] - 2.0 * c[1] + c[0]) / (dt * dt)
 }
 
 /// Whole-body ZMP at sample `k` from the link poses at samples `k − 1`, `k`, `k + 1`, sampled
@@ -150,7 +173,7 @@ pub fn zmp_of_poses<const N: usize>(
         }
         let com = Point3::from(l.com);
         let c = [0, 1, 2].map(|k| (poses[k][i] * com).coords);
-        let a = (c[2] - 2.0 * c[1] + c[0]) / (dt * dt);
+        let a = com_acceleration([&c[0], &c[1], &c[2]], dt);
         let ldot = angular_momentum_rate(
             [
                 &poses[0][i].rotation,
@@ -163,6 +186,102 @@ pub fn zmp_of_poses<const N: usize>(
         sum.add(l.mass, &c[1], &a, &ldot);
     }
     sum.zmp()
+}
+
+/// The whole-body ZMP along a motion, one sample at a time: push the link poses of samples
+/// 0, 1, 2, … and from the third on each push gives the ZMP of the sample before it.
+///
+/// Each body's CoM position and its angular velocity between two samples are computed once and
+/// kept for the central differences of the next samples ([`zmp_of_poses`] at every sample
+/// computes each three and two times). The result is bit for bit [`zmp_of_poses`] of the same
+/// three samples: the same operations on the same numbers, in the same order. No allocation:
+/// the window lives in the struct (three CoMs, two orientations and two rates per link).
+#[derive(Clone, Debug)]
+pub struct ZmpTrack<const N: usize> {
+    dt: f64,
+    /// CoM positions of the last three samples, sample `j` at `j % 3`.
+    com: [[Vector3<f64>; N]; 3],
+    /// Orientations of the last two samples, sample `j` at `j % 2`.
+    rot: [[UnitQuaternion<f64>; N]; 2],
+    /// Half-step rates, the one between samples `j` and `j + 1` at `j % 2`.
+    rate: [[Vector3<f64>; N]; 2],
+    /// Samples pushed.
+    pushed: usize,
+}
+
+impl<const N: usize> ZmpTrack<N> {
+    /// An empty track for samples `dt` seconds apart.
+    pub fn new(dt: f64) -> Result<Self, ZmpError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ZmpError::BadPeriod);
+        }
+        Ok(ZmpTrack {
+            dt,
+            com: [[Vector3::zeros(); N]; 3],
+            rot: [[UnitQuaternion::identity(); N]; 2],
+            rate: [[Vector3::zeros(); N]; 2],
+            pushed: 0,
+        })
+    }
+
+    /// Samples pushed so far.
+    pub fn len(&self) -> usize {
+        self.pushed
+    }
+
+    /// No sample pushed yet.
+    pub fn is_empty(&self) -> bool {
+        self.pushed == 0
+    }
+
+    /// Adds the link poses of the next sample `j`; from `j = 2` on, returns the ZMP of sample
+    /// `j − 1`. Poses shorter than the model's links are refused (`NotFinite`, as
+    /// [`zmp_of_poses`] does) and not added.
+    pub fn push(
+        &mut self,
+        model: &Model<N>,
+        poses: &[Isometry3<f64>],
+    ) -> Option<Result<Vector2<f64>, ZmpError>> {
+        let n = model.n_links();
+        if poses.len() < n {
+            return Some(Err(ZmpError::NotFinite));
+        }
+        let j = self.pushed;
+        let (now, before) = (j % 3, (j + 2) % 3);
+        for (i, l) in model.links().enumerate() {
+            if l.mass == 0.0 {
+                continue;
+            }
+            self.com[now][i] = (poses[i] * Point3::from(l.com)).coords;
+            if j >= 1 {
+                self.rate[(j + 1) % 2][i] =
+                    half_step_rate(&self.rot[(j + 1) % 2][i], &poses[i].rotation, self.dt);
+            }
+            self.rot[j % 2][i] = poses[i].rotation;
+        }
+        self.pushed += 1;
+        if j < 2 {
+            return None;
+        }
+        let first = (j + 1) % 3;
+        let mut sum = ZmpSum::default();
+        for (i, l) in model.links().enumerate() {
+            if l.mass == 0.0 {
+                continue;
+            }
+            let c = [&self.com[first][i], &self.com[before][i], &self.com[now][i]];
+            let a = com_acceleration(c, self.dt);
+            let ldot = angular_momentum_rate_between(
+                &self.rate[j % 2][i],
+                &self.rate[(j + 1) % 2][i],
+                &self.rot[(j + 1) % 2][i],
+                &l.inertia,
+                self.dt,
+            );
+            sum.add(l.mass, c[1], &a, &ldot);
+        }
+        Some(sum.zmp())
+    }
 }
 
 /// ZMP of a single point mass on a table (the cart-table model of Kagami et al., ref. \[7\]):

@@ -562,3 +562,57 @@ fn free_fall_has_no_vertical_load_for_any_pose() {
         accepted.len()
     );
 }
+
+/// The sliding window (`ZmpTrack`) gives, sample after sample, exactly the ZMP that
+/// `whole_body_zmp` gives of the same three samples: every joint and the torso moving (a
+/// sinusoid of its own frequency each), 300 samples, and the rigid robot in free fall (no ZMP)
+/// alike.
+#[test]
+fn the_sliding_window_is_bit_for_bit_the_three_sample_zmp() {
+    use gaitmix_core::zmp::ZmpTrack;
+    let robot = default_robot().expect("H6 loads");
+    let m = &robot.model;
+    let q0 = nominal_q(m).expect("nominal posture");
+    let dt = m.params.sample_period;
+    for fall in [0.0, GRAVITY] {
+        // Falling, the robot moves as one rigid body: no joint, no turn.
+        let moving = if fall == 0.0 { 1.0 } else { 0.0 };
+        let poses: Vec<Poses> = (0..300)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let q: Vec<f64> = q0
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| v + moving * 0.2 * (t * (1.0 + 0.37 * j as f64)).sin())
+                    .collect();
+                let torso = Isometry3::from_parts(
+                    Translation3::new(0.1 * t, 0.02 * (3.0 * t).sin(), -0.5 * fall * t * t),
+                    UnitQuaternion::from_euler_angles(
+                        moving * 0.1 * (2.0 * t).sin(),
+                        moving * 0.05 * t,
+                        moving * 0.3 * t,
+                    ),
+                ) * nominal_torso(m);
+                fk(m, &torso, &q)
+            })
+            .collect();
+        let mut track = ZmpTrack::new(dt).expect("a period");
+        let mut compared = 0;
+        for (k, p) in poses.iter().enumerate() {
+            let got = track.push(m, &p.poses[..]);
+            if k < 2 {
+                assert!(got.is_none(), "sample {k}");
+                continue;
+            }
+            let want = whole_body_zmp(m, &poses[k - 2], &poses[k - 1], &poses[k], dt);
+            assert_eq!(got, Some(want), "sample {}", k - 1);
+            if want.is_ok() {
+                compared += 1;
+            }
+        }
+        assert_eq!(track.len(), 300);
+        // Standing on the ground every ZMP exists; in free fall none does.
+        assert_eq!(compared, if fall == 0.0 { 298 } else { 0 }, "fall {fall}");
+    }
+    assert_eq!(ZmpTrack::<8>::new(0.0).err(), Some(ZmpError::BadPeriod));
+}
