@@ -22,13 +22,14 @@ step() {
 
 # All tests (unit, integration, doc), in release mode: the pattern and ZMP checks run millions of
 # kinematics evaluations.
-step "cargo test"
+step "cargo test (scripts/run_tests.py)"
 # Two published humanoid URDFs (JVRC-1, GR1T2) for the tests of `robot init` and the loader on
 # URDFs gaitmix was not made for: fetched at pinned versions once, cached in target/.
 bash scripts/fetch-robots.sh >/dev/null
-# Four tests at a time on two cores: a third of the CLI's test time is real-time runs of
-# `gaitmix launch` (the kill tests: 21 walks at the wall clock's pace) that mostly wait.
-cargo test --workspace --release --locked -- --test-threads=4
+# The test binaries `cargo test --workspace --release` builds, in one schedule instead of one
+# after another: the CLI's (real-time walks that mostly wait, and JVRC-1 started first) at
+# normal priority, the others beside it at nice 19, four tests at a time each.
+python3 scripts/run_tests.py --test-threads 4
 
 # The Python bindings: build the wheel with maturin, install it in the test venv, run pytest.
 step "Python bindings (maturin + pytest)"

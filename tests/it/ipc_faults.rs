@@ -126,6 +126,29 @@ fn wait_until_walking(run: &Run) -> Instant {
     Instant::now()
 }
 
+/// Waits until the log holds a message logged `t_s` seconds or more after its first one (the
+/// walk's own clock), at most 60 s of wall time.
+fn wait_until_sim_time(run: &Run, t_s: f64) {
+    let t0 = Instant::now();
+    let reached = |m: &Messages| {
+        m.first().is_some_and(|f| {
+            m.iter()
+                .any(|x| x.1.saturating_sub(f.1) as f64 * 1e-9 >= t_s)
+        })
+    };
+    while t0.elapsed() < Duration::from_secs(60) {
+        let done = std::fs::read(&run.log)
+            .ok()
+            .and_then(|b| read_messages_tolerant(&b).ok())
+            .is_some_and(|m| reached(&m));
+        if done {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    panic!("the walk's log did not reach {t_s} s");
+}
+
 fn sigkill(pid: i32) {
     // SAFETY: kill(2) of a child of the launch this test started.
     unsafe {
@@ -300,10 +323,10 @@ fn killing_the_balancer_makes_the_robot_hold_its_last_targets_and_say_so() {
     std::fs::write(&scenario, WALK).expect("scenario");
     let run = start("balancer", &scenario);
     let pid = pid_of(&run, "balancer");
-    let began = wait_until_walking(&run);
-    while began.elapsed() < Duration::from_millis(1000) {
-        std::thread::sleep(Duration::from_millis(5));
-    }
+    wait_until_walking(&run);
+    // Killed after 0.6 s of the walk's own time (the log's clock, not the wall's: a loaded
+    // machine runs the real-time walk slower than the wall clock).
+    wait_until_sim_time(&run, 0.6);
     sigkill(pid);
     let (r, _, run) = finish(run);
     let lost = r["balancer_lost_at"].as_f64();

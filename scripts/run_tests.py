@@ -1,0 +1,181 @@
+#!/usr/bin/env python3
+"""Runs every Rust test of the workspace (release) in one schedule on a machine of few cores.
+
+`cargo test` runs the test binaries one after another, each with its own threads. On two cores
+that leaves cores idle: the CLI's binary spends much of its time waiting on real-time walks of
+`gaitmix launch` (the kill tests) and then on one long test (JVRC-1 from its published URDF,
+which starts late, its name sorting after the others), while the patterns binary's sweeps,
+which could use those cores, wait for their turn.
+
+Here the same binaries run in two lanes:
+- the front lane, at normal priority: the CLI's binary in two processes, the long tests of
+  LONG in one and every other test in the other, so that the long ones start at once;
+- the back lane, at the lowest CPU priority (nice 19), beside it: every other test binary, one
+  after another, then the doc tests. It takes the cycles the front lane leaves, so the real-time
+  walks keep their deadlines as when they ran alone.
+
+Each process writes to target/test-logs/NAME.log; a line per process says how it ended, and the
+output of any that failed is printed whole. The exit status is 1 if any failed.
+
+Usage: python3 scripts/run_tests.py [--test-threads N]   (from the repository's root)
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+LOGS = ROOT / "target" / "test-logs"
+CARGO = ["cargo", "test", "--workspace", "--release", "--locked"]
+
+# The front lane's binary (package, test target) and its tests that take longest, by name
+# filter; each filter both selects its tests in one process and is skipped in the other, so a
+# renamed test still runs (in the other process).
+FRONT = ("gaitmix", "it")
+LONG = ["published::jvrc1_from_its_published_urdf_builds_verifies_and_walks_in_rapier"]
+
+
+def test_binaries():
+    """Builds every test target and returns (package, target, executable, package folder)."""
+    out = subprocess.run(
+        CARGO + ["--no-run", "--message-format=json-render-diagnostics"],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        check=False,
+    )
+    if out.returncode != 0:
+        sys.exit(out.returncode)
+    found = []
+    for line in out.stdout.decode().splitlines():
+        try:
+            m = json.loads(line)
+        except json.JSONDecodeError:
+            continue
+        if m.get("reason") != "compiler-artifact" or not m.get("executable"):
+            continue
+        if not m["profile"]["test"]:
+            continue
+        pkg = m["package_id"]
+        # "path+file:///...#name@version" or "registry...#name@version"
+        name = pkg.rsplit("#", 1)[-1].split("@")[0]
+        found.append((name, m["target"]["name"], m["executable"], str(Path(m["manifest_path"]).parent)))
+    return found
+
+
+class Job:
+    """One test process: its command, folder, log and, once started, its process."""
+
+    def __init__(self, label, cmd, cwd, nice):
+        self.label, self.cmd, self.cwd, self.nice = label, cmd, cwd, nice
+        self.log = LOGS / f"{label}.log"
+        self.proc = None
+        self.t0 = None
+        self.seconds = None
+
+    def start(self):
+        env = dict(os.environ, CARGO_MANIFEST_DIR=self.cwd)
+        self.t0 = time.monotonic()
+        self.fh = open(self.log, "wb")
+        self.proc = subprocess.Popen(
+            self.cmd,
+            cwd=self.cwd,
+            env=env,
+            stdout=self.fh,
+            stderr=subprocess.STDOUT,
+            preexec_fn=(lambda: os.nice(self.nice)) if self.nice else None,
+        )
+
+    def poll(self):
+        if self.proc is None or self.seconds is not None:
+            return self.seconds is not None
+        if self.proc.poll() is None:
+            return False
+        self.seconds = time.monotonic() - self.t0
+        self.fh.close()
+        return True
+
+    def ok(self):
+        return self.proc is not None and self.proc.returncode == 0
+
+    def summary(self):
+        # "test result: ok. 5 passed; 0 failed; ..." once per binary (the doc tests: per crate)
+        text = self.log.read_text(errors="replace")
+        totals = {}
+        for line in text.splitlines():
+            if line.startswith("test result:"):
+                for part in line.split(";"):
+                    words = part.split()
+                    if len(words) >= 2 and words[-2].isdigit():
+                        totals[words[-1]] = totals.get(words[-1], 0) + int(words[-2])
+        status = "ok" if self.ok() else f"FAILED (exit status {self.proc.returncode})"
+        counts = ", ".join(f"{totals.get(k, 0)} {k}" for k in ("passed", "failed", "ignored"))
+        return f"{self.label}: {status}, {counts} ({self.seconds:.0f} s)"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--test-threads", type=int, default=4, help="threads of each test process (4)")
+    args = ap.parse_args()
+    LOGS.mkdir(parents=True, exist_ok=True)
+    for old in LOGS.glob("*.log"):
+        old.unlink()
+    t0 = time.monotonic()
+    print("==> building the tests", flush=True)
+    bins = test_binaries()
+    print(f"    {len(bins)} test binaries built in {time.monotonic() - t0:.0f} s", flush=True)
+    threads = f"--test-threads={args.test_threads}"
+
+    front, back = [], []
+    for name, target, exe, cwd in bins:
+        label = f"{name}-{target}"
+        if (name, target) == FRONT:
+            skips = [a for f in LONG for a in ("--skip", f)]
+            for i, f in enumerate(LONG):
+                front.append(Job(f"{label}-long{i}", [exe, f, "--test-threads=1"], cwd, 0))
+            front.append(Job(label, [exe, *skips, f"--test-threads={max(args.test_threads - len(LONG), 1)}"], cwd, 0))
+        else:
+            back.append(Job(label, [exe, threads], cwd, 19))
+    # The doc tests last in the back lane (they compile each example first).
+    back.append(Job("doc-tests", CARGO + ["--doc", "--", threads], str(ROOT), 19))
+
+    print(f"==> running: {len(front)} processes in front, {len(back)} behind at nice 19", flush=True)
+    for j in front:
+        j.start()
+    queue = list(back)
+    current = None
+    done = []
+    try:
+        while True:
+            for j in front:
+                if j not in done and j.poll():
+                    done.append(j)
+                    print("    " + j.summary(), flush=True)
+            if current is not None and current.poll():
+                done.append(current)
+                print("    " + current.summary(), flush=True)
+                current = None
+            if current is None and queue:
+                current = queue.pop(0)
+                current.start()
+            if current is None and not queue and all(j.poll() for j in front):
+                break
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        for j in front + back:
+            if j.proc is not None and j.proc.poll() is None:
+                j.proc.terminate()
+        raise
+    failed = [j for j in done if not j.ok()]
+    for j in failed:
+        print(f"\n==> {j.label} failed; its output ({j.log.relative_to(ROOT)}):\n", flush=True)
+        sys.stdout.write(j.log.read_text(errors="replace"))
+    print(f"==> {len(done) - len(failed)} of {len(done)} test processes passed in {time.monotonic() - t0:.0f} s")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
