@@ -17,7 +17,9 @@ Here the same binaries run in two lanes:
 Each process writes to target/test-logs/NAME.log; a line per process says how it ended, and the
 output of any that failed is printed whole. The exit status is 1 if any failed.
 
-Usage: python3 scripts/run_tests.py [--test-threads N]   (from the repository's root)
+Usage: python3 scripts/run_tests.py [--test-threads N] [--beside NAME COMMAND]...
+(from the repository's root; each --beside runs `bash -c COMMAND` in the back lane after the
+test binaries, before the doc tests: work that only compiles, such as the Python wheel)
 """
 
 import argparse
@@ -119,6 +121,14 @@ class Job:
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--test-threads", type=int, default=4, help="threads of each test process (4)")
+    ap.add_argument(
+        "--beside",
+        nargs=2,
+        action="append",
+        default=[],
+        metavar=("NAME", "COMMAND"),
+        help="a shell command for the back lane, before the doc tests",
+    )
     args = ap.parse_args()
     LOGS.mkdir(parents=True, exist_ok=True)
     for old in LOGS.glob("*.log"):
@@ -139,6 +149,8 @@ def main():
             front.append(Job(label, [exe, *skips, f"--test-threads={max(args.test_threads - len(LONG), 1)}"], cwd, 0))
         else:
             back.append(Job(label, [exe, threads], cwd, 19))
+    for name, command in args.beside:
+        back.append(Job(name, ["bash", "-c", command], str(ROOT), 19))
     # The doc tests last in the back lane (they compile each example first).
     back.append(Job("doc-tests", CARGO + ["--doc", "--", threads], str(ROOT), 19))
 

@@ -28,20 +28,21 @@ step "cargo test (scripts/run_tests.py)"
 bash scripts/fetch-robots.sh >/dev/null
 # The test binaries `cargo test --workspace --release` builds, in one schedule instead of one
 # after another: the CLI's (real-time walks that mostly wait, and JVRC-1 started first) at
-# normal priority, the others beside it at nice 19, four tests at a time each.
-python3 scripts/run_tests.py --test-threads 4
-
-# The Python bindings: build the wheel with maturin, install it in the test venv, run pytest.
-step "Python bindings (maturin + pytest)"
+# normal priority, the others beside it at nice 19, four tests at a time each; and beside them
+# the Python wheel (maturin), installed in the test venv.
 venv=$(bash scripts/py-env.sh)
 rm -rf target/wheels
-"$venv/bin/maturin" build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels
-"$venv/bin/python" -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl
+python3 scripts/run_tests.py --test-threads 4 --beside wheel "
+    '$venv/bin/maturin' build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels &&
+    '$venv/bin/python' -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl"
+
+# The Python bindings' tests (pytest, two workers, each test file on one) on the wheel above.
+step "Python bindings (pytest)"
 # The CLI that `cargo test` above built, for the test that compares a Python walk with it.
 # JVRC-1's robot.toml and library: those tests/it/published.rs made above (the same two
 # commands on the same URDF), not made a second time.
 GAITMIX_EXE="$PWD/target/release/gaitmix" GAITMIX_PUBLISHED_JVRC1="$PWD/target/test-published/jvrc1" \
-    "$venv/bin/python" -m pytest -q crates/py/tests
+    "$venv/bin/python" -m pytest -q -n 2 --dist loadfile crates/py/tests
 # The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
 (cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 
