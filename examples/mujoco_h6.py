@@ -39,6 +39,17 @@ How the model is built (``MujocoRobot``), and why each setting (MuJoCo 4.1, meas
   its difference from the step's end rate), is clamped to the limit by moving the rate target,
   before every step: the torque falls to zero as the joint reaches its limit and brakes beyond
   it, implicitly (gaitmix-sim's servo does the same).
+- Elliptic friction cones (``cone = elliptic``; MuJoCo's default is pyramidal, kept as
+  ``Settings.cone = "pyramidal"`` to reproduce the figures measured with it). Under the
+  ``discrete`` integrator the pyramidal cone is not symmetric about the world's x-z plane:
+  H6, its own mirror image, standing at rest in the walker's rest pose with its servos holding
+  it, settles on 228 N under the left foot and 312 N under the right (a copy of GR1T2 made
+  exactly symmetric: 255 and 280 N); the robot turned by 180 degrees about z takes the larger
+  load on its left foot, turned by 90 degrees both feet carry the same. In the walk the foot on
+  the world's -y side then lands early: GR1T2 on ``examples/limits75.toml`` (``[balancer] gain
+  = 1.0``) stood on its swing foot alone in 1 039 ticks of planned left single support against
+  361 of right, a mean |CoP - reference ZMP| of 33.1 against 22.9 mm. With the elliptic cone
+  both feet carry the same load to the last bits and the two supports measure 24.2 and 23.8 mm.
 - Each foot's ground reaction from a ``contact`` sensor (the subtree of the ankle-roll link
   against the floor, net force), turned into the wrench at the sole frame's origin, in the sole
   frame: what a 6-axis force/torque sensor at the sole would read.
@@ -115,6 +126,10 @@ class Settings:
     seed: int = 0
     #: Clamp the servo torques to the URDF efforts times ``[servo] torque_scale``.
     torque_limit: bool = True
+    #: MuJoCo's friction cone, "elliptic" or "pyramidal" (MuJoCo's default; not mirror-symmetric
+    #: under the ``discrete`` integrator, see the module's header; the figures measured before
+    #: 2026-12-24 are the pyramidal cone's).
+    cone: str = "elliptic"
 
     def __post_init__(self):
         if not (self.friction > 0 and math.isfinite(self.friction)):
@@ -125,6 +140,8 @@ class Settings:
             raise ValueError(f"mass_error must be in [0, 1), not {self.mass_error}")
         if not (0.0 <= self.com_error_mm and math.isfinite(self.com_error_mm)):
             raise ValueError(f"com_error_mm must be finite and >= 0, not {self.com_error_mm}")
+        if self.cone not in ("elliptic", "pyramidal"):
+            raise ValueError(f"cone must be 'elliptic' or 'pyramidal', not {self.cone!r}")
 
 
 def mujoco_urdf(urdf: Path) -> Path:
@@ -248,6 +265,9 @@ class MujocoRobot:
             sensor.intprm = [fields, 3, 1, *([0] * (len(sensor.intprm) - 3))]
         spec.option.timestep = dt
         spec.option.integrator = mujoco.mjtIntegrator.mjINT_DISCRETE
+        # Mirror-symmetric friction (see the module's header): the pyramidal cone is not.
+        spec.option.cone = (mujoco.mjtCone.mjCONE_ELLIPTIC if settings.cone == "elliptic"
+                            else mujoco.mjtCone.mjCONE_PYRAMIDAL)
         spec.option.gravity = [0.0, 0.0, -GRAVITY]
 
         self.model = model = spec.compile()

@@ -78,6 +78,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--com-error-mm", type=float, default=0.0,
                     help="each link's centre of mass shifted by a seeded vector of at most this norm, mm (default 0)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the mass and CoM errors (default 0)")
+    ap.add_argument("--cone", choices=("elliptic", "pyramidal"), default="elliptic",
+                    help="MuJoCo's friction cone (default elliptic; pyramidal is not mirror-symmetric, mujoco_h6.py)")
     ap.add_argument("--no-torque-limit", action="store_true",
                     help="do not clamp the servo torques to the URDF efforts (to compare with)")
     ap.add_argument("--log", type=Path, help="CSV of every tick (columns: mujoco_h6.LOG_COLUMNS)")
@@ -94,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         settings = mujoco_h6.Settings(friction=a.friction, sensor_delay_ms=a.sensor_delay_ms,
                                       mass_error=a.mass_error, com_error_mm=a.com_error_mm, seed=a.seed,
-                                      torque_limit=not a.no_torque_limit)
+                                      torque_limit=not a.no_torque_limit, cone=a.cone)
     except ValueError as e:
         ap.error(str(e))
     r = mujoco_h6.walk(scenario, a.robot, balancer=not a.no_balancer, settings=settings, max_s=a.seconds,

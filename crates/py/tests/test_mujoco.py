@@ -1,12 +1,12 @@
 """The gaitmix controller in a MuJoCo closed loop (examples/mujoco_h6.py): H6 from its URDF
 through MuJoCo's import, PD servos in MuJoCo, each foot's wrench from MuJoCo's contacts.
 
-The walk's bounds are the figures measured when the loop was written (2026-12-16, MuJoCo
-4.1.0, `python examples/mujoco_walk.py examples/forward.toml`: ZMP mean 12.1 mm, 95th
-percentile 30.4 mm) plus 15 % for the simulation's sensitivity to its last bits across
-machines, as crates/sim/tests/it/zmp_tracking.rs does for rapier; the footprint bound is
-10 mm, the torque bound the URDF efforts (the servos are clamped to them; the clamp's own
-tests are below).
+The walk's bounds are the figures measured with the elliptic friction cone (2026-12-24, MuJoCo
+4.1.0, `python examples/mujoco_walk.py examples/forward.toml`: ZMP mean 13.3 mm, 95th
+percentile 36.2 mm; with the pyramidal cone of the loop's first version, 12.1 and 30.4 mm)
+plus 15 % for the simulation's sensitivity to its last bits across machines, as
+crates/sim/tests/it/zmp_tracking.rs does for rapier; the footprint bound is 10 mm, the torque
+bound the URDF efforts (the servos are clamped to them; the clamp's own tests are below).
 """
 
 import math
@@ -75,6 +75,33 @@ def test_the_foot_wrench_is_the_contacts_in_the_sole_frame():
         assert np.hypot(*(cop_wrench[:2] - cop_contacts)) < 1e-6
 
 
+def test_a_robot_that_is_its_own_mirror_image_stands_symmetrically():
+    """H6 is its own mirror image and its rest pose is symmetric about the sagittal plane, so
+    standing there (servos holding the rest pose, 2 s) each foot carries half the weight and
+    the two feet's centres of pressure in their sole frames are mirror images: x equal, y
+    opposite. Checked facing +x and, turned by 180 degrees about z, facing -x (the same
+    standing, the feet swapped in the world). MuJoCo's pyramidal friction cone breaks this
+    (left 228 N, right 312 N); the elliptic one keeps it to the solver's last bits."""
+    robot = gaitmix.Robot()
+    walker = gaitmix.Walker(robot)
+    tick = walker.tick()
+    q0 = robot.legs_ik(tick.torso, tick.left, tick.right)
+    weight = robot.mass * 9.81
+    for yaw in (0.0, math.pi):
+        sim = mujoco_h6.MujocoRobot(robot.joint_names)
+        x, y, z, _ = tick.torso
+        sim.set_rest((x, y, z, yaw), q0)
+        for _ in range(2000):
+            sim.step()
+        left, right = sim.foot_wrench(0), sim.foot_wrench(1)
+        assert left[2] + right[2] == pytest.approx(weight, rel=1e-6)
+        assert abs(left[2] - right[2]) <= 1e-6 * weight, (
+            f"facing {yaw:.2f} rad: {left[2]:.3f} N left, {right[2]:.3f} N right")
+        cop_left = np.array([-left[4], left[3]]) / left[2]
+        cop_right = np.array([-right[4], right[3]]) / right[2]
+        np.testing.assert_allclose(cop_left, cop_right * [1.0, -1.0], rtol=0, atol=1e-6)
+
+
 def held_up(name, r):
     """Prints a MuJoCo walk's figures and checks it ended on its feet with nothing refused."""
     print(
@@ -100,8 +127,8 @@ def test_the_forward_walk_holds_in_mujoco():
     # Footprints within 10 mm and 2 degrees of the command, relative to the stance sole.
     assert r.max_footprint_error <= 0.010
     assert r.max_footprint_yaw_error <= math.radians(2.0)
-    assert r.zmp_error_avg <= 0.0121 * 1.15
-    assert r.zmp_error_p95 <= 0.0304 * 1.15
+    assert r.zmp_error_avg <= 0.0133 * 1.15
+    assert r.zmp_error_p95 <= 0.0362 * 1.15
     # The balancer acted, within its limit (30 mm per axis).
     assert 0.0 < r.max_offset <= 0.030 * math.sqrt(2) + 1e-12
     # The servos stayed within the URDF's efforts without being clamped (H6's forward walk
@@ -252,7 +279,8 @@ def test_mass_and_com_errors_are_seeded_and_within_their_bounds():
     np.testing.assert_allclose(a.model.body_ipos[moved] - nominal.model.body_ipos[moved], a.com_shifts, atol=1e-15)
     assert a.mass == pytest.approx(float(np.sum(a.model.body_mass)), rel=1e-12)
     assert a.mass != pytest.approx(nominal.mass, rel=1e-4)
-    for bad in (dict(mass_error=1.0), dict(com_error_mm=-1.0), dict(sensor_delay_ms=-1), dict(sensor_delay_ms=1.5)):
+    for bad in (dict(mass_error=1.0), dict(com_error_mm=-1.0), dict(sensor_delay_ms=-1), dict(sensor_delay_ms=1.5),
+                dict(cone="round")):
         with pytest.raises(ValueError):
             mujoco_h6.Settings(**bad)
 
