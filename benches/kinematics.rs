@@ -1,5 +1,7 @@
 //! Benchmarks of the control-path kernels on H6: forward kinematics of every link, the analytic
-//! IK of both legs, and one whole-body ZMP sample.
+//! IK of both legs, and one whole-body ZMP sample, from three samples' link poses
+//! (`whole_body_zmp_sample`) and from the sliding window along a motion, one sample's poses
+//! pushed (`whole_body_zmp_track_sample`: the evaluator's way, the same ZMP bit for bit).
 
 use std::hint::black_box;
 
@@ -9,7 +11,7 @@ use gaitmix::robots::h6::robot as default_robot;
 use gaitmix_core::ik::leg_ik;
 use gaitmix_core::kinematics::{LinkPoses, forward_kinematics};
 use gaitmix_core::model::Side;
-use gaitmix_core::zmp::whole_body_zmp;
+use gaitmix_core::zmp::{ZmpTrack, whole_body_zmp};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 fn benches(c: &mut Criterion) {
@@ -79,6 +81,21 @@ fn benches(c: &mut Criterion) {
                 black_box(&samples[2]),
                 black_box(dt),
             ))
+        })
+    });
+
+    // The same three samples pushed in turn into the sliding window, which keeps each body's
+    // CoM and half-step rate: one iteration is one sample's push and its ZMP (cycling through
+    // the three: the work of a push, not a motion).
+    let mut track = ZmpTrack::new(dt).expect("period");
+    for s in &samples[..2] {
+        let _ = track.push(m, &s.poses[..]);
+    }
+    let mut k = 2;
+    c.bench_function("whole_body_zmp_track_sample", |b| {
+        b.iter(|| {
+            k = (k + 1) % 3;
+            black_box(track.push(black_box(m), black_box(&samples[k].poses[..])))
         })
     });
 }

@@ -39,6 +39,8 @@ CARGO = ["cargo", "test", "--workspace", "--release", "--locked"]
 # renamed test still runs (in the other process).
 FRONT = ("gaitmix", "it")
 LONG = ["published::jvrc1_from_its_published_urdf_builds_verifies_and_walks_in_rapier"]
+# The back lane's binaries that take longest, first (the others after them in build order).
+BACK_FIRST = [("gaitmix-patterns", "it"), ("gaitmix-sim", "it")]
 
 
 def test_binaries():
@@ -149,6 +151,7 @@ def main():
             front.append(Job(label, [exe, *skips, f"--test-threads={max(args.test_threads - len(LONG), 1)}"], cwd, 0))
         else:
             back.append(Job(label, [exe, threads], cwd, 19))
+    back.sort(key=lambda j: next((i for i, b in enumerate(BACK_FIRST) if j.label == "-".join(b)), len(BACK_FIRST)))
     for name, command in args.beside:
         back.append(Job(name, ["bash", "-c", command], str(ROOT), 19))
     # The doc tests last in the back lane (they compile each example first).
