@@ -9,16 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-started=$SECONDS
-last=$SECONDS
-step() {
-    if [ -n "${current:-}" ]; then
-        printf '    (%s: %d s)\n' "$current" $((SECONDS - last))
-    fi
-    current="$*"
-    last=$SECONDS
-    printf '\n==> %s\n' "$*"
-}
+source scripts/steps.sh
 
 # The docs: README.md at most 300 lines, no file citing a tracker issue by number, every
 # relative link and every cited repository path in existence (seconds; no build).

@@ -9,16 +9,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-started=$SECONDS
-last=$SECONDS
-step() {
-    if [ -n "${current:-}" ]; then
-        printf '    (%s: %d s)\n' "$current" $((SECONDS - last))
-    fi
-    current="$*"
-    last=$SECONDS
-    printf '\n==> %s\n' "$*"
-}
+source scripts/steps.sh
 
 # All tests (unit, integration, doc), in release mode: the pattern and ZMP checks run millions of
 # kinematics evaluations.
