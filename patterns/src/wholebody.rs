@@ -96,22 +96,6 @@ pub fn joint_vectors(
     Ok(out)
 }
 
-/// Every link's pose at every sample, for the joint vectors `q`.
-pub fn link_poses(
-    model: &RobotModel,
-    samples: &[BodyReference],
-    q: &[Vec<f64>],
-) -> Result<Vec<Poses>, EvalError> {
-    let mut poses = Vec::with_capacity(samples.len());
-    for (i, (s, qi)) in samples.iter().zip(q).enumerate() {
-        let mut lp = Poses::default();
-        forward_kinematics(model, &s.torso.iso(), qi, &mut lp)
-            .map_err(|error| EvalError::Fk { sample: i, error })?;
-        poses.push(lp);
-    }
-    Ok(poses)
-}
-
 /// Evaluates `samples` taken every `dt` seconds.
 pub fn evaluate(
     model: &RobotModel,
