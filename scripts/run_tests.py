@@ -17,14 +17,19 @@ Here the same binaries run in two lanes:
 Each process writes to target/test-logs/NAME.log; a line per process says how it ended, and the
 output of any that failed is printed whole. The exit status is 1 if any failed.
 
-Usage: python3 scripts/run_tests.py [--test-threads N] [--beside NAME COMMAND]...
-(from the repository's root; each --beside runs `bash -c COMMAND` in the back lane after the
-test binaries, before the doc tests: work that only compiles, such as the Python wheel)
+And beside both, each `--beside NAME AFTER COMMAND` (`bash -c COMMAND`, nice 19) as soon as
+the processes it names in AFTER (comma-separated labels, `-` for none) have passed: the Python
+wheel at once, the Python tests once the wheel and the test whose outputs they read are done.
+A process whose AFTER failed is not run, and counts as failed.
+
+Usage: python3 scripts/run_tests.py [--test-threads N] [--beside NAME AFTER COMMAND]...
+(from the repository's root)
 """
 
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import time
@@ -79,6 +84,9 @@ class Job:
         self.proc = None
         self.t0 = None
         self.seconds = None
+        self.cpu = None
+        self.after = []
+        self.why_not = None
 
     def start(self):
         env = dict(os.environ, CARGO_MANIFEST_DIR=self.cwd)
@@ -96,9 +104,13 @@ class Job:
     def poll(self):
         if self.proc is None or self.seconds is not None:
             return self.seconds is not None
-        if self.proc.poll() is None:
+        # wait4 rather than poll: the process's CPU time (its children's included) with its status
+        pid, status, usage = os.wait4(self.proc.pid, os.WNOHANG)
+        if pid == 0:
             return False
+        self.proc.returncode = os.waitstatus_to_exitcode(status)
         self.seconds = time.monotonic() - self.t0
+        self.cpu = usage.ru_utime + usage.ru_stime
         self.fh.close()
         return True
 
@@ -106,7 +118,10 @@ class Job:
         return self.proc is not None and self.proc.returncode == 0
 
     def summary(self):
-        # "test result: ok. 5 passed; 0 failed; ..." once per binary (the doc tests: per crate)
+        if self.proc is None:
+            return f"{self.label}: NOT RUN ({self.why_not})"
+        # "test result: ok. 5 passed; 0 failed; ..." once per binary (the doc tests: per crate);
+        # pytest's last line, "67 passed, 1 skipped in 69.34s"
         text = self.log.read_text(errors="replace")
         totals = {}
         for line in text.splitlines():
@@ -115,9 +130,13 @@ class Job:
                     words = part.split()
                     if len(words) >= 2 and words[-2].isdigit():
                         totals[words[-1]] = totals.get(words[-1], 0) + int(words[-2])
+            elif re.match(r"^=*\s*\d+ (passed|failed)", line) and " in " in line:
+                for n, what in re.findall(r"(\d+) (passed|failed|skipped)", line):
+                    key = "ignored" if what == "skipped" else what
+                    totals[key] = totals.get(key, 0) + int(n)
         status = "ok" if self.ok() else f"FAILED (exit status {self.proc.returncode})"
         counts = ", ".join(f"{totals.get(k, 0)} {k}" for k in ("passed", "failed", "ignored"))
-        return f"{self.label}: {status}, {counts} ({self.seconds:.0f} s)"
+        return f"{self.label}: {status}, {counts} ({self.seconds:.0f} s, {self.cpu:.0f} s of CPU)"
 
 
 def main():
@@ -125,11 +144,11 @@ def main():
     ap.add_argument("--test-threads", type=int, default=4, help="threads of each test process (4)")
     ap.add_argument(
         "--beside",
-        nargs=2,
+        nargs=3,
         action="append",
         default=[],
-        metavar=("NAME", "COMMAND"),
-        help="a shell command for the back lane, before the doc tests",
+        metavar=("NAME", "AFTER", "COMMAND"),
+        help="a shell command beside the lanes, once the processes AFTER names have passed",
     )
     args = ap.parse_args()
     LOGS.mkdir(parents=True, exist_ok=True)
@@ -152,23 +171,38 @@ def main():
         else:
             back.append(Job(label, [exe, threads], cwd, 19))
     back.sort(key=lambda j: next((i for i, b in enumerate(BACK_FIRST) if j.label == "-".join(b)), len(BACK_FIRST)))
-    for name, command in args.beside:
-        back.append(Job(name, ["bash", "-c", command], str(ROOT), 19))
     # The doc tests last in the back lane (they compile each example first).
     back.append(Job("doc-tests", CARGO + ["--doc", "--", threads], str(ROOT), 19))
+    side = []
+    for name, after, command in args.beside:
+        j = Job(name, ["bash", "-c", command], str(ROOT), 19)
+        j.after = [a for a in after.split(",") if a and a != "-"]
+        side.append(j)
+    labels = {j.label for j in front + back + side}
+    for j in side:
+        unknown = [a for a in j.after if a not in labels]
+        if unknown:
+            sys.exit(f"--beside {j.label}: no test process named {', '.join(unknown)}")
 
-    print(f"==> running: {len(front)} processes in front, {len(back)} behind at nice 19", flush=True)
+    t_run = time.monotonic()
+    print(
+        f"==> running: {len(front)} processes in front, {len(back)} behind at nice 19, {len(side)} beside",
+        flush=True,
+    )
     for j in front:
         j.start()
     queue = list(back)
+    waiting = list(side)
+    running = []
     current = None
     done = []
     try:
         while True:
-            for j in front:
+            for j in front + running:
                 if j not in done and j.poll():
                     done.append(j)
                     print("    " + j.summary(), flush=True)
+            running = [j for j in running if j not in done]
             if current is not None and current.poll():
                 done.append(current)
                 print("    " + current.summary(), flush=True)
@@ -176,19 +210,37 @@ def main():
             if current is None and queue:
                 current = queue.pop(0)
                 current.start()
-            if current is None and not queue and all(j.poll() for j in front):
+            by_label = {j.label: j for j in done}
+            for j in list(waiting):
+                failed_before = [a for a in j.after if a in by_label and not by_label[a].ok()]
+                if failed_before:
+                    j.why_not = f"{', '.join(failed_before)} failed"
+                    waiting.remove(j)
+                    done.append(j)
+                    print("    " + j.summary(), flush=True)
+                elif all(a in by_label for a in j.after):
+                    waiting.remove(j)
+                    j.start()
+                    running.append(j)
+            if current is None and not queue and not waiting and not running and all(j.poll() for j in front):
                 break
             time.sleep(0.2)
     except KeyboardInterrupt:
-        for j in front + back:
+        for j in front + back + side:
             if j.proc is not None and j.proc.poll() is None:
                 j.proc.terminate()
         raise
     failed = [j for j in done if not j.ok()]
     for j in failed:
+        if j.proc is None:
+            continue
         print(f"\n==> {j.label} failed; its output ({j.log.relative_to(ROOT)}):\n", flush=True)
         sys.stdout.write(j.log.read_text(errors="replace"))
-    print(f"==> {len(done) - len(failed)} of {len(done)} test processes passed in {time.monotonic() - t0:.0f} s")
+    cpu = sum(j.cpu for j in done if j.cpu is not None)
+    print(
+        f"==> {len(done) - len(failed)} of {len(done)} test processes passed in {time.monotonic() - t0:.0f} s"
+        f" ({time.monotonic() - t_run:.0f} s running them, {cpu:.0f} s of CPU)"
+    )
     return 1 if failed else 0
 
 

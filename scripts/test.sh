@@ -20,21 +20,23 @@ bash scripts/fetch-robots.sh >/dev/null
 # The test binaries `cargo test --workspace --release` builds, in one schedule instead of one
 # after another: the CLI's (real-time walks that mostly wait, and JVRC-1 started first) at
 # normal priority, the others beside it at nice 19, four tests at a time each; and beside them
-# the Python wheel (maturin), installed in the test venv.
+# the Python wheel (maturin, installed in the test venv) and, once it and the JVRC-1 test are
+# done, the Python bindings' tests (pytest, two workers, each test file on one). Those read the
+# CLI that `cargo test` built (a test compares a Python walk with it) and JVRC-1's robot.toml
+# and library that tests/it/published.rs made (the same two commands on the same URDF), not
+# made a second time.
 venv=$(bash scripts/py-env.sh)
 rm -rf target/wheels
-python3 scripts/run_tests.py --test-threads 4 --beside wheel "
+python3 scripts/run_tests.py --test-threads 4 \
+    --beside wheel - "
     '$venv/bin/maturin' build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels &&
-    '$venv/bin/python' -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl"
+    '$venv/bin/python' -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl" \
+    --beside pytest wheel,gaitmix-it-long0 "
+    GAITMIX_EXE='$PWD/target/release/gaitmix' GAITMIX_PUBLISHED_JVRC1='$PWD/target/test-published/jvrc1' \
+    '$venv/bin/python' -m pytest -q -n 2 --dist loadfile crates/py/tests"
 
-# The Python bindings' tests (pytest, two workers, each test file on one) on the wheel above.
-step "Python bindings (pytest)"
-# The CLI that `cargo test` above built, for the test that compares a Python walk with it.
-# JVRC-1's robot.toml and library: those tests/it/published.rs made above (the same two
-# commands on the same URDF), not made a second time.
-GAITMIX_EXE="$PWD/target/release/gaitmix" GAITMIX_PUBLISHED_JVRC1="$PWD/target/test-published/jvrc1" \
-    "$venv/bin/python" -m pytest -q -n 2 --dist loadfile crates/py/tests
 # The stubs (crates/py/gaitmix.pyi) must match the compiled module: names, signatures, types.
+step "Python stubs (mypy stubtest)"
 (cd target && "../$venv/bin/python" -m mypy.stubtest gaitmix --allowlist ../crates/py/stubtest-allowlist.txt)
 
 # Fuzzing: `cargo test` above replays every committed seed and crash artifact of the five

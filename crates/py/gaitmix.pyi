@@ -118,6 +118,10 @@ class Robot:
     @property
     def limits(self) -> tuple[float, float, float, list[float]]:
         """Forward, backward and sideward step limits (mm) and the supported turns (degrees)."""
+    @property
+    def turn_limits(self) -> tuple[float, float]:
+        """A turning step's reach (mm): forward and backward, sideward; the straight limits when
+        robot.toml does not cut them (`limits.turn_forward_mm`, `turn_sideward_mm`)."""
     def push_bound(self, phase_s: float, direction_deg: float, push_s: float = 0.1) -> tuple[float, float, float]:
         """The pendulum's bound on stepping to catch a push of `push_s` s starting `phase_s` s into a
         normal step towards `direction_deg` (0 forwards, 90 left): (first touchdown after the push s,

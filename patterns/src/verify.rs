@@ -320,6 +320,25 @@ pub fn sweeps_paced(
     angle_step_deg: usize,
     threads: usize,
 ) -> Result<Vec<Sweep>, VerifyError> {
+    sweeps_where(model, lib, paces, n, angle_step_deg, threads, &|_| true)
+}
+
+/// The name every sweep of turning steps to any footprint has in it (`turn 20 outer: any
+/// footprint (x2, y2)`): the sweeps of a turning step's own reach (robot.toml
+/// `limits.turn_forward_mm`, `turn_sideward_mm`).
+pub const ANY_FOOTPRINT: &str = "any footprint";
+
+/// [`sweeps_paced`], only the sweeps whose name `keep` accepts (the cells of the others are not
+/// evaluated).
+pub fn sweeps_where(
+    model: &RobotModel,
+    lib: &[u8],
+    paces: &[&[u8]],
+    n: usize,
+    angle_step_deg: usize,
+    threads: usize,
+    keep: &dyn Fn(&str) -> bool,
+) -> Result<Vec<Sweep>, VerifyError> {
     let w = Walker::from_paces(lib, paces, model, Side::Left)?;
     let g = w.generator();
     let c = g.patterns.corners;
@@ -328,6 +347,12 @@ pub fn sweeps_paced(
     let mut defs: Vec<SweepDef> = Vec::new();
     let fx = linspace(-l.backward, l.forward, n);
     let sy = linspace(0.0, l.sideward, n);
+    // A turning step's own reach (at most the straight limits).
+    let [t_forward, t_backward, t_sideward] = l.reach(true);
+    let (fx_turn, sy_turn) = (
+        linspace(-t_backward, t_forward, n),
+        linspace(0.0, t_sideward, n),
+    );
     let lbl = |a: f64, b: f64| format!("({:+.0}, {:+.0})", a * 1e3, b * 1e3);
     let case = |st: GenState, fp: Footprint| -> Option<Case> {
         g.plan_from(&st, &fp).ok().map(|_| Case {
@@ -421,35 +446,18 @@ pub fn sweeps_paced(
                         &xs,
                         &sy,
                     ));
-                    // Regular turning and end of turning start from the regular footprint.
-                    let tstate = {
-                        let s0 = state(foot, Mode::Walking, 0.0, 0.0, 0.0, w0);
+                    // Regular turning and end of turning start where a turning walk puts this
+                    // foot: after the other foot's start of turning onto its own footprint
+                    // (which is its regular one), as the walk alternates inner and outer feet.
+                    let reg = {
+                        let s0 = state(foot.other(), Mode::Walking, 0.0, 0.0, 0.0, w0);
                         own(g, &s0, t, backward)
                             .and_then(|f| g.plan_from(&s0, &f).ok())
-                            .map(|(_, after)| after)
+                            .map(|(_, after)| GenState {
+                                stance: GroundPose::default(),
+                                ..after
+                            })
                     };
-                    let mode = Mode::Turning {
-                        angle,
-                        backward,
-                        left,
-                    };
-                    let reg = tstate.map(|s| GenState {
-                        mode,
-                        swing: foot,
-                        stance: GroundPose::default(),
-                        start: s.start,
-                        torso: [0.0; 4],
-                    });
-                    // After a start-turn step by this foot the other one is next; this foot's own
-                    // turning start is the mirror image, which the regular step's start is.
-                    let reg = reg.and_then(|s| {
-                        let st = GenState { mode, ..s };
-                        let (step, _) = g.plan_from(&st, &own(g, &st, t, backward)?).ok()?;
-                        Some(GenState {
-                            start: step.start,
-                            ..s
-                        })
-                    });
                     defs.push((
                         format!("{name}: regular"),
                         vec![(
@@ -478,7 +486,7 @@ pub fn sweeps_paced(
                 let t = if left { angle } else { -angle };
                 defs.push(grid(
                     &format!(
-                        "{pre}turn {:.0} {role}: any footprint (x2, y2)",
+                        "{pre}turn {:.0} {role}: {ANY_FOOTPRINT} (x2, y2)",
                         angle.to_degrees()
                     ),
                     &|a, b| {
@@ -490,8 +498,8 @@ pub fn sweeps_paced(
                         };
                         case(st, fp(a, b, t))
                     },
-                    &fx,
-                    &sy,
+                    &fx_turn,
+                    &sy_turn,
                 ));
             }
         }
@@ -513,7 +521,15 @@ pub fn sweeps_paced(
             }
         })
         .collect();
-    Ok(evaluate_sweeps(model, g, &defs, &feet, &kinds, threads))
+    let (mut d, mut f, mut k) = (Vec::new(), Vec::new(), Vec::new());
+    for ((def, foot), kind) in defs.into_iter().zip(feet).zip(kinds) {
+        if keep(&def.0) {
+            d.push(def);
+            f.push(foot);
+            k.push(kind);
+        }
+    }
+    Ok(evaluate_sweeps(model, g, &d, &f, &k, threads))
 }
 
 /// The step-time sweeps alone (left foot) on the library `lib` with its pace families `paces`:

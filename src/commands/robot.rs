@@ -134,8 +134,16 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
                     "NOTE: the first guess does not build ({why}); the timing and posture above are what the search found instead"
                 )?;
             }
+            let turning = if found.turn_reach < 1.0 {
+                format!(
+                    ", turning steps to any footprint within {:.0} % of the step limits",
+                    found.turn_reach * 100.0
+                )
+            } else {
+                String::new()
+            };
             outln!(
-                "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward) and keeps `verify`'s bounds on both feet at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)",
+                "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward{turning}) and keeps `verify`'s bounds on both feet at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)",
                 found.build_s,
                 found.forward * 1e3,
                 found.sideward * 1e3,
@@ -190,6 +198,8 @@ struct Found {
     build_s: f64,
     forward: f64,
     sideward: f64,
+    /// A turning step's reach as a share of the step limits (1: the same).
+    turn_reach: f64,
     worst_avg: f64,
     worst_max: f64,
 }
@@ -343,8 +353,8 @@ fn search(
             }
         }
         eprintln!("robot init: checking the library against verify's bounds ...");
-        let (bad, worst) = domain_misses(&p.robot.model, &fitted, threads)?;
-        if bad.is_empty() {
+        let all = domain_misses(&p.robot.model, &fitted, threads, &|_| true)?;
+        let found = |p, turning: &Misses, turn_reach: f64| {
             let g = fitted.grid;
             let joint_margin = fitted
                 .library
@@ -352,25 +362,50 @@ fn search(
                 .iter()
                 .map(|b| b.eval.min_joint_margin)
                 .fold(f64::INFINITY, f64::min);
-            return Ok((
+            Ok((
                 p,
                 Ok(Found {
-                    guess_failed,
+                    guess_failed: guess_failed.clone(),
                     joint_margin,
                     build_s,
                     forward: g.x,
                     sideward: g.y,
-                    worst_avg: worst.0,
-                    worst_max: worst.1,
+                    turn_reach,
+                    worst_avg: all.worst_other.0.max(turning.worst_turning.0),
+                    worst_max: all.worst_other.1.max(turning.worst_turning.1),
                 }),
-            ));
+            ))
+        };
+        if all.bad.is_empty() {
+            return found(p, &all, 1.0);
         }
-        last_why = format!(
-            "{} cell(s) beyond verify's bounds, e.g. {}",
-            bad.len(),
-            bad[0]
-        );
-        eprintln!("  {last_why}");
+        // 3. Where only turning steps to any footprint miss, their own reach shrinks instead
+        // (the same library: it does not depend on it), down to MIN_REACH of the step limits.
+        if all.bad.iter().all(|b| b.turning) {
+            let mut why = all.bad_summary();
+            eprintln!("  {why}");
+            while choices.turn_reach * REACH_STEP >= MIN_REACH - 1e-9 {
+                choices.turn_reach *= REACH_STEP;
+                let p = propose_with(urdf, dir, &choices)?;
+                eprintln!(
+                    "robot init: checking turning steps to any footprint at {:.0} % of the step limits ...",
+                    choices.turn_reach * 100.0
+                );
+                let any = gaitmix::patterns::verify::ANY_FOOTPRINT;
+                let turning =
+                    domain_misses(&p.robot.model, &fitted, threads, &|n| n.contains(any))?;
+                if turning.bad.is_empty() {
+                    return found(p, &turning, choices.turn_reach);
+                }
+                why = turning.bad_summary();
+                eprintln!("  {why}");
+            }
+            last_why = why;
+            choices.turn_reach = 1.0;
+        } else {
+            last_why = all.bad_summary();
+            eprintln!("  {last_why}");
+        }
         choices.reach *= REACH_STEP;
     }
     Ok((
@@ -402,14 +437,44 @@ fn build(
     (r, t0.elapsed().as_secs_f64())
 }
 
+/// A check of `verify` a library misses.
+struct Miss {
+    /// What and where, with the cell's errors.
+    what: String,
+    /// A cell of a sweep of turning steps to any footprint (a turning step's own reach).
+    turning: bool,
+}
+
+/// The checks of `verify` a library misses, and the worst cells' mean and largest errors
+/// (turning steps to any footprint apart from the others).
+struct Misses {
+    bad: Vec<Miss>,
+    worst_turning: (f64, f64),
+    worst_other: (f64, f64),
+}
+
+impl Misses {
+    fn bad_summary(&self) -> String {
+        format!(
+            "{} cell(s) beyond verify's bounds, e.g. {}",
+            self.bad.len(),
+            self.bad.first().map_or("", |b| b.what.as_str())
+        )
+    }
+}
+
 /// The checks of `verify` that a library misses (the paper's checks on both feet and every
-/// cell of the sweeps on a [`SEARCH_GRID`] grid), and the worst cell's mean and largest error.
+/// cell of the sweeps on a [`SEARCH_GRID`] grid), of the sweeps whose name `keep` accepts
+/// (the paper's checks when it accepts every name).
 fn domain_misses(
     m: &gaitmix::core::model::RobotModel,
     fitted: &gaitmix::patterns::fit::Fitted,
     threads: usize,
-) -> anyhow::Result<(Vec<String>, (f64, f64))> {
-    use gaitmix::patterns::verify::{check_within_bounds, paper_checks, sweeps_at};
+    keep: &dyn Fn(&str) -> bool,
+) -> anyhow::Result<Misses> {
+    use gaitmix::patterns::verify::{
+        ANY_FOOTPRINT, check_within_bounds, paper_checks, sweeps_where,
+    };
     let lib = &fitted.library;
     let bytes = gaitmix::patterns::library::encode(
         &lib.patterns,
@@ -417,30 +482,56 @@ fn domain_misses(
         m.params.sample_period,
         &lib.constants,
     );
-    let mut worst = (0.0f64, 0.0f64);
-    let mut bad = Vec::new();
-    for side in gaitmix::core::model::Side::BOTH {
-        for e in paper_checks(m, &bytes, side)? {
-            if !check_within_bounds(&e) {
-                bad.push(format!("{side:?} foot: a check of the paper"));
+    let mut out = Misses {
+        bad: Vec::new(),
+        worst_turning: (0.0, 0.0),
+        worst_other: (0.0, 0.0),
+    };
+    if keep("") {
+        for side in gaitmix::core::model::Side::BOTH {
+            for e in paper_checks(m, &bytes, side)? {
+                if !check_within_bounds(&e) {
+                    out.bad.push(Miss {
+                        what: format!("{side:?} foot: a check of the paper"),
+                        turning: false,
+                    });
+                }
             }
         }
     }
-    for s in sweeps_at(m, &bytes, SEARCH_GRID, SEARCH_ANGLE_STEP, threads)? {
+    let sweeps = sweeps_where(
+        m,
+        &bytes,
+        &[],
+        SEARCH_GRID,
+        SEARCH_ANGLE_STEP,
+        threads,
+        keep,
+    )?;
+    for s in sweeps {
+        let turning = s.name.contains(ANY_FOOTPRINT);
         for c in &s.cells {
-            worst = (worst.0.max(c.eval.avg), worst.1.max(c.eval.max));
+            let w = if turning {
+                &mut out.worst_turning
+            } else {
+                &mut out.worst_other
+            };
+            *w = (w.0.max(c.eval.avg), w.1.max(c.eval.max));
             if !c.within_bounds() {
-                bad.push(format!(
-                    "{} {}: mean {:.2} mm, max {:.2} mm",
-                    s.name,
-                    c.label,
-                    c.eval.avg * 1e3,
-                    c.eval.max * 1e3
-                ));
+                out.bad.push(Miss {
+                    what: format!(
+                        "{} {}: mean {:.2} mm, max {:.2} mm",
+                        s.name,
+                        c.label,
+                        c.eval.avg * 1e3,
+                        c.eval.max * 1e3
+                    ),
+                    turning,
+                });
             }
         }
     }
-    Ok((bad, worst))
+    Ok(out)
 }
 
 fn push_bound(args: &PushBoundArgs) -> anyhow::Result<()> {

@@ -33,6 +33,8 @@
 //! backward_mm = 160.0
 //! sideward_mm = 140.0
 //! turn_deg = [10.0, 20.0]
+//! turn_forward_mm = 120.0       # optional: a turning step's reach, forward and backward
+//! turn_sideward_mm = 100.0      # optional: and sideward (default: the limits above)
 //!
 //! [walk]
 //! start_step_ms = 1200.0
@@ -398,6 +400,10 @@ struct LimitsToml {
     backward_mm: f64,
     sideward_mm: f64,
     turn_deg: [f64; 2],
+    #[serde(default)]
+    turn_forward_mm: Option<f64>,
+    #[serde(default)]
+    turn_sideward_mm: Option<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -759,6 +765,16 @@ fn params(cfg: &RobotToml) -> RobotParams {
         forward_limit: cfg.limits.forward_mm * mm,
         backward_limit: cfg.limits.backward_mm * mm,
         sideward_limit: cfg.limits.sideward_mm * mm,
+        turn_forward_limit: cfg
+            .limits
+            .turn_forward_mm
+            .unwrap_or(cfg.limits.forward_mm.max(cfg.limits.backward_mm))
+            * mm,
+        turn_sideward_limit: cfg
+            .limits
+            .turn_sideward_mm
+            .unwrap_or(cfg.limits.sideward_mm)
+            * mm,
         turn_angles: cfg.limits.turn_deg.map(f64::to_radians),
         start_step: cfg.walk.start_step_ms * ms,
         normal_step: cfg.walk.normal_step_ms * ms,

@@ -575,6 +575,14 @@ impl<const N: usize> Model<N> {
         ] {
             h = f(h, v);
         }
+        // The turning reach only where it cuts the straight limits: a robot.toml without it
+        // (or with it at those limits) keeps the hash its libraries were built for.
+        if p.turn_forward_limit < p.forward_limit.max(p.backward_limit)
+            || p.turn_sideward_limit < p.sideward_limit
+        {
+            h = f(h, p.turn_forward_limit);
+            h = f(h, p.turn_sideward_limit);
+        }
         h
     }
 

@@ -33,6 +33,14 @@ pub struct RobotParams {
     pub backward_limit: f64,
     /// Step limit sideward from neutral (the paper: 140 mm for H6), m.
     pub sideward_limit: f64,
+    /// How far a turning step may land forward or backward, between the feet, m: the turning
+    /// walk of Section 6.2 displaced onto a commanded footprint reaches less far than a
+    /// straight step on some robots (robot.toml `limits.turn_forward_mm`; default: the larger
+    /// of the straight limits, no further cut).
+    pub turn_forward_limit: f64,
+    /// How far a turning step may land sideward from neutral, m (`limits.turn_sideward_mm`;
+    /// default: `sideward_limit`).
+    pub turn_sideward_limit: f64,
     /// Turning angles per step the pattern library supports, rad.
     pub turn_angles: [f64; 2],
     /// Start-step duration, s.
@@ -98,6 +106,8 @@ pub(crate) fn validate_params(p: &RobotParams) -> Result<(), ParamError> {
         (p.forward_limit, "limits.forward_mm"),
         (p.backward_limit, "limits.backward_mm"),
         (p.sideward_limit, "limits.sideward_mm"),
+        (p.turn_forward_limit, "limits.turn_forward_mm"),
+        (p.turn_sideward_limit, "limits.turn_sideward_mm"),
         (p.swing_height, "walk.swing_height_mm"),
     ];
     for (v, key) in lengths {

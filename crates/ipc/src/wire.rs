@@ -532,6 +532,8 @@ pub fn step_error_code(e: &StepError) -> (u8, [f64; 3]) {
                 match axis {
                     Axis::Forward => 0.0,
                     Axis::Sideward => 1.0,
+                    Axis::TurningForward => 2.0,
+                    Axis::TurningSideward => 3.0,
                 },
             ],
         ),
@@ -560,10 +562,21 @@ pub fn step_error_of(code: u8, v: [f64; 3]) -> Result<StepError, WireError> {
     Ok(match code {
         1 => StepError::NotFinite,
         2 => StepError::OutOfReach {
-            axis: if v[2] == 0.0 {
-                Axis::Forward
-            } else {
-                Axis::Sideward
+            axis: match v[2] {
+                0.0 => Axis::Forward,
+                1.0 => Axis::Sideward,
+                2.0 => Axis::TurningForward,
+                3.0 => Axis::TurningSideward,
+                a => {
+                    return Err(WireError::BadCode {
+                        field: "error axis",
+                        code: if a.is_finite() && a >= 0.0 {
+                            a as u64
+                        } else {
+                            u64::MAX
+                        },
+                    });
+                }
             },
             requested_mm: v[0],
             limit_mm: v[1],

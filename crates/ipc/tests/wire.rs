@@ -195,6 +195,16 @@ fn every_step_error_crosses_exactly() {
             requested_mm: 150.0,
             limit_mm: 140.0,
         },
+        StepError::OutOfReach {
+            axis: Axis::TurningForward,
+            requested_mm: -130.0,
+            limit_mm: -120.0,
+        },
+        StepError::OutOfReach {
+            axis: Axis::TurningSideward,
+            requested_mm: 110.0,
+            limit_mm: 100.0,
+        },
         StepError::CrossingFeet { requested_mm: -3.0 },
         StepError::UnsupportedTurn {
             requested_deg: 25.0,
@@ -220,4 +230,11 @@ fn every_step_error_crosses_exactly() {
         wire::step_error_of(10, [0.0; 3]),
         Err(WireError::BadCode { .. })
     ));
+    // A garbled axis of a reach refusal is refused too, not read as some axis.
+    for axis in [4.0, 0.5, -1.0, f64::NAN] {
+        assert!(matches!(
+            wire::step_error_of(2, [150.0, 140.0, axis]),
+            Err(WireError::BadCode { .. })
+        ));
+    }
 }

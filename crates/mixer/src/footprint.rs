@@ -39,6 +39,11 @@ pub enum Axis {
     Forward,
     /// Sideward from the neutral stance.
     Sideward,
+    /// Forward (or backward) of a turning step: its own reach, robot.toml
+    /// `limits.turn_forward_mm`.
+    TurningForward,
+    /// Sideward of a turning step (`limits.turn_sideward_mm`).
+    TurningSideward,
 }
 
 /// A footprint the generator refused, and where it came from.
@@ -133,6 +138,8 @@ impl fmt::Display for StepError {
                 let axis = match axis {
                     Axis::Forward => "forward",
                     Axis::Sideward => "sideward",
+                    Axis::TurningForward => "turning step's forward",
+                    Axis::TurningSideward => "turning step's sideward",
                 };
                 // Enough decimals to tell the two apart (160.0000001 against 160.0).
                 let d = distinct_decimals(*requested_mm, *limit_mm);

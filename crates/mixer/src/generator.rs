@@ -86,6 +86,26 @@ pub struct Limits {
     /// How far inside the neutral width a turning footprint may land, m (≥ 0): the turning
     /// walk's own regular footprints of the inner foot stand up to this far inside it.
     pub turn_inside: f64,
+    /// How far a turning footprint may land forward, between the soles (robot.toml's turning
+    /// reach, at most `forward`). The turning walk's own footprints are taken wherever they
+    /// land ([`Generator::plan_from`]).
+    pub turn_forward: f64,
+    /// How far a turning footprint may land backward (at most `backward`).
+    pub turn_backward: f64,
+    /// How far a turning footprint may land sideward from neutral (at most `sideward`).
+    pub turn_sideward: f64,
+}
+
+impl Limits {
+    /// The reach of a step, m: forward, backward, sideward; a turning step's own when
+    /// `turning`.
+    pub fn reach(&self, turning: bool) -> [f64; 3] {
+        if turning {
+            [self.turn_forward, self.turn_backward, self.turn_sideward]
+        } else {
+            [self.forward, self.backward, self.sideward]
+        }
+    }
 }
 
 /// How a footprint was clamped to the limits.
@@ -235,11 +255,19 @@ impl<'a> Generator<'a> {
                 }
             }
         }
+        let (forward, backward, sideward) = (
+            params.forward_limit.min(c.x),
+            params.backward_limit.min(c.x),
+            params.sideward_limit.min(c.y),
+        );
         let limits = Limits {
-            forward: params.forward_limit.min(c.x),
-            backward: params.backward_limit.min(c.x),
-            sideward: params.sideward_limit.min(c.y),
+            forward,
+            backward,
+            sideward,
             turn_inside: inside,
+            turn_forward: params.turn_forward_limit.min(forward),
+            turn_backward: params.turn_forward_limit.min(backward),
+            turn_sideward: params.turn_sideward_limit.min(sideward),
         };
         let half = match first {
             Side::Left => -c.w0 / 2.0,
@@ -303,35 +331,45 @@ impl<'a> Generator<'a> {
             return Err(StepError::NotFinite);
         }
         let l = &self.limits;
-        if fp.forward > l.forward + 1e-12 {
-            return Err(StepError::OutOfReach {
-                axis: Axis::Forward,
-                requested_mm: fp.forward * 1e3,
-                limit_mm: l.forward * 1e3,
-            });
-        }
-        if fp.forward < -l.backward - 1e-12 {
-            return Err(StepError::OutOfReach {
-                axis: Axis::Forward,
-                requested_mm: fp.forward * 1e3,
-                limit_mm: -l.backward * 1e3,
-            });
-        }
-        let inside = if fp.turn.abs() < TURN_TOL {
-            0.0
-        } else {
-            l.turn_inside + 1e-12
+        let turning = fp.turn.abs() >= TURN_TOL;
+        let [forward, backward, sideward] = l.reach(turning);
+        // A turning step beyond its own reach but inside the straight limits is named as such.
+        let (ax_f, ax_s) = match turning {
+            true => (Axis::TurningForward, Axis::TurningSideward),
+            false => (Axis::Forward, Axis::Sideward),
         };
+        let axis_of = |v: f64, straight: f64, own: Axis, plain: Axis| {
+            if v.abs() <= straight + 1e-12 {
+                own
+            } else {
+                plain
+            }
+        };
+        if fp.forward > forward + 1e-12 {
+            return Err(StepError::OutOfReach {
+                axis: axis_of(fp.forward, l.forward, ax_f, Axis::Forward),
+                requested_mm: fp.forward * 1e3,
+                limit_mm: forward * 1e3,
+            });
+        }
+        if fp.forward < -backward - 1e-12 {
+            return Err(StepError::OutOfReach {
+                axis: axis_of(fp.forward, l.backward, ax_f, Axis::Forward),
+                requested_mm: fp.forward * 1e3,
+                limit_mm: -backward * 1e3,
+            });
+        }
+        let inside = if turning { l.turn_inside + 1e-12 } else { 0.0 };
         if fp.sideward < -inside {
             return Err(StepError::CrossingFeet {
                 requested_mm: fp.sideward * 1e3,
             });
         }
-        if fp.sideward > l.sideward + 1e-12 {
+        if fp.sideward > sideward + 1e-12 {
             return Err(StepError::OutOfReach {
-                axis: Axis::Sideward,
+                axis: axis_of(fp.sideward, l.sideward, ax_s, Axis::Sideward),
                 requested_mm: fp.sideward * 1e3,
-                limit_mm: l.sideward * 1e3,
+                limit_mm: sideward * 1e3,
             });
         }
         self.turn_angle(fp.turn).map(|_| ())
@@ -344,23 +382,21 @@ impl<'a> Generator<'a> {
         let mut out = *fp;
         let mut c = Clamp::default();
         let fin = |v: f64| if v.is_finite() { v } else { 0.0 };
-        let f = fin(fp.forward).clamp(-l.backward, l.forward);
-        if f != fp.forward {
-            c.forward_from = Some(fp.forward);
-            out.forward = f;
-        }
         let a1 = self.patterns.corners.angles[1];
         let t = fin(fp.turn).clamp(-a1, a1);
         if (t - fp.turn).abs() >= TURN_TOL || !fp.turn.is_finite() {
             c.turn_from = Some(fp.turn);
             out.turn = t;
         }
-        let inside = if t.abs() < TURN_TOL {
-            0.0
-        } else {
-            l.turn_inside
-        };
-        let s = fin(fp.sideward).clamp(-inside, l.sideward);
+        let turning = t.abs() >= TURN_TOL;
+        let [forward, backward, sideward] = l.reach(turning);
+        let f = fin(fp.forward).clamp(-backward, forward);
+        if f != fp.forward {
+            c.forward_from = Some(fp.forward);
+            out.forward = f;
+        }
+        let inside = if turning { l.turn_inside } else { 0.0 };
+        let s = fin(fp.sideward).clamp(-inside, sideward);
         if s != fp.sideward {
             c.sideward_from = Some(fp.sideward);
             out.sideward = s;
@@ -453,7 +489,12 @@ impl<'a> Generator<'a> {
         if let Some(t) = step_time {
             self.validate_pace(t)?;
         }
-        self.validate(fp)?;
+        // The turning walk's own footprint from `s` (Section 6.2 as built and checked) is
+        // taken wherever it lands: the outer foot of a large turn may step beyond the straight
+        // limits or the turning reach. Any other footprint is held to the limits.
+        if !self.is_turning_walks_own(s, fp) {
+            self.validate(fp)?;
+        }
         let c = self.patterns.corners_for(s.swing);
         let (x1, y1) = (s.start.x, s.start.y - c.w0);
         let turn = self.turn_angle(fp.turn)?;
@@ -689,6 +730,22 @@ impl<'a> Generator<'a> {
             sideward: e.y - c.w0,
             turn,
         })
+    }
+
+    /// Whether `fp` is, within 1e-9 (m, rad), the turning walk's own footprint from `s` for
+    /// its turn (forward or backward by its sign; [`Self::turning_walk_footprint`]).
+    fn is_turning_walks_own(&self, s: &GenState, fp: &Footprint) -> bool {
+        if !(fp.forward.is_finite() && fp.sideward.is_finite() && fp.turn.is_finite())
+            || fp.turn.abs() < TURN_TOL
+        {
+            return false;
+        }
+        self.turning_walk_footprint(s, fp.turn, fp.forward < 0.0)
+            .is_some_and(|own| {
+                (own.forward - fp.forward).abs() <= SAME_POSE
+                    && (own.sideward - fp.sideward).abs() <= SAME_POSE
+                    && (own.turn - fp.turn).abs() <= SAME_POSE
+            })
     }
 
     /// The correction of a step from state `s` whose mixture starts off the exact inverse of

@@ -5,6 +5,8 @@
 //! - forward `f` → `f · forward_limit` (or `· backward_limit` when negative);
 //! - sideward `s` (positive to the left) → the foot on that side steps out by `|s| · sideward_limit`,
 //!   the other foot steps back to neutral, so the robot moves sideways two steps at a time;
+//! - for a turning step, the limits are the turning reach (robot.toml `limits.turn_forward_mm`
+//!   and `turn_sideward_mm`, by default the same);
 //! - turn `r` → 0 for `|r| < 0.25`, otherwise `r · θ₂`, `θ₂` the library's largest turning
 //!   angle (H6: 20°), any angle between mixed by the generator ([`crate::turn`]); the library's
 //!   own angles at `|r| = θ₁/θ₂` and 1 (H6: 0.5 and 1);
@@ -122,17 +124,18 @@ pub fn plan_step(g: &Generator, s: &GenState, input: &Input) -> Option<Footprint
     if f.abs() < DEAD_ZONE && sw.abs() < DEAD_ZONE && turn == 0.0 {
         return None;
     }
-    let l = &g.limits;
+    // A turning step's own reach (robot.toml `limits.turn_forward_mm`, `turn_sideward_mm`).
+    let [l_forward, l_backward, l_sideward] = g.limits.reach(turn != 0.0);
     let mut forward = if f >= 0.0 {
-        f * l.forward
+        f * l_forward
     } else {
-        f * l.backward
+        f * l_backward
     };
     let out = match s.swing {
         Side::Left => sw > 0.0,
         Side::Right => sw < 0.0,
     };
-    let sideward = if out { sw.abs() * l.sideward } else { 0.0 };
+    let sideward = if out { sw.abs() * l_sideward } else { 0.0 };
     let c = &g.patterns.corners;
     // The previous stride, seen without any turn: a step back after a long stride forward (or
     // the reverse) stays inside the triangle Eq. (11) covers, |x₁| + |x₂| ≤ X.

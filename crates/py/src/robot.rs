@@ -125,6 +125,14 @@ impl Robot {
         )
     }
 
+    /// A turning step's reach of robot.toml (`limits.turn_forward_mm`, `turn_sideward_mm`):
+    /// forward and backward, sideward in mm; the straight limits when the keys are absent.
+    #[getter]
+    fn turn_limits(&self) -> (f64, f64) {
+        let p = &self.inner.model.params;
+        (p.turn_forward_limit * 1e3, p.turn_sideward_limit * 1e3)
+    }
+
     /// The joint vector (rad, in `joint_names` order) that puts the soles at `left` and `right`
     /// under the torso at `torso`, each `(x, y, z, yaw)` in m and rad; the joints outside the legs
     /// at the nominal posture. Raises `IkError` when a leg cannot reach.

@@ -43,6 +43,8 @@ def test_the_built_in_robot_is_h6():
     assert abs(r.mass - 55.0) <= 0.1
     assert len(r.joint_names) == 32
     assert r.limits == (160.0, 160.0, 140.0, [10.0, 20.0])
+    # No turning reach of its own in robot.toml: a turning step reaches as far as a straight one.
+    assert r.turn_limits == (160.0, 140.0)
     assert r.torso_height == pytest.approx(0.49, abs=1e-12)
 
 

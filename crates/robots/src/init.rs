@@ -460,6 +460,12 @@ pub struct Choices {
     /// The step limits as a share of the guessed ones (`0.3 L` forward and backward, `0.15 L`
     /// sideward), in (0, 1].
     pub reach: f64,
+    /// A turning step's reach as a share of the step limits (robot.toml
+    /// `limits.turn_forward_mm` and `turn_sideward_mm`; 1: the same, not written), in (0, 1].
+    /// The turning walk displaced onto a commanded footprint (Section 6.2 with Section 5.2's
+    /// mixtures) errs most at the corners of the domain; cutting its reach keeps the straight
+    /// steps' limits whole.
+    pub turn_reach: f64,
     /// The normal step time as a share of the guessed one (H6's 1.0 s × `sqrt(L / 0.5 m)`), in
     /// [0.3, 2].
     pub pace: f64,
@@ -486,6 +492,7 @@ impl Default for Choices {
     fn default() -> Self {
         Choices {
             reach: 1.0,
+            turn_reach: 1.0,
             pace: 1.0,
             double_support: 0.2,
             start_stop: 1.2,
@@ -503,6 +510,7 @@ impl Choices {
             .fitted
             .is_none_or(|f| f.iter().all(|v| v.is_finite() && *v > 0.0 && *v < 2.0));
         if within(self.reach, f64::MIN_POSITIVE, 1.0)
+            && within(self.turn_reach, f64::MIN_POSITIVE, 1.0)
             && within(self.pace, 0.3, 2.0)
             && within(self.double_support, 0.1, 0.45)
             && within(self.start_stop, 1.0, 2.5)
@@ -729,7 +737,22 @@ pub fn propose_with(
     let _ = writeln!(t, "forward_mm = {fwd}");
     let _ = writeln!(t, "backward_mm = {fwd}");
     let _ = writeln!(t, "sideward_mm = {side}");
-    let _ = writeln!(t, "turn_deg = [10.0, 20.0]\n");
+    let turn_reach = choices.turn_reach;
+    let mut turn_note = None;
+    if turn_reach < 1.0 {
+        let _ = writeln!(t, "turn_deg = [10.0, 20.0]");
+        let (tf, ts) = ((turn_reach * fwd).round(), (turn_reach * side).round());
+        let _ = writeln!(
+            t,
+            "turn_forward_mm = {tf}   # a turning step's reach ({turn_reach:.2} of the limits above)"
+        );
+        let _ = writeln!(t, "turn_sideward_mm = {ts}\n");
+        turn_note = Some(format!(
+            "turning steps to any footprint: {tf:.0} mm forward and backward, {ts:.0} mm sideward ({turn_reach:.2} of the step limits; the turning walk's own footprints always)"
+        ));
+    } else {
+        let _ = writeln!(t, "turn_deg = [10.0, 20.0]\n");
+    }
     notes.push(if let Some([f, s, _]) = choices.fitted {
         format!(
             "limits: {fwd:.0} mm forward and backward, {side:.0} mm sideward ({reach:.2} of the grid the pattern builder fitted, {:.0} and {:.0} mm), turns 10/20 deg",
@@ -745,6 +768,7 @@ pub fn propose_with(
             "limits: {fwd:.0} mm forward and backward, {side:.0} mm sideward ({reach:.2} of 0.3 L and 0.15 L), turns 10/20 deg"
         )
     });
+    notes.extend(turn_note);
     let ms = |v: f64| (v * scale_t * 1e3 / 10.0).round() * 10.0;
     let (pace, ds, ss) = (choices.pace, choices.double_support, choices.start_stop);
     let _ = writeln!(t, "[walk]");

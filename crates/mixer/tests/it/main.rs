@@ -14,3 +14,4 @@ mod push_bound;
 mod rejections;
 mod scenario;
 mod sequence_timing;
+mod turn_reach;
