@@ -4,13 +4,13 @@
 use gaitmix_core::model::Side;
 use gaitmix_patterns::verify::{
     ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, PACE_RATIO, Sweep,
-    paper_checks, step_time_sweeps, sweeps_at,
+    paper_checks, step_time_sweeps, sweeps_at, sweeps_where,
 };
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
 
 #[test]
 fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
-    let all = check(H6_LIBRARY, 1);
+    let all = check(H6_LIBRARY, 1, Feet::Both);
     let grid_points: usize = all
         .iter()
         .filter(|s| s.grid.len() > 1)
@@ -26,11 +26,14 @@ fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
 
 /// The compact library (`gaitmix patterns compact`, stride 5) meets the same bounds, its
 /// turning-angle sweeps every 5 deg (compacting thins the samples in time, not the angles the
-/// mixture is made of: the 1 deg sweeps of the full library above cover those).
+/// mixture is made of: the 1 deg sweeps of the full library above cover those). Its footprint
+/// sweeps are the left foot's: compacting thins both feet's patterns alike (H6 has one set,
+/// mirrored for the right foot), the paper's checks below still run on both feet and must
+/// agree, and the right foot's mirrored steps are swept whole on the full library above.
 #[test]
 fn the_compact_library_passes_the_same_checks() {
     let compact = gaitmix_patterns::library::compact(H6_LIBRARY, 5).expect("compacts");
-    let all = check(&compact, 5);
+    let all = check(&compact, 5, Feet::Left);
     let angle_points: usize = all
         .iter()
         .filter(|s| s.angles != [false, false])
@@ -39,9 +42,16 @@ fn the_compact_library_passes_the_same_checks() {
     assert_eq!(angle_points, 12 * 5 * 5);
 }
 
+/// Which feet's footprint sweeps [`check`] runs.
+#[derive(Clone, Copy, PartialEq)]
+enum Feet {
+    Both,
+    Left,
+}
+
 /// The paper checks and the sweeps of `lib` (turning-angle sweeps every `angle_step_deg`),
 /// each against its bounds.
-fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
+fn check(lib: &[u8], angle_step_deg: usize, feet: Feet) -> Vec<Sweep> {
     let robot = gaitmix_robots::h6::robot().expect("H6");
     let [fwd, perp] = paper_checks(&robot.model, lib, Side::Left).expect("checks run");
     // H6 is its own mirror image: its right-foot steps mirror the left-foot patterns exactly.
@@ -70,15 +80,20 @@ fn check(lib: &[u8], angle_step_deg: usize) -> Vec<Sweep> {
         assert!(e.min_zmp_margin > 0.0, "{name} leaves the support polygon");
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let all = sweeps_at(&robot.model, lib, 10, angle_step_deg, threads).expect("sweeps run");
+    let all = match feet {
+        Feet::Both => sweeps_at(&robot.model, lib, 10, angle_step_deg, threads),
+        Feet::Left => sweeps_where(&robot.model, lib, &[], 10, angle_step_deg, threads, &|n| {
+            !n.starts_with("right foot: ")
+        }),
+    }
+    .expect("sweeps run");
     // Forward, sideward, combined, start, stop, each turning type x foot x phase, and turning
     // to any footprint at three angles both ways; both feet; and the turning-angle sweeps
     // (change, start, end x walking direction x turning direction), of left-foot steps.
-    assert_eq!(all.len(), 2 * (5 + 4 * 2 * 3 + 6) + 12);
-    assert_eq!(
-        all.iter().filter(|s| s.foot == Side::Right).count(),
-        5 + 4 * 2 * 3 + 6
-    );
+    let per_foot = 5 + 4 * 2 * 3 + 6;
+    let right = if feet == Feet::Both { per_foot } else { 0 };
+    assert_eq!(all.len(), per_foot + right + 12);
+    assert_eq!(all.iter().filter(|s| s.foot == Side::Right).count(), right);
     // The library's two turning angles (H6: 10 and 20 deg), the corners of the angle mixture.
     let w = gaitmix_mixer::Walker::from_library(lib, &robot.model, Side::Left).expect("walker");
     let lib_deg = w.generator().patterns.corners.angles.map(f64::to_degrees);
