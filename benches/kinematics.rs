@@ -28,6 +28,21 @@ fn benches(c: &mut Criterion) {
             black_box(&poses.poses[m.n_links() - 1]);
         })
     });
+    // The same joint vector, only the links the whole-body ZMP needs (the evaluator's FK).
+    let needed = gaitmix_core::kinematics::mass_carriers(m);
+    c.bench_function("fk_mass_carriers", |b| {
+        b.iter(|| {
+            gaitmix_core::kinematics::forward_kinematics_of(
+                black_box(m),
+                black_box(&torso),
+                black_box(&q),
+                &needed,
+                &mut poses,
+            )
+            .expect("FK");
+            black_box(&poses.poses[0]);
+        })
+    });
 
     // A typical walking target: torso swayed over the right foot, left foot mid-swing, forward
     // and turned 10°.

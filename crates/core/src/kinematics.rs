@@ -63,13 +63,11 @@ pub fn joint_transform(origin: &Isometry3<f64>, joint: &JointKind, q: f64) -> Is
     }
 }
 
-/// World poses of all links, given the root link's world pose `base` and the joint vector `q`
-/// (one angle per movable joint, in link order; see [`crate::model::Link::q_index`]).
-pub fn forward_kinematics<const N: usize>(
+/// A joint vector of the model's length and finite numbers, and a finite base pose.
+fn check_inputs<const N: usize>(
     model: &Model<N>,
     base: &Isometry3<f64>,
     q: &[f64],
-    out: &mut LinkPoses<N>,
 ) -> Result<(), FkError> {
     if q.len() < model.n_q() {
         return Err(FkError::WrongLength {
@@ -87,7 +85,66 @@ pub fn forward_kinematics<const N: usize>(
     {
         return Err(FkError::NotFinite);
     }
+    Ok(())
+}
+
+/// World poses of all links, given the root link's world pose `base` and the joint vector `q`
+/// (one angle per movable joint, in link order; see [`crate::model::Link::q_index`]).
+pub fn forward_kinematics<const N: usize>(
+    model: &Model<N>,
+    base: &Isometry3<f64>,
+    q: &[f64],
+    out: &mut LinkPoses<N>,
+) -> Result<(), FkError> {
+    check_inputs(model, base, q)?;
     for (i, l) in model.links().enumerate() {
+        let angle = l.q_index.map_or(0.0, |k| q[k]);
+        let local = joint_transform(&l.origin, &l.joint, angle);
+        out.poses[i] = match l.parent {
+            None => *base,
+            Some(p) => out.poses[p] * local,
+        };
+    }
+    Ok(())
+}
+
+/// The links whose poses the whole-body dynamics of Eq. (1) needs: those with mass, and every
+/// link on the way to one from the root. The others (sole, sensor and camera frames) carry
+/// nothing the ZMP sums; [`forward_kinematics_of`] skips them.
+pub fn mass_carriers<const N: usize>(model: &Model<N>) -> [bool; N] {
+    let mut need = [false; N];
+    // Children after their parents: from the last link back, each marks its parent.
+    for i in (0..model.n_links().min(N)).rev() {
+        let l = model.link(i);
+        if l.mass > 0.0 {
+            need[i] = true;
+        }
+        if need[i]
+            && let Some(p) = l.parent
+            && let Some(n) = need.get_mut(p)
+        {
+            *n = true;
+        }
+    }
+    need
+}
+
+/// [`forward_kinematics`] of the links `needed` marks (a link's parent marked with it, as
+/// [`mass_carriers`] marks them); the other poses in `out` are left as they were. The poses it
+/// computes are those of [`forward_kinematics`] bit for bit: each from its parent's, in the
+/// same operations.
+pub fn forward_kinematics_of<const N: usize>(
+    model: &Model<N>,
+    base: &Isometry3<f64>,
+    q: &[f64],
+    needed: &[bool; N],
+    out: &mut LinkPoses<N>,
+) -> Result<(), FkError> {
+    check_inputs(model, base, q)?;
+    for (i, l) in model.links().enumerate() {
+        if !needed[i] {
+            continue;
+        }
         let angle = l.q_index.map_or(0.0, |k| q[k]);
         let local = joint_transform(&l.origin, &l.joint, angle);
         out.poses[i] = match l.parent {

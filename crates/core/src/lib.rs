@@ -6,7 +6,8 @@
 //!
 //! - [`model`]: an immutable robot [`Model`] of fixed capacity (const generic), validated when it
 //!   is built, with the walking parameters of its `robot.toml` ([`RobotParams`]).
-//! - [`kinematics`]: forward kinematics of every link ([`forward_kinematics`]).
+//! - [`kinematics`]: forward kinematics of every link ([`forward_kinematics`]), or of the links
+//!   that carry mass ([`forward_kinematics_of`], [`mass_carriers`]).
 //! - [`ik`]: analytic inverse kinematics of a 6-DOF leg whose hip axes and ankle axes intersect,
 //!   with a fixed-size numerical fallback for other legs ([`leg_ik`]).
 //! - [`zmp`]: the whole-body ZMP of Eq. (2) from link poses over time, and the cart-table ZMP of a
@@ -66,7 +67,9 @@ pub mod urdf_export;
 
 pub use error::{Error, Result};
 pub use ik::{IkError, IkMethod, leg_ik};
-pub use kinematics::{FkError, LinkPoses, forward_kinematics};
+pub use kinematics::{
+    FkError, LinkPoses, forward_kinematics, forward_kinematics_of, mass_carriers,
+};
 pub use model::{
     DEFAULT_CAPACITY, JointKind, Leg, LegAnalytic, Link, MAX_SENSORS, Model, ModelError, Name,
     RobotModel, RobotParams, Side, SoleRect,

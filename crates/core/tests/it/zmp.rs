@@ -616,3 +616,68 @@ fn the_sliding_window_is_bit_for_bit_the_three_sample_zmp() {
     }
     assert_eq!(ZmpTrack::<8>::new(0.0).err(), Some(ZmpError::BadPeriod));
 }
+
+/// Forward kinematics of the links that carry mass (and those on the way to them) is the full
+/// forward kinematics bit for bit on those links, for any joint vector; H6's 62 links hold 33
+/// such (its 33 bodies with mass, every other link a massless frame at the end of a chain), and
+/// the window's ZMP from the pruned poses is the ZMP from the full ones.
+#[test]
+fn the_links_that_carry_mass_are_computed_as_the_full_kinematics_computes_them() {
+    use gaitmix_core::kinematics::{forward_kinematics_of, mass_carriers};
+    use gaitmix_core::zmp::ZmpTrack;
+    let robot = default_robot().expect("H6 loads");
+    let m = &robot.model;
+    let needed = mass_carriers(m);
+    let massive = m.links().filter(|l| l.mass > 0.0).count();
+    assert_eq!(needed.iter().filter(|&&n| n).count(), 33);
+    assert_eq!(massive, 33);
+    for (i, l) in m.links().enumerate() {
+        // A marked link's parent is marked; every massive link is.
+        assert!(
+            !needed[i] || l.parent.is_none_or(|p| needed[p]),
+            "{}",
+            l.name
+        );
+        assert!(l.mass == 0.0 || needed[i], "{}", l.name);
+    }
+    let q0 = nominal_q(m).expect("nominal posture");
+    let dt = m.params.sample_period;
+    let (mut full_track, mut pruned_track) = (
+        ZmpTrack::new(dt).expect("a period"),
+        ZmpTrack::new(dt).expect("a period"),
+    );
+    let mut pruned = Box::new(LinkPoses::default());
+    for k in 0..50 {
+        let t = k as f64 * dt;
+        let q: Vec<f64> = q0
+            .iter()
+            .enumerate()
+            .map(|(j, v)| v + 0.3 * (t * (2.0 + 0.61 * j as f64)).sin())
+            .collect();
+        let torso = Isometry3::from_parts(
+            Translation3::new(0.2 * t, 0.01 * t, 0.0),
+            UnitQuaternion::from_euler_angles(0.05 * t, -0.02 * t, 0.4 * t),
+        ) * nominal_torso(m);
+        let full = fk(m, &torso, &q);
+        forward_kinematics_of(m, &torso, &q, &needed, &mut pruned).expect("FK");
+        for i in (0..m.n_links()).filter(|&i| needed[i]) {
+            assert_eq!(pruned.poses[i], full.poses[i], "sample {k}, link {i}");
+        }
+        assert_eq!(
+            pruned_track.push(m, &pruned.poses[..]),
+            full_track.push(m, &full.poses[..]),
+            "sample {k}"
+        );
+    }
+    // The same refusals as the full kinematics.
+    let mut bad = q0.clone();
+    bad[0] = f64::NAN;
+    assert_eq!(
+        forward_kinematics_of(m, &nominal_torso(m), &bad, &needed, &mut pruned).err(),
+        Some(gaitmix_core::kinematics::FkError::NotFinite)
+    );
+    assert!(matches!(
+        forward_kinematics_of(m, &nominal_torso(m), &q0[..3], &needed, &mut pruned),
+        Err(gaitmix_core::kinematics::FkError::WrongLength { .. })
+    ));
+}
