@@ -29,14 +29,18 @@ fn benches(c: &mut Criterion) {
         })
     });
     // The same joint vector, only the links the whole-body ZMP needs (the evaluator's FK).
+    // A fresh joint cache each time: every joint transform computed, as at a motion's first
+    // sample.
     let needed = gaitmix_core::kinematics::mass_carriers(m);
     c.bench_function("fk_mass_carriers", |b| {
         b.iter(|| {
+            let mut joints = gaitmix_core::kinematics::JointCache::default();
             gaitmix_core::kinematics::forward_kinematics_of(
                 black_box(m),
                 black_box(&torso),
                 black_box(&q),
                 &needed,
+                &mut joints,
                 &mut poses,
             )
             .expect("FK");

@@ -13,7 +13,9 @@
 //! evaluates one with ghost samples beyond both ends ([`with_ghosts`]), so its boundary samples
 //! are evaluated too.
 
-use gaitmix_core::kinematics::{FkError, LinkPoses, forward_kinematics_of, mass_carriers};
+use gaitmix_core::kinematics::{
+    FkError, JointCache, LinkPoses, forward_kinematics_of, mass_carriers,
+};
 use gaitmix_core::model::{JointKind, RobotModel, Side};
 use gaitmix_core::pose::{BodyReference, LevelPose};
 use gaitmix_core::posture::{LegsError, Seed, fill_nominal, solve_legs};
@@ -118,8 +120,9 @@ pub fn evaluate(
     // Only the links the ZMP sums over (and those on their way from the torso): the window
     // reads no other.
     let needed = mass_carriers(model);
+    let mut joints = JointCache::default();
     for (k, (s, qk)) in samples.iter().zip(&q).enumerate() {
-        forward_kinematics_of(model, &s.torso.iso(), qk, &needed, &mut lp)
+        forward_kinematics_of(model, &s.torso.iso(), qk, &needed, &mut joints, &mut lp)
             .map_err(|error| EvalError::Fk { sample: k, error })?;
         if zmp_error.is_some() {
             continue;

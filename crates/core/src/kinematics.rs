@@ -129,15 +129,37 @@ pub fn mass_carriers<const N: usize>(model: &Model<N>) -> [bool; N] {
     need
 }
 
+/// Each link's joint transform ([`joint_transform`]) at the angle it was last computed for:
+/// along a motion most joints hold their angle (the arms and the head while the legs walk),
+/// and a transform at the same angle is the same transform.
+#[derive(Clone, Debug)]
+pub struct JointCache<const N: usize> {
+    angle: [u64; N],
+    local: [Isometry3<f64>; N],
+    filled: [bool; N],
+}
+
+impl<const N: usize> Default for JointCache<N> {
+    fn default() -> Self {
+        JointCache {
+            angle: [0; N],
+            local: [Isometry3::identity(); N],
+            filled: [false; N],
+        }
+    }
+}
+
 /// [`forward_kinematics`] of the links `needed` marks (a link's parent marked with it, as
-/// [`mass_carriers`] marks them); the other poses in `out` are left as they were. The poses it
-/// computes are those of [`forward_kinematics`] bit for bit: each from its parent's, in the
-/// same operations.
+/// [`mass_carriers`] marks them); the other poses in `out` are left as they were. A joint whose
+/// angle is, bit for bit, the one `cache` holds its transform for is not computed again. The
+/// poses it computes are those of [`forward_kinematics`] bit for bit: each from its parent's,
+/// in the same operations.
 pub fn forward_kinematics_of<const N: usize>(
     model: &Model<N>,
     base: &Isometry3<f64>,
     q: &[f64],
     needed: &[bool; N],
+    cache: &mut JointCache<N>,
     out: &mut LinkPoses<N>,
 ) -> Result<(), FkError> {
     check_inputs(model, base, q)?;
@@ -146,7 +168,16 @@ pub fn forward_kinematics_of<const N: usize>(
             continue;
         }
         let angle = l.q_index.map_or(0.0, |k| q[k]);
-        let local = joint_transform(&l.origin, &l.joint, angle);
+        let bits = angle.to_bits();
+        let local = if cache.filled[i] && cache.angle[i] == bits {
+            cache.local[i]
+        } else {
+            let t = joint_transform(&l.origin, &l.joint, angle);
+            cache.angle[i] = bits;
+            cache.local[i] = t;
+            cache.filled[i] = true;
+            t
+        };
         out.poses[i] = match l.parent {
             None => *base,
             Some(p) => out.poses[p] * local,

@@ -623,7 +623,7 @@ fn the_sliding_window_is_bit_for_bit_the_three_sample_zmp() {
 /// the window's ZMP from the pruned poses is the ZMP from the full ones.
 #[test]
 fn the_links_that_carry_mass_are_computed_as_the_full_kinematics_computes_them() {
-    use gaitmix_core::kinematics::{forward_kinematics_of, mass_carriers};
+    use gaitmix_core::kinematics::{JointCache, forward_kinematics_of, mass_carriers};
     use gaitmix_core::zmp::ZmpTrack;
     let robot = default_robot().expect("H6 loads");
     let m = &robot.model;
@@ -647,19 +647,25 @@ fn the_links_that_carry_mass_are_computed_as_the_full_kinematics_computes_them()
         ZmpTrack::new(dt).expect("a period"),
     );
     let mut pruned = Box::new(LinkPoses::default());
+    let mut joints = Box::new(JointCache::default());
     for k in 0..50 {
         let t = k as f64 * dt;
+        // Every third joint held at its angle over a stretch (the cache's transforms reused),
+        // the others moving.
         let q: Vec<f64> = q0
             .iter()
             .enumerate()
-            .map(|(j, v)| v + 0.3 * (t * (2.0 + 0.61 * j as f64)).sin())
+            .map(|(j, v)| {
+                let tj = if j % 3 == 0 { (k / 10) as f64 * dt } else { t };
+                v + 0.3 * (tj * (2.0 + 0.61 * j as f64)).sin()
+            })
             .collect();
         let torso = Isometry3::from_parts(
             Translation3::new(0.2 * t, 0.01 * t, 0.0),
             UnitQuaternion::from_euler_angles(0.05 * t, -0.02 * t, 0.4 * t),
         ) * nominal_torso(m);
         let full = fk(m, &torso, &q);
-        forward_kinematics_of(m, &torso, &q, &needed, &mut pruned).expect("FK");
+        forward_kinematics_of(m, &torso, &q, &needed, &mut joints, &mut pruned).expect("FK");
         for i in (0..m.n_links()).filter(|&i| needed[i]) {
             assert_eq!(pruned.poses[i], full.poses[i], "sample {k}, link {i}");
         }
@@ -673,11 +679,26 @@ fn the_links_that_carry_mass_are_computed_as_the_full_kinematics_computes_them()
     let mut bad = q0.clone();
     bad[0] = f64::NAN;
     assert_eq!(
-        forward_kinematics_of(m, &nominal_torso(m), &bad, &needed, &mut pruned).err(),
+        forward_kinematics_of(
+            m,
+            &nominal_torso(m),
+            &bad,
+            &needed,
+            &mut joints,
+            &mut pruned
+        )
+        .err(),
         Some(gaitmix_core::kinematics::FkError::NotFinite)
     );
     assert!(matches!(
-        forward_kinematics_of(m, &nominal_torso(m), &q0[..3], &needed, &mut pruned),
+        forward_kinematics_of(
+            m,
+            &nominal_torso(m),
+            &q0[..3],
+            &needed,
+            &mut joints,
+            &mut pruned
+        ),
         Err(gaitmix_core::kinematics::FkError::WrongLength { .. })
     ));
 }
