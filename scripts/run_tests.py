@@ -87,11 +87,14 @@ class Job:
         self.cpu = None
         self.after = []
         self.why_not = None
+        # A process that must run at least one test (a filter that matches nothing passes).
+        self.min_passed = 0
 
     def start(self):
         env = dict(os.environ, CARGO_MANIFEST_DIR=self.cwd)
         self.t0 = time.monotonic()
         self.fh = open(self.log, "wb")
+        # A session of its own: Ctrl-C stops the whole process group (a shell's children too).
         self.proc = subprocess.Popen(
             self.cmd,
             cwd=self.cwd,
@@ -99,6 +102,7 @@ class Job:
             stdout=self.fh,
             stderr=subprocess.STDOUT,
             preexec_fn=(lambda: os.nice(self.nice)) if self.nice else None,
+            start_new_session=True,
         )
 
     def poll(self):
@@ -115,11 +119,24 @@ class Job:
         return True
 
     def ok(self):
-        return self.proc is not None and self.proc.returncode == 0
+        if self.proc is None or self.proc.returncode != 0:
+            return False
+        return self.min_passed == 0 or self.passed() >= self.min_passed
+
+    def passed(self):
+        return self.totals().get("passed", 0) if self.log.exists() else 0
 
     def summary(self):
         if self.proc is None:
             return f"{self.label}: NOT RUN ({self.why_not})"
+        totals = self.totals()
+        status = "ok" if self.ok() else f"FAILED (exit status {self.proc.returncode})"
+        if self.proc.returncode == 0 and not self.ok():
+            status = f"FAILED ({totals.get('passed', 0)} passed, at least {self.min_passed} expected)"
+        counts = ", ".join(f"{totals.get(k, 0)} {k}" for k in ("passed", "failed", "ignored"))
+        return f"{self.label}: {status}, {counts} ({self.seconds:.0f} s, {self.cpu:.0f} s of CPU)"
+
+    def totals(self):
         # "test result: ok. 5 passed; 0 failed; ..." once per binary (the doc tests: per crate);
         # pytest's last line, "67 passed, 1 skipped in 69.34s"
         text = self.log.read_text(errors="replace")
@@ -134,9 +151,7 @@ class Job:
                 for n, what in re.findall(r"(\d+) (passed|failed|skipped)", line):
                     key = "ignored" if what == "skipped" else what
                     totals[key] = totals.get(key, 0) + int(n)
-        status = "ok" if self.ok() else f"FAILED (exit status {self.proc.returncode})"
-        counts = ", ".join(f"{totals.get(k, 0)} {k}" for k in ("passed", "failed", "ignored"))
-        return f"{self.label}: {status}, {counts} ({self.seconds:.0f} s, {self.cpu:.0f} s of CPU)"
+        return totals
 
 
 def main():
@@ -166,7 +181,11 @@ def main():
         if (name, target) == FRONT:
             skips = [a for f in LONG for a in ("--skip", f)]
             for i, f in enumerate(LONG):
-                front.append(Job(f"{label}-long{i}", [exe, f, "--test-threads=1"], cwd, 0))
+                # --exact, and one test must run: a renamed test fails here instead of passing
+                # with none (it would then run in the other process, beside what waits for it).
+                j = Job(f"{label}-long{i}", [exe, f, "--exact", "--test-threads=1"], cwd, 0)
+                j.min_passed = 1
+                front.append(j)
             front.append(Job(label, [exe, *skips, f"--test-threads={max(args.test_threads - len(LONG), 1)}"], cwd, 0))
         else:
             back.append(Job(label, [exe, threads], cwd, 19))
@@ -178,11 +197,15 @@ def main():
         j = Job(name, ["bash", "-c", command], str(ROOT), 19)
         j.after = [a for a in after.split(",") if a and a != "-"]
         side.append(j)
-    labels = {j.label for j in front + back + side}
+    # A side job waits only on the lanes' processes and the side jobs named before it: no cycle.
+    labels = {j.label for j in front + back}
     for j in side:
+        if j.label in labels:
+            sys.exit(f"--beside {j.label}: a test process or another --beside has that name")
         unknown = [a for a in j.after if a not in labels]
         if unknown:
-            sys.exit(f"--beside {j.label}: no test process named {', '.join(unknown)}")
+            sys.exit(f"--beside {j.label}: no test process or earlier --beside named {', '.join(unknown)}")
+        labels.add(j.label)
 
     t_run = time.monotonic()
     print(
@@ -227,8 +250,11 @@ def main():
             time.sleep(0.2)
     except KeyboardInterrupt:
         for j in front + back + side:
-            if j.proc is not None and j.proc.poll() is None:
-                j.proc.terminate()
+            if j.proc is not None and j.seconds is None:
+                try:
+                    os.killpg(j.proc.pid, 15)
+                except ProcessLookupError:
+                    pass
         raise
     failed = [j for j in done if not j.ok()]
     for j in failed:

@@ -380,10 +380,13 @@ fn search(
             return found(p, &all, 1.0);
         }
         // 3. Where only turning steps to any footprint miss, their own reach shrinks instead
-        // (the same library: it does not depend on it), down to MIN_REACH of the step limits.
+        // (the same library: it does not depend on it), down to MIN_REACH of the step limits,
+        // while that helps: when a smaller reach leaves as many cells beyond the bounds and a
+        // worst cell no better, the misses are not at the domain's edge and no reach helps.
         if all.bad.iter().all(|b| b.turning) {
             let mut why = all.bad_summary();
             eprintln!("  {why}");
+            let mut before = (all.bad.len(), all.worst_turning.0);
             while choices.turn_reach * REACH_STEP >= MIN_REACH - 1e-9 {
                 choices.turn_reach *= REACH_STEP;
                 let p = propose_with(urdf, dir, &choices)?;
@@ -399,6 +402,16 @@ fn search(
                 }
                 why = turning.bad_summary();
                 eprintln!("  {why}");
+                let now = (turning.bad.len(), turning.worst_turning.0);
+                if now.0 >= before.0 && now.1 >= before.1 {
+                    eprintln!(
+                        "  a smaller turning reach does not help (the worst cell mean {:.2} mm, was {:.2})",
+                        now.1 * 1e3,
+                        before.1 * 1e3
+                    );
+                    break;
+                }
+                before = now;
             }
             last_why = why;
             choices.turn_reach = 1.0;

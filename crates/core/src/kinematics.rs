@@ -131,7 +131,8 @@ pub fn mass_carriers<const N: usize>(model: &Model<N>) -> [bool; N] {
 
 /// Each link's joint transform ([`joint_transform`]) at the angle it was last computed for:
 /// along a motion most joints hold their angle (the arms and the head while the legs walk),
-/// and a transform at the same angle is the same transform.
+/// and a transform at the same angle is the same transform. A cache belongs to one model (its
+/// joints' origins and axes are not in it): a fresh one for another.
 #[derive(Clone, Debug)]
 pub struct JointCache<const N: usize> {
     angle: [u64; N],

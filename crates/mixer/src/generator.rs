@@ -733,11 +733,13 @@ impl<'a> Generator<'a> {
     }
 
     /// Whether `fp` is, within 1e-9 (m, rad), the turning walk's own footprint from `s` for
-    /// its turn (forward or backward by its sign; [`Self::turning_walk_footprint`]).
+    /// its turn (forward or backward by its sign; [`Self::turning_walk_footprint`]), and `s` a
+    /// state a turning step leaves from (walking or turning: from rest the first step is a
+    /// start step, not a turning one).
     fn is_turning_walks_own(&self, s: &GenState, fp: &Footprint) -> bool {
-        if !(fp.forward.is_finite() && fp.sideward.is_finite() && fp.turn.is_finite())
-            || fp.turn.abs() < TURN_TOL
-        {
+        let from_a_walk = matches!(s.mode, Mode::Walking | Mode::Turning { .. });
+        let finite = fp.forward.is_finite() && fp.sideward.is_finite() && fp.turn.is_finite();
+        if !from_a_walk || !finite || fp.turn.abs() < TURN_TOL {
             return false;
         }
         self.turning_walk_footprint(s, fp.turn, fp.forward < 0.0)

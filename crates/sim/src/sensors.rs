@@ -134,18 +134,12 @@ impl SensorSet {
                         if f <= 0.0 {
                             continue;
                         }
+                        // The contact point on the foot, in the foot collider's frame: `local_p1`
+                        // when the foot is the pair's first collider (rapier orders a pair by
+                        // collider index, and the ground is inserted after the robot's, so it is),
+                        // `local_p2` otherwise; either way the foot's pose maps it to the world.
                         let local = if flip { pt.local_p2 } else { pt.local_p1 };
-                        let wp = if flip {
-                            // Point on the ground collider: it is world-fixed up to its pose.
-                            let g = world
-                                .colliders
-                                .get(set.ground)
-                                .map(|g| *g.position())
-                                .unwrap_or(Pose::IDENTITY);
-                            g * local
-                        } else {
-                            *col.position() * local
-                        };
+                        let wp = *col.position() * local;
                         let wp = Vector3::new(wp.x as f64, wp.y as f64, wp.z as f64);
                         cx += f * wp.x;
                         cy += f * wp.y;

@@ -702,3 +702,35 @@ fn the_links_that_carry_mass_are_computed_as_the_full_kinematics_computes_them()
         Err(gaitmix_core::kinematics::FkError::WrongLength { .. })
     ));
 }
+
+/// The links on the way to a body with mass are marked even without mass of their own (a
+/// massless link between the root and a massive one), and massless links past the last massive
+/// one are not.
+#[test]
+fn a_massless_link_on_the_way_to_a_massive_one_is_a_mass_carrier() {
+    use gaitmix_core::kinematics::mass_carriers;
+    let params = default_robot().expect("H6 loads").model.params;
+    let mut m: Model<16> = Model::new(name("chain").unwrap(), params);
+    let link = |n: &str, parent, mass| Link {
+        name: name(n).unwrap(),
+        joint_name: name(n).unwrap(),
+        parent,
+        origin: Isometry3::identity(),
+        joint: JointKind::Fixed,
+        q_index: None,
+        mass,
+        com: Vector3::zeros(),
+        inertia: Matrix3::identity() * mass,
+        nominal: 0.0,
+    };
+    // root (1 kg) -> a (0) -> b (0) -> c (2 kg) -> d (0); root -> e (0)
+    let root = m.add_link(link("root", None, 1.0)).expect("root");
+    let a = m.add_link(link("a", Some(root), 0.0)).expect("a");
+    let b = m.add_link(link("b", Some(a), 0.0)).expect("b");
+    let c = m.add_link(link("c", Some(b), 2.0)).expect("c");
+    m.add_link(link("d", Some(c), 0.0)).expect("d");
+    m.add_link(link("e", Some(root), 0.0)).expect("e");
+    let need = mass_carriers(&m);
+    assert_eq!(&need[..6], &[true, true, true, true, false, false]);
+    assert!(need[6..].iter().all(|&n| !n));
+}

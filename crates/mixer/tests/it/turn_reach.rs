@@ -1,7 +1,8 @@
 //! A turning step's own reach (robot.toml `limits.turn_forward_mm`, `turn_sideward_mm`): a
 //! turning footprint beyond it is refused naming it, the same footprint without a turn is
 //! taken, clamping and the joystick planner keep turning steps inside it, and the turning
-//! walk's own footprints (Section 6.2) are always inside it. Without the keys nothing changes:
+//! walk's own footprints (Section 6.2) are taken beyond it, while walking or turning but not
+//! from rest. Without the keys nothing changes:
 //! the limits and the model hash are those of the straight steps.
 
 use gaitmix_core::library::PatternLibrary;
@@ -146,7 +147,22 @@ fn the_turning_walks_own_footprints_are_taken_whatever_the_turning_reach() {
     for (turn_deg, backward) in [(10.0, false), (-20.0, false), (15.0, true)] {
         let turn = f64::to_radians(turn_deg);
         let mut s = *g.state();
-        // From rest the walk starts straight (a start step in place), then turns.
+        // From rest the first step is a start step, not a turning one: the own footprint is
+        // held to the limits there like any other.
+        let own = g
+            .turning_walk_footprint(&s, turn, backward)
+            .expect("an angle of the library's range");
+        assert!(
+            matches!(
+                g.plan_from(&s, &own),
+                Err(StepError::OutOfReach {
+                    axis: Axis::TurningForward,
+                    ..
+                })
+            ),
+            "from rest: {own:?}"
+        );
+        // The walk starts straight (a start step in place), then turns.
         let (_, after) = g.plan_from(&s, &fp(0.0, 0.0, 0.0)).expect("start step");
         s = after;
         for k in 0..6 {
