@@ -376,8 +376,12 @@ impl<'a> Generator<'a> {
     }
 
     /// Clamps a footprint into the limits (NaN becomes 0), the turn into ± the library's
-    /// largest angle, and reports what changed.
+    /// largest angle, and reports what changed. The turning walk's own footprint from the
+    /// current state stays as it is: [`plan_from`](Self::plan_from) takes it wherever it lands.
     pub fn clamp(&self, fp: &Footprint) -> (Footprint, Clamp) {
+        if self.is_turning_walks_own(&self.state, fp) {
+            return (*fp, Clamp::default());
+        }
         let l = &self.limits;
         let mut out = *fp;
         let mut c = Clamp::default();

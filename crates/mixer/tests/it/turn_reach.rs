@@ -195,3 +195,44 @@ fn the_turning_walks_own_footprints_are_taken_whatever_the_turning_reach() {
         }
     }
 }
+
+#[test]
+fn clamping_keeps_the_turning_walks_own_footprint_and_brings_any_other_to_the_reach() {
+    // `clamp = true` scenarios: the walker clamps each footprint before it plans it. At a
+    // 1 mm turning reach, once walking, the turning walk's own footprint is left as it is (the
+    // generator takes it), a footprint beside it is brought to the reach.
+    let tiny = h6_with("turn_forward_mm = 1\nturn_sideward_mm = 1");
+    let mut w = gaitmix_mixer::walker::Walker::new(
+        generator(&tiny.model.params),
+        gaitmix_mixer::sequence::NOTICE_S,
+    );
+    let turn = f64::to_radians(10.0);
+    let at_rest = w
+        .generator()
+        .turning_walk_footprint(w.generator().state(), turn, false)
+        .expect("the library's angle");
+    // At rest the first step is a start step: the own footprint is clamped like any other.
+    let (c, how) = w.clamp(&at_rest);
+    assert_eq!(c.forward, 0.001, "{how:?}");
+    w.command(&fp(0.0, 0.0, 0.0))
+        .expect("a start step in place");
+    // As many turning steps as the walker's queue holds after the start step.
+    for k in 0..3 {
+        let own = w
+            .generator()
+            .turning_walk_footprint(w.generator().state(), turn, false)
+            .expect("the library's angle");
+        let (c, how) = w.clamp(&own);
+        assert_eq!(c, own, "step {k}");
+        assert!(how.is_none(), "step {k}: {how:?}");
+        let beside = Footprint {
+            forward: own.forward - 0.001,
+            ..own
+        };
+        let (c, how) = w.clamp(&beside);
+        assert_eq!(c.forward, 0.001, "step {k}");
+        assert_eq!(how.forward_from, Some(beside.forward));
+        w.command(&own)
+            .unwrap_or_else(|e| panic!("step {k} {own:?}: {e}"));
+    }
+}
