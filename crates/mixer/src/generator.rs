@@ -338,9 +338,9 @@ impl<'a> Generator<'a> {
             true => (Axis::TurningForward, Axis::TurningSideward),
             false => (Axis::Forward, Axis::Sideward),
         };
-        let axis_of = |v: f64, straight: f64, own: Axis, plain: Axis| {
+        let axis_of = |v: f64, straight: f64, turning_axis: Axis, plain: Axis| {
             if v.abs() <= straight + 1e-12 {
-                own
+                turning_axis
             } else {
                 plain
             }

@@ -30,6 +30,17 @@ fn generator(params: &RobotParams) -> Generator<'static> {
     Generator::new(patterns, params, Side::Left, GroundPose::default())
 }
 
+/// A plan refused for a turning step's forward reach.
+fn beyond_turning_forward<T>(r: Result<T, StepError>) -> bool {
+    matches!(
+        r,
+        Err(StepError::OutOfReach {
+            axis: Axis::TurningForward,
+            ..
+        })
+    )
+}
+
 fn fp(forward_mm: f64, sideward_mm: f64, turn_deg: f64) -> Footprint {
     Footprint::from_mm_deg(forward_mm, sideward_mm, turn_deg)
 }
@@ -153,13 +164,7 @@ fn the_turning_walks_own_footprints_are_taken_whatever_the_turning_reach() {
             .turning_walk_footprint(&s, turn, backward)
             .expect("an angle of the library's range");
         assert!(
-            matches!(
-                g.plan_from(&s, &own),
-                Err(StepError::OutOfReach {
-                    axis: Axis::TurningForward,
-                    ..
-                })
-            ),
+            beyond_turning_forward(g.plan_from(&s, &own)),
             "from rest: {own:?}"
         );
         // The walk starts straight (a start step in place), then turns.
@@ -182,13 +187,7 @@ fn the_turning_walks_own_footprints_are_taken_whatever_the_turning_reach() {
                 ..own
             };
             assert!(
-                matches!(
-                    g.plan_from(&s, &beside),
-                    Err(StepError::OutOfReach {
-                        axis: Axis::TurningForward,
-                        ..
-                    })
-                ),
+                beyond_turning_forward(g.plan_from(&s, &beside)),
                 "{turn_deg} deg step {k}: {beside:?} is held to the reach"
             );
             s = after;
