@@ -171,6 +171,14 @@ def urdf_velocity_limits(urdf: Path | str) -> dict[str, float]:
     return limits
 
 
+def _cross(a, b) -> np.ndarray:
+    """``np.cross`` of two 3-vectors, the same products and differences (bit for bit) without
+    its axis bookkeeping, which cost more than the physics step in the loop below."""
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0))
+
+
 def _yaw(rotation: np.ndarray) -> float:
     """The yaw about z of a rotation matrix (3, 3)."""
     return math.atan2(rotation[1, 0], rotation[0, 0])
@@ -288,6 +296,10 @@ class MujocoRobot:
         #: Each joint's velocity limit, rad/s (the URDF's; infinite: none).
         self.velocity_limit = np.array([velocity.get(n, math.inf) for n in self.joint_names])
         self._dt = dt
+        # The velocity clamp's constants (see ``step``): the PD law's denominator for the
+        # velocity command over one step, and which servos have damping to clamp through.
+        self._den = self._kp * dt + self._kd
+        self._damped = self._kd > 0
         n = len(self.joint_names)
         self._targets, self._rates = np.zeros(n), np.zeros(n)
         #: After each step: the servo torques applied, N m; the PD law's torque before the
@@ -382,14 +394,13 @@ class MujocoRobot:
         """One physics step of the servos within their limits (see the module's header): the
         velocity command clamped to the velocity limit, the torque to the effort."""
         m, d = self.model, self.data
-        kp, kd, dt = self._kp, self._kd, self._dt
+        kp, kd, den = self._kp, self._kd, self._den
         err = self._targets - d.qpos[self._qpos]
-        den = kp * dt + kd
         command = (kp * err + kd * self._rates) / den
         limit = self.velocity_limit
-        self.velocity_clamped = over = (np.abs(command) > limit) & (kd > 0)
+        self.velocity_clamped = over = (np.abs(command) > limit) & self._damped
         if over.any():
-            held = (den * np.clip(command, -limit, limit) - kp * err) / np.where(kd > 0, kd, 1.0)
+            held = (den * np.clip(command, -limit, limit) - kp * err) / np.where(self._damped, kd, 1.0)
             d.ctrl[self._ctrl + 1] = np.where(over, held, self._rates)
         else:
             d.ctrl[self._ctrl + 1] = self._rates
@@ -411,7 +422,7 @@ class MujocoRobot:
             held = signs != 0
             new = np.where(held & (signs * law < self.effort), 0.0, signs)
             new = np.where(~held & (np.abs(law) > self.effort), np.sign(law), new)
-            if np.array_equal(new, signs) or attempt == CLAMP_PASSES - 1:
+            if (new == signs).all() or attempt == CLAMP_PASSES - 1:
                 # Settled, or out of passes: the step stands as taken (a servo that the last
                 # pass left unclamped beyond its limit shows in ``torque``).
                 break
@@ -429,7 +440,7 @@ class MujocoRobot:
             wrench[:3] += force
             if point is not None:
                 at = self.data.xpos[self._torso] + self.torso_rotation() @ point
-                wrench[3:] += np.cross(at - com, force)
+                wrench[3:] += _cross(at - com, force)
         self.data.xfrc_applied[self._torso] = wrench
 
     def q(self) -> np.ndarray:
@@ -494,7 +505,7 @@ class MujocoRobot:
             return np.zeros(6)
         force, torque, point = -v[1:4], -v[4:7], v[7:10]
         origin, r = self.sole_frame(side)
-        moment = torque + np.cross(point - origin, force)
+        moment = torque + _cross(point - origin, force)
         return np.concatenate([r.T @ force, r.T @ moment])
 
 
@@ -721,12 +732,12 @@ def walk(
             report.min_torso_height = min(report.min_torso_height, h)
             report.max_tilt_deg = max(report.max_tilt_deg, tilt)
             report.max_offset = max(report.max_offset, math.hypot(*status.offset))
-            ratio = float(np.max(np.abs(sim.torque) / sim.effort))
+            ratio = float((np.abs(sim.torque) / sim.effort).max())
             report.max_torque_ratio = max(report.max_torque_ratio, ratio)
-            ratio = float(np.max(np.abs(sim.demanded) / sim.effort))
+            ratio = float((np.abs(sim.demanded) / sim.effort).max())
             report.max_demanded_ratio = max(report.max_demanded_ratio, ratio)
             qd = np.abs(sim.qd())
-            report.max_velocity_ratio = max(report.max_velocity_ratio, float(np.max(qd / sim.velocity_limit)))
+            report.max_velocity_ratio = max(report.max_velocity_ratio, float((qd / sim.velocity_limit).max()))
             torque_ticks += (sim.clamped != 0) | (np.abs(sim.torque) >= sim.effort)
             velocity_ticks += sim.velocity_clamped | (qd >= sim.velocity_limit)
             report.sim_s = (k + 1) * dt
