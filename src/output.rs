@@ -15,13 +15,66 @@
 //!
 //! The streaming MCAP log of a run is the one output that is not written here: it is written
 //! in place as the run goes (see `gaitmix_sim::log`), so that a killed run leaves its messages.
+//!
+//! No output is written over one of the command's inputs ([`refuse_input`], checked before any
+//! work): `plot walk.mcap -o walk.mcap` or `patterns compact DIR --out DIR` would replace the
+//! log or the library they read. And no folder is made for a file: a misspelt folder is an
+//! error, not a new tree (the commands that write into a folder, `build-patterns --out` and
+//! `patterns compact --out`, make that folder themselves).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
+/// An output that names one of the command's inputs (the same file, through any path, link or
+/// hard link).
+#[derive(Debug, thiserror::Error)]
+#[error("{output} is the input {input}; give another output (the input is kept as it is)")]
+pub struct OverwritesInput {
+    /// The output, as given.
+    pub output: PathBuf,
+    /// The input it names, as given.
+    pub input: PathBuf,
+}
+
+/// Refuses an `output` that is one of `inputs` (compared as files: device and inode, so a
+/// relative path, a symbolic link or a hard link to an input is caught too). Paths that do not
+/// exist are no input; a device (`/dev/null`) given as both is no overwrite.
+pub fn refuse_input<P: AsRef<Path>>(output: &Path, inputs: &[P]) -> Result<(), OverwritesInput> {
+    if matches!(is_special(output), Ok(true)) {
+        return Ok(());
+    }
+    for input in inputs {
+        let input = input.as_ref();
+        if same_file::is_same_file(output, input).unwrap_or(false) {
+            return Err(OverwritesInput {
+                output: output.to_path_buf(),
+                input: input.to_path_buf(),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `text` (a robot's name from its URDF, a folder's name) as part of a file name in the working
+/// folder: ASCII letters, digits, `-` and `_` kept, anything else (a `/`, `..`, a newline, a
+/// space) made `_`, at most 64 characters: a robot named `../../etc/x` makes `gaitmix demo`
+/// log to `demo-______etc_x.mcap` in the working folder, not outside it.
+pub fn file_name_part(text: &str) -> String {
+    text.chars()
+        .take(64)
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
 /// Writes `bytes` to `path`: atomically for a regular file, directly for a device or a pipe
-/// (see the module docs). Creates the missing parent folders of a regular file.
+/// (see the module docs). The folder it goes into must exist.
 pub fn write_file(path: &Path, bytes: &[u8]) -> io::Result<()> {
     if is_special(path)? {
         return write_direct(path, bytes);
@@ -75,7 +128,12 @@ fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    fs::create_dir_all(dir)?;
+    if !dir.is_dir() {
+        return Err(io::Error::new(
+            io::ErrorKind::NotFound,
+            format!("the folder {} does not exist", dir.display()),
+        ));
+    }
     let name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "not a file name"))?

@@ -82,6 +82,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let bytes = encode(&lib.patterns, hash, dt, &lib.constants);
     let man = manifest(model.name.as_str(), hash, dt, &lib.constants, &lib.patterns);
     let man_text = toml::to_string(&man).context("serialising the manifest")?;
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("making the folder {}", args.out.display()))?;
     write_file(&args.out.join(LIBRARY_FILE), &bytes)
         .with_context(|| format!("writing {}", args.out.display()))?;
     write_file(&args.out.join(MANIFEST_FILE), man_text.as_bytes())

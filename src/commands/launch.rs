@@ -73,6 +73,28 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             eprintln!("[launch] cleaned up after a killed run: {:?}", peers.dead);
         }
     }
+    // The run's time limit, checked here as `sim` checks it (a NaN, a zero, a timeline that
+    // never stops the walk are refused before any node starts), and given to every node.
+    let sc = gaitmix::mixer::scenario::Scenario::read(&args.scenario)
+        .with_context(|| format!("scenario {}", args.scenario.display()))?;
+    let max_s = super::node::time_limit(&sc, &args.scenario, &robot.model.params, args.run.max_s)?;
+    // No output over an input: the log (and its picture), the report, the pid file.
+    let read = super::inputs(
+        args.common.robot.as_deref(),
+        Some(&robot),
+        args.common.library.as_deref(),
+        &[&args.scenario],
+    );
+    for out in [
+        args.common.log.as_ref(),
+        args.run.report.as_ref(),
+        args.pids.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        super::refuse_input(out, &read)?;
+    }
     let exe = std::env::current_exe().context("finding the gaitmix binary")?;
     let mut base: Vec<String> = vec![
         args.scenario.display().to_string(),
@@ -83,7 +105,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         "--deadline-us".into(),
         args.run.deadline_us.to_string(),
         "--max-s".into(),
-        args.run.max_s.to_string(),
+        max_s.to_string(),
         "--liveness-ms".into(),
         args.run.liveness_ms.to_string(),
     ];

@@ -23,16 +23,21 @@ pub enum Command {
 pub fn run(cmd: &Command) -> anyhow::Result<()> {
     match cmd {
         Command::Recover { input, output } => {
-            if same_file(input, output) {
-                anyhow::bail!(
-                    "{}: give another file as OUT; the input is kept as it is",
-                    output.display()
-                );
-            }
+            super::refuse_input(output, std::slice::from_ref(input))?;
             let bytes =
                 std::fs::read(input).with_context(|| format!("reading {}", input.display()))?;
             let (copy, what) =
                 recover(&bytes).with_context(|| format!("recovering {}", input.display()))?;
+            // What holds no MCAP record is no log to recover, whatever its first bytes: an
+            // empty file, /dev/null, the magic and then garbage. (A killed run's log holds at
+            // least its header, schemas and channels: every writer writes them first.)
+            if what.records == 0 {
+                anyhow::bail!(
+                    "{}: not an MCAP log ({} bytes, not one MCAP record); nothing written",
+                    input.display(),
+                    bytes.len()
+                );
+            }
             gaitmix::output::write_file(output, &copy)
                 .with_context(|| format!("writing {}", output.display()))?;
             let state = match what.end {
@@ -49,13 +54,5 @@ pub fn run(cmd: &Command) -> anyhow::Result<()> {
             )?;
             Ok(())
         }
-    }
-}
-
-/// True when both paths name one existing file.
-fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(x), Ok(y)) => x == y,
-        _ => false,
     }
 }

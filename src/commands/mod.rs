@@ -8,7 +8,7 @@
 //! stops the walk; with `--max-s`, the walk is cut there deliberately and the command warns on
 //! standard error when it was. A walk is never cut without a word.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use gaitmix::core::model::RobotParams;
@@ -48,6 +48,36 @@ pub fn load_robot(path: Option<&Path>) -> anyhow::Result<gaitmix::core::load::Lo
         Some(p) => format!("loading the robot {}", p.display()),
         None => "loading the built-in H6".to_string(),
     })
+}
+
+/// The files a command reads, for [`gaitmix::output::refuse_input`]: the robot's robot.toml
+/// and URDF (none for the built-in H6), the pattern library (a file, or every file of its
+/// folder: the library, its manifest, the pace families) and `others` (a scenario, a log).
+pub fn inputs(
+    robot_toml: Option<&Path>,
+    robot: Option<&gaitmix::core::load::LoadedRobot>,
+    library: Option<&Path>,
+    others: &[&Path],
+) -> Vec<PathBuf> {
+    let mut all: Vec<PathBuf> = others.iter().map(|p| p.to_path_buf()).collect();
+    if let Some(t) = robot_toml {
+        all.push(t.to_path_buf());
+        if let Some(r) = robot {
+            all.push(r.urdf_path.clone());
+        }
+    }
+    if let Some(lib) = library {
+        match std::fs::read_dir(lib) {
+            Ok(entries) => all.extend(entries.flatten().map(|e| e.path())),
+            Err(_) => all.push(lib.to_path_buf()),
+        }
+    }
+    all
+}
+
+/// Refuses an output that is one of the command's `inputs` ([`inputs`]), before any work.
+pub fn refuse_input(output: &Path, inputs: &[PathBuf]) -> anyhow::Result<()> {
+    gaitmix::output::refuse_input(output, inputs).map_err(Into::into)
 }
 
 /// Checks that the value of option `name` is finite and in `[lo, hi]`.

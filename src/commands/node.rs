@@ -74,9 +74,11 @@ pub struct RunArgs {
     /// Robot: run the controller in the robot's process (no balancer node).
     #[arg(long)]
     pub inprocess_balancer: bool,
-    /// Robot: the longest run, s.
-    #[arg(long, default_value_t = 300.0)]
-    pub max_s: f64,
+    /// Robot: the longest run, s (at most 86400). Default: 300 s, and a scenario that may be
+    /// longer, or a timeline that never stops the walk, is refused (as `gaitmix sim` does); with
+    /// --max-s the run is cut there.
+    #[arg(long)]
+    pub max_s: Option<f64>,
     /// Robot: write the run's figures as JSON here.
     #[arg(long)]
     pub report: Option<PathBuf>,
@@ -121,6 +123,24 @@ pub fn namespace(ns: Option<&str>, robot_name: &str) -> anyhow::Result<Namespace
     Namespace::new(&name).map_err(Into::into)
 }
 
+/// A run's time limit over processes, as `gaitmix sim` sets it ([`super::time_limit`]): `launch`
+/// checks it before any node starts and gives it to each.
+pub(super) fn time_limit(
+    sc: &Scenario,
+    path: &std::path::Path,
+    params: &gaitmix::core::model::RobotParams,
+    given: Option<f64>,
+) -> anyhow::Result<f64> {
+    super::time_limit(
+        sc,
+        path,
+        params,
+        given,
+        super::sim::DEFAULT_MAX_S,
+        super::sim::MAX_MAX_S,
+    )
+}
+
 /// `gaitmix node`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
@@ -147,7 +167,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         &args.common,
         &gaitmix::sim::closed_loop::StopFlag::new(),
     )?;
-    cfg.max_s = args.run.max_s;
+    cfg.max_s = time_limit(&sc, &args.scenario, &robot.model.params, args.run.max_s)?;
     // The pace families, for every module that plans or reads steps.
     let pace_bytes = cfg.paces.clone();
     let paces: Vec<&[u8]> = pace_bytes.iter().map(|p| p.as_ref()).collect();

@@ -59,8 +59,15 @@ fn compact(
     robot: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
     let src = dir.join(LIBRARY_FILE);
-    let full = std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
+    let robot_toml = robot;
     let robot = super::load_robot(robot)?;
+    // The compact copy goes beside the full library only in another folder: written over it,
+    // the folder would hold the compact library.gmp beside the full pace families.
+    let read = super::inputs(robot_toml, Some(&robot), Some(dir), &[]);
+    for name in [LIBRARY_FILE, MANIFEST_FILE] {
+        super::refuse_input(&out.join(name), &read)?;
+    }
+    let full = std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
     let bytes = gaitmix_patterns::library::compact(&full, stride)
         .with_context(|| format!("compacting {}", src.display()))?;
     // The manifest names the same patterns (names, corners, footprints, timing, the build's
@@ -84,6 +91,7 @@ fn compact(
     for (p, f) in m.pattern.iter_mut().zip(&figures) {
         compact_figures(p, f);
     }
+    std::fs::create_dir_all(out).with_context(|| format!("making the folder {}", out.display()))?;
     let dst = out.join(LIBRARY_FILE);
     gaitmix::output::write_file(&dst, &bytes)
         .with_context(|| format!("writing {}", dst.display()))?;
@@ -120,6 +128,87 @@ fn compact_figures(p: &mut ManifestPattern, f: &gaitmix_patterns::figures::Patte
     p.min_joint_margin_deg = r(f.min_joint_margin.to_degrees(), 3);
 }
 
+/// The format version of a parsed library file (`gaitmix_core::library`): 1 every sample, 2
+/// compact; 3 and 4 the same with right-foot patterns of their own.
+fn file_version(lib: &PatternLibrary) -> u32 {
+    use gaitmix::core::library::{
+        VERSION, VERSION_BOTH_FEET, VERSION_SPLINE, VERSION_SPLINE_BOTH_FEET,
+    };
+    match (lib.stride > 1, lib.both_feet) {
+        (false, false) => VERSION,
+        (true, false) => VERSION_SPLINE,
+        (false, true) => VERSION_BOTH_FEET,
+        (true, true) => VERSION_SPLINE_BOTH_FEET,
+    }
+}
+
+/// Where the manifest `man` does not describe the library `lib` (of format `version`): its
+/// format (the manifest counts 1 every sample, 2 compact, both feet or not), model, sample
+/// period or boundary constants (to the manifest's rounding); `None` when it does.
+fn manifest_disagrees(man: &Manifest, lib: &PatternLibrary, version: u32) -> Option<String> {
+    let compact = lib.stride > 1;
+    let man_compact = match man.format_version {
+        1 | 3 => false,
+        2 | 4 => true,
+        v => return Some(format!("it says format v{v}, the file is v{version}")),
+    };
+    if man_compact != compact {
+        return Some(format!(
+            "it says format v{} ({}), the file is v{version} ({})",
+            man.format_version,
+            if man_compact {
+                "compact"
+            } else {
+                "every sample"
+            },
+            if compact { "compact" } else { "every sample" }
+        ));
+    }
+    let hash = format!("{:016x}", lib.model_hash);
+    if man.model_hash != hash {
+        return Some(format!(
+            "it says model {}, the file is for model {hash}",
+            man.model_hash
+        ));
+    }
+    let k = lib.constants;
+    let mm = |m: f64| m * 1e3;
+    for (name, said, is, tol) in [
+        ("sample_ms", man.sample_ms, lib.sample_period * 1e3, 1e-9),
+        ("x_t_mm", man.x_t_mm, mm(k.x_t), 1e-6),
+        ("y_t_mm", man.y_t_mm, mm(k.y_t), 1e-6),
+        ("k_x", man.k_x, k.k_x, 1e-9),
+        ("k_y", man.k_y, k.k_y, 1e-9),
+        ("v_y_mm_s", man.v_y_mm_s, mm(k.v_y), 1e-6),
+        ("z_c_mm", man.z_c_mm, mm(k.z_c), 1e-6),
+    ] {
+        // A NaN in the manifest disagrees too.
+        if (said - is).abs().is_nan() || (said - is).abs() > tol {
+            return Some(format!("it says {name} = {said}, the file holds {is}"));
+        }
+    }
+    None
+}
+
+/// The pace families' files in `dir` (`pace-<ms>ms.gmp`), by step time.
+fn pace_files(dir: &std::path::Path) -> anyhow::Result<Vec<String>> {
+    let mut found: Vec<(u32, String)> = std::fs::read_dir(dir)
+        .with_context(|| format!("reading the folder {}", dir.display()))?
+        .flatten()
+        .filter_map(|e| {
+            let name = e.file_name().to_str()?.to_string();
+            let ms = name
+                .strip_prefix("pace-")?
+                .strip_suffix("ms.gmp")?
+                .parse()
+                .ok()?;
+            Some((ms, name))
+        })
+        .collect();
+    found.sort();
+    Ok(found.into_iter().map(|(_, n)| n).collect())
+}
+
 /// What the columns of `patterns inspect` mean (printed under the table).
 pub const INSPECT_LEGEND: &str = "\
 corner mm: the pattern's grid corner (x1, x2) or (y1, y2): the swing sole's forward / outward offset at lift-off and landing
@@ -149,25 +238,51 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
             lib.len()
         );
     }
+    // What is printed about the library is read from library.gmp; the manifest (its names and
+    // figures, printed below) must describe that file.
+    let version = file_version(&lib);
+    let k = lib.constants;
+    let disagree = manifest_disagrees(&man, &lib, version);
+    if let Some(what) = disagree {
+        anyhow::bail!(
+            "{} does not describe {}: {what}; rebuild the folder (gaitmix build-patterns, or \
+             gaitmix patterns compact for a compact one)",
+            man_path.display(),
+            lib_path.display()
+        );
+    }
+    // The pace families beside it, read and checked as `run` and `sim` read them.
+    let pace_names = pace_files(dir)?;
+    for name in &pace_names {
+        let path = dir.join(name);
+        let pace = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        gaitmix::mixer::walker::patterns_of(&bytes, &[&pace], &robot.model)
+            .with_context(|| format!("validating {}", path.display()))?;
+    }
     outln!(
-        "{}: {} patterns for {} (model {}), format v{}, {:.1} ms samples, {:.1} MB",
+        "{}: {} patterns for {} (model {:016x}), format v{version}, {:.1} ms samples, {:.1} MB",
         lib_path.display(),
         lib.len(),
         man.robot,
-        man.model_hash,
-        man.format_version,
-        man.sample_ms,
+        lib.model_hash,
+        lib.sample_period * 1e3,
         bytes.len() as f64 / 1e6
     )?;
     outln!(
         "Eqs. (3)-(6): x_T {:+.3} mm, y_T {:+.3} mm, K_x {:.4} 1/s, K_y {:.4} 1/s, V_y {:+.3} mm/s; cart height {:.1} mm",
-        man.x_t_mm,
-        man.y_t_mm,
-        man.k_x,
-        man.k_y,
-        man.v_y_mm_s,
-        man.z_c_mm
+        k.x_t * 1e3,
+        k.y_t * 1e3,
+        k.k_x,
+        k.k_y,
+        k.v_y * 1e3,
+        k.z_c * 1e3
     )?;
+    if !pace_names.is_empty() {
+        outln!(
+            "pace families beside it (each read and checked): {}",
+            pace_names.join(", ")
+        )?;
+    }
     {
         let p = &patterns;
         let c = &p.corners;

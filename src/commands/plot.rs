@@ -25,6 +25,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| args.log.with_extension("svg"));
+    super::refuse_input(
+        &out,
+        &super::inputs(args.robot.as_deref(), Some(&robot), None, &[&args.log]),
+    )?;
     let title = format!("{}: {}", robot.model.name, args.log.display());
     let (trace, text) = gaitmix::plot::plot_log(&args.log, &robot.model, &title)
         .with_context(|| format!("plotting {}", args.log.display()))?;

@@ -88,6 +88,7 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
             .unwrap_or(std::path::Path::new("."))
             .join("robot.toml")
     });
+    super::refuse_input(&out, std::slice::from_ref(&args.urdf))?;
     if out.exists() && !args.force {
         anyhow::bail!(
             "{} exists; give --force to overwrite it, or --out elsewhere",

@@ -56,6 +56,15 @@ fn weights(m: &Mix) -> String {
 /// Runs the scenario.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = super::load_robot(args.robot.as_deref())?;
+    if let Some(export) = &args.export {
+        let read = super::inputs(
+            args.robot.as_deref(),
+            Some(&robot),
+            args.library.as_deref(),
+            &[&args.scenario],
+        );
+        super::refuse_input(export, &read)?;
+    }
     let scenario = Scenario::read(&args.scenario)
         .with_context(|| format!("scenario {}", args.scenario.display()))?;
     let max_s = super::time_limit(

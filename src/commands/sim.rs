@@ -19,9 +19,9 @@ use gaitmix::sim::report::Report;
 pub const DEMO: &str = include_str!("../../examples/demo.toml");
 
 /// Default limit of a `sim` run, s.
-const DEFAULT_MAX_S: f64 = 300.0;
+pub(crate) const DEFAULT_MAX_S: f64 = 300.0;
 /// Largest `--max-s` of `sim`, s (a day).
-const MAX_MAX_S: f64 = 86_400.0;
+pub(crate) const MAX_MAX_S: f64 = 86_400.0;
 
 /// Arguments of `gaitmix demo`.
 #[derive(clap::Args)]
@@ -48,6 +48,33 @@ fn simulate(
     });
     progress.finish(r.as_ref().map_or(0.0, |r| r.sim_s));
     Ok(r?)
+}
+
+/// Refuses a log (or its picture beside it, [`picture`]) that would be written over one of the
+/// run's inputs (the robot, its library, `others`), or a log that its own picture would replace
+/// (`--log walk.svg`), before the run starts.
+fn refuse_outputs_over_inputs(
+    common: &SimArgs,
+    robot: &LoadedRobot,
+    log: &Path,
+    others: &[&Path],
+) -> anyhow::Result<()> {
+    let read = super::inputs(
+        common.robot.as_deref(),
+        Some(robot),
+        common.library.as_deref(),
+        others,
+    );
+    super::refuse_input(log, &read)?;
+    let svg = log.with_extension("svg");
+    if svg == log {
+        bail!(
+            "--log {}: its picture would be written over it ({}); give the log another extension, .mcap",
+            log.display(),
+            svg.display()
+        );
+    }
+    super::refuse_input(&svg, &read)
 }
 
 /// Draws the log's picture beside it (`walk.mcap` -> `walk.svg`).
@@ -82,11 +109,11 @@ fn demo_log_name(args: &SimArgs, robot: &str) -> PathBuf {
     let mut name = String::from("demo");
     if args.robot.is_some() {
         name.push('-');
-        name.push_str(&robot.to_lowercase());
+        name.push_str(&gaitmix::output::file_name_part(&robot.to_lowercase()));
     }
     if let Some(lib) = args.library.as_ref().and_then(|l| l.file_name()) {
         name.push('-');
-        name.push_str(&lib.to_string_lossy());
+        name.push_str(&gaitmix::output::file_name_part(&lib.to_string_lossy()));
     }
     for (on, tag) in [
         (args.no_balancer, "-no-balancer"),
@@ -123,6 +150,7 @@ pub fn demo(args: &DemoArgs) -> anyhow::Result<()> {
         .log
         .clone()
         .unwrap_or_else(|| demo_log_name(&args.common, &robot.model.name));
+    refuse_outputs_over_inputs(&args.common, &robot, &log, &[])?;
     let (stop, which) = stop_on_signals()?;
     let cfg = config(&robot, &sc, &args.common, &stop)?;
     let server = super::live::serve(&args.common, &robot)?;
@@ -216,6 +244,9 @@ pub fn sim(args: &ScenarioArgs) -> anyhow::Result<()> {
         MAX_MAX_S,
     )?;
     let log = args.common.log.as_deref();
+    if let Some(l) = log {
+        refuse_outputs_over_inputs(&args.common, &robot, l, &[scenario])?;
+    }
     let server = super::live::serve(&args.common, &robot)?;
     let r = simulate(
         &robot,

@@ -52,6 +52,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         );
     }
     let robot = super::load_robot(args.robot.as_deref())?;
+    if let Some(svg) = &args.svg {
+        let read = super::inputs(
+            args.robot.as_deref(),
+            Some(&robot),
+            args.library.as_deref(),
+            &[],
+        );
+        super::refuse_input(svg, &read)?;
+    }
     let lib =
         gaitmix::robots::library(args.library.as_deref()).context("reading the pattern library")?;
     let paces = gaitmix::robots::paces(args.library.as_deref())

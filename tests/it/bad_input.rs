@@ -5,19 +5,19 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
-fn root() -> PathBuf {
+pub(super) fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 /// A fresh scratch folder for one test.
-fn scratch(name: &str) -> PathBuf {
+pub(super) fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("gaitmix-bad-{}-{name}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).expect("scratch dir");
     d
 }
 
-fn gaitmix(args: &[&str]) -> Output {
+pub(super) fn gaitmix(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_gaitmix"))
         .args(args)
         .current_dir(root())
@@ -28,7 +28,7 @@ fn gaitmix(args: &[&str]) -> Output {
 }
 
 /// Asserts exit code `code` and a standard error that holds every one of `words`.
-fn assert_fails(out: &Output, code: i32, words: &[&str], what: &str) {
+pub(super) fn assert_fails(out: &Output, code: i32, words: &[&str], what: &str) {
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(code), "{what}: {stderr}");
     assert!(!stderr.contains("panicked"), "{what}: {stderr}");
@@ -37,7 +37,7 @@ fn assert_fails(out: &Output, code: i32, words: &[&str], what: &str) {
     }
 }
 
-fn p(path: &Path) -> &str {
+pub(super) fn p(path: &Path) -> &str {
     path.to_str().expect("utf-8 path")
 }
 
@@ -138,6 +138,8 @@ fn numbers_out_of_range_are_refused_with_their_name() {
             "--max-s 1000000000",
         ),
         (vec!["sim", p(&forward), "--max-s", "inf"], "--max-s inf"),
+        (vec!["launch", p(&forward), "--max-s", "nan"], "--max-s NaN"),
+        (vec!["launch", p(&forward), "--max-s", "0"], "--max-s 0"),
         (
             vec!["sim", p(&forward), "--noise-n", "nan"],
             "--noise-n NaN",
@@ -176,8 +178,10 @@ fn a_scenario_longer_than_the_limit_is_refused_or_cut_with_a_warning() {
     }
     let endless = dir.join("endless.toml");
     std::fs::write(&endless, "[[input]]\nt_s = 0.0\nforward = 1.0\n").expect("scenario");
-    let out = gaitmix(&["run", p(&endless)]);
-    assert_fails(&out, 1, &["endless.toml", "never ends"], "endless run");
+    for cmd in ["run", "sim", "launch"] {
+        let out = gaitmix(&[cmd, p(&endless)]);
+        assert_fails(&out, 1, &["endless.toml", "never ends"], cmd);
+    }
     let out = gaitmix(&["run", p(&endless), "--max-s", "3"]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "{stderr}");

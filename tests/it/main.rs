@@ -10,6 +10,7 @@ mod ipc_faults;
 mod ipc_lockstep;
 #[cfg(feature = "live")]
 mod live;
+mod outputs;
 mod plot;
 mod published;
 mod refusals;

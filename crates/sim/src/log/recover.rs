@@ -17,6 +17,9 @@ use super::writer::write_options;
 pub struct Recovered {
     /// Messages copied.
     pub messages: usize,
+    /// Records copied: schemas, channels, metadata and messages (0: the input held none, so
+    /// it was no log).
+    pub records: usize,
     /// Whether the input was complete already (then the copy holds the same records).
     pub end: LogEnd,
     /// Log time of the last message copied, ns (0 without messages).
@@ -58,6 +61,10 @@ pub fn recover(bytes: &[u8]) -> Result<(Vec<u8>, Recovered), LogError> {
         out,
         Recovered {
             messages: log.messages.len(),
+            records: log.schemas.len()
+                + log.channels.len()
+                + log.metadata.len()
+                + log.messages.len(),
             end: log.end,
             last_log_time: log.messages.last().map_or(0, |m| m.log_time),
         },
