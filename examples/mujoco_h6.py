@@ -326,6 +326,33 @@ class MujocoRobot:
             self._sensor.append(slice(model.sensor_adr[sid], model.sensor_adr[sid] + model.sensor_dim[sid]))
         self.mass = float(model.body_subtreemass[self._torso])
 
+    def rust_loop(self) -> "gaitmix.MujocoLoop":
+        """This robot's loop stepped from Rust (``gaitmix.MujocoLoop``): the same servos,
+        clamps and sensors as ``step`` and ``foot_wrench``, on this model and data in place."""
+        m, d = self.model, self.data
+        libs = sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*"))
+        if not libs:
+            raise RuntimeError(f"no libmujoco.so beside {mujoco.__file__}")
+        arrays = {name: getattr(d, name) for name in (
+            "qpos", "qvel", "ctrl", "qfrc_applied", "xfrc_applied", "sensordata", "site_xpos",
+            "site_xmat", "xpos", "xmat", "xipos",
+        )}
+        arrays["actuator_biasprm"] = m.actuator_biasprm
+        servos = {
+            "qpos": self._qpos.tolist(), "dof": self._dof.tolist(), "ctrl": self._ctrl.tolist(),
+            "acts": self._acts.tolist(), "kp": self._kp.tolist(), "kd": self._kd.tolist(),
+            "den": self._den.tolist(), "bias": self._bias.tolist(), "effort": self.effort.tolist(),
+            "velocity_limit": self.velocity_limit.tolist(),
+        }
+        sites = {
+            "sensor_adr": [s.start for s in self._sensor], "sole_site": list(self._sole),
+            "torso": int(self._torso), "free_qpos": self._free, "free_dof": self._free_dof,
+        }
+        return gaitmix.MujocoLoop(
+            str(libs[0]), m, d, arrays, servos, sites, self.settings.torque_limit, CLAMP_PASSES,
+            int(self._state_spec), len(self._state),
+        )
+
     def _apply_errors(self, settings: Settings) -> None:
         """Each link's mass, inertia and centre of mass off the URDF's by the seeded errors of
         ``settings`` (``mass_error``, ``com_error_mm``); the derived constants recomputed."""
@@ -636,6 +663,47 @@ LOG_COLUMNS = [
 ]
 
 
+SUPPORT_NAMES = ("both", "left", "right")
+
+
+def _walk_in_rust(sim, walker, controller, tick, max_s, delay, threshold, fall_height, pushes,
+                  progress, log, report: WalkReport) -> WalkReport:
+    """``walk``'s loop stepped from Rust (``gaitmix.MujocoLoop.run``), its figures in ``report``
+    and its ticks in the CSV ``log``."""
+    dt = walker.dt
+    pushes = [(a, b, tuple(float(v) for v in f), None if p is None else tuple(float(v) for v in p))
+              for a, b, f, p in pushes]
+    start = time.perf_counter()
+    r = sim.rust_loop().run(
+        walker, controller, tick, int(round(max_s / dt)), delay, threshold, fall_height,
+        FALL_TILT_DEG, pushes, progress=progress, log=log is not None,
+    )
+    report.wall_s = time.perf_counter() - start
+    report.footprints = [Footprint(index=i, foot=foot, kind=kind, commanded=c, achieved=a)
+                         for i, foot, kind, c, a in r["footprints"]]
+    for key in ("steps", "kinds", "fell", "fell_at", "cut", "ik_failures", "min_torso_height",
+                "max_tilt_deg", "max_offset", "max_torque_ratio", "max_demanded_ratio",
+                "max_velocity_ratio", "sim_s"):
+        setattr(report, key, r[key])
+    names = sim.joint_names
+    report.rejected = walker.rejected
+    report.torque_ticks = {n: int(c) for n, c in zip(names, r["torque_ticks"])}
+    report.velocity_ticks = {n: int(c) for n, c in zip(names, r["velocity_ticks"])}
+    errors = r["errors"].tolist()
+    if errors:
+        report.zmp_error_avg = sum(errors) / len(errors)
+        report.zmp_error_p95 = percentile(errors, 0.95)
+    if log is not None:
+        with open(log, "w", newline="") as f:
+            writer = csv.writer(f)
+            writer.writerow(LOG_COLUMNS)
+            for row in r["rows"]:
+                k, support, rx, ry, zx, zy, *rest = row.tolist()
+                zmp = ("", "") if math.isnan(zx) else (zx, zy)
+                writer.writerow([f"{k * dt:.3f}", SUPPORT_NAMES[int(support)], rx, ry, *zmp, *rest])
+    return report
+
+
 def walk(
     scenario: gaitmix.Scenario,
     robot_toml: Path | str = H6_TOML,
@@ -645,6 +713,7 @@ def walk(
     log: Path | str | None = None,
     progress=None,
     library: Path | str | None = None,
+    engine: str = "rust",
 ) -> WalkReport:
     """Plays ``scenario`` on the robot of ``robot_toml`` in MuJoCo with the gaitmix controller
     in the loop (its balancer from robot.toml ``[balancer]``; ``balancer=False``: off) and
@@ -653,7 +722,12 @@ def walk(
     (``LOG_COLUMNS``: time s; the planned support, "left", "right" or "both"; the reference and
     the measured ZMP and the balancer's offset, m; both feet's normal forces, N; the torso's
     position, m, and tilt, degrees). ``progress(t)`` is called every simulated second.
-    ``library``: the robot's pattern library (folder or file; None: the built-in H6 library)."""
+    ``library``: the robot's pattern library (folder or file; None: the built-in H6 library).
+    ``engine``: "rust" steps the loop from Rust (``gaitmix.MujocoLoop``, MuJoCo's own functions
+    on its arrays in place: the physics' speed); "python", the same loop in Python, tick by tick
+    through ``MujocoRobot.step`` and ``foot_wrench`` (the reference the tests compare with)."""
+    if engine not in ("rust", "python"):
+        raise ValueError(f"engine: \"rust\" or \"python\", not {engine!r}")
     robot = gaitmix.Robot(robot_toml)
     walker = gaitmix.Walker(robot, library=library, scenario=scenario)
     dt = walker.dt
@@ -682,6 +756,9 @@ def walk(
     # What the sensors read after each step, oldest first: the controller reads the one
     # ``sensor_delay_ms`` old (the oldest until there is one that old).
     delay = int(round(settings.sensor_delay_ms * 1e-3 / dt))
+    if engine == "rust":
+        return _walk_in_rust(sim, walker, controller, tick, max_s, delay, threshold,
+                             FALL_HEIGHT * nominal_height, pushes, progress, log, report)
     readings = deque([(wrenches, sim.torso_quat(), sim.torso_rate(), sim.q())], maxlen=delay + 1)
     writer = None
     log_file = open(log, "w", newline="") if log is not None else None

@@ -36,7 +36,7 @@ offset mm:      largest torso offset of the balancer
 torque:         largest applied servo torque over its limit (the URDF effort x [servo] torque_scale), any joint, any tick
 demand:         the same for the PD law before the clamp: what a servo without a torque limit would have applied
 min h mm:       lowest torso height; tilt deg: largest torso tilt; fell: torso below 80 % of its height or tilted over 15 deg
-wall s/s:       wall-clock seconds per simulated second (Python loop, controller and MuJoCo)"""
+wall s/s:       wall-clock seconds per simulated second (the loop: controller, servos, sensors and MuJoCo)"""
 
 
 def print_table(rows: list[tuple[str, mujoco_h6.WalkReport]]) -> None:
@@ -84,6 +84,8 @@ def main(argv: list[str] | None = None) -> int:
                     help="do not clamp the servo torques to the URDF efforts (to compare with)")
     ap.add_argument("--log", type=Path, help="CSV of every tick (columns: mujoco_h6.LOG_COLUMNS)")
     ap.add_argument("--steps", action="store_true", help="also print every step's footprint")
+    ap.add_argument("--engine", choices=("rust", "python"), default="rust",
+                    help="step the loop from Rust (default) or in Python, the reference (the same figures, ~4x slower)")
     a = ap.parse_args(argv)
     if not (a.friction > 0 and a.seconds > 0):
         ap.error("--friction and --seconds must be positive")
@@ -100,7 +102,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         ap.error(str(e))
     r = mujoco_h6.walk(scenario, a.robot, balancer=not a.no_balancer, settings=settings, max_s=a.seconds,
-                       log=a.log, library=a.library)
+                       log=a.log, library=a.library, engine=a.engine)
     name = f"{path.stem}{' no balancer' if a.no_balancer else ''}{f' mu {a.friction:g}' if a.friction != 1 else ''}"
     if a.mass_error or a.com_error_mm or a.sensor_delay_ms:
         name += f" err s{a.seed}"

@@ -22,6 +22,7 @@ __all__ = [
     "export_resolved_urdf",
     "Controller",
     "ControlStatus",
+    "MujocoLoop",
     "StepError",
     "LibraryError",
     "RobotError",
@@ -287,6 +288,45 @@ class Controller:
     @property
     def targets(self) -> _Array:
         """The joint targets last computed (rad, joint order)."""
+
+@final
+class MujocoLoop:
+    """The MuJoCo closed loop of examples/mujoco_h6.py stepped from Rust: the walker, the
+    controller and MuJoCo's own mj_step / mj_getState / mj_setState on its arrays in place.
+    Built by `MujocoRobot.rust_loop()`; `mujoco_h6.walk` runs it."""
+
+    def __new__(
+        cls,
+        libmujoco: str,
+        model: object,
+        data: object,
+        arrays: dict[str, _Array],
+        servos: dict[str, object],
+        sites: dict[str, object],
+        torque_limit: bool,
+        clamp_passes: int,
+        state_sig: int,
+        state_size: int,
+    ) -> Self:
+        """The loop over an MjModel and MjData: the path of the libmujoco the `mujoco` package
+        loaded, their NumPy views, the servos' addresses and constants, the sensors' and sites'
+        addresses; each checked against the arrays before any step."""
+    def run(
+        self,
+        walker: Walker,
+        controller: Controller,
+        first: Tick,
+        max_ticks: int,
+        delay: int,
+        threshold: float,
+        fall_height: float,
+        fall_tilt_deg: float,
+        pushes: list[tuple[float, float, tuple[float, float, float], Optional[tuple[float, float, float]]]],
+        progress: Optional[object] = None,
+        log: bool = False,
+    ) -> dict[str, object]:
+        """Plays the walk from the walker's `first` tick for at most `max_ticks` ticks; returns
+        the figures of `WalkReport` (and the per-tick `rows` with `log`)."""
 
 @final
 class SimReport:

@@ -151,6 +151,31 @@ pub(crate) struct Controller {
     rates: Vec<f64>,
 }
 
+impl Controller {
+    /// One control period on readings already assembled (the MuJoCo loop stepped from Rust,
+    /// `crate::mujoco`): what `step` does after converting its arguments.
+    pub(crate) fn step_with(
+        &mut self,
+        r: &BodyReference,
+        readings: SensorReadings<'_>,
+    ) -> ControlStatus {
+        let m = &self.robot.model;
+        self.inner.step(
+            m,
+            &self.params,
+            r,
+            &readings,
+            &mut self.targets,
+            &mut self.rates,
+        )
+    }
+
+    /// The joint targets and rates of the last period.
+    pub(crate) fn targets_and_rates(&self) -> (&[f64], &[f64]) {
+        (&self.targets, &self.rates)
+    }
+}
+
 #[pymethods]
 impl Controller {
     /// A controller for `robot` (the built-in H6 when None) whose servo holds `q0` (joint

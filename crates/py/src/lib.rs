@@ -25,6 +25,7 @@ mod controller;
 mod convert;
 mod errors;
 mod export;
+mod mujoco;
 mod robot;
 mod scenario;
 mod sim;
@@ -49,6 +50,7 @@ fn gaitmix_module(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Controller>()?;
     m.add_class::<Scenario>()?;
     m.add_class::<ControlStatusPy>()?;
+    m.add_class::<mujoco::MujocoLoop>()?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
     m.add_function(wrap_pyfunction!(export::export_resolved_urdf, m)?)?;
     m.add("StepError", py.get_type::<StepError>())?;

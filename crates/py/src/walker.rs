@@ -51,14 +51,14 @@ pub(crate) const MAX_TICKS: usize = 3_600_000;
 #[derive(Clone)]
 pub(crate) struct Step {
     /// "Start", "Normal", "Stop", "StartTurn", "RegularTurn" or "EndTurn".
-    kind: String,
+    pub(crate) kind: String,
     /// The swing foot, "left" or "right".
-    foot: String,
+    pub(crate) foot: String,
     /// The footprint it realises: forward mm, sideward mm (outward from the neutral stance), turn
     /// degrees.
     footprint: (f64, f64, f64),
     /// Where the swing sole lands in the world: x m, y m, yaw rad.
-    landing: (f64, f64, f64),
+    pub(crate) landing: (f64, f64, f64),
     /// 1 ms samples, both boundaries included.
     samples: usize,
     /// Duration, s.
@@ -112,15 +112,15 @@ pub(crate) struct Tick {
     /// Reference ZMP (x, y), m.
     zmp: (f64, f64),
     /// Kind of the step playing, None at rest.
-    kind: Option<String>,
+    pub(crate) kind: Option<String>,
     /// Sample index inside the step.
     index: usize,
     /// True on a step's first sample.
-    step_started: bool,
+    pub(crate) step_started: bool,
     /// True when the walker wants the next footprint (100 ms before the end, or at rest).
     request_next: bool,
     /// True while an automatic stopping step plays.
-    stopping: bool,
+    pub(crate) stopping: bool,
 }
 
 impl Tick {
@@ -137,7 +137,7 @@ impl Tick {
         }
     }
 
-    fn from_rs(t: &RsTick) -> Self {
+    pub(crate) fn from_rs(t: &RsTick) -> Self {
         let s = &t.sample;
         Tick {
             t: t.t,
@@ -188,14 +188,27 @@ type RejectedPy = (usize, (f64, f64, f64), String);
 #[pyclass(module = "gaitmix")]
 pub(crate) struct Walker {
     walker: RsWalker<'static>,
-    dt: f64,
+    pub(crate) dt: f64,
     playing: Option<Playing>,
     ticks: usize,
 }
 
 impl Walker {
+    /// The step playing, None at rest (`Walker.current`).
+    pub(crate) fn current_step(&self) -> Option<Step> {
+        self.walker.current().map(|s| Step::from_rs(&s, self.dt))
+    }
+
+    /// With a scenario: it has been played and the walker rests (`Walker.finished`).
+    pub(crate) fn is_finished(&self) -> bool {
+        self.playing.as_ref().is_some_and(|p| {
+            p.last
+                .is_some_and(|t| p.planner.finished(&p.scenario.script(), &self.walker, &t))
+        })
+    }
+
     /// The next output, the main planner of a scenario answering the sequence manager.
-    fn next(&mut self) -> RsTick {
+    pub(crate) fn next(&mut self) -> RsTick {
         let t = self.walker.tick();
         let k = self.ticks;
         self.ticks += 1;
@@ -264,10 +277,7 @@ impl Walker {
     /// without a scenario).
     #[getter]
     fn finished(&self) -> bool {
-        self.playing.as_ref().is_some_and(|p| {
-            p.last
-                .is_some_and(|t| p.planner.finished(&p.scenario.script(), &self.walker, &t))
-        })
+        self.is_finished()
     }
 
     /// With a scenario: the footprints the generator refused so far, as (index or tick,
@@ -378,7 +388,7 @@ impl Walker {
     /// The step playing, None at rest.
     #[getter]
     fn current(&self) -> Option<Step> {
-        self.walker.current().map(|s| Step::from_rs(&s, self.dt))
+        self.current_step()
     }
 
     /// The stopping steps ready to play if no footprint comes (empty at rest).

@@ -9,7 +9,9 @@ crates/sim/tests/it/zmp_tracking.rs does for rapier; the footprint bound is 10 m
 bound the URDF efforts (the servos are clamped to them; the clamp's own tests are below).
 """
 
+import dataclasses
 import math
+import shutil
 import sys
 from pathlib import Path
 
@@ -351,3 +353,75 @@ def test_the_scenarios_pushes_reach_the_mujoco_walk():
     assert gaitmix.Scenario.parse(text).pushes == [(3.85, 0.1, (250.0, 0.0, 0.0), None)]
     assert pushed.fell or pushed.max_tilt_deg > calm.max_tilt_deg + 1.0, (
         pushed.max_tilt_deg, calm.max_tilt_deg)
+
+
+def test_the_loop_stepped_from_rust_is_the_python_loop_bit_for_bit(tmp_path):
+    """`walk` steps its loop from Rust (gaitmix.MujocoLoop: the walker, the controller and
+    MuJoCo's own functions on its arrays, no Python per tick); the same loop in Python
+    (`engine="python"`, through `MujocoRobot.step` and `foot_wrench`) is the reference. On a
+    walk that exercises every part of it (two pushes, one at a point of the torso, one at its
+    centre of mass; 2 ms of sensor delay; masses and centres of mass off the URDF's; a touchdown
+    at a torque limit) every figure of the two reports and every byte of the two tick logs are
+    the same: the same operations on the same numbers, in the same order."""
+    text = (ROOT / "examples" / "forward.toml").read_text() + (
+        "\n[[push]]\nt_s = 2.0\nduration_s = 0.1\nforce_n = [60, 40, 0]\npoint_mm = [0, 0, 100]\n"
+        "\n[[push]]\nt_s = 3.5\nduration_s = 0.05\nforce_n = [-50, 0, 0]\n"
+    )
+    sc = gaitmix.Scenario.parse(text)
+    settings = mujoco_h6.Settings(mass_error=0.1, com_error_mm=10.0, sensor_delay_ms=2, seed=4)
+    reports, logs = {}, {}
+    for engine in ("python", "rust"):
+        logs[engine] = tmp_path / f"{engine}.csv"
+        r = mujoco_h6.walk(sc, settings=settings, log=logs[engine], engine=engine)
+        reports[engine] = dataclasses.asdict(r)
+        reports[engine].pop("wall_s")
+    assert reports["rust"]["steps"] >= 6 and not reports["rust"]["fell"]
+    assert reports["rust"] == reports["python"]
+    assert logs["rust"].read_bytes() == logs["python"].read_bytes()
+    # The torque clamp's passes (MujocoRobot.step): H6 with 0.3 of its URDF efforts reaches
+    # them thousands of times on the same walk, in both loops alike.
+    shutil.copy(ROOT / "models" / "h6" / "h6.urdf", tmp_path / "h6.urdf")
+    toml = (ROOT / "models" / "h6" / "robot.toml").read_text()
+    assert "torque_scale = 1.0" in toml
+    (tmp_path / "robot.toml").write_text(toml.replace("torque_scale = 1.0", "torque_scale = 0.3"))
+    weak = {}
+    for engine in ("python", "rust"):
+        r = mujoco_h6.walk(gaitmix.Scenario.read(ROOT / "examples" / "forward.toml"),
+                           tmp_path / "robot.toml", engine=engine)
+        weak[engine] = dataclasses.asdict(r)
+        weak[engine].pop("wall_s")
+    assert sum(weak["rust"]["torque_ticks"].values()) > 1000
+    assert weak["rust"] == weak["python"]
+
+
+def test_a_loop_over_arrays_that_are_not_mujocos_is_refused():
+    """`MujocoLoop` takes MuJoCo's own arrays and addresses and checks them before any step: a
+    library that is not loaded, a missing or non-float array, an address beyond an array are
+    errors that name what is wrong."""
+    robot = gaitmix.Robot()
+    sim = mujoco_h6.MujocoRobot(robot.joint_names)
+    good = sim.rust_loop()
+    assert good is not None
+    with pytest.raises(RuntimeError, match="not loaded"):
+        gaitmix.MujocoLoop("/nonexistent/libmujoco.so", sim.model, sim.data, {}, {}, {}, True, 4, 0, 0)
+    lib = str(sorted(Path(mujoco.__file__).parent.glob("libmujoco.so*"))[0])
+    with pytest.raises(ValueError, match="arrays: no qpos"):
+        gaitmix.MujocoLoop(lib, sim.model, sim.data, {}, {}, {}, True, 4, 0, 0)
+    arrays = {n: getattr(sim.data, n) for n in (
+        "qpos", "qvel", "ctrl", "qfrc_applied", "xfrc_applied", "sensordata", "site_xpos",
+        "site_xmat", "xpos", "xmat", "xipos")}
+    arrays["actuator_biasprm"] = sim.model.actuator_biasprm
+    bad = dict(arrays, qpos=np.zeros(3, dtype=np.int64))
+    with pytest.raises(ValueError, match="qpos: a float64"):
+        gaitmix.MujocoLoop(lib, sim.model, sim.data, bad, {}, {}, True, 4, 0, 0)
+    n = len(robot.joint_names)
+    servos = {"qpos": [10_000] * n, "dof": [0] * n, "ctrl": [0] * n, "acts": [0] * n,
+              "kp": [1.0] * n, "kd": [1.0] * n, "den": [1.0] * n, "bias": [[0.0, 0.0]] * n,
+              "effort": [1.0] * n, "velocity_limit": [1.0] * n}
+    sites = {"sensor_adr": [0, 0], "sole_site": [0, 0], "torso": 1, "free_qpos": 0, "free_dof": 0}
+    with pytest.raises(ValueError, match="beyond MuJoCo's arrays"):
+        gaitmix.MujocoLoop(lib, sim.model, sim.data, arrays, servos, sites, True, 4, 0, 0)
+    with pytest.raises(ValueError, match="servos"):
+        gaitmix.MujocoLoop(lib, sim.model, sim.data, arrays, dict(servos, kd=[1.0]), sites, True, 4, 0, 0)
+    with pytest.raises(ValueError, match="engine"):
+        mujoco_h6.walk(gaitmix.Scenario.read(ROOT / "examples" / "forward.toml"), engine="c")
