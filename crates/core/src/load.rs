@@ -389,8 +389,17 @@ struct PostureToml {
     torso_height_mm: f64,
     #[serde(default)]
     joint_deg: std::collections::BTreeMap<String, f64>,
+    #[serde(deserialize_with = "exactly_two")]
     torso_height_range_mm: [f64; 2],
     stance_width_mm: f64,
+}
+
+/// A pair of numbers from a TOML array of exactly two (`[10.0, 20.0]`): one of any other length is
+/// an error naming the key, not cut to its first two numbers.
+fn exactly_two<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+    let v: Vec<f64> = Vec::deserialize(d)?;
+    <[f64; 2]>::try_from(v.as_slice())
+        .map_err(|_| serde::de::Error::invalid_length(v.len(), &"exactly two numbers"))
 }
 
 #[derive(Debug, Deserialize)]
@@ -399,6 +408,7 @@ struct LimitsToml {
     forward_mm: f64,
     backward_mm: f64,
     sideward_mm: f64,
+    #[serde(deserialize_with = "exactly_two")]
     turn_deg: [f64; 2],
     #[serde(default)]
     turn_forward_mm: Option<f64>,

@@ -173,7 +173,11 @@ impl fmt::Display for ModelError {
                 f,
                 "link `{link}` (with the links fixed to it) has mass {mass} kg; the root and every body behind a movable joint need a finite mass > 0"
             ),
-            ModelError::BadInertia(n) => write!(f, "link `{n}` has an invalid inertia tensor"),
+            ModelError::BadInertia(n) => write!(
+                f,
+                "link `{n}` has an inertia tensor no rigid body has (not symmetric, not finite, a \
+                 negative principal moment, or one larger than the other two together)"
+            ),
             ModelError::BadAxis(n) => write!(f, "joint `{n}` has a zero or non-finite axis"),
             ModelError::InvertedLimits {
                 joint,
@@ -616,6 +620,20 @@ fn iso_finite(iso: &Isometry3<f64>) -> bool {
         .all(|v| v.is_finite())
 }
 
+/// A rigid body's inertia tensor: its principal moments (the eigenvalues) are not negative and
+/// each is at most the sum of the other two (the triangle inequality every mass distribution
+/// meets: `I_x = ∫(y² + z²) dm ≤ I_y + I_z = ∫(x² + y² + 2 z²) dm`), both to a tolerance of
+/// 1e-6 of the largest moment for the rounding of the figures a URDF prints. A tensor with
+/// only its diagonal positive can have a negative principal moment (the simulated body then
+/// gains energy and tilts at once).
+fn physical_inertia(i: &Matrix3<f64>) -> bool {
+    let m = i.symmetric_eigenvalues();
+    let largest = m.amax();
+    let tol = 1e-6 * largest;
+    let sum = m[0] + m[1] + m[2];
+    m.iter().all(|&e| e >= -tol && e <= sum - e + tol)
+}
+
 fn validate_link(l: &Link) -> Result<(), ModelError> {
     if !iso_finite(&l.origin) {
         return Err(ModelError::NotFinite("a joint origin"));
@@ -636,6 +654,7 @@ fn validate_link(l: &Link) -> Result<(), ModelError> {
         || i[(0, 0)] < 0.0
         || i[(1, 1)] < 0.0
         || i[(2, 2)] < 0.0
+        || !physical_inertia(i)
     {
         return Err(ModelError::BadInertia(l.name.clone()));
     }

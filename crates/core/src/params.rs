@@ -192,5 +192,14 @@ pub(crate) fn validate_params(p: &RobotParams) -> Result<(), ParamError> {
             ));
         }
     }
+    // The two library angles of the turning mixture (Section 6.2), the smaller first: equal
+    // angles give no mixture between them.
+    if p.turn_angles[1] <= p.turn_angles[0] {
+        return Err(bad(
+            "limits.turn_deg",
+            p.turn_angles[1].to_degrees(),
+            "must be two angles, the second larger than the first",
+        ));
+    }
     Ok(())
 }

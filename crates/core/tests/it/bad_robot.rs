@@ -50,6 +50,18 @@ fn walk_timing_out_of_range_names_its_key() {
             "turn_deg = [10.0, 200.0]",
             "limits.turn_deg",
         ),
+        // The turning mixture's two library angles, the smaller first (equal ones built a
+        // library `run` refused).
+        (
+            "turn_deg = [10.0, 20.0]",
+            "turn_deg = [10.0, 10.0]",
+            "limits.turn_deg",
+        ),
+        (
+            "turn_deg = [10.0, 20.0]",
+            "turn_deg = [20.0, 10.0]",
+            "limits.turn_deg",
+        ),
         ("front_mm = 110.0", "front_mm = nan", "sole.front_mm"),
     ] {
         match load(&edit(H6_ROBOT_TOML, from, to), H6_URDF) {
@@ -183,4 +195,57 @@ fn half_a_urdf_says_it_is_truncated() {
         }
         other => panic!("expected a URDF error, got {other:?}"),
     }
+}
+
+/// `turn_deg = [10, 20, 30]` was read as `[10, 20]` (the third angle dropped, the model hash
+/// kept): a pair given as any other number of values is refused, the key named.
+#[test]
+fn a_pair_of_any_other_length_is_refused_not_cut() {
+    for (from, to, key) in [
+        (
+            "turn_deg = [10.0, 20.0]",
+            "turn_deg = [10.0, 20.0, 30.0]",
+            "turn_deg",
+        ),
+        ("turn_deg = [10.0, 20.0]", "turn_deg = [10.0]", "turn_deg"),
+        (
+            "torso_height_range_mm = [",
+            "torso_height_range_mm = [1.0, ",
+            "torso_height_range_mm",
+        ),
+    ] {
+        match load(&edit(H6_ROBOT_TOML, from, to), H6_URDF) {
+            Err(e @ LoadError::Config { .. }) => {
+                let text = e.to_string();
+                assert!(
+                    text.contains(key) && text.contains("exactly two"),
+                    "{to}: {text}"
+                );
+            }
+            other => panic!("{to}: expected a Config error, got {other:?}"),
+        }
+    }
+}
+
+/// Only the inertia's diagonal signs were checked: a tensor with a negative principal moment
+/// (the simulated H6 tilted 134 degrees at t = 0) or one moment beyond the other two together
+/// loaded. Both are refused, the link named; H6's own tensors, rotated into the link frame by
+/// their origins, pass.
+#[test]
+fn an_inertia_no_rigid_body_has_is_refused() {
+    let body = r#"<inertia ixx="0.582881" ixy="0" ixz="0" iyy="0.433697" iyz="0" izz="0.351624"/>"#;
+    for tensor in [
+        // Principal moments 0.582881 +- 0.9 and 0.351624: one negative.
+        r#"<inertia ixx="0.582881" ixy="0.9" ixz="0" iyy="0.582881" iyz="0" izz="0.351624"/>"#,
+        // Positive, but 2.8 > 0.1 + 0.1.
+        r#"<inertia ixx="1" ixy="0.9" ixz="0.9" iyy="1" iyz="0.9" izz="1"/>"#,
+        // Diagonal: 2.0 > 0.5 + 0.5.
+        r#"<inertia ixx="2.0" ixy="0" ixz="0" iyy="0.5" iyz="0" izz="0.5"/>"#,
+    ] {
+        match load(H6_ROBOT_TOML, &edit(H6_URDF, body, tensor)) {
+            Err(LoadError::Model(ModelError::BadInertia(link))) => assert_eq!(link, "BODY"),
+            other => panic!("{tensor}: expected BadInertia(BODY), got {other:?}"),
+        }
+    }
+    assert!(load(H6_ROBOT_TOML, H6_URDF).is_ok());
 }
