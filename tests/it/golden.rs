@@ -30,7 +30,8 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-fn cli(args: &[&str]) {
+/// Runs the CLI in the repository's root; it must succeed.
+pub(super) fn cli(args: &[&str]) {
     let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
         .args(args)
         .current_dir(root())

@@ -4,9 +4,10 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use gaitmix::sim::log::read_messages_tolerant;
+
+use super::golden::cli;
 
 /// A scratch folder and namespace of this test process and `name`.
 pub(crate) fn scratch(name: &str) -> (PathBuf, String) {
@@ -21,24 +22,6 @@ pub(crate) fn purge(ns: &str) {
     if let Ok(n) = gaitmix_ipc::Namespace::new(ns) {
         n.purge_files();
     }
-}
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn gaitmix(args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("the CLI starts");
-    assert!(
-        out.status.success(),
-        "gaitmix {args:?}: {:?}\n{}",
-        out.status,
-        String::from_utf8_lossy(&out.stderr)
-    );
 }
 
 type Topics = BTreeMap<String, Vec<(u64, Vec<u8>)>>;
@@ -67,10 +50,10 @@ fn same_log_with(scenario: &str, name: &str, extra: &[&str]) -> Topics {
         args.iter().chain(extra).map(|s| s.to_string()).collect()
     };
     let launch = with(&["launch", scenario, "--log", a_s, "--ns", &ns, "--quiet"]);
-    gaitmix(&launch.iter().map(String::as_str).collect::<Vec<_>>());
+    cli(&launch.iter().map(String::as_str).collect::<Vec<_>>());
     purge(&ns);
     let sim = with(&["sim", scenario, "--log", b_s]);
-    gaitmix(&sim.iter().map(String::as_str).collect::<Vec<_>>());
+    cli(&sim.iter().map(String::as_str).collect::<Vec<_>>());
     let (ta, tb) = (by_topic(&a), by_topic(&b));
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(

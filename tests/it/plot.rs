@@ -163,30 +163,30 @@ fn a_log_with_absurd_coordinates_is_refused_not_plotted_forever() {
         position: [x, 0.0, 0.5],
         orientation: [0.0, 0.0, 0.0, 1.0],
     };
-    let trace = WalkTrace {
-        zmp: vec![(0.0, [0.0, 0.0], None), (0.02, [0.0, 0.0], None)],
-        torso: vec![torso(0.0, -1.7e308), torso(0.02, 1.7e308)],
-        steps: Vec::new(),
-        joint_names: Vec::new(),
-        joints: Vec::new(),
-        end: LogEnd::Complete,
-    };
-    assert!(matches!(
-        svg(&trace, &model, "absurd"),
-        Err(PlotError::OutOfRange(_))
-    ));
-    let trace = WalkTrace {
-        zmp: vec![(0.0, [0.0, 0.0], Some([1e300, 0.0]))],
-        torso: vec![torso(0.0, 0.0)],
-        steps: Vec::new(),
-        joint_names: Vec::new(),
-        joints: Vec::new(),
-        end: LogEnd::Complete,
-    };
-    assert!(matches!(
-        svg(&trace, &model, "absurd"),
-        Err(PlotError::OutOfRange(_))
-    ));
+    // The torso across the whole f64 range; a measured ZMP at 1e300 m.
+    for (zmp, torso) in [
+        (
+            vec![(0.0, [0.0, 0.0], None), (0.02, [0.0, 0.0], None)],
+            vec![torso(0.0, -1.7e308), torso(0.02, 1.7e308)],
+        ),
+        (
+            vec![(0.0, [0.0, 0.0], Some([1e300, 0.0]))],
+            vec![torso(0.0, 0.0)],
+        ),
+    ] {
+        let trace = WalkTrace {
+            zmp,
+            torso,
+            steps: Vec::new(),
+            joint_names: Vec::new(),
+            joints: Vec::new(),
+            end: LogEnd::Complete,
+        };
+        assert!(matches!(
+            svg(&trace, &model, "absurd"),
+            Err(PlotError::OutOfRange(_))
+        ));
+    }
 }
 
 /// Every `font-size` of an SVG picture is at least [`MIN_TEXT_PX`].

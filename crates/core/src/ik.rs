@@ -21,7 +21,7 @@ use nalgebra::{Isometry3, Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 
 use crate::kinematics::joint_transform;
 use crate::math::{rot_x, rot_y};
-use crate::model::{JointKind, LegAnalytic, Model, Side};
+use crate::model::{JointKind, LegAnalytic, Model, Side, iso_finite};
 
 /// Iteration cap of the numerical solver.
 pub const MAX_ITERATIONS: usize = 100;
@@ -101,14 +101,6 @@ impl core::fmt::Display for IkError {
 }
 
 impl core::error::Error for IkError {}
-
-fn iso_finite(iso: &Isometry3<f64>) -> bool {
-    iso.translation
-        .vector
-        .iter()
-        .chain(iso.rotation.coords.iter())
-        .all(|v| v.is_finite())
-}
 
 /// Joint angles of the `side` leg that put its sole frame at `sole` (world) with the torso at
 /// `torso` (world). Uses the analytic solver when the leg allows it, otherwise the numerical one

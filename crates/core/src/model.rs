@@ -612,7 +612,8 @@ fn unreachable_leg() -> ! {
     panic!("leg queried on a model that was not finished")
 }
 
-fn iso_finite(iso: &Isometry3<f64>) -> bool {
+/// Every number of a pose finite.
+pub(crate) fn iso_finite(iso: &Isometry3<f64>) -> bool {
     iso.translation
         .vector
         .iter()

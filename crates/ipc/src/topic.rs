@@ -181,6 +181,17 @@ impl Services {
     fn writers(&self) -> usize {
         self.event.dynamic_config().number_of_notifiers()
     }
+
+    /// A reader of the board and, when `woken`, a listener for its updates, the listener
+    /// first: no update after it can go unnoticed.
+    fn reader(&self, woken: bool) -> Result<(Reader<Svc, u64>, Option<Listener<Svc>>), IpcError> {
+        let listener = if woken { Some(self.listener()?) } else { None };
+        let reader =
+            self.board.reader_builder().create().map_err(|e| {
+                IpcError::op_from(Op::CreatePort, format!("{} reader", self.name), e)
+            })?;
+        Ok((reader, listener))
+    }
 }
 
 fn notify(n: &Notifier<Svc>, name: &str) -> Result<(), IpcError> {
@@ -201,6 +212,27 @@ fn drain(l: &Listener<Svc>, name: &str) -> Result<u64, IpcError> {
 fn fd(l: &Listener<Svc>) -> i32 {
     // SAFETY: the number is only registered with an epoll set while the listener lives.
     unsafe { l.file_descriptor().native_handle() }
+}
+
+/// The methods every reader of a topic has over its services and its listener (`services`,
+/// `listener` fields): consume the wake-ups, the listener's fd (−1 without one), the writers.
+macro_rules! woken_reader {
+    () => {
+        pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
+            match &self.listener {
+                Some(l) => drain(l, &self.services.name),
+                None => Ok(0),
+            }
+        }
+
+        pub(crate) fn fd(&self) -> i32 {
+            self.listener.as_ref().map_or(-1, fd)
+        }
+
+        pub(crate) fn writers(&self) -> usize {
+            self.services.writers()
+        }
+    };
 }
 
 /// The writing side of a latest-value topic.
@@ -277,15 +309,7 @@ impl<S: SlotType + Default> LatestReader<S> {
     /// `woken`: with a listener (a reader that waits for updates); without, it only looks.
     pub(crate) fn open(ipc: &Ipc, topic: &str, woken: bool) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &latest_define::<S>)?;
-        // Listener first: no update after it can go unnoticed.
-        let listener = if woken {
-            Some(services.listener()?)
-        } else {
-            None
-        };
-        let reader = services.board.reader_builder().create().map_err(|e| {
-            IpcError::op_from(Op::CreatePort, format!("{} reader", services.name), e)
-        })?;
+        let (reader, listener) = services.reader(woken)?;
         let mut entries = Vec::with_capacity(LANES);
         for lane in 0..LANES as u64 {
             entries.push(reader.entry::<S>(&lane).map_err(|e| {
@@ -331,20 +355,7 @@ impl<S: SlotType + Default> LatestReader<S> {
         self.newest().map(|s| *s.msg())
     }
 
-    pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
-        match &self.listener {
-            Some(l) => drain(l, &self.services.name),
-            None => Ok(0),
-        }
-    }
-
-    pub(crate) fn fd(&self) -> i32 {
-        self.listener.as_ref().map_or(-1, fd)
-    }
-
-    pub(crate) fn writers(&self) -> usize {
-        self.services.writers()
-    }
+    woken_reader!();
 }
 
 fn stream_define<S: SlotType + Default>(
@@ -444,14 +455,7 @@ impl<S: SlotType + Default> StreamReader<S> {
     /// `woken`: with a listener (a reader that waits for messages); without, it only looks.
     pub(crate) fn open(ipc: &Ipc, topic: &str, woken: bool) -> Result<Self, IpcError> {
         let services = Services::open(ipc, topic, &stream_define::<S>)?;
-        let listener = if woken {
-            Some(services.listener()?)
-        } else {
-            None
-        };
-        let reader = services.board.reader_builder().create().map_err(|e| {
-            IpcError::op_from(Op::CreatePort, format!("{} reader", services.name), e)
-        })?;
+        let (reader, listener) = services.reader(woken)?;
         let mut heads = Vec::with_capacity(LANES);
         let mut rings = Vec::with_capacity(LANES);
         let err = |e| IpcError::op_from(Op::CreatePort, format!("{} entry", services.name), e);
@@ -522,20 +526,7 @@ impl<S: SlotType + Default> StreamReader<S> {
         self.next - 1
     }
 
-    pub(crate) fn drain_events(&self) -> Result<u64, IpcError> {
-        match &self.listener {
-            Some(l) => drain(l, &self.services.name),
-            None => Ok(0),
-        }
-    }
-
-    pub(crate) fn fd(&self) -> i32 {
-        self.listener.as_ref().map_or(-1, fd)
-    }
-
-    pub(crate) fn writers(&self) -> usize {
-        self.services.writers()
-    }
+    woken_reader!();
 }
 
 /// Generates, for one message type, its blackboard slot (with a cross-language type name) and
@@ -569,6 +560,25 @@ macro_rules! slot {
             fn msg(&self) -> &$msg {
                 &self.msg
             }
+        }
+    };
+}
+
+/// The public wake-up methods of a reader type (a newtype over an inner reader), woken by
+/// `$on` ("a write", "a push").
+macro_rules! reader_wakeups {
+    ($on:literal) => {
+        /// Consumes the pending wake-ups (after every wake-up of a poller).
+        pub fn drain_events(&self) -> Result<u64, IpcError> {
+            self.0.drain_events()
+        }
+        #[doc = concat!("The file descriptor that becomes readable on ", $on, " (for [`crate::Poller`]).")]
+        pub fn fd(&self) -> i32 {
+            self.0.fd()
+        }
+        /// Writers registered (a killed one counts until [`Ipc::cleanup`] removed it).
+        pub fn writers(&self) -> usize {
+            self.0.writers()
         }
     };
 }
@@ -614,18 +624,7 @@ macro_rules! latest {
             pub fn peek(&self) -> Option<$msg> {
                 self.0.peek()
             }
-            /// Consumes the pending wake-ups (after every wake-up of a poller).
-            pub fn drain_events(&self) -> Result<u64, IpcError> {
-                self.0.drain_events()
-            }
-            /// The file descriptor that becomes readable on a write (for [`crate::Poller`]).
-            pub fn fd(&self) -> i32 {
-                self.0.fd()
-            }
-            /// Writers registered (a killed one counts until [`Ipc::cleanup`] removed it).
-            pub fn writers(&self) -> usize {
-                self.0.writers()
-            }
+            reader_wakeups!("a write");
         }
     };
 }
@@ -686,18 +685,7 @@ macro_rules! stream {
             pub fn position(&self) -> u64 {
                 self.0.position()
             }
-            /// Consumes the pending wake-ups (after every wake-up of a poller).
-            pub fn drain_events(&self) -> Result<u64, IpcError> {
-                self.0.drain_events()
-            }
-            /// The file descriptor that becomes readable on a push (for [`crate::Poller`]).
-            pub fn fd(&self) -> i32 {
-                self.0.fd()
-            }
-            /// Writers registered (a killed one counts until [`Ipc::cleanup`] removed it).
-            pub fn writers(&self) -> usize {
-                self.0.writers()
-            }
+            reader_wakeups!("a push");
         }
     };
 }

@@ -3,25 +3,15 @@
 //! `target/published-robots/`): JVRC-1 (COLLADA meshes behind `package://`, ankle roll before
 //! pitch) and Fourier GR1T2 (feet of two cylinders, STL meshes on relative paths).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use gaitmix_core::kinematics::{LinkPoses, forward_kinematics};
 use gaitmix_core::model::Side;
 use nalgebra::Isometry3;
 
-fn published(rel: &str) -> PathBuf {
-    let root = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../target/published-robots"
-    ));
-    let p = root.join(rel);
-    assert!(
-        p.is_file(),
-        "{} is missing: run `bash scripts/fetch-robots.sh` first (scripts/test.sh does)",
-        p.display()
-    );
-    p
-}
+#[path = "support/published.rs"]
+mod support;
+use support::published;
 
 fn propose(urdf: &Path) -> gaitmix_robots::init::Proposal {
     let dir = std::env::temp_dir();

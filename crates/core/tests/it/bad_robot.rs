@@ -3,18 +3,11 @@
 //! efforts, posture angles the joints cannot take. Each bad input, built by editing the
 //! built-in H6 texts, is its own typed error.
 
-use gaitmix_core::load::{LoadError, LoadedRobot, MAX_URDF_BYTES, load_robot_from_str};
+use gaitmix_core::load::{LoadError, MAX_URDF_BYTES};
 use gaitmix_core::model::{DEFAULT_CAPACITY, ModelError};
 use gaitmix_robots::h6::{ROBOT_TOML as H6_ROBOT_TOML, URDF as H6_URDF};
 
-fn edit(text: &str, from: &str, to: &str) -> String {
-    assert!(text.contains(from), "`{from}` not in the H6 text");
-    text.replacen(from, to, 1)
-}
-
-fn load(config: &str, urdf: &str) -> Result<LoadedRobot, LoadError> {
-    std::panic::catch_unwind(|| load_robot_from_str(config, urdf)).expect("the loader panicked")
-}
+use super::load_errors::{edit, load};
 
 /// Walk timings that once got through (`sample_ms = 5000` crashed the pattern builder, `1e-6` and
 /// `normal_step_ms = 1e9` made it allocate without bound): refused at load, the key named.

@@ -6,12 +6,13 @@ use gaitmix_core::model::{ModelError, Side};
 use gaitmix_robots::h6::{ROBOT_TOML as H6_ROBOT_TOML, URDF as H6_URDF};
 
 /// Replaces the first occurrence of `from` (which must exist) by `to`.
-fn edit(text: &str, from: &str, to: &str) -> String {
+pub(super) fn edit(text: &str, from: &str, to: &str) -> String {
     assert!(text.contains(from), "`{from}` not in the H6 text");
     text.replacen(from, to, 1)
 }
 
-fn load(config: &str, urdf: &str) -> Result<LoadedRobot, LoadError> {
+/// Loads a robot from its texts; a panic of the loader fails the test.
+pub(super) fn load(config: &str, urdf: &str) -> Result<LoadedRobot, LoadError> {
     std::panic::catch_unwind(|| load_robot_from_str(config, urdf)).expect("the loader panicked")
 }
 
@@ -207,38 +208,29 @@ fn sole_frame_behind_a_revolute_joint_is_not_on_foot() {
         r#"<joint name="LLEG_SOLE_FIXED" type="fixed">"#,
         r#"<joint name="LLEG_SOLE_FIXED" type="revolute"><axis xyz="0 1 0"/><limit lower="-0.1" upper="0.1" effort="1" velocity="1"/>"#,
     );
-    match load(H6_ROBOT_TOML, &urdf) {
-        Err(LoadError::NotOnFoot { frame, foot }) => {
-            assert_eq!(frame, "LLEG_SOLE");
-            assert_eq!(foot, "LLEG_LINK5");
-        }
-        other => panic!("expected NotOnFoot, got {other:?}"),
-    }
-    // The config naming the toe link (behind the revolute toe joint) as the sole frame.
-    let cfg = edit(
+    // The config naming the toe link (behind the revolute toe joint) as the sole frame, and a
+    // sensor frame on the other foot (not on this foot either).
+    let toe = edit(
         H6_ROBOT_TOML,
         r#"sole_frame = "RLEG_SOLE""#,
         r#"sole_frame = "RLEG_TOE""#,
     );
-    match load(&cfg, H6_URDF) {
-        Err(LoadError::NotOnFoot { frame, foot }) => {
-            assert_eq!(frame, "RLEG_TOE");
-            assert_eq!(foot, "RLEG_LINK5");
-        }
-        other => panic!("expected NotOnFoot, got {other:?}"),
-    }
-    // A sensor frame on the other foot is not on this foot either.
-    let cfg = edit(
+    let sensor = edit(
         H6_ROBOT_TOML,
         r#""LLEG_FSENSOR11","#,
         r#""RLEG_FSENSOR11","#,
     );
-    match load(&cfg, H6_URDF) {
-        Err(LoadError::NotOnFoot { frame, foot }) => {
-            assert_eq!(frame, "RLEG_FSENSOR11");
-            assert_eq!(foot, "LLEG_LINK5");
+    for (cfg, urdf, want) in [
+        (H6_ROBOT_TOML, urdf.as_str(), ("LLEG_SOLE", "LLEG_LINK5")),
+        (toe.as_str(), H6_URDF, ("RLEG_TOE", "RLEG_LINK5")),
+        (sensor.as_str(), H6_URDF, ("RLEG_FSENSOR11", "LLEG_LINK5")),
+    ] {
+        match load(cfg, urdf) {
+            Err(LoadError::NotOnFoot { frame, foot }) => {
+                assert_eq!((frame.as_str(), foot.as_str()), want)
+            }
+            other => panic!("expected NotOnFoot {want:?}, got {other:?}"),
         }
-        other => panic!("expected NotOnFoot, got {other:?}"),
     }
 }
 

@@ -17,19 +17,9 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
-fn published(rel: &str) -> PathBuf {
-    let root = Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../target/published-robots"
-    ));
-    let p = root.join(rel);
-    assert!(
-        p.is_file(),
-        "{} is missing: run `bash scripts/fetch-robots.sh` first (scripts/test.sh does)",
-        p.display()
-    );
-    p
-}
+#[path = "../../../robots/tests/support/published.rs"]
+mod support;
+use support::published;
 
 type Tri = [[f32; 3]; 3];
 

@@ -89,23 +89,27 @@ fn h6_stands_on_its_soles() {
     );
 }
 
+/// The closed loop on `fps`, as commanded (no clamp, the walk's step time).
+fn walk(
+    robot: &LoadedRobot,
+    lib: &[u8],
+    fps: &[Footprint],
+    cfg: &LoopConfig,
+    log: Option<&Path>,
+) -> gaitmix_sim::report::Report {
+    let script = Script::Footprints {
+        list: fps,
+        clamp: false,
+        step_times: &[],
+    };
+    run(robot, lib, script, cfg, log, &mut |_| {}).expect("runs")
+}
+
 #[test]
 fn h6_walks_six_steps_in_the_closed_loop() {
     let (robot, lib) = h6();
     let fps = vec![Footprint::from_mm_deg(90.0, 0.0, 0.0); 6];
-    let r = run(
-        &robot,
-        &lib,
-        Script::Footprints {
-            list: &fps,
-            clamp: false,
-            step_times: &[],
-        },
-        &LoopConfig::for_robot(&robot),
-        None,
-        &mut |_| {},
-    )
-    .expect("runs");
+    let r = walk(&robot, &lib, &fps, &LoopConfig::for_robot(&robot), None);
     println!(
         "steps {} fell {} tilt {:.2} deg, ZMP inside {:.3}, footprint error max {:.1} mm, RTF {:.2}",
         r.steps,
@@ -140,19 +144,7 @@ fn same_inputs_give_identical_logs() {
     let mut runs = Vec::new();
     for k in 0..2 {
         let p = dir.join(format!("run{k}.mcap"));
-        let r = run(
-            &robot,
-            &lib,
-            Script::Footprints {
-                list: &fps,
-                clamp: false,
-                step_times: &[],
-            },
-            &cfg,
-            Some(&p),
-            &mut |_| {},
-        )
-        .expect("runs");
+        let r = walk(&robot, &lib, &fps, &cfg, Some(&p));
         let bytes = std::fs::read(&p).expect("log written");
         runs.push((r, read_messages_tolerant(&bytes).expect("readable")));
     }
