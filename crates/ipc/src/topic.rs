@@ -95,6 +95,9 @@ struct Services {
     event: EventFactory<Svc>,
 }
 
+/// A board reader and, for a woken reader, its listener.
+type ReaderPorts = (Reader<Svc, u64>, Option<Listener<Svc>>);
+
 impl Services {
     /// Opens (or creates, with `define` adding every entry) both services of `topic`.
     fn open(
@@ -184,7 +187,7 @@ impl Services {
 
     /// A reader of the board and, when `woken`, a listener for its updates, the listener
     /// first: no update after it can go unnoticed.
-    fn reader(&self, woken: bool) -> Result<(Reader<Svc, u64>, Option<Listener<Svc>>), IpcError> {
+    fn reader(&self, woken: bool) -> Result<ReaderPorts, IpcError> {
         let listener = if woken { Some(self.listener()?) } else { None };
         let reader =
             self.board.reader_builder().create().map_err(|e| {
