@@ -407,14 +407,7 @@ impl<const N: usize> Model<N> {
     /// Analytic geometry of the leg when its structure allows it (see [`LegAnalytic`]).
     fn analytic_geometry(&self, leg: &Leg) -> Option<LegAnalytic> {
         const TOL: f64 = 1e-9;
-        let expected = [
-            Vector3::z(),
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::y(),
-            Vector3::y(),
-            Vector3::x(),
-        ];
+        let expected = ANALYTIC_AXES;
         let mut signs = [1.0; 6];
         for k in 0..6 {
             let l = self.link(leg.links[k]);
@@ -611,6 +604,17 @@ fn unreachable_link() -> ! {
 fn unreachable_leg() -> ! {
     panic!("leg queried on a model that was not finished")
 }
+
+/// The joint axes of a leg the analytic IK solves (hip yaw, hip roll, hip pitch, knee pitch,
+/// ankle pitch, ankle roll: z, x, y, y, y, x of the link frames, each up to its sign).
+pub const ANALYTIC_AXES: [Vector3<f64>; 6] = [
+    Vector3::new(0.0, 0.0, 1.0),
+    Vector3::new(1.0, 0.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(1.0, 0.0, 0.0),
+];
 
 /// Every number of a pose finite.
 pub(crate) fn iso_finite(iso: &Isometry3<f64>) -> bool {

@@ -28,6 +28,18 @@ pub enum StepKind {
     EndTurn,
 }
 
+impl StepKind {
+    /// Every kind, in the order above.
+    pub const ALL: [StepKind; 6] = [
+        StepKind::Start,
+        StepKind::Normal,
+        StepKind::Stop,
+        StepKind::StartTurn,
+        StepKind::RegularTurn,
+        StepKind::EndTurn,
+    ];
+}
+
 /// A mixed step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Step {

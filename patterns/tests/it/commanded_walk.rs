@@ -147,15 +147,8 @@ fn walk(file: &str) {
         worst_yaw.to_degrees()
     );
     let kinds = |k: StepKind| played.iter().filter(|(_, s)| s.kind == k).count();
-    println!(
-        "kinds: start {} normal {} stop {} start-turn {} regular-turn {} end-turn {}",
-        kinds(StepKind::Start),
-        kinds(StepKind::Normal),
-        kinds(StepKind::Stop),
-        kinds(StepKind::StartTurn),
-        kinds(StepKind::RegularTurn),
-        kinds(StepKind::EndTurn),
-    );
+    let counts = StepKind::ALL.map(|k| format!("{k:?} {}", kinds(k)));
+    println!("kinds: {}", counts.join(", "));
 
     // The steps connect: positions 1e-6 m, torso velocity 1e-4 m/s, the reference ZMP 1 mm
     // across each boundary (the bounds of the mixer's connection tests).

@@ -6,9 +6,7 @@
 use gaitmix_core::model::Side;
 use gaitmix_patterns::build::Settings;
 use gaitmix_patterns::fit::{FitError, GridAxis, build_fitted};
-use gaitmix_patterns::verify::{
-    CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps_at,
-};
+use gaitmix_patterns::verify::{CHECK_AVG_MM, CHECK_MAX_MM, paper_checks, sweeps_at};
 
 #[test]
 fn terns_library_builds_at_once_and_gives_the_committed_bytes() {
@@ -96,16 +94,7 @@ fn terns_steps_pass_the_checks_on_both_feet() {
                 );
                 continue;
             }
-            assert!(
-                c.eval.avg * 1e3 <= CELL_AVG_MM
-                    && c.eval.max * 1e3 <= CELL_MAX_MM
-                    && c.eval.min_zmp_margin > 0.0,
-                "{} {}: {:.4} / {:.4} mm",
-                s.name,
-                c.label,
-                c.eval.avg * 1e3,
-                c.eval.max * 1e3
-            );
+            super::verify_bounds::assert_cell(&s.name, c);
             // The feet compared on the sweeps both have (the 1 deg turning-angle sweeps
             // are of left-foot steps only).
             if s.angles == [false, false] {

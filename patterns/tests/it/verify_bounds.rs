@@ -3,10 +3,25 @@
 
 use gaitmix_core::model::Side;
 use gaitmix_patterns::verify::{
-    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, PACE_RATIO, Sweep,
+    ANGLE_RATIO, CELL_AVG_MM, CELL_MAX_MM, CHECK_AVG_MM, CHECK_MAX_MM, Cell, PACE_RATIO, Sweep,
     paper_checks, step_time_sweeps, sweeps_at, sweeps_where,
 };
 use gaitmix_robots::h6::LIBRARY as H6_LIBRARY;
+
+/// A swept cell within verify's bounds: mean and largest whole-body ZMP error, and the ZMP
+/// inside the support polygon.
+pub(super) fn assert_cell(sweep: &str, c: &Cell) {
+    assert!(
+        c.eval.avg * 1e3 <= CELL_AVG_MM
+            && c.eval.max * 1e3 <= CELL_MAX_MM
+            && c.eval.min_zmp_margin > 0.0,
+        "{sweep} {}: average {:.4} mm, max {:.4} mm, margin {:.1} mm",
+        c.label,
+        c.eval.avg * 1e3,
+        c.eval.max * 1e3,
+        c.eval.min_zmp_margin * 1e3
+    );
+}
 
 #[test]
 fn the_paper_checks_and_every_swept_cell_are_within_bounds() {
@@ -68,16 +83,12 @@ fn check(lib: &[u8], angle_step_deg: usize, feet: Feet) -> Vec<Sweep> {
             e.max * 1e3
         );
         assert!(
-            e.avg * 1e3 <= CHECK_AVG_MM,
-            "{name} average {:.4} mm",
-            e.avg * 1e3
+            e.avg * 1e3 <= CHECK_AVG_MM && e.max * 1e3 <= CHECK_MAX_MM && e.min_zmp_margin > 0.0,
+            "{name}: average {:.4} mm, max {:.4} mm, margin {:.1} mm",
+            e.avg * 1e3,
+            e.max * 1e3,
+            e.min_zmp_margin * 1e3
         );
-        assert!(
-            e.max * 1e3 <= CHECK_MAX_MM,
-            "{name} max {:.4} mm",
-            e.max * 1e3
-        );
-        assert!(e.min_zmp_margin > 0.0, "{name} leaves the support polygon");
     }
     let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
     let all = match feet {
@@ -126,26 +137,7 @@ fn check(lib: &[u8], angle_step_deg: usize, feet: Feet) -> Vec<Sweep> {
             assert_eq!(s.cells.len(), 100, "{}: 10 x 10 cells", s.name);
         }
         for c in &s.cells {
-            assert!(
-                c.eval.avg * 1e3 <= CELL_AVG_MM,
-                "{} {}: average {:.4} mm",
-                s.name,
-                c.label,
-                c.eval.avg * 1e3
-            );
-            assert!(
-                c.eval.max * 1e3 <= CELL_MAX_MM,
-                "{} {}: max {:.4} mm",
-                s.name,
-                c.label,
-                c.eval.max * 1e3
-            );
-            assert!(
-                c.eval.min_zmp_margin > 0.0,
-                "{} {}: ZMP outside the support polygon",
-                s.name,
-                c.label
-            );
+            assert_cell(&s.name, c);
         }
     }
     assert_eq!(angle_sweeps, 12);
@@ -187,17 +179,7 @@ fn step_time_sweeps_are_within_2x_of_the_pace_families() {
             f.ratio()
         );
         for c in &s.cells {
-            assert!(
-                c.eval.avg * 1e3 <= CELL_AVG_MM
-                    && c.eval.max * 1e3 <= CELL_MAX_MM
-                    && c.eval.min_zmp_margin > 0.0,
-                "{} {}: avg {:.4} max {:.4} mm, margin {:.1} mm",
-                s.name,
-                c.label,
-                c.eval.avg * 1e3,
-                c.eval.max * 1e3,
-                c.eval.min_zmp_margin * 1e3
-            );
+            assert_cell(&s.name, c);
         }
     }
 }

@@ -251,14 +251,7 @@ fn rigid_body_model(mo: &Motion, leg_link_mass: f64) -> Model<16> {
             mo.inertia,
         ))
         .expect("root");
-    let axes = [
-        Vector3::z(),
-        Vector3::x(),
-        Vector3::y(),
-        Vector3::y(),
-        Vector3::y(),
-        Vector3::x(),
-    ];
+    let axes = gaitmix_core::model::ANALYTIC_AXES;
     for side in Side::BOTH {
         let mut links = [0; 6];
         let mut parent = root;

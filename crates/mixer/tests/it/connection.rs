@@ -268,15 +268,8 @@ fn check_walk(seed: u64, turns: Turns) {
         rec.rejected.len(),
         rec.stops,
     );
-    println!(
-        "kinds: start {} normal {} stop {} start-turn {} regular-turn {} end-turn {}",
-        kinds(StepKind::Start),
-        kinds(StepKind::Normal),
-        kinds(StepKind::Stop),
-        kinds(StepKind::StartTurn),
-        kinds(StepKind::RegularTurn),
-        kinds(StepKind::EndTurn),
-    );
+    let counts = StepKind::ALL.map(|k| format!("{k:?} {}", kinds(k)));
+    println!("kinds: {}", counts.join(", "));
     let mut errs = std::collections::BTreeMap::<String, usize>::new();
     for e in &rec.rejected {
         let name = format!("{e:?}");

@@ -27,29 +27,7 @@ fn walk(sc: Scenario, mean_mm: f64, p95_mm: f64) {
         &mut |_| {},
     )
     .expect("runs");
-    println!(
-        "Tern: {} steps, fell {}, footprint {:.2} mm, ZMP mean {:.1} mm, p95 {:.1} mm, rejected {}",
-        r.steps,
-        r.fell,
-        r.max_footprint_error() * 1e3,
-        r.zmp_error_avg * 1e3,
-        r.zmp_error_p95 * 1e3,
-        r.rejected.len()
-    );
-    assert!(!r.fell, "fell at {:?}", r.fell_at);
-    assert!(!r.cut && r.rejected.is_empty(), "{:?}", r.rejected);
-    assert!(r.max_footprint_error() <= 0.010);
-    assert!(r.max_footprint_yaw_error() <= 2f64.to_radians());
-    assert!(
-        r.zmp_error_avg * 1e3 <= mean_mm,
-        "mean {}",
-        r.zmp_error_avg * 1e3
-    );
-    assert!(
-        r.zmp_error_p95 * 1e3 <= p95_mm,
-        "p95 {}",
-        r.zmp_error_p95 * 1e3
-    );
+    super::zmp_tracking::check("Tern", &r, mean_mm, p95_mm);
 }
 
 #[test]

@@ -33,7 +33,9 @@ fn walk(file: &str, cfg: impl FnOnce(&mut LoopConfig)) -> Report {
     run(&robot, H6_LIBRARY, sc.script(), &c, None, &mut |_| {}).expect("runs")
 }
 
-fn check(name: &str, r: &Report, mean_mm: f64, p95_mm: f64) {
+/// The walk held: no fall, not cut, nothing refused, footprints within 10 mm and 2 degrees of
+/// the command, the ZMP's mean and 95th percentile within the bounds, no IK failure.
+pub(super) fn check(name: &str, r: &Report, mean_mm: f64, p95_mm: f64) {
     println!(
         "{name}: {} steps, fell {}, footprint {:.2} mm / {:.3} deg, ZMP mean {:.1} mm, p95 {:.1} mm, inside {:.4}",
         r.steps,
