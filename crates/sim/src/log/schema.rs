@@ -183,18 +183,34 @@ fn string_array_schema(description: &str) -> Value {
     json!({ "type": "array", "items": { "type": "string" }, "description": description })
 }
 
-fn xyz_schema(title: &str, description: &str) -> Value {
-    json!({
-        "title": title,
+/// An object of numbers, `fields` as (key, description), each one required; with a `title`
+/// where it is a Foxglove schema of its own. (serde_json's objects keep their keys sorted, so
+/// the schema's text is the same whatever the order they are built in.)
+fn numbers_schema(title: Option<&str>, description: &str, fields: &[(&str, &str)]) -> Value {
+    let properties: serde_json::Map<String, Value> = fields
+        .iter()
+        .map(|(key, d)| (key.to_string(), number_schema(d)))
+        .collect();
+    let required: Vec<&str> = fields.iter().map(|(key, _)| *key).collect();
+    let mut s = json!({
         "description": description,
         "type": "object",
-        "properties": {
-            "x": number_schema("x coordinate"),
-            "y": number_schema("y coordinate"),
-            "z": number_schema("z coordinate")
-        },
-        "required": ["x", "y", "z"]
-    })
+        "properties": properties,
+        "required": required
+    });
+    if let Some(t) = title {
+        s["title"] = json!(t);
+    }
+    s
+}
+
+fn xyz_schema(title: &str, description: &str) -> Value {
+    let axes = [
+        ("x", "x coordinate"),
+        ("y", "y coordinate"),
+        ("z", "z coordinate"),
+    ];
+    numbers_schema(Some(title), description, &axes)
 }
 
 fn vector3_schema(description: &str) -> Value {
@@ -202,18 +218,13 @@ fn vector3_schema(description: &str) -> Value {
 }
 
 fn quaternion_schema(description: &str) -> Value {
-    json!({
-        "title": "foxglove.Quaternion",
-        "description": description,
-        "type": "object",
-        "properties": {
-            "x": number_schema("x value"),
-            "y": number_schema("y value"),
-            "z": number_schema("z value"),
-            "w": number_schema("w value")
-        },
-        "required": ["x", "y", "z", "w"]
-    })
+    let parts = [
+        ("x", "x value"),
+        ("y", "y value"),
+        ("z", "z value"),
+        ("w", "w value"),
+    ];
+    numbers_schema(Some("foxglove.Quaternion"), description, &parts)
 }
 
 fn pose_schema(description: &str) -> Value {
@@ -230,43 +241,30 @@ fn pose_schema(description: &str) -> Value {
 }
 
 fn color_schema(description: &str) -> Value {
-    json!({
-        "title": "foxglove.Color",
-        "description": description,
-        "type": "object",
-        "properties": {
-            "r": number_schema("Red value between 0 and 1"),
-            "g": number_schema("Green value between 0 and 1"),
-            "b": number_schema("Blue value between 0 and 1"),
-            "a": number_schema("Alpha value between 0 and 1")
-        },
-        "required": ["r", "g", "b", "a"]
-    })
+    let channels = [
+        ("r", "Red value between 0 and 1"),
+        ("g", "Green value between 0 and 1"),
+        ("b", "Blue value between 0 and 1"),
+        ("a", "Alpha value between 0 and 1"),
+    ];
+    numbers_schema(Some("foxglove.Color"), description, &channels)
 }
 
 fn xy_schema(description: &str) -> Value {
-    json!({
-        "type": "object",
-        "description": description,
-        "properties": {
-            "x": number_schema("World x, m"),
-            "y": number_schema("World y, m")
-        },
-        "required": ["x", "y"]
-    })
+    numbers_schema(
+        None,
+        description,
+        &[("x", "World x, m"), ("y", "World y, m")],
+    )
 }
 
 fn footprint_schema(description: &str) -> Value {
-    json!({
-        "type": "object",
-        "description": description,
-        "properties": {
-            "x": number_schema("World x, m"),
-            "y": number_schema("World y, m"),
-            "yaw": number_schema("Yaw about world z, rad")
-        },
-        "required": ["x", "y", "yaw"]
-    })
+    let pose = [
+        ("x", "World x, m"),
+        ("y", "World y, m"),
+        ("yaw", "Yaw about world z, rad"),
+    ];
+    numbers_schema(None, description, &pose)
 }
 
 fn frame_transform_schema() -> Value {
