@@ -309,28 +309,34 @@ fn unused_primitives_schema(description: &str) -> Value {
 }
 
 fn scene_entity_schema() -> Value {
-    let cube = json!({
-        "title": "foxglove.CubePrimitive",
-        "description": "A primitive representing a cube or rectangular prism",
-        "type": "object",
-        "properties": {
-            "pose": pose_schema("Position of the center of the cube and orientation of the cube"),
-            "size": vector3_schema("Size of the cube along each axis"),
-            "color": color_schema("Color of the cube")
-        },
-        "required": ["pose", "size", "color"]
-    });
-    let sphere = json!({
-        "title": "foxglove.SpherePrimitive",
-        "description": "A primitive representing a sphere or ellipsoid",
-        "type": "object",
-        "properties": {
-            "pose": pose_schema("Position of the center of the sphere and orientation of the sphere"),
-            "size": vector3_schema("Size (diameter) of the sphere along each axis"),
-            "color": color_schema("Color of the sphere")
-        },
-        "required": ["pose", "size", "color"]
-    });
+    // A cube or a sphere: a pose, a size along each axis and a colour.
+    let solid = |title: &str, description: &str, what: &str, size: &str| {
+        json!({
+            "title": title,
+            "description": description,
+            "type": "object",
+            "properties": {
+                "pose": pose_schema(&format!(
+                    "Position of the center of the {what} and orientation of the {what}"
+                )),
+                "size": vector3_schema(size),
+                "color": color_schema(&format!("Color of the {what}"))
+            },
+            "required": ["pose", "size", "color"]
+        })
+    };
+    let cube = solid(
+        "foxglove.CubePrimitive",
+        "A primitive representing a cube or rectangular prism",
+        "cube",
+        "Size of the cube along each axis",
+    );
+    let sphere = solid(
+        "foxglove.SpherePrimitive",
+        "A primitive representing a sphere or ellipsoid",
+        "sphere",
+        "Size (diameter) of the sphere along each axis",
+    );
     let line = json!({
         "title": "foxglove.LinePrimitive",
         "description": "A primitive representing a series of points connected by lines",
