@@ -24,8 +24,8 @@ pub fn run(cmd: &Command) -> anyhow::Result<()> {
     match cmd {
         Command::Recover { input, output } => {
             super::refuse_input(output, std::slice::from_ref(input))?;
-            let bytes =
-                std::fs::read(input).with_context(|| format!("reading {}", input.display()))?;
+            let bytes = gaitmix::core::load::read_at_most(input, gaitmix::sim::log::MAX_LOG_BYTES)
+                .with_context(|| format!("reading {}", input.display()))?;
             let (copy, what) =
                 recover(&bytes).with_context(|| format!("recovering {}", input.display()))?;
             // What holds no MCAP record is no log to recover, whatever its first bytes: an

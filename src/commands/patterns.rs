@@ -67,14 +67,13 @@ fn compact(
     for name in [LIBRARY_FILE, MANIFEST_FILE] {
         super::refuse_input(&out.join(name), &read)?;
     }
-    let full = std::fs::read(&src).with_context(|| format!("reading {}", src.display()))?;
+    let full = read_library(&src)?;
     let bytes = gaitmix_patterns::library::compact(&full, stride)
         .with_context(|| format!("compacting {}", src.display()))?;
     // The manifest names the same patterns (names, corners, footprints, timing, the build's
     // iterations); its figures are measured on the compact library itself.
     let man = dir.join(MANIFEST_FILE);
-    let text =
-        std::fs::read_to_string(&man).with_context(|| format!("reading {}", man.display()))?;
+    let text = read_manifest(&man)?;
     let mut m: Manifest =
         toml::from_str(&text).with_context(|| format!("parsing {}", man.display()))?;
     let figures = gaitmix_patterns::figures::measure(&robot.model, &bytes)
@@ -117,6 +116,21 @@ fn compact(
         full.len() as f64 / bytes.len() as f64
     )?;
     Ok(())
+}
+
+/// A library file, of at most [`gaitmix::robots::MAX_LIBRARY_BYTES`].
+fn read_library(path: &std::path::Path) -> anyhow::Result<Vec<u8>> {
+    gaitmix::core::load::read_at_most(path, gaitmix::robots::MAX_LIBRARY_BYTES)
+        .with_context(|| format!("reading {}", path.display()))
+}
+
+/// The most a manifest is read of, bytes (H6's is 32 kB).
+const MAX_MANIFEST_BYTES: u64 = 64 << 20;
+
+/// A library's manifest, of at most [`MAX_MANIFEST_BYTES`].
+fn read_manifest(path: &std::path::Path) -> anyhow::Result<String> {
+    gaitmix::core::load::read_text_at_most(path, MAX_MANIFEST_BYTES)
+        .with_context(|| format!("reading {}", path.display()))
 }
 
 /// A manifest entry's figures, as the manifest rounds them (mm to 6 decimals, margins to 3).
@@ -217,8 +231,7 @@ ZMP mrg mm: smallest distance of that ZMP inside the support polygon; joint deg:
 
 fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Result<()> {
     let lib_path = dir.join(LIBRARY_FILE);
-    let bytes =
-        std::fs::read(&lib_path).with_context(|| format!("reading {}", lib_path.display()))?;
+    let bytes = read_library(&lib_path)?;
     let robot = super::load_robot(robot)?;
     let lib = PatternLibrary::parse_for(&bytes, robot.model.hash())
         .with_context(|| format!("validating {}", lib_path.display()))?;
@@ -226,8 +239,7 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     let patterns =
         Patterns::new(lib).with_context(|| format!("validating {}", lib_path.display()))?;
     let man_path = dir.join(MANIFEST_FILE);
-    let text = std::fs::read_to_string(&man_path)
-        .with_context(|| format!("reading {}", man_path.display()))?;
+    let text = read_manifest(&man_path)?;
     let man: Manifest =
         toml::from_str(&text).with_context(|| format!("parsing {}", man_path.display()))?;
     if man.pattern.len() != lib.len() {
@@ -255,7 +267,7 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     let pace_names = pace_files(dir)?;
     for name in &pace_names {
         let path = dir.join(name);
-        let pace = std::fs::read(&path).with_context(|| format!("reading {}", path.display()))?;
+        let pace = read_library(&path)?;
         gaitmix::mixer::walker::patterns_of(&bytes, &[&pace], &robot.model)
             .with_context(|| format!("validating {}", path.display()))?;
     }

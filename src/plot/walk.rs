@@ -480,7 +480,8 @@ pub fn plot_log(
     model: &RobotModel,
     title: &str,
 ) -> Result<(WalkTrace, String), PlotError> {
-    let bytes = std::fs::read(log).map_err(|e| PlotError::Log(LogError::Io(e)))?;
+    let bytes = gaitmix_core::load::read_at_most(log, gaitmix_sim::log::MAX_LOG_BYTES)
+        .map_err(|e| PlotError::Log(LogError::Io(e)))?;
     let trace = WalkTrace::from_mcap(&bytes)?;
     let text = svg(&trace, model, title)?;
     Ok((trace, text))

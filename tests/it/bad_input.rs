@@ -497,3 +497,40 @@ fn a_natural_cadence_without_pace_families_is_warned_about() {
         String::from_utf8_lossy(&h6.stderr)
     );
 }
+
+/// `/dev/zero` as a scenario, a robot.toml, a URDF or a library was read until memory ran out:
+/// each file is read up to a stated size, and beyond it the command ends with exit code 1,
+/// naming the file and the size.
+#[test]
+fn a_file_without_end_is_read_up_to_its_limit_and_refused() {
+    let dir = scratch("zero");
+    let robot = dir.join("robot.toml");
+    let text = std::fs::read_to_string(root().join("models/h6/robot.toml")).expect("robot.toml");
+    let urdf_line = text
+        .lines()
+        .find(|l| l.starts_with("urdf = "))
+        .expect("urdf key");
+    std::fs::write(&robot, text.replacen(urdf_line, "urdf = \"/dev/zero\"", 1)).expect("robot");
+    for (args, words) in [
+        (
+            vec!["run", "/dev/zero"],
+            vec!["/dev/zero", "more than 67108864 bytes"],
+        ),
+        (
+            vec!["run", "examples/forward.toml", "--robot", "/dev/zero"],
+            vec!["/dev/zero", "more than 1048576 bytes"],
+        ),
+        (
+            vec!["run", "examples/forward.toml", "--robot", p(&robot)],
+            vec!["/dev/zero", "more than 16777216 bytes"],
+        ),
+        (
+            vec!["run", "examples/forward.toml", "--library", "/dev/zero"],
+            vec!["/dev/zero", "more than 1073741824 bytes"],
+        ),
+    ] {
+        let out = gaitmix(&args);
+        assert_fails(&out, 1, &words, &args.join(" "));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -661,8 +661,34 @@ impl LoadedRobot {
     }
 }
 
-fn read(path: &Path) -> Result<String, LoadError> {
-    std::fs::read_to_string(path).map_err(|source| LoadError::Io {
+/// The most a robot.toml is read of, bytes (H6's is 6 kB).
+pub const MAX_CONFIG_BYTES: u64 = 1 << 20;
+
+/// The bytes of `path`, at most `max`: a longer file (or a device without end, `/dev/zero`) is
+/// an error of kind `FileTooLarge` after `max + 1` bytes, not a read until memory runs out.
+pub fn read_at_most(path: &Path, max: u64) -> std::io::Result<std::vec::Vec<u8>> {
+    use std::io::Read;
+    let mut bytes = std::vec::Vec::new();
+    std::fs::File::open(path)?
+        .take(max.saturating_add(1))
+        .read_to_end(&mut bytes)?;
+    if bytes.len() as u64 > max {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::FileTooLarge,
+            format!("more than {max} bytes (the most this file is read of)"),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// [`read_at_most`] as UTF-8 text.
+pub fn read_text_at_most(path: &Path, max: u64) -> std::io::Result<std::string::String> {
+    std::string::String::from_utf8(read_at_most(path, max)?)
+        .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+}
+
+fn read(path: &Path, max: u64) -> Result<String, LoadError> {
+    read_text_at_most(path, max).map_err(|source| LoadError::Io {
         path: path.to_path_buf(),
         source,
     })
@@ -684,13 +710,13 @@ fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
 
 /// Loads a robot from its `robot.toml` (which names the URDF).
 pub fn load_robot(config: &Path) -> Result<LoadedRobot, LoadError> {
-    let text = read(config)?;
+    let text = read(config, MAX_CONFIG_BYTES)?;
     let cfg: RobotToml = toml::from_str(&text).map_err(|source| LoadError::Config {
         path: config.to_path_buf(),
         source,
     })?;
     let urdf_path = config.parent().unwrap_or(Path::new(".")).join(&cfg.urdf);
-    let urdf_text = read(&urdf_path)?;
+    let urdf_text = read(&urdf_path, MAX_URDF_BYTES as u64)?;
     let robot = parse_urdf(&urdf_text, &urdf_path)?;
     build(&cfg, &robot, urdf_path, urdf_text)
 }

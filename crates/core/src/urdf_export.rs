@@ -141,10 +141,11 @@ struct MeshAttr {
 /// attributes stay, the STL files keep the source units); returns the written URDF's path
 /// (`out_dir` / the URDF's file name). `out_dir` is created if it does not exist.
 pub fn export_resolved(urdf_path: &Path, out_dir: &Path) -> Result<PathBuf, ExportError> {
-    let text = std::fs::read_to_string(urdf_path).map_err(|source| ExportError::Read {
-        path: urdf_path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::load::read_text_at_most(urdf_path, crate::load::MAX_URDF_BYTES as u64)
+        .map_err(|source| ExportError::Read {
+            path: urdf_path.to_path_buf(),
+            source,
+        })?;
     let robot = urdf_rs::read_from_string(&text).map_err(|source| ExportError::Urdf {
         path: urdf_path.to_path_buf(),
         source,

@@ -217,6 +217,9 @@ struct PushToml {
     point_mm: Option<[f64; 3]>,
 }
 
+/// The most a scenario file is read of, bytes (a walk of 100 000 footprints is 3 MB).
+pub const MAX_SCENARIO_BYTES: u64 = 64 << 20;
+
 impl Scenario {
     /// Parses and validates a scenario.
     pub fn parse(text: &str) -> Result<Self, ScenarioError> {
@@ -244,9 +247,9 @@ impl Scenario {
         })
     }
 
-    /// Reads and validates a scenario file.
+    /// Reads and validates a scenario file (of at most [`MAX_SCENARIO_BYTES`]).
     pub fn read(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path)
+        let text = gaitmix_core::load::read_text_at_most(path, MAX_SCENARIO_BYTES)
             .map_err(|e| ScenarioError::Io(path.display().to_string(), e))?;
         Self::parse(&text)
     }

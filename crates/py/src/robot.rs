@@ -34,10 +34,11 @@ pub(crate) fn library_bytes(path: Option<&Path>) -> PyResult<&'static [u8]> {
     } else {
         path.to_path_buf()
     };
-    let bytes = std::fs::read(&file).map_err(|source| Error::ReadLibrary {
-        path: file.clone(),
-        source,
-    })?;
+    let bytes = gaitmix_core::load::read_at_most(&file, gaitmix_robots::MAX_LIBRARY_BYTES)
+        .map_err(|source| Error::ReadLibrary {
+            path: file.clone(),
+            source,
+        })?;
     // Refuse what is not a library before keeping anything.
     PatternLibrary::parse(&bytes).map_err(|source| Error::Library { path: file, source })?;
     keep(bytes)

@@ -144,6 +144,11 @@ def test_library_and_robot_errors(tmp_path):
         gaitmix.Walker(library=str(tmp_path / "nowhere"))
     with pytest.raises(gaitmix.RobotError):
         gaitmix.Robot(str(tmp_path / "robot.toml"))
+    # A file without end is read up to its limit (1 MiB of robot.toml, 1 GiB of library).
+    with pytest.raises(gaitmix.RobotError, match="more than 1048576 bytes"):
+        gaitmix.Robot("/dev/zero")
+    with pytest.raises(gaitmix.LibraryError, match="more than 1073741824 bytes"):
+        gaitmix.Walker(library="/dev/zero")
     with pytest.raises(ValueError):
         gaitmix.Walker(first="middle")
     with pytest.raises(ValueError, match="MAX_TICKS"):

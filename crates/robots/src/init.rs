@@ -533,7 +533,9 @@ pub fn propose_with(
 ) -> Result<Proposal, InitError> {
     choices.check()?;
     let reach = choices.reach;
-    let text = std::fs::read_to_string(urdf_path).map_err(|e| InitError::Urdf(format!("{e}")))?;
+    let text =
+        gaitmix_core::load::read_text_at_most(urdf_path, gaitmix_core::load::MAX_URDF_BYTES as u64)
+            .map_err(|e| InitError::Urdf(format!("{}: {e}", urdf_path.display())))?;
     let robot = urdf_rs::read_from_string(&text).map_err(|e| InitError::Urdf(e.to_string()))?;
     let name = robot.name.clone();
     let tree = Tree::new(robot, urdf_path);

@@ -120,8 +120,13 @@ pub fn paces(
 /// The bytes of the file at `path`.
 #[cfg(feature = "load")]
 fn read(path: std::path::PathBuf) -> Result<std::vec::Vec<u8>> {
-    std::fs::read(&path).map_err(|source| Error::Read { path, source })
+    gaitmix_core::load::read_at_most(&path, MAX_LIBRARY_BYTES)
+        .map_err(|source| Error::Read { path, source })
 }
+
+/// The most a pattern library file is read of, bytes (H6's largest pace family is 11 MB).
+#[cfg(feature = "load")]
+pub const MAX_LIBRARY_BYTES: u64 = 1 << 30;
 
 /// The pattern library of the folder (its `library.gmp`) or file at `path`, or the built-in H6
 /// library when `path` is `None`.

@@ -70,6 +70,10 @@ pub use reader::{
 pub use recover::{Recovered, recover};
 pub use writer::{McapLog, Tee};
 
+/// The most a log is read of to be drawn or recovered, bytes (a walk of H6 logs about 0.15 MB
+/// per simulated second: this is hours of walking).
+pub const MAX_LOG_BYTES: u64 = 4 << 30;
+
 /// Topic of the robot's URDF (`std_msgs/String`-like `{"data": urdf}`), written once at t = 0.
 pub const TOPIC_ROBOT_DESCRIPTION: &str = "/robot_description";
 /// Topic of the world pose of every link (`foxglove.FrameTransforms`, parent [`WORLD_FRAME`]).
