@@ -274,14 +274,6 @@ impl Controller {
             Some(a) => a.as_slice()?.to_vec(),
             None => Vec::new(),
         };
-        let Controller {
-            robot,
-            params,
-            inner,
-            targets,
-            rates,
-        } = self;
-        let model = &robot.model;
         let status = py.detach(|| {
             let readings = SensorReadings {
                 feet,
@@ -289,11 +281,11 @@ impl Controller {
                 torso_rate: rate,
                 q: &q_meas,
             };
-            inner.step(model, params, &r, &readings, targets, rates)
+            self.step_with(&r, readings)
         });
         Ok((
-            PyArray1::from_slice(py, targets),
-            PyArray1::from_slice(py, rates),
+            PyArray1::from_slice(py, &self.targets),
+            PyArray1::from_slice(py, &self.rates),
             ControlStatusPy::from_rs(&status),
         ))
     }

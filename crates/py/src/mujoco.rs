@@ -202,6 +202,7 @@ pub(crate) struct MujocoLoop {
     torque: Vec<f64>,
     demanded: Vec<f64>,
     signs: Vec<f64>,
+    next_signs: Vec<f64>,
     velocity_clamped: Vec<bool>,
 }
 
@@ -301,63 +302,63 @@ impl MujocoLoop {
             };
             self.ctrl.set(self.ctrl_adr[j] + 1, rate);
         }
-        let mut signs = vec![0.0; n];
-        let mut law = vec![0.0; n];
+        // The passes' buffers, kept in the loop (no allocation per tick): the signs of this pass,
+        // the next pass's, and the PD law (which becomes the applied torque).
+        let mut signs = std::mem::take(&mut self.signs);
+        let mut next = std::mem::take(&mut self.next_signs);
+        let mut law = std::mem::take(&mut self.torque);
+        signs.fill(0.0);
         if !self.torque_limit {
             self.call_step();
             self.pd(&mut law);
-            self.torque.copy_from_slice(&law);
             self.demanded.copy_from_slice(&law);
-            self.signs.copy_from_slice(&signs);
-            return;
-        }
-        // SAFETY: `state` holds mj_stateSize(model, sig) numbers (checked at construction).
-        unsafe {
-            (self.get_state)(
-                self.model,
-                self.data,
-                self.state.as_mut_ptr(),
-                self.state_sig,
-            )
-        };
-        for attempt in 0..self.clamp_passes {
-            if attempt > 0 {
-                // SAFETY: as above.
-                unsafe {
-                    (self.set_state)(self.model, self.data, self.state.as_ptr(), self.state_sig)
-                };
-            }
-            self.clamp(&signs);
-            self.call_step();
-            self.pd(&mut law);
-            if attempt == 0 {
-                self.demanded.copy_from_slice(&law);
-            }
-            let new: Vec<f64> = (0..n)
-                .map(|j| {
+        } else {
+            // SAFETY: `state` holds mj_stateSize(model, sig) numbers (checked at construction).
+            unsafe {
+                (self.get_state)(
+                    self.model,
+                    self.data,
+                    self.state.as_mut_ptr(),
+                    self.state_sig,
+                )
+            };
+            for attempt in 0..self.clamp_passes {
+                if attempt > 0 {
+                    // SAFETY: as above.
+                    unsafe {
+                        (self.set_state)(self.model, self.data, self.state.as_ptr(), self.state_sig)
+                    };
+                }
+                self.clamp(&signs);
+                self.call_step();
+                self.pd(&mut law);
+                if attempt == 0 {
+                    self.demanded.copy_from_slice(&law);
+                }
+                for j in 0..n {
                     let s = signs[j];
-                    if s != 0.0 {
+                    next[j] = if s != 0.0 {
                         if s * law[j] < self.effort[j] { 0.0 } else { s }
                     } else if law[j].abs() > self.effort[j] {
                         law[j].signum()
                     } else {
                         s
-                    }
-                })
-                .collect();
-            if new == signs || attempt == self.clamp_passes - 1 {
-                break;
+                    };
+                }
+                if next == signs || attempt == self.clamp_passes - 1 {
+                    break;
+                }
+                std::mem::swap(&mut signs, &mut next);
             }
-            signs = new;
+            for j in 0..n {
+                if signs[j] != 0.0 {
+                    law[j] = signs[j] * self.effort[j];
+                }
+            }
         }
-        for j in 0..n {
-            self.torque[j] = if signs[j] != 0.0 {
-                signs[j] * self.effort[j]
-            } else {
-                law[j]
-            };
-        }
-        self.signs.copy_from_slice(&signs);
+        self.torque = law;
+        self.signs = signs;
+        self.next_signs = next;
     }
 
     /// The sole frame of foot `side`: origin and row-major rotation.
@@ -604,6 +605,7 @@ impl MujocoLoop {
             torque: vec![0.0; n],
             demanded: vec![0.0; n],
             signs: vec![0.0; n],
+            next_signs: vec![0.0; n],
             velocity_clamped: vec![false; n],
         };
         // Every address the loop reads, checked once against the arrays' lengths.
