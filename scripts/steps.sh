@@ -10,3 +10,11 @@ step() {
     last=$SECONDS
     printf '\n==> %s\n' "$*"
 }
+
+# MCAP's zstd compression from the system's libzstd (Debian's libzstd-dev, which .ci/run
+# installs) when pkg-config finds it, instead of compiling the bundled C sources: about 45 s of
+# CPU of every build from nothing. The logs are the same either way (the goldens compare what
+# they hold, not their compressed bytes); without libzstd-dev the bundled copy builds as before.
+if pkg-config --exists libzstd 2>/dev/null; then
+    export ZSTD_SYS_USE_PKG_CONFIG=1
+fi

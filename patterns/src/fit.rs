@@ -15,7 +15,8 @@ use gaitmix_core::library::Family;
 use gaitmix_core::model::RobotModel;
 
 use crate::build::{
-    BuildError, Built, BuiltLibrary, Grid, Models, Settings, build_specs, derive_constants,
+    BuildError, Built, BuiltLibrary, Constants, Grid, Models, Settings, build_specs,
+    derive_constants,
 };
 use crate::design::Spec;
 
@@ -217,55 +218,52 @@ fn fix_for(reason: &str) -> &'static str {
     }
 }
 
+/// [`build_specs`] of `specs`, the patterns no corner can help ([`axis`] `None`: stepping in
+/// place, the start and stop at rest) first: when one of them fails, or misses the quality
+/// bounds and misses are not allowed, the grid cannot help and the others are not built (`None`
+/// in the result). The fit's answer is the same as from building them all, only sooner: it
+/// stops at the first such failure in catalogue order either way.
+#[allow(clippy::too_many_arguments)]
+fn build_in_two_rounds(
+    models: &Models,
+    constants: &Constants,
+    specs: &[Spec],
+    settings: &Settings,
+    threads: usize,
+    allow_misses: bool,
+    progress: &(dyn Fn(usize, usize, &str) + Sync),
+) -> Vec<Option<Result<Built, BuildError>>> {
+    let n = specs.len();
+    let (first, then): (Vec<usize>, Vec<usize>) = (0..n).partition(|&i| axis(&specs[i]).is_none());
+    let mut results: Vec<Option<Result<Built, BuildError>>> = (0..n).map(|_| None).collect();
+    let mut done = 0;
+    for round in [first, then] {
+        let some: Vec<Spec> = round.iter().map(|&i| specs[i].clone()).collect();
+        let built = build_specs(
+            models,
+            constants,
+            &some,
+            settings,
+            threads,
+            &|d, _, name| progress(done + d, n, name),
+        );
+        done += some.len();
+        let mut hopeless = false;
+        for (&i, r) in round.iter().zip(built) {
+            hopeless |= axis(&specs[i]).is_none()
+                && !matches!(&r, Ok(b) if allow_misses || quality(b, settings).is_ok());
+            results[i] = Some(r);
+        }
+        if hopeless {
+            break;
+        }
+    }
+    results
+}
+
 /// Rounds a corner down to whole millimetres.
 fn mm_floor(v: f64) -> f64 {
     (v * 1e3).floor() * 1e-3
-}
-
-/// Builds only the patterns that stand on no corner of the grid (stepping in place, starting and
-/// stopping in place, on each foot the robot needs), with the same bounds as [`build_fitted`]:
-/// the first that fails is the error [`build_fitted`] would end with whatever it shrinks, in a
-/// few seconds instead of a whole catalogue's build. `Ok` says nothing of the corners.
-pub fn check_in_place(
-    model: &RobotModel,
-    settings: &Settings,
-    threads: usize,
-) -> Result<(), FitError> {
-    let models = Models::of(model)?;
-    let constants = derive_constants(model, &settings.grid).map_err(BuildError::from)?;
-    let nominal: Vec<Spec> = models
-        .catalogue(&settings.grid)
-        .into_iter()
-        .filter(|s| axis(s).is_none())
-        .collect();
-    let mut specs = nominal.clone();
-    for (t, f) in settings.other_paces(model) {
-        specs.extend(crate::catalogue::paced(&nominal, f, t * 1e3));
-    }
-    let results = build_specs(
-        &models,
-        &constants,
-        &specs,
-        settings,
-        threads,
-        &|_, _, _| {},
-    );
-    for (spec, r) in specs.iter().zip(results) {
-        let reason = match r {
-            Ok(b) => match quality(&b, settings) {
-                Ok(()) => continue,
-                Err(m) => m.to_string(),
-            },
-            Err(BuildError::Eval { error, .. }) => error.to_string(),
-            Err(e) => e.to_string(),
-        };
-        return Err(FitError::NotTheGrid {
-            pattern: spec.name.clone(),
-            fix: fix_for(&reason),
-            reason,
-        });
-    }
-    Ok(())
 }
 
 /// Builds the library on the grid of `settings`, shrinking corners whose patterns fail or miss
@@ -297,14 +295,23 @@ pub fn build_fitted(
         for &(t, f) in &paces {
             specs.extend(crate::catalogue::paced(&nominal, f, t * 1e3));
         }
-        let results = build_specs(&models, &constants, &specs, &s, threads, &|d, n, name| {
-            progress(attempt, d, n, name)
-        });
+        let results = build_in_two_rounds(
+            &models,
+            &constants,
+            &specs,
+            &s,
+            threads,
+            allow_misses,
+            &|d, n, name| progress(attempt, d, n, name),
+        );
         // The first failure of each corner, in catalogue order; failures no corner can help.
         let mut failed: Vec<(GridAxis, String, String)> = Vec::new();
         let mut misses = Vec::new();
         let mut patterns = Vec::with_capacity(specs.len());
         for (spec, r) in specs.iter().zip(results) {
+            // Not built: a pattern no corner can help failed in the first round, and the loop
+            // stops at it below.
+            let Some(r) = r else { continue };
             let reason = match r {
                 Ok(b) => match quality(&b, settings) {
                     Ok(()) => {

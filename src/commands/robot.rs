@@ -265,17 +265,6 @@ fn search(
                             }
                             tried += 1;
                             let p = propose_with(urdf, dir, &c)?;
-                            // Stepping in place first (seconds): no grid helps when it fails.
-                            let settings = gaitmix::patterns::build::Settings::for_robot(&p.robot);
-                            if gaitmix::patterns::fit::check_in_place(
-                                &p.robot.model,
-                                &settings,
-                                threads,
-                            )
-                            .is_err()
-                            {
-                                continue;
-                            }
                             match build(&p, threads) {
                                 (Ok(f), t) => {
                                     let area = f.grid.x * f.grid.y;
@@ -295,6 +284,10 @@ fn search(
                                         best = Some((c, f, t));
                                     }
                                 }
+                                // Stepping, starting or stopping in place fails: no grid
+                                // helps (`build_fitted` builds those first and stops, in
+                                // seconds). Most timings that fail fail there; not listed.
+                                (Err(gaitmix::patterns::fit::FitError::NotTheGrid { .. }), _) => {}
                                 (Err(e), _) => eprintln!(
                                     "  torso {:.0} mm, sole frame {:.0} % inwards, step {:.0} ms, double support {:.0} %, start/stop x{start_stop}: {e}",
                                     p.robot.model.params.torso_height * 1e3,
