@@ -81,9 +81,27 @@ fn main() -> ExitCode {
                 eprintln!("{r}");
                 return ExitCode::from(commands::SomeRefused::EXIT_CODE);
             }
-            // As `fn main() -> anyhow::Result<()>` prints it.
-            eprintln!("Error: {e:?}");
+            eprintln!("Error: {}", error_report(&e));
             ExitCode::FAILURE
         }
     }
+}
+
+/// An error and its causes as `fn main() -> anyhow::Result<()>` prints them, without the
+/// backtrace anyhow adds when `RUST_BACKTRACE` is set in the user's shell: a CLI error is about
+/// the input, and the stack of the program that read it says nothing to whoever gave it.
+fn error_report(e: &anyhow::Error) -> String {
+    let mut out = e.to_string();
+    let causes: Vec<String> = e.chain().skip(1).map(|c| c.to_string()).collect();
+    match causes.as_slice() {
+        [] => {}
+        [one] => out.push_str(&format!("\n\nCaused by:\n    {one}")),
+        many => {
+            out.push_str("\n\nCaused by:");
+            for (i, c) in many.iter().enumerate() {
+                out.push_str(&format!("\n    {i}: {c}"));
+            }
+        }
+    }
+    out
 }

@@ -51,6 +51,26 @@ fn robot_with(dir: &Path, from: &str, to: &str) -> PathBuf {
     path
 }
 
+/// An error says what is wrong with the input and why, with its causes, and no backtrace even
+/// when the user's shell sets `RUST_BACKTRACE` (anyhow prints one then).
+#[test]
+fn an_error_has_its_causes_and_no_backtrace_whatever_the_shell_sets() {
+    let dir = scratch("backtrace");
+    let robot = robot_with(&dir, "front_mm = 110.0", "front_mm = 111.0");
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .args(["run", "examples/forward.toml", "--robot", p(&robot)])
+        .current_dir(root())
+        .env("RUST_BACKTRACE", "1")
+        .env("RUST_LIB_BACKTRACE", "1")
+        .stdin(Stdio::null())
+        .output()
+        .expect("the CLI starts");
+    assert_fails(&out, 1, &["Error: ", "built for another robot"], "run");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("backtrace"), "{stderr}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `build-patterns` with `walk.sample_ms = 5000` (or 1000) panicked in the cart-table solver;
 /// `1e-6` and `normal_step_ms = 1e9` aborted out of memory.
 #[test]

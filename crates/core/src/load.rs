@@ -169,6 +169,23 @@ pub enum LoadError {
     /// Two joints share a name.
     #[error("two joints are named `{0}`")]
     DuplicateJoint(String),
+    /// A link or a joint has an empty name (robot.toml could not name it).
+    #[error("a {0} of the URDF has an empty name")]
+    EmptyName(&'static str),
+    /// A leg lists one load-cell frame twice (each would count the same force twice).
+    #[error("legs.{side}.sensor_frames lists `{frame}` more than once")]
+    DuplicateSensor {
+        /// Which leg, `left` or `right`.
+        side: &'static str,
+        /// The frame.
+        frame: String,
+    },
+    /// A leg joint follows another joint (URDF `<mimic>`): the leg's six joints must each be
+    /// driven on their own for its inverse kinematics.
+    #[error(
+        "leg joint `{0}` has a <mimic> element: a leg's six joints must each move on their own"
+    )]
+    MimicInLeg(String),
     /// A movable joint's effort limit (the simulator's torque limit) is NaN, infinite or
     /// negative.
     #[error("joint `{joint}` has effort limit {effort} N·m; it must be finite and >= 0")]
@@ -769,6 +786,12 @@ fn check_names(robot: &urdf_rs::Robot) -> Result<(), LoadError> {
             robot.links.len()
         )));
     }
+    if robot.links.iter().any(|l| l.name.is_empty()) {
+        return Err(LoadError::EmptyName("link"));
+    }
+    if robot.joints.iter().any(|j| j.name.is_empty()) {
+        return Err(LoadError::EmptyName("joint"));
+    }
     let mut links = std::collections::BTreeSet::new();
     for l in &robot.links {
         if !links.insert(l.name.as_str()) {
@@ -988,6 +1011,13 @@ fn build(
         .ok_or_else(|| ModelError::MissingLink(model::name(&cfg.torso_link).unwrap_or_default()))?;
     model.set_torso(torso)?;
     for (side, leg_cfg) in [(Side::Left, &cfg.legs.left), (Side::Right, &cfg.legs.right)] {
+        if let Some(j) = robot
+            .joints
+            .iter()
+            .find(|j| j.mimic.is_some() && leg_cfg.joints.contains(&j.name))
+        {
+            return Err(LoadError::MimicInLeg(j.name.clone()));
+        }
         let leg = build_leg(&model, side, leg_cfg)?;
         model.set_leg(side, leg);
     }
@@ -1429,6 +1459,14 @@ fn build_leg(model: &RobotModel, side: Side, cfg: &LegToml) -> Result<Leg, LoadE
     };
     if cfg.sensor_frames.len() > MAX_SENSORS {
         return Err(ModelError::TooManySensors(side).into());
+    }
+    for (k, name) in cfg.sensor_frames.iter().enumerate() {
+        if cfg.sensor_frames[..k].contains(name) {
+            return Err(LoadError::DuplicateSensor {
+                side: if side == Side::Left { "left" } else { "right" },
+                frame: name.clone(),
+            });
+        }
     }
     let mut sensors = [Vector3::zeros(); MAX_SENSORS];
     for (s, name) in sensors.iter_mut().zip(&cfg.sensor_frames) {

@@ -156,7 +156,22 @@ pub enum ModelError {
     },
     /// Any other non-finite number.
     NotFinite(&'static str),
+    /// A length farther from its link than [`MAX_OFFSET`]: finite, but no robot's (its squares
+    /// and sums overflow to infinity in the dynamics).
+    TooFar {
+        /// The link.
+        link: Name,
+        /// What: the joint origin, the centre of mass.
+        what: &'static str,
+        /// The largest coordinate, m.
+        metres: f64,
+    },
 }
+
+/// Farthest a joint origin or a centre of mass may lie from its link's frame, m. A humanoid's
+/// longest link is under a metre; 100 m leaves room for any robot and keeps every product of
+/// the kinematics and dynamics finite.
+pub const MAX_OFFSET: f64 = 100.0;
 
 impl fmt::Display for ModelError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -218,6 +233,10 @@ impl fmt::Display for ModelError {
                 expected,
             } => write!(f, "robot.toml: {key} = {} {expected}", significant(*value)),
             ModelError::NotFinite(what) => write!(f, "{what} is not finite"),
+            ModelError::TooFar { link, what, metres } => write!(
+                f,
+                "link `{link}`: {what} lies {metres:e} m from the frame it is given in, more than {MAX_OFFSET} m: not a robot's"
+            ),
         }
     }
 }
@@ -643,6 +662,15 @@ fn validate_link(l: &Link) -> Result<(), ModelError> {
     if !iso_finite(&l.origin) {
         return Err(ModelError::NotFinite("a joint origin"));
     }
+    let far = |what, v: &Vector3<f64>| match v.amax() {
+        m if m > MAX_OFFSET => Err(ModelError::TooFar {
+            link: l.name.clone(),
+            what,
+            metres: m,
+        }),
+        _ => Ok(()),
+    };
+    far("its joint origin", &l.origin.translation.vector)?;
     if !l.mass.is_finite() || l.mass < 0.0 {
         return Err(ModelError::BadMass {
             link: l.name.clone(),
@@ -652,6 +680,7 @@ fn validate_link(l: &Link) -> Result<(), ModelError> {
     if !l.com.iter().all(|v| v.is_finite()) {
         return Err(ModelError::NotFinite("a centre of mass"));
     }
+    far("its centre of mass", &l.com)?;
     let i = &l.inertia;
     let symmetric = (i - i.transpose()).amax() <= 1e-12 * (1.0 + i.amax());
     if !i.iter().all(|v| v.is_finite())

@@ -23,13 +23,14 @@
 //! [[push]]                # optional, any number: a force on the torso (the simulators apply it)
 //! t_s = 3.5               # start, s
 //! duration_s = 0.1        # how long, s (> 0)
-//! force_n = [250, 0, 0]   # world frame, N
+//! force_n = [250, 0, 0]   # world frame, N (each within ±100000)
 //! point_mm = [0, 0, 100]  # optional: where, in the torso link's frame (default: its centre of mass)
 //! ```
 //!
 //! Refused here, with the entry named: both or neither of `[[step]]` and `[[input]]`, unknown
 //! keys, non-finite numbers, input components outside [-1, 1], input times that are negative
-//! or out of order, pushes with a negative start or a duration that is not positive. Footprints beyond the robot's limits are the generator's to refuse (or
+//! or out of order, pushes with a negative start, a duration that is not positive, a force
+//! beyond ±100 kN or a point beyond 10 m. Footprints beyond the robot's limits are the generator's to refuse (or
 //! clamp), step by step, since the limits belong to the robot.
 
 use std::path::Path;
@@ -79,11 +80,56 @@ impl Push {
         }
     }
 
+    /// The first field out of its range, as (key, value, what it must be): the start finite and
+    /// at least 0, the duration finite and positive, each force component finite and within
+    /// [`MAX_PUSH_N`], the point finite and within [`MAX_PUSH_POINT`] of the torso frame.
+    pub fn out_of_range(&self) -> Option<(&'static str, f64, &'static str)> {
+        if !(self.t.is_finite() && self.t >= 0.0) {
+            return Some(("t_s", self.t, "must be finite and >= 0"));
+        }
+        if !(self.duration.is_finite() && self.duration > 0.0) {
+            return Some(("duration_s", self.duration, "must be finite and > 0"));
+        }
+        if let Some(&f) = self.force.iter().find(|f| !(f.abs() <= MAX_PUSH_N)) {
+            return Some(("force_n", f, "must be finite, within ±100000 N"));
+        }
+        if let Some(&v) = self
+            .point
+            .iter()
+            .flatten()
+            .find(|v| !(v.abs() <= MAX_PUSH_POINT))
+        {
+            return Some(("point_mm", v * 1e3, "must be finite, within ±10000 mm"));
+        }
+        None
+    }
+
     /// True while the push acts at time `t` (s): from its start, for its duration.
     pub fn acts_at(&self, t: f64) -> bool {
         t >= self.t && t < self.t + self.duration
     }
 }
+
+/// A number as a message shows it: in full up to a billion, in exponent form beyond (`1e300`,
+/// not its 301 digits).
+struct Short(f64);
+
+impl core::fmt::Display for Short {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.0.is_finite() && self.0.abs() >= 1e9 {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
+}
+
+/// Largest force component of a push, N: ten tonnes-force, far beyond what any robot
+/// survives, and small enough that the simulators' single-precision forces stay finite.
+pub const MAX_PUSH_N: f64 = 1e5;
+
+/// Farthest a push's point may lie from the torso's frame, m.
+pub const MAX_PUSH_POINT: f64 = 10.0;
 
 /// A validated scenario.
 #[derive(Clone, Debug, PartialEq)]
@@ -119,7 +165,7 @@ pub enum ScenarioError {
     #[error("the scenario has both [[step]] and [[input]] entries: give one of the two")]
     Both,
     /// A number that is NaN or infinite, or out of its range.
-    #[error("{entry} {index}: {key} = {value} {expected}")]
+    #[error("{entry} {index}: {key} = {} {expected}", Short(*value))]
     Value {
         /// `step`, `input` or `push`.
         entry: &'static str,
@@ -413,49 +459,16 @@ fn timeline(inputs: &[InputToml]) -> Result<Vec<TimedInput>, ScenarioError> {
 fn pushes(list: &[PushToml]) -> Result<Vec<Push>, ScenarioError> {
     let mut out = Vec::with_capacity(list.len());
     for (i, p) in list.iter().enumerate() {
-        let index = i + 1;
-        check(
-            "push",
-            index,
-            "t_s",
-            p.t_s,
-            p.t_s.is_finite() && p.t_s >= 0.0,
-            "must be finite and >= 0",
-        )?;
-        check(
-            "push",
-            index,
-            "duration_s",
-            p.duration_s,
-            p.duration_s.is_finite() && p.duration_s > 0.0,
-            "must be finite and > 0",
-        )?;
-        for v in p.force_n {
-            check(
-                "push",
-                index,
-                "force_n",
-                v,
-                v.is_finite(),
-                "is not a finite number",
-            )?;
-        }
-        for v in p.point_mm.iter().flatten() {
-            check(
-                "push",
-                index,
-                "point_mm",
-                *v,
-                v.is_finite(),
-                "is not a finite number",
-            )?;
-        }
-        out.push(Push {
+        let push = Push {
             t: p.t_s,
             duration: p.duration_s,
             force: p.force_n,
             point: p.point_mm.map(|m| m.map(|v| v * 1e-3)),
-        });
+        };
+        if let Some((key, value, why)) = push.out_of_range() {
+            check("push", i + 1, key, value, false, why)?;
+        }
+        out.push(push);
     }
     Ok(out)
 }

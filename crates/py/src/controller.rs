@@ -64,10 +64,10 @@ fn foot(
         ))),
         (Some(w), None) => {
             let w = w.as_slice()?;
-            if w.len() != 6 {
+            if w.len() != 6 || w.iter().any(|v| !v.is_finite()) {
                 return Err(PyValueError::new_err(format!(
-                    "{name}_wrench: 6 numbers (fx, fy, fz, mx, my, mz), got {}",
-                    w.len()
+                    "{name}_wrench: 6 finite numbers (fx, fy, fz, mx, my, mz), got {:?}",
+                    w
                 )));
             }
             Ok(FootSensing::Wrench {
@@ -77,10 +77,15 @@ fn foot(
         }
         (None, Some(c)) => {
             let c = c.as_slice()?;
-            if c.len() != n_sensors {
+            if c.len() != n_sensors || c.iter().any(|v| !v.is_finite()) {
                 return Err(PyValueError::new_err(format!(
-                    "{name}_cells: {n_sensors} forces (the foot's sensor_frames), got {}",
-                    c.len()
+                    "{name}_cells: {n_sensors} finite forces (the foot's sensor_frames), got {}{}",
+                    c.len(),
+                    if c.len() == n_sensors {
+                        ", not all finite"
+                    } else {
+                        ""
+                    }
                 )));
             }
             let mut f = [0.0; MAX_SENSORS];
@@ -266,12 +271,44 @@ impl Controller {
             )?,
         ];
         let rot = match torso_quat {
-            Some((w, x, y, z)) => UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
+            Some((w, x, y, z)) => {
+                let q = Quaternion::new(w, x, y, z);
+                // A unit quaternion to rounding (an IMU's output), normalised here.
+                if !(q.coords.iter().all(|v| v.is_finite()) && (q.norm() - 1.0).abs() <= 1e-3) {
+                    return Err(PyValueError::new_err(format!(
+                        "torso_quat: a finite unit quaternion (w, x, y, z), got ({w}, {x}, {y}, {z})"
+                    )));
+                }
+                UnitQuaternion::from_quaternion(q)
+            }
             None => UnitQuaternion::identity(),
         };
-        let rate = torso_rate.map_or(Vector3::zeros(), |(x, y, z)| Vector3::new(x, y, z));
+        let rate = match torso_rate {
+            Some((x, y, z)) if [x, y, z].iter().all(|v| v.is_finite()) => Vector3::new(x, y, z),
+            Some(v) => {
+                return Err(PyValueError::new_err(format!(
+                    "torso_rate: 3 finite numbers (rad/s), got {v:?}"
+                )));
+            }
+            None => Vector3::zeros(),
+        };
         let q_meas: Vec<f64> = match q {
-            Some(a) => a.as_slice()?.to_vec(),
+            Some(a) => {
+                let v = a.as_slice()?.to_vec();
+                if v.len() != m.n_q() || v.iter().any(|x| !x.is_finite()) {
+                    return Err(PyValueError::new_err(format!(
+                        "q: {} finite joint angles (Robot.joint_names order), got {}{}",
+                        m.n_q(),
+                        v.len(),
+                        if v.len() == m.n_q() {
+                            ", not all finite"
+                        } else {
+                            ""
+                        }
+                    )));
+                }
+                v
+            }
             None => Vec::new(),
         };
         let status = py.detach(|| {

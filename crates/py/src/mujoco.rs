@@ -668,6 +668,20 @@ impl MujocoLoop {
                 point: p.map(|p| [p.0, p.1, p.2]),
             })
             .collect();
+        // The scenario's own bounds on each push (its start, duration, force and point).
+        for (i, p) in pushes.iter().enumerate() {
+            let same = gaitmix_mixer::scenario::Push {
+                t: p.start,
+                duration: p.end - p.start,
+                force: p.force,
+                point: p.point,
+            };
+            if let Some((key, value, why)) = same.out_of_range() {
+                return Err(PyValueError::new_err(format!(
+                    "pushes[{i}]: {key} {value} {why}"
+                )));
+            }
+        }
         let dt = walker.dt;
         let n = self.kp.len();
         let mut readings: std::collections::VecDeque<Reading> =

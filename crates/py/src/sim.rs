@@ -192,12 +192,12 @@ pub(crate) fn simulate(
         .into_iter()
         .map(|(t, duration, fx, fy, fz)| Push::at_com(t, duration, [fx, fy, fz]))
         .collect();
-    if pushes.iter().any(|p| {
-        !(p.t.is_finite() && p.duration.is_finite() && p.force.iter().all(|f| f.is_finite()))
-    }) {
-        return Err(PyValueError::new_err(
-            "pushes must be finite (t_s, duration_s, fx, fy, fz)",
-        ));
+    for (i, p) in pushes.iter().enumerate() {
+        if let Some((key, value, why)) = p.out_of_range() {
+            return Err(PyValueError::new_err(format!(
+                "pushes[{i}]: {key} {value} {why}"
+            )));
+        }
     }
     let robot = robot_or_h6(robot)?;
     let lib = library_bytes(library.as_deref())?;

@@ -86,10 +86,35 @@ def test_a_zmp_error_moves_the_torso_towards_it():
 def test_bad_readings_are_refused():
     ctl = gaitmix.Controller()
     t = gaitmix.Walker().tick()
-    with pytest.raises(ValueError, match="6 numbers"):
+    with pytest.raises(ValueError, match="6 finite numbers"):
         ctl.step(t, np.zeros(5))
-    with pytest.raises(ValueError, match="12 forces"):
+    with pytest.raises(ValueError, match="12 finite forces"):
         ctl.step(t, left_cells=np.zeros(3))
+    # Every reading finite, the quaternion a unit one, q one angle per joint: a NaN or an inf
+    # from a sensor is refused, not fed to the balancer.
+    wrench = np.array([0.0, 0.0, 300.0, 0.0, 0.0, 0.0])
+    for bad in (math.nan, math.inf):
+        w = wrench.copy()
+        w[3] = bad
+        with pytest.raises(ValueError, match="left_wrench: 6 finite"):
+            ctl.step(t, w)
+        cells = np.full(12, 25.0)
+        cells[7] = bad
+        with pytest.raises(ValueError, match="right_cells: 12 finite forces.*not all finite"):
+            ctl.step(t, right_cells=cells)
+        with pytest.raises(ValueError, match="torso_quat"):
+            ctl.step(t, torso_quat=(bad, 0.0, 0.0, 0.0))
+        with pytest.raises(ValueError, match="torso_rate"):
+            ctl.step(t, torso_rate=(0.0, bad, 0.0))
+    with pytest.raises(ValueError, match="torso_quat"):
+        ctl.step(t, torso_quat=(0.0, 0.0, 0.0, 0.0))
+    n = len(gaitmix.Robot().joint_names)
+    with pytest.raises(ValueError, match=f"q: {n} finite joint angles"):
+        ctl.step(t, q=np.zeros(n - 1))
+    q = np.zeros(n)
+    q[0] = math.nan
+    with pytest.raises(ValueError, match="not all finite"):
+        ctl.step(t, q=q)
     with pytest.raises(ValueError, match="not both"):
         ctl.step(t, np.zeros(6), left_cells=np.zeros(12))
     with pytest.raises(ValueError, match="14"):

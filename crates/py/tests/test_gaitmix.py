@@ -204,6 +204,15 @@ def test_simulate_refuses_bad_arguments():
         gaitmix.simulate(footprints=[(90, 0, 0)], max_s=math.inf)
     with pytest.raises(ValueError, match="pushes"):
         gaitmix.simulate(footprints=[(90, 0, 0)], pushes=[(1.0, 0.1, math.nan, 0.0, 0.0)])
+    # The scenario's bounds on a push (a 1e300 N push and a negative duration were ignored,
+    # the walk reported as unpushed).
+    for push, key in [
+        ((3.5, 0.1, 1e300, 0.0, 0.0), "force_n"),
+        ((3.5, -0.1, 200.0, 0.0, 0.0), "duration_s"),
+        ((-1.0, 0.1, 200.0, 0.0, 0.0), "t_s"),
+    ]:
+        with pytest.raises(ValueError, match=f"pushes\\[1\\]: {key}"):
+            gaitmix.simulate(footprints=[(90, 0, 0)], pushes=[(1.0, 0.1, 50.0, 0.0, 0.0), push])
     with pytest.raises(gaitmix.SimError):
         gaitmix.simulate(footprints=[(90, 0, 0)], log="/nonexistent/dir/walk.mcap")
     # Push stepping's parameters: out of range or NaN is refused before anything runs.

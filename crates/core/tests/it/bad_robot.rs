@@ -242,3 +242,72 @@ fn an_inertia_no_rigid_body_has_is_refused() {
     }
     assert!(load(H6_ROBOT_TOML, H6_URDF).is_ok());
 }
+
+/// Numbers that are finite but no robot's: a joint origin or a centre of mass 1e308 m away
+/// (the CoM became infinite downstream), refused at load, the link named.
+#[test]
+fn an_origin_or_a_com_beyond_any_robot_is_refused_naming_the_link() {
+    for (from, to, what) in [
+        (
+            r#"<origin xyz="-0.02 0 -0.25" rpy="0 0 0"/>"#,
+            r#"<origin xyz="1e308 0 -0.25" rpy="0 0 0"/>"#,
+            "joint origin",
+        ),
+        (
+            r#"<origin xyz="-0.005 0 -0.1225" rpy="0 0 0"/>"#,
+            r#"<origin xyz="-0.005 0 -101" rpy="0 0 0"/>"#,
+            "centre of mass",
+        ),
+    ] {
+        match load(H6_ROBOT_TOML, &edit(H6_URDF, from, to)) {
+            Err(e @ LoadError::Model(ModelError::TooFar { .. })) => {
+                let text = e.to_string();
+                assert!(text.contains("LLEG_LINK3") && text.contains(what), "{text}");
+            }
+            other => panic!("{to}: expected TooFar, got {other:?}"),
+        }
+    }
+    // 100 m is the bound: 99 m still loads (as a model; it walks nowhere).
+    let near = edit(
+        H6_URDF,
+        r#"<origin xyz="-0.005 0 -0.1225" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.005 0 -99" rpy="0 0 0"/>"#,
+    );
+    assert!(load(H6_ROBOT_TOML, &near).is_ok());
+}
+
+/// A load cell listed twice counted its force twice (the measured ZMP error grew from 12 to
+/// 63 mm in the closed loop); a `<mimic>` on a leg joint couples two of the six joints the IK
+/// solves independently; an empty joint name cannot be named in robot.toml. Each refused.
+#[test]
+fn a_repeated_load_cell_a_mimic_leg_joint_and_an_empty_name_are_refused() {
+    let twice = edit(H6_ROBOT_TOML, "\"LLEG_FSENSOR1\",", "\"LLEG_FSENSOR0\",");
+    match load(&twice, H6_URDF) {
+        Err(LoadError::DuplicateSensor { side, frame }) => {
+            assert_eq!((side, frame.as_str()), ("left", "LLEG_FSENSOR0"));
+        }
+        other => panic!("expected DuplicateSensor, got {other:?}"),
+    }
+    let mimic = edit(
+        H6_URDF,
+        r#"<origin xyz="-0.02 0 -0.25" rpy="0 0 0"/>"#,
+        r#"<origin xyz="-0.02 0 -0.25" rpy="0 0 0"/><mimic joint="LLEG_HIP_P" multiplier="1"/>"#,
+    );
+    match load(H6_ROBOT_TOML, &mimic) {
+        Err(e @ LoadError::MimicInLeg(_)) => assert!(e.to_string().contains("LLEG_KNEE_P")),
+        other => panic!("expected MimicInLeg, got {other:?}"),
+    }
+    let empty = edit(
+        H6_URDF,
+        r#"<joint name="HEAD_FIXED_R" type="fixed">"#,
+        r#"<joint name="" type="fixed">"#,
+    );
+    assert!(
+        matches!(
+            load(H6_ROBOT_TOML, &empty),
+            Err(LoadError::EmptyName("joint"))
+        ),
+        "{:?}",
+        load(H6_ROBOT_TOML, &empty).err()
+    );
+}

@@ -131,6 +131,15 @@ fn pushes_are_read_in_si_units_and_bad_ones_refused() {
             "t_s = 1.0\nduration_s = 0.1\nforce_n = [1, 0, 0]\npoint_mm = [0, nan, 0]",
             "push 1: point_mm = NaN",
         ),
+        // Finite, but beyond any push a robot meets (single-precision physics made it inf).
+        (
+            "t_s = 1.0\nduration_s = 0.1\nforce_n = [0, 1e300, 0]",
+            "push 1: force_n = 1e300",
+        ),
+        (
+            "t_s = 1.0\nduration_s = 0.1\nforce_n = [1, 0, 0]\npoint_mm = [0, 0, 2e4]",
+            "push 1: point_mm = 20000",
+        ),
         (
             "t_s = 1.0\nduration_s = 0.1\nforce_n = [1, 0]",
             "invalid length 2",
