@@ -35,6 +35,26 @@ struct Running {
     status: Option<ExitStatus>,
     /// Stopped by launch itself (not a failure).
     stopped: bool,
+    /// Since when its process has been stopped (SIGSTOP, a debugger's stop), if it is.
+    stopped_since: Option<Instant>,
+    /// Taken for frozen and killed (a failure).
+    frozen: bool,
+}
+
+/// How long a node may stay stopped before launch takes it for frozen: longer than a debugger's
+/// breakpoint glance or a short SIGSTOP the run survives, short enough that a node frozen for
+/// good ends the run within a few seconds.
+const FROZEN: Duration = Duration::from_secs(2);
+
+/// The process is stopped (state `T` or `t` in /proc/PID/stat): it runs no code until SIGCONT.
+fn is_stopped(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat"))
+        .ok()
+        .and_then(|s| {
+            s.rsplit_once(')')
+                .map(|(_, rest)| rest.trim_start().starts_with(['T', 't']))
+        })
+        .unwrap_or(false)
 }
 
 fn describe(s: &ExitStatus) -> String {
@@ -162,6 +182,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             child,
             status: None,
             stopped: false,
+            stopped_since: None,
+            frozen: false,
         });
     }
     if let Some(p) = &args.pids {
@@ -187,6 +209,44 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if children.iter().all(|c| c.status.is_some()) {
             break;
         }
+        // A node stopped for FROZEN answers nobody: killed, and the run ended as on Ctrl-C (the
+        // robot first; when the robot is the frozen one, every other node at once).
+        let mut froze = None;
+        for c in children
+            .iter_mut()
+            .filter(|c| c.status.is_none() && !c.frozen)
+        {
+            if !is_stopped(c.child.id()) {
+                c.stopped_since = None;
+                continue;
+            }
+            let since = *c.stopped_since.get_or_insert_with(Instant::now);
+            if since.elapsed() >= FROZEN {
+                eprintln!(
+                    "[launch] {} has been stopped for {} s (SIGSTOP or a debugger): frozen, killing it and ending the run",
+                    c.module.name(),
+                    FROZEN.as_secs()
+                );
+                let _ = c.child.kill();
+                c.frozen = true;
+                froze = Some(c.module);
+            }
+        }
+        if let Some(m) = froze
+            && !stopping
+        {
+            stopping = true;
+            for c in children
+                .iter_mut()
+                .filter(|c| c.status.is_none() && !c.frozen)
+            {
+                if m == Module::Robot || c.module == Module::Robot {
+                    sigterm(&c.child);
+                    c.stopped = true;
+                }
+            }
+            robot_done.get_or_insert_with(Instant::now);
+        }
         if gaitmix_ipc::signal::stop_requested() && !stopping {
             // In order: the robot (the clock) ends the run; the others end with it.
             stopping = true;
@@ -199,9 +259,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             robot_done.get_or_insert_with(Instant::now);
         }
-        // After the run, the nodes end by themselves; a straggler is stopped, logger last.
+        // After the run, the nodes end by themselves; a straggler is stopped, logger last (a
+        // second after the robot when one froze: a node waiting on it in lockstep never ends).
+        let grace = if children.iter().any(|c| c.frozen) {
+            Duration::from_secs(1)
+        } else {
+            Duration::from_secs(5)
+        };
         if let Some(t) = robot_done
-            && t.elapsed() > Duration::from_secs(5)
+            && t.elapsed() > grace
         {
             let order = [
                 Module::MainPlanner,
@@ -245,13 +311,23 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     let failed: Vec<String> = children
         .iter()
-        .filter(|c| !c.stopped && c.status.is_some_and(|s| !s.success()) && !refused(c))
+        .filter(|c| {
+            c.frozen || (!c.stopped && c.status.is_some_and(|s| !s.success()) && !refused(c))
+        })
         .map(|c| {
-            format!(
-                "{} ({})",
-                c.module.name(),
-                c.status.map(|s| describe(&s)).unwrap_or_default()
-            )
+            if c.frozen {
+                format!(
+                    "{} (frozen: stopped for {} s, killed)",
+                    c.module.name(),
+                    FROZEN.as_secs()
+                )
+            } else {
+                format!(
+                    "{} ({})",
+                    c.module.name(),
+                    c.status.map(|s| describe(&s)).unwrap_or_default()
+                )
+            }
         })
         .collect();
     if !failed.is_empty() {

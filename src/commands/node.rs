@@ -7,7 +7,7 @@ use std::time::Duration;
 
 use anyhow::Context;
 use gaitmix::mixer::scenario::Scenario;
-use gaitmix_ipc::Namespace;
+use gaitmix_ipc::{Ipc, Namespace};
 use gaitmix_nodes::robot::{End, RobotOptions, RobotSummary};
 use gaitmix_nodes::{NodeOptions, Timing};
 
@@ -109,6 +109,52 @@ pub struct Args {
     /// Robot: wait for a logger before the first tick.
     #[arg(long)]
     wait_for_logger: bool,
+    /// Give up when no other module of the namespace has started within this long, s (a node
+    /// started alone, or in the wrong namespace): the node ends, its files removed, with an
+    /// error naming the namespace. `gaitmix launch` starts them together.
+    #[arg(long, default_value_t = 60.0)]
+    wait_peers_s: f64,
+}
+
+/// Set when [`watch_for_peers`] gave up: the node was asked to stop because it stood alone.
+static ALONE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// Watches, from a thread of its own, for another module of `ns` than `module`: once one is
+/// alive the watch ends (every wait for a peer has its own deadline from then on); when none
+/// is within `limit`, asks the node to stop, as SIGTERM would, and marks it [`ALONE`].
+fn watch_for_peers(
+    ns: Namespace,
+    module: &'static str,
+    limit: Duration,
+    done: std::sync::Arc<std::sync::atomic::AtomicBool>,
+) -> std::thread::JoinHandle<()> {
+    let watcher = format!("{module}-watch");
+    let t0 = std::time::Instant::now();
+    std::thread::spawn(move || {
+        // An inspector: it lists the namespace's nodes and removes nothing of theirs.
+        let Ok(ipc) = Ipc::inspector(&ns, &watcher) else {
+            return;
+        };
+        loop {
+            let others = ipc.peers().is_ok_and(|p| {
+                p.alive
+                    .iter()
+                    .any(|m| m != module && !m.ends_with("-watch"))
+            });
+            if others
+                || gaitmix_ipc::signal::stop_requested()
+                || done.load(std::sync::atomic::Ordering::SeqCst)
+            {
+                return;
+            }
+            if t0.elapsed() >= limit {
+                ALONE.store(true, std::sync::atomic::Ordering::SeqCst);
+                gaitmix_ipc::signal::request_stop();
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    })
 }
 
 /// The namespace of a run: `--ns`, or the robot's name made a valid namespace.
@@ -175,9 +221,61 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         gaitmix_ipc::clock::realtime(p).context("real-time scheduling")?;
     }
     let name = args.module.name();
+    if !(args.wait_peers_s.is_finite() && args.wait_peers_s > 0.0 && args.wait_peers_s <= 86_400.0)
+    {
+        anyhow::bail!(
+            "--wait-peers-s {} must be a time in (0, 86400] s",
+            args.wait_peers_s
+        );
+    }
+    let done = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let watch = watch_for_peers(
+        opts.ns.clone(),
+        name,
+        Duration::from_secs_f64(args.wait_peers_s),
+        done.clone(),
+    );
+    let ran = run_module(args, name, &robot, &lib, &sc, &opts, cfg, &paces);
+    // The watch's own node ends before the process does (a thread cut off at exit would leave
+    // its files, as a killed node's).
+    done.store(true, std::sync::atomic::Ordering::SeqCst);
+    let _ = watch.join();
+    // The last node of a run started by hand removes the run's files, as `launch` does after
+    // its children; while another module lives, its files are its own.
+    let last = Ipc::inspector(&opts.ns, &format!("{name}-watch"))
+        .and_then(|ipc| ipc.peers())
+        .is_ok_and(|p| p.alive.iter().all(|m| m.ends_with("-watch")));
+    if last {
+        opts.ns.purge_files();
+    }
+    // Alone, whatever the module made of the stop (the robot: its sequence manager never came)
+    // is the consequence; standing alone is the error.
+    if ALONE.load(std::sync::atomic::Ordering::SeqCst) {
+        anyhow::bail!(
+            "no other module of namespace {} started within {} s (--wait-peers-s): start them all with `gaitmix launch`, or each with `gaitmix node MODULE --ns {}`",
+            opts.ns.as_str(),
+            args.wait_peers_s,
+            opts.ns.as_str()
+        );
+    }
+    ran
+}
+
+/// One module's node, to its end.
+#[allow(clippy::too_many_arguments)]
+fn run_module(
+    args: &Args,
+    name: &'static str,
+    robot: &gaitmix::core::load::LoadedRobot,
+    lib: &[u8],
+    sc: &Scenario,
+    opts: &NodeOptions,
+    cfg: gaitmix::sim::closed_loop::LoopConfig,
+    paces: &[&[u8]],
+) -> anyhow::Result<()> {
     match args.module {
         Module::MainPlanner => {
-            let c = gaitmix_nodes::main_planner::MainPlannerNode::new(&opts, sc.script())?.run()?;
+            let c = gaitmix_nodes::main_planner::MainPlannerNode::new(opts, sc.script())?.run()?;
             eprintln!(
                 "[{name}] done: {} queries answered, {} refused",
                 c.handled, c.refused
@@ -185,10 +283,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         Module::Generator => {
             let c = gaitmix_nodes::generator::GeneratorNode::new(
-                &opts,
-                &robot,
-                &lib,
-                &paces,
+                opts,
+                robot,
+                lib,
+                paces,
                 sc.cadence,
                 cfg.capture,
             )?
@@ -200,10 +298,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         Module::SequenceManager => {
             let mut n = gaitmix_nodes::sequence::SequenceNode::new(
-                &opts,
-                &robot,
-                &lib,
-                &paces,
+                opts,
+                robot,
+                lib,
+                paces,
                 sc.first,
                 cfg.capture,
             )?;
@@ -214,10 +312,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             );
         }
         Module::Balancer => {
-            let dt = gaitmix::mixer::Walker::from_library(&lib, &robot.model, sc.first)
+            let dt = gaitmix::mixer::Walker::from_library(lib, &robot.model, sc.first)
                 .map_err(|e| anyhow::anyhow!("{e}"))?
                 .dt();
-            match gaitmix_nodes::balancer::BalancerNode::new(&opts, &robot, cfg.balancer, dt)? {
+            match gaitmix_nodes::balancer::BalancerNode::new(opts, robot, cfg.balancer, dt)? {
                 Some(mut n) => {
                     let c = n.run()?;
                     eprintln!(
@@ -236,8 +334,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ro.deadline = Duration::from_micros(args.run.deadline_us);
             ro.inprocess_balancer = args.run.inprocess_balancer;
             let summary =
-                gaitmix_nodes::robot::RobotNode::new(&opts, &robot, &lib, &paces, ro)?.run()?;
-            print_summary(&summary, &sc, &args.run, dt)?;
+                gaitmix_nodes::robot::RobotNode::new(opts, robot, lib, paces, ro)?.run()?;
+            print_summary(&summary, sc, &args.run, dt)?;
             if let Some(p) = &args.run.report {
                 gaitmix::output::write_file(p, report_json(&summary).to_string().as_bytes())
                     .with_context(|| format!("writing {}", p.display()))?;
@@ -257,9 +355,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             if path.is_none() && !super::live::asked(&args.common) {
                 anyhow::bail!("the logger needs --log FILE, --live or both");
             }
-            let server = super::live::serve(&args.common, &robot)?;
+            let server = super::live::serve(&args.common, robot)?;
             let tee = super::live::parts(server.as_ref()).tee;
-            let mut n = gaitmix_nodes::logger::LoggerNode::with_tee(&opts, &robot, path, tee)?;
+            let mut n = gaitmix_nodes::logger::LoggerNode::with_tee(opts, robot, path, tee)?;
             let file = n
                 .path()
                 .map_or("the live view".to_string(), |p| p.display().to_string());

@@ -389,3 +389,168 @@ fn the_next_start_cleans_up_after_a_whole_run_killed() {
     let _ = std::fs::remove_dir_all(&run.dir);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Each module's node started alone (no `launch`, no other node in its namespace) gives up
+/// after `--wait-peers-s`, with an error naming the namespace, and leaves none of the run's
+/// files: it waited forever before, and its files stayed in /dev/shm.
+#[test]
+fn a_node_started_alone_gives_up_and_leaves_no_files() {
+    for module in [
+        "main-planner",
+        "generator",
+        "sequence-manager",
+        "balancer",
+        "robot",
+        "logger",
+    ] {
+        let (dir, ns) = scratch(&format!("alone-{module}"));
+        let log = dir.join("walk.mcap");
+        let t0 = Instant::now();
+        let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+            .args(["node", module, "examples/forward.toml", "--quiet"])
+            .args(["--ns", &ns, "--wait-peers-s", "0.5", "--log"])
+            .arg(&log)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .stdin(Stdio::null())
+            .output()
+            .expect("the node starts");
+        let took = t0.elapsed();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(1), "{module}: {stderr}");
+        assert!(
+            stderr.contains("no other module of namespace") && stderr.contains(&ns),
+            "{module}: {stderr}"
+        );
+        assert!(took < Duration::from_secs(20), "{module}: {took:?}");
+        let left = gaitmix_ipc::Namespace::new(&ns).expect("ns").files();
+        assert!(left.is_empty(), "{module} left {left:?}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+fn signal(pid: i32, sig: libc::c_int) {
+    // SAFETY: kill(2) of a child of the launch this test started.
+    unsafe {
+        libc::kill(pid, sig);
+    }
+}
+
+/// `launch` of WALK with one module stopped (SIGSTOP) 1 s into the walk, and resumed after
+/// `resume` if given: the launch's exit status, its standard error, the robot's report (when it
+/// wrote one), and how long after the stop the launch ended.
+fn launch_with_a_stopped(
+    module: &str,
+    realtime: bool,
+    resume: Option<Duration>,
+) -> (
+    std::process::ExitStatus,
+    String,
+    Option<serde_json::Value>,
+    Duration,
+) {
+    let resumed = resume.map_or(0, |d| d.as_millis());
+    let (dir, ns) = scratch(&format!("stopped-{module}-{realtime}-{resumed}"));
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).expect("scenario");
+    let (report, pids, err) = (
+        dir.join("report.json"),
+        dir.join("pids"),
+        dir.join("stderr"),
+    );
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gaitmix"));
+    cmd.arg("launch").arg(&scenario);
+    if realtime {
+        cmd.arg("--realtime");
+    }
+    let mut child = cmd
+        .args(["--quiet", "--ns", &ns, "--log"])
+        .arg(dir.join("walk.mcap"))
+        .arg("--report")
+        .arg(&report)
+        .arg("--pids")
+        .arg(&pids)
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(&err).expect("stderr file"))
+        .spawn()
+        .expect("gaitmix launch starts");
+    let run = Run {
+        dir: dir.clone(),
+        ns: ns.clone(),
+        log: dir.join("walk.mcap"),
+        report: report.clone(),
+        pids,
+        child: Command::new("true").spawn().expect("true"),
+    };
+    let pid = pid_of(&run, module);
+    let began = wait_until_walking(&run);
+    while began.elapsed() < Duration::from_secs(1) {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    signal(pid, libc::SIGSTOP);
+    let stopped = Instant::now();
+    if let Some(d) = resume {
+        std::thread::sleep(d);
+        signal(pid, libc::SIGCONT);
+    }
+    let status = loop {
+        if let Some(s) = child.try_wait().expect("wait") {
+            break s;
+        }
+        if stopped.elapsed() > Duration::from_secs(60) {
+            signal(pid, libc::SIGKILL);
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("launch did not end with {module} stopped");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    let took = stopped.elapsed();
+    let stderr = std::fs::read_to_string(&err).unwrap_or_default();
+    let r = std::fs::read_to_string(&report)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok());
+    let left = gaitmix_ipc::Namespace::new(&ns).expect("ns").files();
+    assert!(left.is_empty(), "{module}: files left {left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+    (status, stderr, r, took)
+}
+
+/// A module frozen for good (SIGSTOP, never resumed: as a deadlocked or starved process, alive
+/// and silent) ends the launch within 5 s with an error naming it, the robot standing; launch
+/// waited forever before. One module in lockstep, one in real time.
+#[test]
+fn a_module_frozen_for_good_ends_the_launch_naming_it() {
+    for (module, realtime) in [("generator", false), ("balancer", true)] {
+        let (status, stderr, report, took) = launch_with_a_stopped(module, realtime, None);
+        assert!(!status.success(), "{module}: {stderr}");
+        assert!(
+            stderr.contains(&format!("failed: {module} (frozen")),
+            "{module}: {stderr}"
+        );
+        assert!(
+            took < Duration::from_secs(5),
+            "{module}: ended {took:?} after"
+        );
+        let r = report.expect("the robot's report");
+        assert_eq!(r["fell"], false, "{module}: {r}");
+        assert!(
+            r["max_tilt_deg"].as_f64().expect("tilt") < 2.0,
+            "{module}: {r}"
+        );
+    }
+}
+
+/// A module stopped for 1 s and resumed (a debugger's breakpoint, a starved process) is not
+/// taken for frozen: the walk goes on to its end, standing, and the launch succeeds.
+#[test]
+fn a_module_stopped_for_a_second_and_resumed_lets_the_walk_go_on() {
+    let (status, stderr, report, _) =
+        launch_with_a_stopped("balancer", true, Some(Duration::from_secs(1)));
+    assert!(status.success(), "{stderr}");
+    let r = report.expect("the robot's report");
+    assert_eq!(
+        (r["end"].as_str(), r["fell"].as_bool()),
+        (Some("Finished"), Some(false)),
+        "{r}"
+    );
+}

@@ -554,6 +554,12 @@ impl<'r> RobotNode<'r> {
                         None => return Err(NodeError::PeerLost("sequence manager")),
                     }
                 }
+                // Stopped (SIGTERM, or launch ending the run) while waiting for it: the run
+                // ends here, its report written, as on a stop between ticks.
+                None if gaitmix_ipc::signal::stop_requested() => {
+                    end = End::Stopped;
+                    break;
+                }
                 None => return Err(NodeError::PeerLost("sequence manager")),
             };
             // A step starts once: a reference used again (the sequence manager late, in real
