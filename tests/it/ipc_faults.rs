@@ -448,8 +448,24 @@ fn launch_with_a_stopped(
     Option<serde_json::Value>,
     Duration,
 ) {
+    launch_with_a_stopped_at(module, realtime, Duration::from_secs(1), resume, "")
+}
+
+/// [`launch_with_a_stopped`] with the stop `at` into the walk, in a namespace tagged `tag`.
+fn launch_with_a_stopped_at(
+    module: &str,
+    realtime: bool,
+    at: Duration,
+    resume: Option<Duration>,
+    tag: &str,
+) -> (
+    std::process::ExitStatus,
+    String,
+    Option<serde_json::Value>,
+    Duration,
+) {
     let resumed = resume.map_or(0, |d| d.as_millis());
-    let (dir, ns) = scratch(&format!("stopped-{module}-{realtime}-{resumed}"));
+    let (dir, ns) = scratch(&format!("stopped-{module}-{realtime}-{resumed}{tag}"));
     let scenario = dir.join("walk.toml");
     std::fs::write(&scenario, WALK).expect("scenario");
     let (report, pids, err) = (
@@ -483,8 +499,8 @@ fn launch_with_a_stopped(
     };
     let pid = pid_of(&run, module);
     let began = wait_until_walking(&run);
-    while began.elapsed() < Duration::from_secs(1) {
-        std::thread::sleep(Duration::from_millis(5));
+    while began.elapsed() < at {
+        std::thread::sleep(Duration::from_millis(2));
     }
     signal(pid, libc::SIGSTOP);
     let stopped = Instant::now();
@@ -540,17 +556,90 @@ fn a_module_frozen_for_good_ends_the_launch_naming_it() {
     }
 }
 
-/// A module stopped for 1 s and resumed (a debugger's breakpoint, a starved process) is not
-/// taken for frozen: the walk goes on to its end, standing, and the launch succeeds.
+/// A module stopped for a while and resumed (a debugger's breakpoint, a starved process) is not
+/// taken for frozen: the walk goes on to its end, standing, and the launch succeeds. The logger
+/// for 1 s (it is on no control path); the balancer for 0.1 s (100 ticks of held targets: a
+/// longer stop in single support can topple H6, see `scripts/freeze_test.sh`).
 #[test]
-fn a_module_stopped_for_a_second_and_resumed_lets_the_walk_go_on() {
-    let (status, stderr, report, _) =
-        launch_with_a_stopped("balancer", true, Some(Duration::from_secs(1)));
-    assert!(status.success(), "{stderr}");
-    let r = report.expect("the robot's report");
-    assert_eq!(
-        (r["end"].as_str(), r["fell"].as_bool()),
-        (Some("Finished"), Some(false)),
-        "{r}"
-    );
+fn a_module_stopped_for_a_while_and_resumed_lets_the_walk_go_on() {
+    for (module, ms) in [("logger", 1000), ("balancer", 100)] {
+        let (status, stderr, report, _) =
+            launch_with_a_stopped(module, true, Some(Duration::from_millis(ms)));
+        assert!(status.success(), "{module}: {stderr}");
+        let r = report.expect("the robot's report");
+        assert_eq!(
+            (r["end"].as_str(), r["fell"].as_bool()),
+            (Some("Finished"), Some(false)),
+            "{module}: {r}"
+        );
+    }
+}
+
+/// The whole SIGSTOP sweep (`bash scripts/freeze_test.sh`, about 8 s a run): each of the six
+/// modules stopped at seeded random times inside the walk for 0.1 s, 1 s and for good,
+/// `GAITMIX_FREEZE_RUNS` runs of each in real time and half as many in lockstep. Every run
+/// ends standing; a stop the run survives lets the walk finish (exit 0), one for good ends the
+/// launch within 5 s naming the module.
+#[test]
+#[ignore = "long: scripts/freeze_test.sh"]
+fn stopping_each_module_at_random_times_for_a_while_or_for_good() {
+    let runs: usize = std::env::var("GAITMIX_FREEZE_RUNS")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(20);
+    let mut rng = SplitMix64::new(seed() ^ 0x0053_4947_5354_4f50);
+    let (mut lines, mut bad) = (Vec::new(), Vec::new());
+    let modules = [
+        "main-planner",
+        "generator",
+        "sequence-manager",
+        "balancer",
+        "robot",
+        "logger",
+    ];
+    for module in modules {
+        for (realtime, n) in [(true, runs), (false, runs.div_ceil(2))] {
+            for pause in [Some(100), Some(1000), None] {
+                for i in 0..n {
+                    // Inside the walk: its 5 s in real time, about a second of wall time
+                    // in lockstep (the loop runs as fast as it computes).
+                    let span = if realtime { WALK_S - 1.0 } else { 0.8 };
+                    let at = Duration::from_secs_f64(0.05 + rng.unit() * span);
+                    let resume = pause.map(Duration::from_millis);
+                    let (status, stderr, report, took) =
+                        launch_with_a_stopped_at(module, realtime, at, resume, &format!("-{i}"));
+                    let line = format!(
+                        "{module} {} stopped at {:.2} s for {}: {} after {:.2} s, {}",
+                        if realtime { "real time" } else { "lockstep" },
+                        at.as_secs_f64(),
+                        pause.map_or("good".to_string(), |p| format!("{p} ms")),
+                        if status.success() { "ok" } else { "failed" },
+                        took.as_secs_f64(),
+                        report.as_ref().map_or("no report".to_string(), |r| format!(
+                            "end {}, fell {}, tilt {:.2} deg",
+                            r["end"], r["fell"], r["max_tilt_deg"]
+                        ))
+                    );
+                    println!("{line}");
+                    let standing = report.as_ref().is_none_or(|r| {
+                        r["fell"] == false && r["max_tilt_deg"].as_f64().unwrap_or(99.0) < 2.0
+                    });
+                    let ended_right = match pause {
+                        Some(_) => status.success(),
+                        None => {
+                            !status.success()
+                                && stderr.contains(&format!("failed: {module} (frozen"))
+                                && took < Duration::from_secs(5)
+                        }
+                    };
+                    if !(standing && ended_right) {
+                        bad.push(line.clone());
+                    }
+                    lines.push(line);
+                }
+            }
+        }
+    }
+    println!("{} runs, {} beyond their bounds", lines.len(), bad.len());
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
