@@ -61,8 +61,8 @@ pub struct RunArgs {
     /// robot's name).
     #[arg(long)]
     pub ns: Option<String>,
-    /// Real time: the robot ticks on a 1 ms timerfd and holds the last targets when new ones come
-    /// late. Default: lockstep (deterministic, as `gaitmix sim`).
+    /// Real time: the robot ticks on a 1 ms timerfd; on a tick whose targets come late its own
+    /// controller drives the legs. Default: lockstep (deterministic, as `gaitmix sim`).
     #[arg(long)]
     pub realtime: bool,
     /// Robot: end the run after standing this long with no command source, s.
@@ -378,7 +378,7 @@ fn print_summary(s: &RobotSummary, sc: &Scenario, run: &RunArgs, dt: f64) -> any
         s.end, s.ticks, s.held, s.late, s.overruns, s.reference_missing, s.refused
     );
     if let Some(t) = s.balancer_lost_at {
-        outln!("the balancer was lost at t = {t:.3} s: the servo held the last targets")?;
+        outln!("the balancer was lost at t = {t:.3} s: the robot's own controller drove the legs")?;
     }
     let l = &s.latency;
     outln!(

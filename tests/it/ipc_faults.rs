@@ -317,7 +317,7 @@ fn a_logger_started_again_writes_a_new_file() {
 }
 
 #[test]
-fn killing_the_balancer_makes_the_robot_hold_its_last_targets_and_say_so() {
+fn killing_the_balancer_hands_the_legs_to_the_robots_own_controller_and_says_so() {
     let (dir, _) = scratch("walk-balancer");
     let scenario = dir.join("walk.toml");
     std::fs::write(&scenario, WALK).expect("scenario");
@@ -336,8 +336,11 @@ fn killing_the_balancer_makes_the_robot_hold_its_last_targets_and_say_so() {
     );
     assert!(
         r["held"].as_u64().is_some_and(|h| h > 100),
-        "held targets: {r}"
+        "ticks without the balancer's targets: {r}"
     );
+    // The robot's own controller balanced the rest of the walk.
+    assert_eq!(r["fell"], false, "{r}");
+    assert!(r["max_tilt_deg"].as_f64().expect("tilt") < 2.0, "{r}");
     let _ = std::fs::remove_dir_all(&run.dir);
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -556,13 +559,14 @@ fn a_module_frozen_for_good_ends_the_launch_naming_it() {
     }
 }
 
-/// A module stopped for a while and resumed (a debugger's breakpoint, a starved process) is not
-/// taken for frozen: the walk goes on to its end, standing, and the launch succeeds. The logger
-/// for 1 s (it is on no control path); the balancer for 0.1 s (100 ticks of held targets: a
-/// longer stop in single support can topple H6, see `scripts/freeze_test.sh`).
+/// A module stopped for a second and resumed (a debugger's breakpoint, a starved process) is
+/// not taken for frozen: the walk goes on to its end, standing, and the launch succeeds. The
+/// logger (on no control path) and the balancer (the robot's own controller drives the legs
+/// meanwhile; with the last targets held, a second in single support tilted H6 by 3.7-6.8 deg
+/// or toppled it).
 #[test]
 fn a_module_stopped_for_a_while_and_resumed_lets_the_walk_go_on() {
-    for (module, ms) in [("logger", 1000), ("balancer", 100)] {
+    for (module, ms) in [("logger", 1000), ("balancer", 1000)] {
         let (status, stderr, report, _) =
             launch_with_a_stopped(module, true, Some(Duration::from_millis(ms)));
         assert!(status.success(), "{module}: {stderr}");
@@ -570,6 +574,10 @@ fn a_module_stopped_for_a_while_and_resumed_lets_the_walk_go_on() {
         assert_eq!(
             (r["end"].as_str(), r["fell"].as_bool()),
             (Some("Finished"), Some(false)),
+            "{module}: {r}"
+        );
+        assert!(
+            r["max_tilt_deg"].as_f64().expect("tilt") < 2.0,
             "{module}: {r}"
         );
     }

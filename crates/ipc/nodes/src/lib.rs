@@ -18,13 +18,14 @@
 //! main planner's command: every hop that is a function call in one process is a request and an
 //! answer within the tick, so the run computes what `gaitmix sim` computes, in the same order.
 //! **Real time**: the robot steps on a timerfd; a target that is not there by the deadline is
-//! counted and the servo holds the last one; nothing else waits for a peer.
+//! counted and the robot's own controller drives the legs for that tick; nothing else waits for
+//! a peer.
 //!
 //! **Faults.** A node that waits for a peer checks the peer's liveness every
 //! [`NodeOptions::liveness`] (cleaning up dead nodes, [`gaitmix_ipc::Ipc::cleanup`]) and stops
 //! waiting for a dead one: with no main planner the generator answers "no command", with no
-//! generator the sequence manager plays the stopping step it holds, with no balancer the robot
-//! holds the last targets, with no logger the robot runs on. A restarted node finds the topics
+//! generator the sequence manager plays the stopping step it holds, with no balancer the robot's
+//! own controller drives the legs, with no logger the robot runs on. A restarted node finds the topics
 //! and is waited for again.
 
 #![warn(missing_docs)]

@@ -5,9 +5,10 @@
 //!
 //! **Lockstep**: it waits for the targets of tick `k` before it steps. **Real time**: it ticks on
 //! a 1 ms timerfd, publishes the sensors at the tick and waits for the targets until
-//! [`RobotOptions::deadline`]; a target that is not there by then is counted (`late`) and the
-//! servo holds the last one. With no balancer at all (killed) it holds the last targets, says so
-//! once, and goes on. The run ends when the script has been played and the robot stands, when it
+//! [`RobotOptions::deadline`]; a target that is not there by then is counted (`late`). On every
+//! tick without the balancer's targets (late, the balancer stopped or killed) the robot's own
+//! controller, stepped every tick on the same reference and readings as the balancer node,
+//! drives the servo; a balancer gone is said once. The run ends when the script has been played and the robot stands, when it
 //! falls, when it has stood with no command source for [`RobotOptions::hold_s`], at the time limit,
 //! or on SIGINT/SIGTERM.
 
@@ -403,6 +404,8 @@ impl<'r> RobotNode<'r> {
         let mut q = q0.clone();
         let mut rates = vec![0.0; q.len()];
         let zero_rates = vec![0.0; q.len()];
+        // The in-process controller's targets when the balancer node's do not come.
+        let (mut own_q, mut own_rates) = (q.clone(), vec![0.0; q.len()]);
         let mut report = Report::starting();
         if !self.wait_peers() {
             return Err(NodeError::PeerLost("balancer (stopped before it came)"));
@@ -446,6 +449,8 @@ impl<'r> RobotNode<'r> {
             let sent = self.publish_sensors(k, &plant, false)?;
             // The targets of tick k.
             let mut got: Option<JointTargetsMsg> = None;
+            // This tick's targets came from the balancer node and were valid.
+            let mut fresh = false;
             if self.opts.inprocess_balancer {
                 let r = last_ref_for(&mut self.refs, k, &mut last_ref, self.dt_ns);
                 if let Some(r) = r
@@ -499,6 +504,7 @@ impl<'r> RobotNode<'r> {
                             && finite(&x.q[..n_q])
                             && finite(&x.rates[..n_q]) =>
                     {
+                        fresh = true;
                         rtt.push(clock::mono_ns().saturating_sub(sent));
                         q.copy_from_slice(&x.q[..n_q]);
                         rates.copy_from_slice(&x.rates[..n_q]);
@@ -531,7 +537,7 @@ impl<'r> RobotNode<'r> {
                         if gone && balancer_lost_at.is_none() {
                             balancer_lost_at = Some(t);
                             eprintln!(
-                                "[robot] t = {t:.3} s: the balancer is gone: holding the last targets"
+                                "[robot] t = {t:.3} s: the balancer is gone: the robot's own controller drives the legs"
                             );
                         }
                     }
@@ -625,6 +631,32 @@ impl<'r> RobotNode<'r> {
                     self.step_events.push(&msg)?;
                 }
             }
+            // The controller of this process, stepped on every tick with the reference and the
+            // readings the balancer node is given: on a tick whose targets did not come (late in
+            // real time, the balancer stopped, starved or gone) its targets drive the servo,
+            // not the last ones held (a second of held targets in single support can topple
+            // the robot). It costs one control period, about a microsecond.
+            let use_rates = if self.opts.inprocess_balancer {
+                use_rates
+            } else {
+                let status = controller.step(
+                    m,
+                    &params,
+                    &body,
+                    &plant.readings(),
+                    &mut own_q,
+                    &mut own_rates,
+                );
+                if !fresh {
+                    if status.legs.is_err() {
+                        report.ik_failures += 1;
+                    }
+                    q.copy_from_slice(&own_q);
+                    &own_rates
+                } else {
+                    use_rates
+                }
+            };
             plant.actuate(t, &q, use_rates);
             let eval = plant.sense(&body, &mut report);
             if k.is_multiple_of(self.opts.cfg.log_every.max(1) as u64) {
