@@ -28,6 +28,16 @@ turn_deg = 10
 [[step]]
 forward_mm = 100
 ";
+/// Every module of a launch, by its `gaitmix node` name.
+const MODULES: [&str; 6] = [
+    "main-planner",
+    "generator",
+    "sequence-manager",
+    "balancer",
+    "robot",
+    "logger",
+];
+
 /// How long the walk lasts, s (the kill times fall inside it).
 const WALK_S: f64 = 5.0;
 
@@ -398,14 +408,7 @@ fn the_next_start_cleans_up_after_a_whole_run_killed() {
 /// files: it waited forever before, and its files stayed in /dev/shm.
 #[test]
 fn a_node_started_alone_gives_up_and_leaves_no_files() {
-    for module in [
-        "main-planner",
-        "generator",
-        "sequence-manager",
-        "balancer",
-        "robot",
-        "logger",
-    ] {
+    for module in MODULES {
         let (dir, ns) = scratch(&format!("alone-{module}"));
         let log = dir.join("walk.mcap");
         let t0 = Instant::now();
@@ -597,15 +600,7 @@ fn stopping_each_module_at_random_times_for_a_while_or_for_good() {
         .unwrap_or(20);
     let mut rng = SplitMix64::new(seed() ^ 0x0053_4947_5354_4f50);
     let (mut lines, mut bad) = (Vec::new(), Vec::new());
-    let modules = [
-        "main-planner",
-        "generator",
-        "sequence-manager",
-        "balancer",
-        "robot",
-        "logger",
-    ];
-    for module in modules {
+    for module in MODULES {
         for (realtime, n) in [(true, runs), (false, runs.div_ceil(2))] {
             for pause in [Some(100), Some(1000), None] {
                 for i in 0..n {

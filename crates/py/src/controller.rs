@@ -96,6 +96,19 @@ fn foot(
     }
 }
 
+/// A joint vector from Python (`name` in messages): `n` finite angles in `Robot.joint_names`
+/// order.
+fn joint_vector(name: &str, v: &[f64], n: usize) -> PyResult<Vec<f64>> {
+    if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "{name}: {n} finite joint angles (Robot.joint_names order), got {}{}",
+            v.len(),
+            if v.len() == n { ", not all finite" } else { "" }
+        )));
+    }
+    Ok(v.to_vec())
+}
+
 /// What `Controller.step` returns: the joint targets, their rates and the status.
 type StepResult<'py> = (
     Bound<'py, PyArray1<f64>>,
@@ -200,17 +213,7 @@ impl Controller {
             return Err(PyValueError::new_err("dt must be in (0, 1] s"));
         }
         let q0: Vec<f64> = match q0 {
-            Some(a) => {
-                let v = a.as_slice()?.to_vec();
-                if v.len() != m.n_q() || v.iter().any(|x| !x.is_finite()) {
-                    return Err(PyValueError::new_err(format!(
-                        "q0: {} finite joint angles, got {}",
-                        m.n_q(),
-                        v.len()
-                    )));
-                }
-                v
-            }
+            Some(a) => joint_vector("q0", a.as_slice()?, m.n_q())?,
             None => {
                 let mut q = vec![0.0; m.n_q()];
                 gaitmix_core::posture::nominal_q(m, &mut q).map_err(Error::Legs)?;
@@ -293,22 +296,7 @@ impl Controller {
             None => Vector3::zeros(),
         };
         let q_meas: Vec<f64> = match q {
-            Some(a) => {
-                let v = a.as_slice()?.to_vec();
-                if v.len() != m.n_q() || v.iter().any(|x| !x.is_finite()) {
-                    return Err(PyValueError::new_err(format!(
-                        "q: {} finite joint angles (Robot.joint_names order), got {}{}",
-                        m.n_q(),
-                        v.len(),
-                        if v.len() == m.n_q() {
-                            ", not all finite"
-                        } else {
-                            ""
-                        }
-                    )));
-                }
-                v
-            }
+            Some(a) => joint_vector("q", a.as_slice()?, m.n_q())?,
             None => Vec::new(),
         };
         let status = py.detach(|| {
