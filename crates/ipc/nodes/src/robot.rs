@@ -403,7 +403,6 @@ impl<'r> RobotNode<'r> {
         let mut controller: Controller<{ gaitmix_core::DEFAULT_CAPACITY }> = Controller::new(&q0);
         let mut q = q0.clone();
         let mut rates = vec![0.0; q.len()];
-        let zero_rates = vec![0.0; q.len()];
         // The in-process controller's targets when the balancer node's do not come.
         let (mut own_q, mut own_rates) = (q.clone(), vec![0.0; q.len()]);
         let mut report = Report::starting();
@@ -545,11 +544,6 @@ impl<'r> RobotNode<'r> {
             }
             // The sequence manager computes tick k + 1 while this one steps.
             self.publish_tick(k, &plant, false)?;
-            let use_rates = if got.is_some() || self.opts.inprocess_balancer {
-                &rates
-            } else {
-                &zero_rates
-            };
             // The reference of tick k (bookkeeping, figures, the frame).
             let mut r = match self.reference(k, &mut last_ref)? {
                 Some(r) => r,
@@ -637,7 +631,7 @@ impl<'r> RobotNode<'r> {
             // not the last ones held (a second of held targets in single support can topple
             // the robot). It costs one control period, about a microsecond.
             let use_rates = if self.opts.inprocess_balancer {
-                use_rates
+                &rates
             } else {
                 let status = controller.step(
                     m,
@@ -654,7 +648,7 @@ impl<'r> RobotNode<'r> {
                     q.copy_from_slice(&own_q);
                     &own_rates
                 } else {
-                    use_rates
+                    &rates
                 }
             };
             plant.actuate(t, &q, use_rates);
