@@ -4,16 +4,13 @@
 use std::process::Command;
 use std::time::Duration;
 
-use gaitmix_ipc::alloc_count::{CountingAlloc, thread_allocs};
+use gaitmix_ipc::alloc_count::thread_allocs;
 use gaitmix_ipc::msg::{Header, JointTargetsMsg, ReferenceMsg, SensorsMsg};
 use gaitmix_ipc::topic::{
     JointTargetsReader, JointTargetsWriter, RING, ReferenceStreamReader, ReferenceStreamWriter,
     SensorsReader, SensorsWriter,
 };
 use gaitmix_ipc::{Ipc, Namespace, Poller};
-
-#[global_allocator]
-static ALLOC: CountingAlloc = CountingAlloc;
 
 fn sensors(seq: u64) -> SensorsMsg {
     let mut m = SensorsMsg::zeroed();
@@ -135,7 +132,7 @@ fn a_writer_killed_by_sigkill_is_replaced_on_another_lane() {
         let ipc = Ipc::new(&ns, "test").expect("node");
         let mut r = JointTargetsReader::open(&ipc, "targets").expect("reader");
         let mut child = Command::new(std::env::current_exe().expect("test binary"))
-            .args(["--exact", "child_writer_that_gets_killed", "--nocapture"])
+            .args(["--exact", "topics::child_writer_that_gets_killed", "--nocapture"])
             .env("GAITMIX_IPC_CHILD_NS", ns.as_str())
             .spawn()
             .expect("child");

@@ -5,11 +5,8 @@
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use gaitmix_ipc::alloc_count::{CountingAlloc, thread_allocs};
+use gaitmix_ipc::alloc_count::thread_allocs;
 use gaitmix_ipc::{Bell, IpcError, Namespace};
-
-#[global_allocator]
-static ALLOC: CountingAlloc = CountingAlloc;
 
 #[test]
 fn a_ring_after_arming_is_kept_and_no_ring_times_out() {
@@ -64,7 +61,7 @@ fn another_process_rings_a_sleeping_waiter_awake() {
         let armed = bell.arm();
         let mut child = Command::new(std::env::current_exe().expect("exe"))
             .args([
-                "another_process_rings_a_sleeping_waiter_awake",
+                "bell::another_process_rings_a_sleeping_waiter_awake",
                 "--exact",
                 "--nocapture",
             ])

@@ -1,7 +1,7 @@
 //! The message layouts documented for other languages (docs/ipc.md) are the compiled ones: every
 //! field's offset (`core::mem::offset_of!`), size and type, and every message's size. The table
 //! in docs/ipc.md between the `layout:begin` and `layout:end` markers must equal the one
-//! rendered here; `GAITMIX_BLESS=1 cargo test -p gaitmix-ipc --test layout` rewrites it after a
+//! rendered here; `GAITMIX_BLESS=1 cargo test -p gaitmix-ipc --test it layout` rewrites it after a
 //! deliberate change of layout (which also needs a new `/vN` type name).
 
 use core::mem::{offset_of, size_of};
