@@ -1,7 +1,9 @@
 //! Benchmarks of the control-path kernels on H6: forward kinematics of every link, the analytic
 //! IK of both legs, and one whole-body ZMP sample, from three samples' link poses
 //! (`whole_body_zmp_sample`) and from the sliding window along a motion, one sample's poses
-//! pushed (`whole_body_zmp_track_sample`: the evaluator's way, the same ZMP bit for bit).
+//! pushed (`whole_body_zmp_track_sample`: the same ZMP bit for bit), and the same two on the model
+//! with the upper body lumped into the torso (`fk_lumped`, `whole_body_zmp_track_lumped`: the
+//! evaluator's way, which holds the joints outside the legs at their nominal angles).
 
 use std::hint::black_box;
 
@@ -115,6 +117,37 @@ fn benches(c: &mut Criterion) {
         b.iter(|| {
             k = (k + 1) % 3;
             black_box(track.push(black_box(m), black_box(&samples[k].poses[..])))
+        })
+    });
+
+    // The evaluator's model: the links outside the legs one body with the torso. Its forward
+    // kinematics (a fresh cache: every leg joint's transform computed) and its window's push.
+    let lumped = gaitmix_core::kinematics::lumped_outside_legs(m);
+    let lumped_needed = gaitmix_core::kinematics::mass_carriers(&lumped);
+    c.bench_function("fk_lumped", |b| {
+        b.iter(|| {
+            let mut joints = gaitmix_core::kinematics::JointCache::default();
+            gaitmix_core::kinematics::forward_kinematics_of(
+                black_box(&lumped),
+                black_box(&torso),
+                black_box(&q),
+                &lumped_needed,
+                &mut joints,
+                &mut poses,
+            )
+            .expect("FK");
+            black_box(&poses.poses[0]);
+        })
+    });
+    let mut track = ZmpTrack::new(dt).expect("period");
+    for s in &samples[..2] {
+        let _ = track.push(&lumped, &s.poses[..]);
+    }
+    let mut k = 2;
+    c.bench_function("whole_body_zmp_track_lumped", |b| {
+        b.iter(|| {
+            k = (k + 1) % 3;
+            black_box(track.push(black_box(&lumped), black_box(&samples[k].poses[..])))
         })
     });
 }

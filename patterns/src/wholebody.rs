@@ -1,7 +1,9 @@
 //! The whole-body evaluation of a motion, the one copy every part of gaitmix uses (the pattern
 //! builder's correction loop, `gaitmix run`, `gaitmix verify`, the tests): legs by IK at every
-//! sample, every link by forward kinematics, the whole-body ZMP of Eq. (1)–(2) at every interior
-//! sample, against the motion's reference ZMP, with the margins the library reports.
+//! sample, the links by forward kinematics, the whole-body ZMP of Eq. (1)–(2) at every interior
+//! sample, against the motion's reference ZMP, with the margins the library reports. The links
+//! outside the legs hold their nominal angles and so move as one rigid body with the torso:
+//! they are summed as that body (`gaitmix_core::kinematics::lumped_outside_legs`).
 //!
 //! A motion is a sequence of [`BodyReference`]s at a fixed period: the planned torso and soles
 //! and the reference ZMP, as the sequence manager sends them. The legs' IK starts each sample
@@ -14,7 +16,7 @@
 //! are evaluated too.
 
 use gaitmix_core::kinematics::{
-    FkError, JointCache, LinkPoses, forward_kinematics_of, mass_carriers,
+    FkError, JointCache, LinkPoses, forward_kinematics_of, lumped_outside_legs, mass_carriers,
 };
 use gaitmix_core::model::{JointKind, RobotModel, Side};
 use gaitmix_core::pose::{BodyReference, LevelPose};
@@ -117,18 +119,20 @@ pub fn evaluate(
     let mut track = ZmpTrack::new(dt);
     let mut zmp_error: Option<EvalError> = None;
     let mut lp = Poses::default();
-    // Only the links the ZMP sums over (and those on their way from the torso): the window
-    // reads no other.
-    let needed = mass_carriers(model);
+    // The joints outside the legs hold their nominal angles: those links are one rigid body
+    // with the torso, summed once (`lumped_outside_legs`). Only the links the ZMP sums over
+    // (and those on their way from the torso) are posed: the window reads no other.
+    let bodies = lumped_outside_legs(model);
+    let needed = mass_carriers(&bodies);
     let mut joints = JointCache::default();
     for (k, (s, qk)) in samples.iter().zip(&q).enumerate() {
-        forward_kinematics_of(model, &s.torso.iso(), qk, &needed, &mut joints, &mut lp)
+        forward_kinematics_of(&bodies, &s.torso.iso(), qk, &needed, &mut joints, &mut lp)
             .map_err(|error| EvalError::Fk { sample: k, error })?;
         if zmp_error.is_some() {
             continue;
         }
         let p = match &mut track {
-            Ok(track) => match track.push(model, &lp.poses[..]) {
+            Ok(track) => match track.push(&bodies, &lp.poses[..]) {
                 None => continue,
                 Some(p) => p,
             },

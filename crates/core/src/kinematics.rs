@@ -3,9 +3,9 @@
 //! `pose[i] = pose[parent] · origin_i · R(axis_i, q_i)`, links parents-first, so one pass over the
 //! links suffices. The workspace [`LinkPoses`] is preallocated by the caller; nothing allocates.
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion};
+use nalgebra::{Isometry3, Matrix3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::model::{JointKind, Model};
+use crate::model::{JointKind, Model, Side};
 
 /// World poses of every link of a model of capacity `N` (only the first `n_links` are used).
 #[derive(Clone, Debug, PartialEq)]
@@ -185,4 +185,86 @@ pub fn forward_kinematics_of<const N: usize>(
         };
     }
     Ok(())
+}
+
+/// The model for the whole-body ZMP of a motion whose joints outside the legs hold their
+/// nominal angles ([`Link::nominal`](crate::model::Link::nominal)), as every pattern does: those
+/// links then move as one rigid body with the root, and here they are that body. The root
+/// carries their summed mass, their common centre of mass and their inertia about it (each
+/// link's own inertia turned into the root frame, plus `m (|d|² 1 − d dᵀ)` for its CoM's offset
+/// `d` from the common one); the links themselves carry none. The legs (each link from the hip
+/// yaw down, with what hangs on it: foot, toes, sole frames) are unchanged.
+///
+/// The sums of Eq. (1) over the bodies of this model are the rigid assembly's: the same
+/// momentum, so the same ZMP, up to how the upper body's rotation is discretised (its members'
+/// CoMs by central differences, or the composite's `I ω̇ + ω × I ω` from the same
+/// orientations; both second-order in the sample period): 3 nm at most for a torso turning at
+/// 1 rad/s and swaying at 0.5 rad/s, sampled every 1 ms (`crates/core/tests/it/zmp.rs`). The
+/// ZMP then sums under half the bodies on H6 (15 of 33) and forward kinematics skips the arms
+/// and the head.
+///
+/// For the ZMP only: the links outside the legs no longer carry their masses, as
+/// [`Model::finish`] requires of a link behind a movable joint, and the model's
+/// [`hash`](Model::hash) is not the robot's.
+pub fn lumped_outside_legs<const N: usize>(model: &Model<N>) -> Model<N> {
+    let n = model.n_links().min(N);
+    // In a leg: a leg link, or a link below one (parents come first).
+    let mut in_leg = [false; N];
+    for side in Side::BOTH {
+        for &i in &model.leg(side).links {
+            if let Some(v) = in_leg.get_mut(i) {
+                *v = true;
+            }
+        }
+    }
+    for i in 0..n {
+        if let Some(p) = model.link(i).parent
+            && in_leg[p]
+        {
+            in_leg[i] = true;
+        }
+    }
+    // Each link's pose in the root frame at the nominal angles.
+    let mut poses = LinkPoses::<N>::default();
+    for (i, l) in model.links().enumerate().take(n) {
+        let local = joint_transform(&l.origin, &l.joint, l.nominal);
+        poses.poses[i] = match l.parent {
+            None => Isometry3::identity(),
+            Some(p) => poses.poses[p] * local,
+        };
+    }
+    let rigid = |i: usize| !in_leg[i] && model.link(i).mass > 0.0;
+    let mass: f64 = (0..n).filter(|&i| rigid(i)).map(|i| model.link(i).mass).sum();
+    let mut out = model.clone();
+    if !(mass > 0.0) {
+        return out;
+    }
+    let com_of = |i: usize| (poses.poses[i] * Point3::from(model.link(i).com)).coords;
+    let com = (0..n)
+        .filter(|&i| rigid(i))
+        .fold(Vector3::zeros(), |c, i| c + model.link(i).mass * com_of(i))
+        / mass;
+    let mut inertia = Matrix3::zeros();
+    for i in (0..n).filter(|&i| rigid(i)) {
+        let l = model.link(i);
+        let r = poses.poses[i].rotation.to_rotation_matrix().into_inner();
+        let d = com_of(i) - com;
+        inertia += r * l.inertia * r.transpose()
+            + l.mass * (Matrix3::identity() * d.norm_squared() - d * d.transpose());
+    }
+    for (i, slot) in out.links.iter_mut().enumerate().take(n) {
+        if let Some(l) = slot
+            && !in_leg[i]
+        {
+            if i == 0 {
+                l.mass = mass;
+                l.com = com;
+                l.inertia = inertia;
+            } else {
+                l.mass = 0.0;
+                l.inertia = Matrix3::zeros();
+            }
+        }
+    }
+    out
 }

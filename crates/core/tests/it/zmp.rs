@@ -727,3 +727,64 @@ fn a_massless_link_on_the_way_to_a_massive_one_is_a_mass_carrier() {
     assert_eq!(&need[..6], &[true, true, true, true, false, false]);
     assert!(need[6..].iter().all(|&n| !n));
 }
+
+/// The links outside the legs, at their nominal angles, lumped into the torso
+/// (`lumped_outside_legs`) give the whole-body ZMP of all 33 bodies within 10 nm: the legs
+/// moving, the torso turning at 1 rad/s and swaying in roll and pitch at 0.5 rad/s. The two
+/// differ only in how the rotation of the upper body enters the sums: as its members' CoMs'
+/// central differences, or as the composite body's `I ω̇ + ω × I ω` from the same
+/// orientations; both are second-order in the 1 ms sample period. 10 nm is a hundredth of the
+/// 1 µm the library's manifest prints its errors to, and 1e-5 of `verify`'s 1 mm cell bound.
+/// The lumped model keeps the robot's mass; on H6 it sums 15 bodies (the torso with the upper
+/// body, six links per leg and what hangs on each foot).
+#[test]
+fn the_upper_body_lumped_into_the_torso_gives_the_same_zmp() {
+    use gaitmix_core::kinematics::lumped_outside_legs;
+    use gaitmix_core::zmp::ZmpTrack;
+    let robot = default_robot().expect("H6 loads");
+    let m = &robot.model;
+    let lumped = lumped_outside_legs(m);
+    assert_eq!(lumped.links().filter(|l| l.mass > 0.0).count(), 15);
+    assert!((lumped.total_mass() - m.total_mass()).abs() < 1e-12 * m.total_mass());
+    let q0 = nominal_q(m).expect("nominal posture");
+    let dt = m.params.sample_period;
+    let legs: Vec<usize> = Side::BOTH
+        .iter()
+        .flat_map(|&s| m.leg(s).links)
+        .filter_map(|i| m.link(i).q_index)
+        .collect();
+    let (mut full, mut lumped_track) = (
+        ZmpTrack::new(dt).expect("a period"),
+        ZmpTrack::new(dt).expect("a period"),
+    );
+    let (mut worst, mut compared) = (0.0f64, 0);
+    for k in 0..1500 {
+        let t = k as f64 * dt;
+        let q: Vec<f64> = q0
+            .iter()
+            .enumerate()
+            .map(|(j, v)| {
+                if legs.contains(&j) {
+                    v + 0.2 * (t * (3.0 + 0.37 * j as f64)).sin()
+                } else {
+                    *v
+                }
+            })
+            .collect();
+        // Yaw at 1 rad/s, roll and pitch swaying at 0.5 rad/s peak.
+        let torso = Isometry3::from_parts(
+            Translation3::new(0.2 * t, 0.03 * (4.0 * t).sin(), 0.01 * (6.0 * t).sin()),
+            UnitQuaternion::from_euler_angles(0.1 * (5.0 * t).sin(), 0.05 * (10.0 * t).sin(), t),
+        ) * nominal_torso(m);
+        let p = fk(m, &torso, &q);
+        let a = full.push(m, &p.poses[..]);
+        let b = lumped_track.push(&lumped, &p.poses[..]);
+        if let (Some(Ok(a)), Some(Ok(b))) = (a, b) {
+            worst = worst.max((a - b).norm());
+            compared += 1;
+        }
+    }
+    println!("lumped against every body: largest difference {worst:.3e} m");
+    assert_eq!(compared, 1498);
+    assert!(worst < 1e-8, "{worst:e} m");
+}
