@@ -234,7 +234,10 @@ pub fn lumped_outside_legs<const N: usize>(model: &Model<N>) -> Model<N> {
         };
     }
     let rigid = |i: usize| !in_leg[i] && model.link(i).mass > 0.0;
-    let mass: f64 = (0..n).filter(|&i| rigid(i)).map(|i| model.link(i).mass).sum();
+    let mass: f64 = (0..n)
+        .filter(|&i| rigid(i))
+        .map(|i| model.link(i).mass)
+        .sum();
     let mut out = model.clone();
     if !(mass > 0.0) {
         return out;

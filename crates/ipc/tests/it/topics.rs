@@ -132,7 +132,11 @@ fn a_writer_killed_by_sigkill_is_replaced_on_another_lane() {
         let ipc = Ipc::new(&ns, "test").expect("node");
         let mut r = JointTargetsReader::open(&ipc, "targets").expect("reader");
         let mut child = Command::new(std::env::current_exe().expect("test binary"))
-            .args(["--exact", "topics::child_writer_that_gets_killed", "--nocapture"])
+            .args([
+                "--exact",
+                "topics::child_writer_that_gets_killed",
+                "--nocapture",
+            ])
             .env("GAITMIX_IPC_CHILD_NS", ns.as_str())
             .spawn()
             .expect("child");
