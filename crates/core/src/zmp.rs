@@ -112,8 +112,26 @@ pub fn angular_momentum_rate(
 
 /// A body's angular velocity between two consecutive orientations `dt` apart,
 /// `ω_{k+½} = log(R_{k+1} R_kᵀ) / dt` (world frame).
+///
+/// For the quaternion `(w, v)` of `R_{k+1} R_kᵀ` (`w ≥ 0`, the shorter way round) the log is
+/// `2 atan(x) / x · v / w` with `x = |v| / w = tan(θ / 2)`. Between two samples a body turns
+/// by far less than 0.02 rad (20 rad/s at 1 ms), `x² < 1e-4`, and there the series
+/// `atan(x) / x = 1 − x²/3 + x⁴/5 − x⁶/7` is exact to double precision (the next term is below
+/// 1.2e-17): no square root, no arc tangent. Larger turns take the general log.
 pub fn half_step_rate(r0: &UnitQuaternion<f64>, r1: &UnitQuaternion<f64>, dt: f64) -> Vector3<f64> {
-    (r1 * r0.inverse()).scaled_axis() / dt
+    let q = r1 * r0.inverse();
+    let (w, v) = if q.w < 0.0 {
+        (-q.w, -q.imag())
+    } else {
+        (q.w, q.imag())
+    };
+    let x2 = v.norm_squared() / (w * w);
+    if x2 < 1e-4 {
+        let atan_over_x = 1.0 - x2 * (1.0 / 3.0 - x2 * (0.2 - x2 / 7.0));
+        v * (2.0 * atan_over_x / (w * dt))
+    } else {
+        q.scaled_axis() / dt
+    }
 }
 
 /// [`angular_momentum_rate`] at orientation `rot` from the half-step rates `w0 = ω_{k−½}` and
@@ -127,9 +145,11 @@ pub fn angular_momentum_rate_between(
 ) -> Vector3<f64> {
     let w = 0.5 * (w0 + w1);
     let wdot = (w1 - w0) / dt;
+    // `R (I Rᵀω̇ + Rᵀω × I Rᵀω)`, which is `I_w ω̇ + ω × I_w ω` with `I_w = R I Rᵀ`, in five
+    // matrix-vector products instead of two matrix products and two matrix-vector products.
     let r: Matrix3<f64> = rot.to_rotation_matrix().into_inner();
-    let i_world = r * inertia_local * r.transpose();
-    i_world * wdot + w.cross(&(i_world * w))
+    let (wb, ab) = (r.tr_mul(&w), r.tr_mul(&wdot));
+    r * (inertia_local * ab + wb.cross(&(inertia_local * wb)))
 }
 
 /// CoM acceleration by the central difference of three CoM positions `dt` apart.

@@ -788,3 +788,36 @@ fn the_upper_body_lumped_into_the_torso_gives_the_same_zmp() {
     assert_eq!(compared, 1498);
     assert!(worst < 1e-8, "{worst:e} m");
 }
+
+/// The half-step rate's series for small turns is the quaternion log to double precision: over
+/// turns of 1e-9 to 0.02 rad between samples about random axes, and either sign of the
+/// quaternion, within 4e-15 (relative) of nalgebra's general log of the same quaternion; a
+/// turn of 1 rad takes the general log itself.
+#[test]
+fn the_half_step_rate_is_the_rotation_log() {
+    use gaitmix_core::rng::SplitMix64;
+    use gaitmix_core::zmp::half_step_rate;
+    let mut rng = SplitMix64::new(11);
+    let dt = 1e-3;
+    let mut worst = 0.0f64;
+    for k in 0..20_000 {
+        let axis = Unit::new_normalize(Vector3::new(rng.normal(), rng.normal(), rng.normal()));
+        let angle = if k == 0 {
+            1.0
+        } else {
+            10f64.powf(-9.0 + 7.3 * rng.unit())
+        };
+        let r0 = UnitQuaternion::from_euler_angles(rng.normal(), rng.normal(), rng.normal());
+        let r1 = UnitQuaternion::from_axis_angle(&axis, angle) * r0;
+        // The same rotation as the quaternion of the other sign.
+        let r1_neg = UnitQuaternion::new_unchecked(-r1.into_inner());
+        for r in [r1, r1_neg] {
+            let want = (r * r0.inverse()).scaled_axis() / dt;
+            let got = half_step_rate(&r0, &r, dt);
+            let e = (got - want).norm() / want.norm();
+            worst = worst.max(e);
+            assert!(e <= 4e-15, "angle {angle:e}: {got} vs {want}");
+        }
+    }
+    println!("half-step rate against the general log: largest relative difference {worst:.2e}");
+}
