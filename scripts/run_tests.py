@@ -190,11 +190,12 @@ def main():
         else:
             back.append(Job(label, [exe, threads], cwd, 19))
     back.sort(key=lambda j: next((i for i, b in enumerate(BACK_FIRST) if j.label == "-".join(b)), len(BACK_FIRST)))
-    # The doc tests last in the back lane (they compile each example first). Not of the Python
-    # bindings' crate, which has none (`doctest = false`): with it, rustdoc's run builds its rlib,
-    # pyo3 and numpy once more (maturin's build beside sets pyo3's environment otherwise), ~20 s
-    # of CPU; without it the doc tests reuse the test build's libraries as they are.
-    back.append(Job("doc-tests", CARGO + ["--doc", "--exclude", "gaitmix-py", "--", threads], str(ROOT), 19))
+    # The doc tests last in the back lane (they compile each example first). The whole
+    # workspace, the Python bindings' crate too (it has none): without it the features of the
+    # build resolve otherwise (numpy asks matrixmultiply for complex matrices) and a fresh
+    # clone builds nalgebra, parry and rapier a second time (213 s of CPU measured, against the
+    # ~20 s its rlib, pyo3 and numpy cost here).
+    back.append(Job("doc-tests", CARGO + ["--doc", "--", threads], str(ROOT), 19))
     side = []
     for name, after, command in args.beside:
         j = Job(name, ["bash", "-c", command], str(ROOT), 19)
