@@ -225,13 +225,16 @@ pub fn lumped_outside_legs<const N: usize>(model: &Model<N>) -> Model<N> {
         }
     }
     // Each link's pose in the root frame at the nominal angles.
+    let mut q = [0.0; N];
+    for l in model.links() {
+        if let Some(v) = l.q_index.and_then(|k| q.get_mut(k)) {
+            *v = l.nominal;
+        }
+    }
     let mut poses = LinkPoses::<N>::default();
-    for (i, l) in model.links().enumerate().take(n) {
-        let local = joint_transform(&l.origin, &l.joint, l.nominal);
-        poses.poses[i] = match l.parent {
-            None => Isometry3::identity(),
-            Some(p) => poses.poses[p] * local,
-        };
+    if forward_kinematics(model, &Isometry3::identity(), &q, &mut poses).is_err() {
+        // Nominal angles that are not finite (a model `finish` did not pass): nothing to lump.
+        return model.clone();
     }
     let rigid = |i: usize| !in_leg[i] && model.link(i).mass > 0.0;
     let mass: f64 = (0..n)
