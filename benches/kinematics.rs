@@ -1,5 +1,5 @@
 //! Benchmarks of the control-path kernels on H6: forward kinematics of every link, the analytic
-//! IK of both legs, and one whole-body ZMP sample, from three samples' link poses
+//! IK of both legs and the numerical one from a warm start, and one whole-body ZMP sample, from three samples' link poses
 //! (`whole_body_zmp_sample`) and from the sliding window along a motion, one sample's poses
 //! pushed (`whole_body_zmp_track_sample`: the same ZMP bit for bit), and the same two on the model
 //! with the upper body lumped into the torso (`fk_lumped`, `whole_body_zmp_track_lumped`: the
@@ -77,6 +77,32 @@ fn benches(c: &mut Criterion) {
                     black_box(&walk_torso),
                     black_box(&soles[side.index()]),
                     &seed,
+                );
+                black_box(r.ok());
+            }
+        })
+    });
+
+    // The numerical solver (the one of every leg the analytic solver cannot take: Tern, JVRC-1)
+    // on H6's legs, started as a motion starts it: from the solution 1 ms earlier, the torso
+    // having moved 0.3 mm and turned 0.1 mrad since.
+    let earlier = Isometry3::from_parts(
+        Translation3::new(0.0397, -0.0301, m.params.torso_height),
+        UnitQuaternion::from_euler_angles(0.0, 0.0, 0.0499),
+    );
+    let warm = Side::BOTH.map(|side| {
+        gaitmix_core::ik::numerical(m, side, &earlier, &soles[side.index()], &seed)
+            .expect("the target is reachable")
+    });
+    c.bench_function("ik_numerical_both_legs_warm", |b| {
+        b.iter(|| {
+            for side in Side::BOTH {
+                let r = gaitmix_core::ik::numerical(
+                    black_box(m),
+                    side,
+                    black_box(&walk_torso),
+                    black_box(&soles[side.index()]),
+                    &warm[side.index()],
                 );
                 black_box(r.ok());
             }

@@ -26,10 +26,17 @@ bash scripts/fetch-robots.sh >/dev/null
 # and library that tests/it/published.rs made (the same two commands on the same URDF), not
 # made a second time.
 venv=$(bash scripts/py-env.sh)
+# PyO3's build scripts read the interpreter from the environment (PYO3_PYTHON and three more);
+# maturin sets them for its build, and any cargo step with other values reruns them and compiles
+# pyo3, numpy and the bindings' crate again. Every cargo step here gets maturin's values for
+# the interpreter it is given (`-i`): the wheel and the doc tests share one build of the three.
+py=$(python3 -c 'import sys; print(sys.executable)')
+export PYO3_PYTHON="$py" PYTHON_SYS_EXECUTABLE="$py" PYO3_BUILD_EXTENSION_MODULE=1
+export PYO3_ENVIRONMENT_SIGNATURE=$("$py" -c 'import struct, sys; v = sys.version_info; print("cpython-%d.%d-%dbit" % (v[0], v[1], 8 * struct.calcsize("P")))')
 rm -rf target/wheels
 python3 scripts/run_tests.py --test-threads 4 \
     --beside wheel - "
-    '$venv/bin/maturin' build --release --locked --quiet -m crates/py/Cargo.toml -o target/wheels &&
+    '$venv/bin/maturin' build --release --locked --quiet -i '$py' -m crates/py/Cargo.toml -o target/wheels &&
     '$venv/bin/python' -m pip install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/gaitmix-*.whl" \
     --beside pytest wheel,gaitmix-it-long0 "
     GAITMIX_EXE='$PWD/target/release/gaitmix' GAITMIX_PUBLISHED_JVRC1='$PWD/target/test-published/jvrc1' \

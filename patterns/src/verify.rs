@@ -328,6 +328,10 @@ pub fn sweeps_paced(
 /// `limits.turn_forward_mm`, `turn_sideward_mm`).
 pub const ANY_FOOTPRINT: &str = "any footprint";
 
+/// How the name of every sweep of right-foot steps begins (`right foot: forward (x1, x2)`); the
+/// left foot's have no prefix.
+pub const RIGHT_FOOT: &str = "right foot: ";
+
 /// [`sweeps_paced`], only the sweeps whose name `keep` accepts (the cells of the others are not
 /// evaluated).
 pub fn sweeps_where(
@@ -379,7 +383,7 @@ pub fn sweeps_where(
     for foot in [Side::Left, Side::Right] {
         let pre = match foot {
             Side::Left => "",
-            Side::Right => "right foot: ",
+            Side::Right => RIGHT_FOOT,
         };
         defs.push(grid(
             &format!("{pre}forward (x1, x2)"),

@@ -143,8 +143,13 @@ fn init(args: &InitArgs) -> anyhow::Result<()> {
             } else {
                 String::new()
             };
+            let mirrored = if m.asymmetry().is_none() {
+                " (the right foot's as the mirror image of the left's)"
+            } else {
+                ""
+            };
             outln!(
-                "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward{turning}) and keeps `verify`'s bounds on both feet at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)",
+                "checked: its library builds ({:.1} s; grid {:.0} mm forward, {:.0} mm sideward{turning}) and keeps `verify`'s bounds on both feet{mirrored} at a {SEARCH_GRID} x {SEARCH_GRID} grid (worst cell: mean {:.3} mm, max {:.3} mm)",
                 found.build_s,
                 found.forward * 1e3,
                 found.sideward * 1e3,
@@ -480,7 +485,7 @@ fn domain_misses(
     keep: &dyn Fn(&str) -> bool,
 ) -> anyhow::Result<Misses> {
     use gaitmix::patterns::verify::{
-        ANY_FOOTPRINT, check_within_bounds, paper_checks, sweeps_where,
+        ANY_FOOTPRINT, RIGHT_FOOT, check_within_bounds, paper_checks, sweeps_where,
     };
     let lib = &fitted.library;
     let bytes = gaitmix::patterns::library::encode(
@@ -494,8 +499,19 @@ fn domain_misses(
         worst_turning: (0.0, 0.0),
         worst_other: (0.0, 0.0),
     };
+    // A robot that is its own mirror image walks its right-foot steps as the mirror images of
+    // its left-foot patterns on a mirrored body (Section 6.2; to `SYMMETRY_TOLERANCE`, 1 um):
+    // every right-foot check gives its left-foot twin's errors, so only the left foot's are
+    // evaluated. `verify` itself evaluates both.
+    let both_feet = m.asymmetry().is_some();
+    let feet: &[gaitmix::core::model::Side] = if both_feet {
+        &gaitmix::core::model::Side::BOTH
+    } else {
+        &[gaitmix::core::model::Side::Left]
+    };
+    let keep = |name: &str| keep(name) && (both_feet || !name.starts_with(RIGHT_FOOT));
     if keep("") {
-        for side in gaitmix::core::model::Side::BOTH {
+        for &side in feet {
             for e in paper_checks(m, &bytes, side)? {
                 if !check_within_bounds(&e) {
                     out.bad.push(Miss {
@@ -513,7 +529,7 @@ fn domain_misses(
         SEARCH_GRID,
         SEARCH_ANGLE_STEP,
         threads,
-        keep,
+        &keep,
     )?;
     for s in sweeps {
         let turning = s.name.contains(ANY_FOOTPRINT);

@@ -280,9 +280,12 @@ pub fn numerical<const N: usize>(
         // Damping grows with the error: fast near the solution, safe near singularities.
         let lambda = (1e-3 * residual).min(1e-2);
         let lambda2 = lambda * lambda;
+        // dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e: the matrix is symmetric positive definite (positive
+        // semi-definite plus λ² I), so a Cholesky solve, about a fifth of a general inverse's
+        // work; it fails only when λ² is lost to rounding at a singular J.
         let a = j * j.transpose() + Matrix6::identity() * lambda2;
-        let Some(inv) = a.try_inverse() else { break };
-        let dq: Vector6<f64> = j.transpose() * (inv * e);
+        let Some(chol) = a.cholesky() else { break };
+        let dq: Vector6<f64> = j.transpose() * chol.solve(&e);
         for k in 0..6 {
             q[k] += dq[k];
         }

@@ -140,3 +140,25 @@ fn recover_makes_a_cut_log_complete_and_indexed() {
         );
     }
 }
+
+/// A log whose chunks another tool recompressed with a codec gaitmix does not read (the chunk
+/// record's compression field, a length-prefixed string after three u64 and a u32, made
+/// `lz4`): an error that names the codec, not an empty or partial log.
+#[test]
+fn a_chunk_in_another_codec_is_refused_by_name() {
+    let bytes = small_log();
+    let at = records(&bytes, 0x06)[0];
+    let body = at + 9;
+    let field = body + 8 + 8 + 8 + 4;
+    let name_len =
+        u32::from_le_bytes(bytes[field..field + 4].try_into().expect("4 bytes")) as usize;
+    assert_eq!(&bytes[field + 4..field + 4 + name_len], b"zstd");
+    let mut edited = bytes[..field].to_vec();
+    edited.extend_from_slice(&3u32.to_le_bytes());
+    edited.extend_from_slice(b"lz4");
+    edited.extend_from_slice(&bytes[field + 4 + name_len..]);
+    let len = u64::from_le_bytes(bytes[at + 1..at + 9].try_into().expect("8 bytes")) - 1;
+    edited[at + 1..at + 9].copy_from_slice(&len.to_le_bytes());
+    let err = read_log(&edited).expect_err("an lz4 chunk is refused");
+    assert!(err.to_string().contains("`lz4`"), "{err}");
+}
