@@ -5,7 +5,7 @@
 //!
 //! | offset | size | field |
 //! |---|---|---|
-//! | 0 | 8 | magic `b"GAITMIX\x01"` |
+//! | 0 | 8 | magic `b"GAITMIX\x02"` (`b"GAITMIX\x01"`: the same layout, FNV-1a checksum) |
 //! | 8 | 4 | format version (`u32`, = [`VERSION`]) |
 //! | 12 | 4 | number of patterns `P` (`u32`) |
 //! | 16 | 8 | model hash (`u64`, [`crate::model::Model::hash`]) |
@@ -18,7 +18,7 @@
 //! | 120 | 8 | reserved, zero |
 //! | 128 | 72 × P | pattern table ([`PatternInfo`]) |
 //! | … | 8 × C × Σ n | samples, pattern after pattern, sample-major (`f64`) |
-//! | end − 8 | 8 | FNV-1a 64 checksum of every byte before it |
+//! | end − 8 | 8 | XXH3-64 checksum of every byte before it (FNV-1a 64 under the `\x01` magic) |
 //!
 //! Table entry (72 bytes): family `u8` (0 x-z, 1 y-z, 2 turning), group `u8` (0 start,
 //! 1 normal, 2 stop), turning phase `u8` (0 start, 1 regular, 2 end), flags `u8` (bit 0
@@ -51,8 +51,11 @@
 use crate::hash::{FNV_OFFSET, fnv1a64};
 use crate::pose::GroundPose;
 
-/// File magic.
-pub const MAGIC: [u8; 8] = *b"GAITMIX\x01";
+/// File magic of the libraries gaitmix writes: their checksum is XXH3-64.
+pub const MAGIC: [u8; 8] = *b"GAITMIX\x02";
+/// File magic of the libraries of earlier gaitmix releases: the same layout, an FNV-1a 64
+/// checksum (read, never written).
+pub const MAGIC_FNV: [u8; 8] = *b"GAITMIX\x01";
 /// Format version of a library with every sample stored (`f64`).
 pub const VERSION: u32 = 1;
 /// Format version of a compact library: every `stride`-th sample and spline second derivatives.
@@ -333,9 +336,17 @@ fn f32_at(b: &[u8], o: usize) -> f32 {
     f32::from_bits(u32_at(b, o))
 }
 
-/// FNV-1a 64 checksum of a library's content (everything before the checksum itself).
+/// The checksum of a library's content (everything before the checksum itself): XXH3-64, or
+/// FNV-1a 64 for content that begins with [`MAGIC_FNV`].
 pub fn checksum(content: &[u8]) -> u64 {
-    fnv1a64(FNV_OFFSET, content)
+    // FNV-1a takes a multiply per byte, one after another (about 55 ms for H6's 37 MB of
+    // library and pace families, in every process that loads them); XXH3 reads 32 bytes a
+    // step (about 5 ms).
+    if content.starts_with(&MAGIC_FNV) {
+        fnv1a64(FNV_OFFSET, content)
+    } else {
+        xxhash_rust::xxh3::xxh3_64(content)
+    }
 }
 
 /// The file length that the table of a library of `n` patterns asks for (the end of its last
@@ -367,7 +378,7 @@ impl<'a> PatternLibrary<'a> {
                 len,
             });
         }
-        if bytes[0..8] != MAGIC {
+        if bytes[0..8] != MAGIC && bytes[0..8] != MAGIC_FNV {
             return Err(LibraryError::BadMagic);
         }
         let version = u32_at(bytes, 8);

@@ -494,6 +494,43 @@ fn corrupting_any_byte_or_truncating_gives_a_typed_error() {
     }
 }
 
+/// A library written by an earlier release (magic `GAITMIX\x01`, FNV-1a checksum) reads as the
+/// same library; the new magic with the old checksum, or the old magic with the new, is refused.
+#[test]
+fn a_library_with_the_earlier_fnv_checksum_reads_the_same() {
+    use gaitmix_core::library::{MAGIC, MAGIC_FNV, checksum};
+    let (bytes, hash) = small_library();
+    assert_eq!(bytes[..8], MAGIC);
+    let n = bytes.len() - 8;
+    let mut old = bytes.clone();
+    old[..8].copy_from_slice(&MAGIC_FNV);
+    let fnv = gaitmix_core::hash::fnv1a64(gaitmix_core::hash::FNV_OFFSET, &old[..n]);
+    assert_eq!(checksum(&old[..n]), fnv);
+    old[n..].copy_from_slice(&fnv.to_le_bytes());
+    let (a, b) = (
+        PatternLibrary::parse_for(&bytes, hash).expect("the new file parses"),
+        PatternLibrary::parse_for(&old, hash).expect("the earlier file parses"),
+    );
+    assert_eq!(a.len(), b.len());
+    for i in 0..a.len() {
+        let (ia, ib) = (a.info(i).expect("entry"), b.info(i).expect("entry"));
+        assert_eq!(ia, ib);
+        assert_eq!(samples(&a, &ia), samples(&b, &ib));
+    }
+    let mut new_magic_old_sum = old.clone();
+    new_magic_old_sum[..8].copy_from_slice(&MAGIC);
+    assert!(matches!(
+        PatternLibrary::parse(&new_magic_old_sum),
+        Err(LibraryError::BadChecksum { .. })
+    ));
+    let mut old_magic_new_sum = bytes.clone();
+    old_magic_new_sum[..8].copy_from_slice(&MAGIC_FNV);
+    assert!(matches!(
+        PatternLibrary::parse(&old_magic_new_sum),
+        Err(LibraryError::BadChecksum { .. })
+    ));
+}
+
 #[test]
 fn a_library_of_another_robot_is_rejected() {
     let bytes = library_bytes();
