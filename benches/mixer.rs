@@ -3,6 +3,7 @@
 //! | benchmark | what one iteration does |
 //! |---|---|
 //! | `generate_step_mixture` | footprint → mixed step: the mixture weights, pattern indices and boundary state of a perpendicular mixture (4 + 4 + 1 patterns), no samples (the paper's representation of a step) |
+//! | `generate_step_mixture_turning_displaced` | the same for a turning step to a footprint of its own: from a turning walk at 10° to 15° at (100, 30) mm (the mixture between the library's angles and the straight walk's displacement) |
 //! | `sample_step_1001` | every 1 ms sample (1001) of that planned 1 s step: torso, soles, ZMP in the world |
 //! | `generate_and_sample_step_1001` | both: a footprint to the whole 1 s step as samples |
 //! | `sample_step_1001_compact` | `sample_step_1001` on the compact library (stride 5, splines) |
@@ -81,6 +82,27 @@ fn benches(c: &mut Criterion) {
     };
     c.bench_function("generate_step_mixture", |b| {
         b.iter(|| g.plan_from(black_box(&state), black_box(&fp)))
+    });
+    // A turning step to a footprint of its own (beyond Section 6.2): from a turning walk at
+    // 10 degrees to 15 degrees at (100, 30) mm, away from the turning walk's own footprint:
+    // the turning mixture between the library's angles plus the straight walk's displacement,
+    // the most terms a step plans.
+    let ten = Footprint {
+        forward: 0.08,
+        sideward: 0.0,
+        turn: 10f64.to_radians(),
+    };
+    let (_, turning) = g.plan_from(&state, &ten).expect("a turn");
+    assert!(matches!(turning.mode, Mode::Turning { .. }));
+    let fp_turn = Footprint {
+        forward: 0.1,
+        sideward: 0.03,
+        turn: 15f64.to_radians(),
+    };
+    g.plan_from(&turning, &fp_turn)
+        .expect("a displaced turning step");
+    c.bench_function("generate_step_mixture_turning_displaced", |b| {
+        b.iter(|| g.plan_from(black_box(&turning), black_box(&fp_turn)))
     });
     let (step, _) = g.plan_from(&state, &fp).expect("valid footprint");
     let mut out = vec![BodyReference::default(); step.samples];

@@ -68,24 +68,37 @@ impl Mix {
     /// terms of zero weight. `Err(())` when the sum would need more than [`MIX_TERMS`] terms
     /// (`self` is then unchanged).
     pub fn add(&mut self, other: &Mix, scale: f64) -> Result<(), MixFull> {
-        let mut out = *self;
+        // First the indices the sum would hold (no weights): a sum beyond MIX_TERMS is refused
+        // before anything changes, without a copy of the whole mixture to fall back on.
+        let mut idx = self.idx;
+        let mut n = self.n;
+        for k in 0..other.n {
+            let i = other.idx[k];
+            if scale * other.w[k] == 0.0 || idx[..n].contains(&i) {
+                continue;
+            }
+            if n == MIX_TERMS {
+                return Err(MixFull);
+            }
+            idx[n] = i;
+            n += 1;
+        }
+        // Then the weights, term by term in the same order.
         for k in 0..other.n {
             let w = scale * other.w[k];
             if w == 0.0 {
                 continue;
             }
             let i = other.idx[k];
-            match out.idx[..out.n].iter().position(|&j| j == i) {
-                Some(p) => out.w[p] += w,
-                None if out.n < MIX_TERMS => {
-                    out.idx[out.n] = i;
-                    out.w[out.n] = w;
-                    out.n += 1;
+            match self.idx[..self.n].iter().position(|&j| j == i) {
+                Some(p) => self.w[p] += w,
+                None => {
+                    self.idx[self.n] = i;
+                    self.w[self.n] = w;
+                    self.n += 1;
                 }
-                None => return Err(MixFull),
             }
         }
-        *self = out;
         Ok(())
     }
 
