@@ -47,8 +47,10 @@ errors within the mean and the largest ``D``; plus half a unit in the last digit
 printed figures (6 decimals of mm).
 
 Measured (MuJoCo 4.1.0): on forward.toml mean D 3.4 um (median 0.2 um), largest 34 um (at the
-same phase of successive steps); on random_walk.toml 4.8 um and 132 um. MuJoCo and gaitmix
-agree far closer than that, to about 1 nm on the mean error and 2 nm on the largest: the two
+same phase of successive steps); on random_walk.toml 4.8 um and 132 um; on
+random_paced_walk.toml (the same kind of walk, a step time of 600-1400 ms each, mixed from the
+pace families) 4.8 um and 203 um. MuJoCo and gaitmix agree far closer than that, to about 1 nm
+on the mean error and 25 nm on the largest (the paced walk's): the two
 schemes' own difference (on forward.toml, Eq. (1) with gaitmix's link-wise differences on
 MuJoCo's kinematics lies 4 nm from mj_inverse on average, 18 nm at most). A wrong frame or
 sign is far beyond the bound: with Eq. (1) on MuJoCo's kinematics, dropping the bodies'
@@ -244,7 +246,7 @@ def test_standing_still_the_zmp_is_under_the_centre_of_mass(model):
     np.testing.assert_allclose(zmp[0], d.subtree_com[m.jnt_bodyid[0], 0:2], rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("scenario", ["forward.toml", "random_walk.toml"])
+@pytest.mark.parametrize("scenario", ["forward.toml", "random_paced_walk.toml"])
 def test_mujoco_inverse_dynamics_agrees_with_gaitmix_zmp(model, scenario, tmp_path):
     """The walk's whole-body ZMP error by MuJoCo's inverse dynamics is gaitmix's printed one
     within the O(dt^2) truncation of the central differences (see the module's header), and
