@@ -33,7 +33,7 @@ use gaitmix_core::model::{RobotParams, Side};
 use gaitmix_core::pose::GroundPose;
 
 use crate::footprint::{Axis, Footprint, StepError};
-use crate::mix::{self, Corners, Mix, Patterns};
+use crate::mix::{self, Corners, Edge, Mix, Patterns};
 use crate::pace::Cadence;
 use crate::step::{Correction, Step, StepKind};
 use crate::turn::{self, Segments};
@@ -762,7 +762,9 @@ impl<'a> Generator<'a> {
         let dt = p.lib.sample_period;
         let n = step.samples;
         // The mixture's own first samples (at its pace; the correction is not set yet).
-        let v = [step.local(p, 0), step.local(p, 1), step.local(p, 2)];
+        let v = step
+            .local_at_end(p, Edge::Head)
+            .unwrap_or_else(|| [0, 1, 2].map(|i| step.local(p, i)));
         // Second-order one-sided rate at the start (the previous step's is taken alike).
         let rate = |c: usize| (-3.0 * v[0][c] + 4.0 * v[1][c] - v[2][c]) / (2.0 * dt);
         let t = n.saturating_sub(1) as f64 * dt;
@@ -863,11 +865,9 @@ impl<'a> Generator<'a> {
         if n < 3 {
             return [0.0; 4];
         }
-        let v = [
-            step.local(p, n - 1),
-            step.local(p, n - 2),
-            step.local(p, n - 3),
-        ];
+        let v = step
+            .local_at_end(p, Edge::Tail)
+            .unwrap_or_else(|| [n - 1, n - 2, n - 3].map(|i| step.local(p, i)));
         let rate = |c: usize| (3.0 * v[0][c] - 4.0 * v[1][c] + v[2][c]) / (2.0 * dt);
         let e = step.end;
         let (sn, cs) = (libm::sin(e.yaw), libm::cos(e.yaw));

@@ -68,37 +68,55 @@ impl Mix {
     /// terms of zero weight. `Err(())` when the sum would need more than [`MIX_TERMS`] terms
     /// (`self` is then unchanged).
     pub fn add(&mut self, other: &Mix, scale: f64) -> Result<(), MixFull> {
-        // First the indices the sum would hold (no weights): a sum beyond MIX_TERMS is refused
-        // before anything changes, without a copy of the whole mixture to fall back on.
+        // First where each term of `other` goes (no weights): a sum beyond MIX_TERMS is
+        // refused before anything changes, without a copy of the whole mixture to fall back
+        // on. A bit per pattern index says which ones the sum holds, so a new pattern is
+        // known new without a search through the terms.
+        let mut held = [0u64; MAX_PATTERNS / 64];
+        let mark = |held: &mut [u64; MAX_PATTERNS / 64], i: u16| {
+            if let Some(b) = held.get_mut(usize::from(i) / 64) {
+                *b |= 1 << (i % 64);
+            }
+        };
+        let n0 = self.n.min(MIX_TERMS);
+        for &i in &self.idx[..n0] {
+            mark(&mut held, i);
+        }
         let mut idx = self.idx;
-        let mut n = self.n;
-        for k in 0..other.n {
-            let i = other.idx[k];
-            if scale * other.w[k] == 0.0 || idx[..n].contains(&i) {
+        let mut n = n0;
+        let mut slot = [0u8; MIX_TERMS];
+        let terms = other.n.min(MIX_TERMS);
+        let others = other.idx[..terms].iter().zip(&other.w[..terms]);
+        for ((&i, &w), slot) in others.zip(&mut slot) {
+            if scale * w == 0.0 {
+                continue;
+            }
+            let maybe_held = held
+                .get(usize::from(i) / 64)
+                .is_none_or(|b| b & (1 << (i % 64)) != 0);
+            if maybe_held && let Some(p) = idx[..n].iter().position(|&j| j == i) {
+                *slot = p as u8;
                 continue;
             }
             if n == MIX_TERMS {
                 return Err(MixFull);
             }
             idx[n] = i;
+            *slot = n as u8;
+            mark(&mut held, i);
             n += 1;
         }
-        // Then the weights, term by term in the same order.
-        for k in 0..other.n {
-            let w = scale * other.w[k];
-            if w == 0.0 {
-                continue;
-            }
-            let i = other.idx[k];
-            match self.idx[..self.n].iter().position(|&j| j == i) {
-                Some(p) => self.w[p] += w,
-                None => {
-                    self.idx[self.n] = i;
-                    self.w[self.n] = w;
-                    self.n += 1;
-                }
+        // Then the weights, term by term in the same order (so to the same sums; a new term
+        // starts at 0, and 0 + w is w to the bit).
+        self.w[n0..n].fill(0.0);
+        for (&w, &slot) in other.w[..terms].iter().zip(&slot) {
+            let w = scale * w;
+            if w != 0.0 {
+                self.w[usize::from(slot)] += w;
             }
         }
+        self.idx = idx;
+        self.n = n;
         Ok(())
     }
 
@@ -212,6 +230,8 @@ pub struct Patterns<'a> {
     /// The library.
     pub lib: PatternLibrary<'a>,
     infos: [Option<PatternInfo>; MAX_PATTERNS],
+    /// The samples at each pattern's two ends that planning a step reads ([`Edges`]).
+    edges: [Edges; MAX_PATTERNS],
     /// Corner indices of the left-foot patterns (every right-foot step mirrors them, unless the
     /// library has right-foot patterns of its own).
     pub corners: Corners,
@@ -231,6 +251,59 @@ pub struct Patterns<'a> {
     pub paces: PaceSet<'a>,
 }
 
+/// The samples at a pattern's two ends that planning a step reads, copied out of the library
+/// once: the connection correction takes the torso's position and rate and the swing sole's
+/// position at a step's start, and the next step's torso state comes from the torso at its end
+/// (one-sided second-order rates, three samples each, [`crate::generator`]). Sums over a
+/// mixture's terms read these few values instead of whole samples of every pattern.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Edges {
+    /// Samples 0, 1 and 2 (the last one held in a shorter pattern) of [`Edges::HEAD`].
+    pub head: [[f64; 4]; 3],
+    /// Samples `n − 1`, `n − 2` and `n − 3` of [`Edges::TAIL`] (`n` the pattern's samples; the
+    /// first held in a shorter pattern).
+    pub tail: [[f64; 2]; 3],
+}
+
+impl Edges {
+    /// The channels of [`Edges::head`]: the torso's and the swing sole's horizontal position.
+    pub const HEAD: [usize; 4] = [
+        gaitmix_core::library::channel::TORSO_X,
+        gaitmix_core::library::channel::TORSO_Y,
+        gaitmix_core::library::channel::SWING_X,
+        gaitmix_core::library::channel::SWING_Y,
+    ];
+    /// The channels of [`Edges::tail`]: the torso's horizontal position.
+    pub const TAIL: [usize; 2] = [
+        gaitmix_core::library::channel::TORSO_X,
+        gaitmix_core::library::channel::TORSO_Y,
+    ];
+
+    fn of(lib: &PatternLibrary, info: &PatternInfo) -> Edges {
+        let last = info.samples.saturating_sub(1);
+        let mut e = Edges::default();
+        for k in 0..3 {
+            if let Some(v) = lib.sample(info, k.min(last)) {
+                e.head[k] = Self::HEAD.map(|c| v[c]);
+            }
+            if let Some(v) = lib.sample(info, last.saturating_sub(k)) {
+                e.tail[k] = Self::TAIL.map(|c| v[c]);
+            }
+        }
+        e
+    }
+}
+
+/// Which end of a step [`Patterns::accumulate_edge`] reads: samples 0, 1, 2, or the last
+/// three backwards (`n − 1`, `n − 2`, `n − 3`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Edge {
+    /// Samples 0, 1 and 2 of the step.
+    Head,
+    /// Samples `n − 1`, `n − 2` and `n − 3` of a step of `n` samples.
+    Tail,
+}
+
 const TOL: f64 = 1e-9;
 
 fn near(a: f64, b: f64) -> bool {
@@ -246,6 +319,12 @@ impl<'a> Patterns<'a> {
         let mut infos = [None; MAX_PATTERNS];
         for (i, slot) in infos.iter_mut().enumerate().take(lib.len()) {
             *slot = lib.info(i);
+        }
+        let mut edges = [Edges::default(); MAX_PATTERNS];
+        for (e, info) in edges.iter_mut().zip(&infos) {
+            if let Some(info) = info {
+                *e = Edges::of(&lib, info);
+            }
         }
         let corners = index(&infos, Side::Left)?;
         let right = if infos.iter().flatten().any(|p| p.foot == Side::Right) {
@@ -275,6 +354,7 @@ impl<'a> Patterns<'a> {
         Ok(Patterns {
             lib,
             infos,
+            edges,
             corners,
             right,
             swing_window,
@@ -395,6 +475,55 @@ impl<'a> Patterns<'a> {
                 }
             }
         }
+    }
+
+    /// [`accumulate`](Self::accumulate) at the three samples at one end of a step of
+    /// `samples` samples (`out[k]`: sample `k`, or `n − 1 − k` at the tail), from the
+    /// [`Edges`] table, in one pass over the terms: only the channels the table holds
+    /// ([`Edges::HEAD`] or [`Edges::TAIL`]) change, each by the same products added in the
+    /// same order as `accumulate`'s, so to the same bits. `false`, with `out` unchanged, when
+    /// the table cannot answer: at the tail, a term whose pattern is not `samples` long.
+    pub fn accumulate_edge(
+        &self,
+        m: &Mix,
+        at: Edge,
+        samples: usize,
+        scale: f64,
+        out: &mut [[f64; gaitmix_core::library::CHANNELS]; 3],
+    ) -> bool {
+        let terms = m.n.min(MIX_TERMS);
+        if at == Edge::Tail
+            && m.idx[..terms]
+                .iter()
+                .any(|&i| self.info(i).is_some_and(|p| p.samples != samples))
+        {
+            return false;
+        }
+        for k in 0..terms {
+            let i = usize::from(m.idx[k]);
+            if self.infos.get(i).is_none_or(|p| p.is_none()) {
+                continue;
+            }
+            let w = scale * m.w[k];
+            let e = &self.edges[i];
+            match at {
+                Edge::Head => {
+                    for (o, x) in out.iter_mut().zip(&e.head) {
+                        for (&c, &x) in Edges::HEAD.iter().zip(x) {
+                            o[c] += w * x;
+                        }
+                    }
+                }
+                Edge::Tail => {
+                    for (o, x) in out.iter_mut().zip(&e.tail) {
+                        for (&c, &x) in Edges::TAIL.iter().zip(x) {
+                            o[c] += w * x;
+                        }
+                    }
+                }
+            }
+        }
+        true
     }
 
     /// Samples of a mix (all terms of a mix share the group's step time).

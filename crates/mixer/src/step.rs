@@ -8,7 +8,7 @@ use gaitmix_core::model::Side;
 use gaitmix_core::pose::{BodyReference, GroundPose};
 
 use crate::footprint::Footprint;
-use crate::mix::{Mix, Patterns};
+use crate::mix::{Edge, Mix, Patterns};
 use crate::pace::{PaceMix, add_interpolated, stencil};
 
 /// What a step is.
@@ -167,6 +167,41 @@ impl Step {
             c.apply(i, self.samples, &mut v);
         }
         v
+    }
+
+    /// [`local`](Self::local) at the three samples at one end of the step (samples 0, 1, 2,
+    /// or `n − 1`, `n − 2`, `n − 3` at the tail), read from the patterns'
+    /// [`Edges`](crate::mix::Edges) table instead of the library: the torso's and the swing
+    /// sole's horizontal channels at the start, the torso's at the end (every other channel
+    /// 0), the same sums in the same order as `local`'s and so the same values to the bit.
+    /// Planning a step reads only these (the connection correction at the start, the torso
+    /// state at the end). `None` where the table does not hold them: a step between pace
+    /// families, one shorter than three samples, or patterns of another length than the step.
+    pub fn local_at_end(&self, p: &Patterns, at: Edge) -> Option<[[f64; CHANNELS]; 3]> {
+        let n = self.samples;
+        if self.pace.is_some() || n < 3 {
+            return None;
+        }
+        let mut v = [[0.0; CHANNELS]; 3];
+        let mut ok = p.accumulate_edge(&self.x_mix, at, n, 1.0, &mut v);
+        if let Some(b) = self.base {
+            ok = ok
+                && p.accumulate_edge(&self.y_mix, at, n, 1.0, &mut v)
+                && p.accumulate_edge(&Mix::single(b), at, n, -1.0, &mut v);
+        }
+        if !ok {
+            return None;
+        }
+        if let Some(c) = &self.correction {
+            for (k, v) in v.iter_mut().enumerate() {
+                let i = match at {
+                    Edge::Head => k,
+                    Edge::Tail => n - 1 - k,
+                };
+                c.apply(i, n, v);
+            }
+        }
+        Some(v)
     }
 
     /// The mixed channels of sample `i` of pace family `f`, without the correction.

@@ -8,6 +8,7 @@ mod bad_input;
 mod both_feet;
 mod capture;
 mod connection;
+mod edges;
 mod mix_add;
 mod pace;
 mod props;
