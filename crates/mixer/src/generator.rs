@@ -682,6 +682,7 @@ impl<'a> Generator<'a> {
             corners: c,
             sets: [c.turn[0][b][o], c.turn[1][b][o]],
             backward,
+            quads: Some(&self.patterns.quads_for(swing)[b][o]),
         }
     }
 

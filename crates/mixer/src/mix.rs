@@ -232,6 +232,9 @@ pub struct Patterns<'a> {
     infos: [Option<PatternInfo>; MAX_PATTERNS],
     /// The samples at each pattern's two ends that planning a step reads ([`Edges`]).
     edges: [Edges; MAX_PATTERNS],
+    /// The turning corners of the left-foot and the right-foot patterns
+    /// ([`crate::turn::quads`]), `[foot][backward][outer]`.
+    quads: [[[crate::turn::Quads; 2]; 2]; 2],
     /// Corner indices of the left-foot patterns (every right-foot step mirrors them, unless the
     /// library has right-foot patterns of its own).
     pub corners: Corners,
@@ -342,6 +345,11 @@ impl<'a> Patterns<'a> {
         } else {
             None
         };
+        let left_quads = crate::turn::quads(&corners);
+        let quads = [
+            left_quads,
+            right.as_ref().map_or(left_quads, crate::turn::quads),
+        ];
         let stop = infos[corners.stop_x[1] as usize].as_ref();
         let stop_window = stop.map_or([0, 0], |p| swing_window(&lib, p));
         let stop_samples = stop.map_or(0, |p| p.samples.saturating_sub(1));
@@ -355,6 +363,7 @@ impl<'a> Patterns<'a> {
             lib,
             infos,
             edges,
+            quads,
             corners,
             right,
             swing_window,
@@ -448,6 +457,15 @@ impl<'a> Patterns<'a> {
         match (swing, &self.right) {
             (Side::Right, Some(r)) => r,
             _ => &self.corners,
+        }
+    }
+
+    /// The turning corners of the swing foot's patterns ([`crate::turn::quads`]):
+    /// `[backward][outer]`, from the same corners as [`Self::corners_for`].
+    pub fn quads_for(&self, swing: Side) -> &[[crate::turn::Quads; 2]; 2] {
+        match (swing, &self.right) {
+            (Side::Right, Some(_)) => &self.quads[1],
+            _ => &self.quads[0],
         }
     }
 

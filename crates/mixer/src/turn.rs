@@ -57,6 +57,34 @@ pub fn straight(c: &Corners, x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Mix> 
     Some(m)
 }
 
+/// The corners `Q(gᵢ, gⱼ)` (module docs) of one turning type and foot role, `[i][j]` over the
+/// angles `(0, θ₁, θ₂)`; `None` where the library cannot make one.
+pub type Quads = [[Option<Mix>; 3]; 3];
+
+/// [`Quads`] of every turning type and foot role of the swing foot's `corners`:
+/// `[backward][outer]`. They depend on the library alone (the segments and the turning
+/// stride), not on a footprint, so [`crate::mix::Patterns`] makes them once when it loads and
+/// every turning step adds two to four of them instead of building them again.
+pub fn quads(corners: &Corners) -> [[Quads; 2]; 2] {
+    let mut t = [[[[None; 3]; 3]; 2]; 2];
+    for (b, by_role) in t.iter_mut().enumerate() {
+        for (o, q) in by_role.iter_mut().enumerate() {
+            let seg = Segments {
+                corners,
+                sets: [corners.turn[0][b][o], corners.turn[1][b][o]],
+                backward: b == 1,
+                quads: None,
+            };
+            for (i, row) in q.iter_mut().enumerate() {
+                for (j, cell) in row.iter_mut().enumerate() {
+                    *cell = seg.q(i, j);
+                }
+            }
+        }
+    }
+    t
+}
+
 /// The turning segments of one turning type and foot role, with the grid they stand on.
 #[derive(Clone, Copy, Debug)]
 pub struct Segments<'c> {
@@ -66,6 +94,9 @@ pub struct Segments<'c> {
     pub sets: [TurnSet; 2],
     /// Backward turning walk.
     pub backward: bool,
+    /// The corners `Q(gᵢ, gⱼ)` of these segments made beforehand ([`quads`]); `None` builds
+    /// each one when a step needs it (the same mixture).
+    pub quads: Option<&'c Quads>,
 }
 
 impl Segments<'_> {
@@ -94,7 +125,7 @@ impl Segments<'_> {
     }
 
     /// The corner `Q(gᵢ, gⱼ)` of a turning step from angle `gᵢ` to `gⱼ` (module docs).
-    fn q(&self, i: usize, j: usize) -> Option<Mix> {
+    pub fn q(&self, i: usize, j: usize) -> Option<Mix> {
         let s = self.stride();
         if i == j {
             return match i {
@@ -160,7 +191,15 @@ impl Segments<'_> {
         for (i, wi) in bracket(self.corners, from) {
             for (j, wj) in bracket(self.corners, to) {
                 if wi * wj != 0.0 {
-                    m.add(&self.q(i, j)?, wi * wj).ok()?;
+                    let made;
+                    let q = match self.quads {
+                        Some(t) => t[i][j].as_ref()?,
+                        None => {
+                            made = self.q(i, j)?;
+                            &made
+                        }
+                    };
+                    m.add(q, wi * wj).ok()?;
                 }
             }
         }

@@ -230,3 +230,66 @@ fn turns_beyond_the_range_are_refused_and_change_nothing() {
         .clamp(&Footprint::from_mm_deg(60.0, 0.0, -35.0));
     assert!((c.turn.to_degrees() + 20.0).abs() < 1e-12 && how.turn_from.is_some());
 }
+
+/// The turning corners `Q(gᵢ, gⱼ)` made once when the library loads (`turn::quads`, both feet,
+/// forward and backward, inner and outer foot): each starts on the regular footprint of
+/// `gᵢ` and ends on that of `gⱼ` (the straight walk's `(∓s, w₀)` at angle 0, the regular
+/// segment's own at a library angle), its weights summing to one (module docs of
+/// `gaitmix_mixer::turn`).
+#[test]
+fn turning_corners_made_at_load_start_and_end_on_the_regular_footprints() {
+    let w = walker(Side::Left);
+    let p = &w.generator().patterns;
+    let mut checked = 0;
+    for swing in [Side::Left, Side::Right] {
+        let c = p.corners_for(swing);
+        for (b, by_role) in p.quads_for(swing).iter().enumerate() {
+            let s = if b == 1 {
+                -c.turn_stride
+            } else {
+                c.turn_stride
+            };
+            for (o, quads) in by_role.iter().enumerate() {
+                let regular = |k: usize| {
+                    if k == 0 {
+                        let start = gaitmix_core::pose::GroundPose {
+                            x: -s,
+                            y: c.w0,
+                            yaw: 0.0,
+                        };
+                        (start, gaitmix_core::pose::GroundPose { x: s, ..start })
+                    } else {
+                        let info = p
+                            .info(c.turn[k - 1][b][o].regular)
+                            .expect("regular segment");
+                        (info.start, info.end)
+                    }
+                };
+                for (i, row) in quads.iter().enumerate() {
+                    for (j, q) in row.iter().enumerate() {
+                        let q = q.as_ref().expect("H6 makes every turning corner");
+                        assert!(
+                            (sum(q) - 1.0).abs() < 1e-12,
+                            "Q({i}, {j}) weights {}",
+                            sum(q)
+                        );
+                        let (a, e) = gaitmix_mixer::generator::ends(p, q);
+                        let (want_a, want_e) = (regular(i).0, regular(j).1);
+                        for (got, want, at) in [(a, want_a, "start"), (e, want_e, "end")] {
+                            let d = (got.x - want.x)
+                                .abs()
+                                .max((got.y - want.y).abs())
+                                .max((got.yaw - want.yaw).abs());
+                            assert!(
+                                d < 1e-9,
+                                "{swing:?} b{b} o{o} Q({i}, {j}) {at}: {got:?} against {want:?}"
+                            );
+                        }
+                        checked += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(checked, 2 * 2 * 2 * 9);
+}
