@@ -160,10 +160,11 @@ def test_narrow_feet_walk_in_mujoco():
     """Tern (models/tern/: 52 mm wide soles, +-15 deg of ankle roll, numerical IK, its CoM off
     the mid-plane, right-foot patterns of its own) in the same loop: its whole footprint range
     (160 mm strides, its 44 mm side steps, 10 and 20 degree turns forward and backward), no
-    fall, footprints within 10 mm; the ZMP within what was measured (mean 19.8 mm, p95 41.2 mm)
-    plus 15 %. The servos are clamped to the URDF efforts; since its turning steps land on the
-    footprints commanded (not the turning walk's own), the walk asks at most 0.91 of them
-    (1.96x before, at touchdowns), so the clamp itself is checked by the free-fall tests below."""
+    fall, footprints within 10 mm; the ZMP within what was measured (mean 9.9 mm, p95 24.1 mm,
+    with the leg servos at kp 20 000 N·m/rad; 19.8 / 41.2 mm at 60 000) plus 15 %. The servos
+    are clamped to the URDF efforts; the walk asks at most 0.49 of them (0.91 at 60 000, 1.96x
+    before turning steps landed on the footprints commanded), so the clamp itself is checked by
+    the free-fall tests below."""
     sc = gaitmix.Scenario.read(ROOT / "crates" / "sim" / "tests" / "fixtures" / "tern_range.toml")
     r = mujoco_h6.walk(sc, ROOT / "models" / "tern" / "robot.toml", library=ROOT / "patterns" / "tern")
     print(
@@ -177,8 +178,8 @@ def test_narrow_feet_walk_in_mujoco():
     assert r.steps == 18
     assert r.max_footprint_error <= 0.010
     assert r.max_footprint_yaw_error <= math.radians(2.0)
-    assert r.zmp_error_avg <= 0.0198 * 1.15
-    assert r.zmp_error_p95 <= 0.0412 * 1.15
+    assert r.zmp_error_avg <= 0.0099 * 1.15
+    assert r.zmp_error_p95 <= 0.0241 * 1.15
     # No servo beyond its effort.
     assert r.max_torque_ratio <= 1.0 + 1e-12
 

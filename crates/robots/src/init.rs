@@ -27,7 +27,9 @@
 //! - **limits**: forward and backward `0.3 L`, sideward `0.15 L`, turns 10 and 20 degrees;
 //! - **timing**: H6's (1.2 s start and stop, 1.0 s normal, 0.2 s double support) scaled by
 //!   `sqrt(L / 0.5 m)`, the swing height `0.06 L`;
-//! - **servo**: H6's gains scaled by the mass (`kp = 1e5 N m/rad × m / 55 kg` for the legs);
+//! - **servo**: H6's gains scaled by the mass (`kp = 1e5 N m/rad × m / 55 kg` for the legs),
+//!   the legs' no stiffer than the weakest leg joint's effort over 2 mrad (H6's servos reach
+//!   their torque limit at 2 mrad of error; stiffer, a weak ankle saturates at every touchdown);
 //!   **balancer**: H6's law with the largest offset scaled by `L / 0.5 m`.
 
 use std::cell::RefCell;
@@ -358,6 +360,10 @@ fn find_foot(
         reach,
     })
 }
+
+/// The position error at which a leg servo of the proposed stiffness reaches its joint's torque
+/// limit, at least: H6's (an effort of 200 N m at kp = 1e5 N m/rad), rad.
+const SERVO_SATURATION_RAD: f64 = 2e-3;
 
 /// Share of an ankle joint's effort that holds the robot's weight on the sole's edge; the
 /// rest is left for the swing's dynamics and the balancer.
@@ -800,9 +806,22 @@ pub fn propose_with(
         );
     }
     let m = mass / 55.0;
+    // The legs' stiffness: H6's scaled by the mass, but never so stiff that a servo reaches its
+    // joint's torque limit at a smaller position error than H6's do (200 N m at 1e5 N m/rad:
+    // 2 mrad). Stiffer than that, the weakest joints (an ankle roll, usually) saturate at every
+    // touchdown and the PD law works as a bang-bang one.
+    let weakest = legs
+        .iter()
+        .flat_map(|l| &l.joints)
+        .filter_map(|n| tree.joints.iter().find(|j| &j.name == n))
+        .map(|j| j.limit.effort)
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let kp_mass = 1e5 * m;
+    let kp_leg = kp_mass.min(weakest / SERVO_SATURATION_RAD);
     let _ = writeln!(t, "[servo]");
-    let _ = writeln!(t, "kp_leg = {:.1}", (1e5 * m).round());
-    let _ = writeln!(t, "kd_leg = {:.1}", (1e3 * m).round());
+    let _ = writeln!(t, "kp_leg = {:.1}", kp_leg.round());
+    let _ = writeln!(t, "kd_leg = {:.1}", (kp_leg / 100.0).round());
     let _ = writeln!(t, "kp_other = {:.1}", (5e3 * m).round());
     let _ = writeln!(t, "kd_other = {:.1}", (50.0 * m).round());
     let _ = writeln!(t, "torque_scale = 1.0\n");
@@ -810,8 +829,16 @@ pub fn propose_with(
     let _ = writeln!(t, "gain = 2.0");
     let _ = writeln!(t, "max_offset_mm = {}", mm(0.03 * leg_len / 0.5).round());
     let _ = writeln!(t, "leak_s = 0.5");
+    let servo = if kp_leg < kp_mass {
+        format!(
+            "legs' kp {kp_leg:.0} N m/rad (kd a hundredth): the weakest leg joint's effort, {weakest:.1} N m, at {:.0} mrad of error, as H6's servos reach theirs (H6's gains x {m:.2} for the mass would be {kp_mass:.0}); the other joints H6's gains x {m:.2}",
+            SERVO_SATURATION_RAD * 1e3
+        )
+    } else {
+        format!("H6's gains x {m:.2} (the mass, {mass:.1} kg, over H6's 55 kg)")
+    };
     notes.push(format!(
-        "servo: H6's gains x {m:.2} (the mass, {mass:.1} kg, over H6's 55 kg); balancer: H6's law, largest offset {:.0} mm: GUESSED",
+        "servo: {servo}; balancer: H6's law, largest offset {:.0} mm: GUESSED",
         0.03 * leg_len / 0.5 * 1e3
     ));
     let robot = gaitmix_core::load::load_robot_from_str_at(&t, &text, urdf_path)

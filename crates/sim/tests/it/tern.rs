@@ -8,6 +8,10 @@
 //! direct step instead of an end of turning, a straight step and a start of turning. Tern tracks
 //! that walk with mean 13.2 mm, p95 38.0 mm (the walk of before: 11.5 / 31.6 mm); H6's demo stays
 //! inside its old bound. The footprint range walk did not change.
+//!
+//! Measured again when Tern's leg servos came down from kp 60 000 to 20 000 N·m/rad (its 40 N·m
+//! ankle rolls reach their torque limit at 2 mrad of error, as H6's servos do at theirs): the
+//! demo timeline 12.9 / 31.5 mm, the footprint range 10.4 / 27.1 mm; the bounds are those + 15 %.
 
 use gaitmix_mixer::scenario::Scenario;
 use gaitmix_sim::closed_loop::{LoopConfig, run};
@@ -33,13 +37,13 @@ fn walk(sc: Scenario, mean_mm: f64, p95_mm: f64) {
 #[test]
 fn tern_walks_the_demo_timeline() {
     let sc = Scenario::parse(include_str!("../../../../examples/demo.toml")).expect("demo");
-    walk(sc, 13.2 * 1.15, 38.0 * 1.15);
+    walk(sc, 12.9 * 1.15, 31.5 * 1.15);
 }
 
 #[test]
 fn tern_walks_its_whole_footprint_range() {
     let sc = Scenario::parse(include_str!("../fixtures/tern_range.toml")).expect("scenario");
-    walk(sc, 11.5 * 1.15, 29.6 * 1.15);
+    walk(sc, 10.4 * 1.15, 27.1 * 1.15);
 }
 
 #[test]
