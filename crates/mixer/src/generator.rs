@@ -244,7 +244,13 @@ pub fn next_start(end: GroundPose) -> GroundPose {
 
 impl<'a> Generator<'a> {
     /// A generator at rest with the midpoint of the feet at `at`, `first` foot to swing first.
-    pub fn new(patterns: Patterns<'a>, params: &RobotParams, first: Side, at: GroundPose) -> Self {
+    pub fn new(
+        mut patterns: Patterns<'a>,
+        params: &RobotParams,
+        first: Side,
+        at: GroundPose,
+    ) -> Self {
+        patterns.make_quads(turn::quads);
         let c = patterns.corners;
         // The innermost regular turning footprint of the library (either foot's patterns).
         let mut inside = 0.0f64;
@@ -682,7 +688,7 @@ impl<'a> Generator<'a> {
             corners: c,
             sets: [c.turn[0][b][o], c.turn[1][b][o]],
             backward,
-            quads: Some(&self.patterns.quads_for(swing)[b][o]),
+            quads: self.patterns.quads_for(swing).map(|q| &q[b][o]),
         }
     }
 

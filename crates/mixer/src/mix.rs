@@ -29,6 +29,10 @@ pub const MAX_PATTERNS: usize = 256;
 /// displacement that lands it on any commanded footprint ([`crate::generator`]).
 pub const MIX_TERMS: usize = 32;
 
+/// The corners `Q(gᵢ, gⱼ)` of the turning steps of one turning type and foot role, `[i][j]`
+/// over the angles `(0, θ₁, θ₂)` (`crate::turn`); `None` where the library cannot make one.
+pub type Quads = [[Option<Mix>; 3]; 3];
+
 /// A linear combination of at most [`MIX_TERMS`] patterns.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mix {
@@ -232,9 +236,9 @@ pub struct Patterns<'a> {
     infos: [Option<PatternInfo>; MAX_PATTERNS],
     /// The samples at each pattern's two ends that planning a step reads ([`Edges`]).
     edges: [Edges; MAX_PATTERNS],
-    /// The turning corners of the left-foot and the right-foot patterns
-    /// ([`crate::turn::quads`]), `[foot][backward][outer]`.
-    quads: [[[crate::turn::Quads; 2]; 2]; 2],
+    /// The turning corners of the left-foot and the right-foot patterns, `[foot][backward]
+    /// [outer]`, once [`Patterns::make_quads`] has made them.
+    quads: Option<[[[Quads; 2]; 2]; 2]>,
     /// Corner indices of the left-foot patterns (every right-foot step mirrors them, unless the
     /// library has right-foot patterns of its own).
     pub corners: Corners,
@@ -345,11 +349,6 @@ impl<'a> Patterns<'a> {
         } else {
             None
         };
-        let left_quads = crate::turn::quads(&corners);
-        let quads = [
-            left_quads,
-            right.as_ref().map_or(left_quads, crate::turn::quads),
-        ];
         let stop = infos[corners.stop_x[1] as usize].as_ref();
         let stop_window = stop.map_or([0, 0], |p| swing_window(&lib, p));
         let stop_samples = stop.map_or(0, |p| p.samples.saturating_sub(1));
@@ -363,7 +362,7 @@ impl<'a> Patterns<'a> {
             lib,
             infos,
             edges,
-            quads,
+            quads: None,
             corners,
             right,
             swing_window,
@@ -460,12 +459,22 @@ impl<'a> Patterns<'a> {
         }
     }
 
-    /// The turning corners of the swing foot's patterns ([`crate::turn::quads`]):
-    /// `[backward][outer]`, from the same corners as [`Self::corners_for`].
-    pub fn quads_for(&self, swing: Side) -> &[[crate::turn::Quads; 2]; 2] {
+    /// Makes the turning corners of both feet's patterns with `make` (the generator passes
+    /// the turning walk's own construction) and keeps them with these patterns, so that they
+    /// always stand on this library's corners.
+    pub fn make_quads(&mut self, make: fn(&Corners) -> [[Quads; 2]; 2]) {
+        let left = make(&self.corners);
+        let right = self.right.as_ref().map_or(left, make);
+        self.quads = Some([left, right]);
+    }
+
+    /// The turning corners of the swing foot's patterns, `[backward][outer]`, from the same
+    /// corners as [`Self::corners_for`]; `None` until [`Self::make_quads`].
+    pub fn quads_for(&self, swing: Side) -> Option<&[[Quads; 2]; 2]> {
+        let q = self.quads.as_ref()?;
         match (swing, &self.right) {
-            (Side::Right, Some(_)) => &self.quads[1],
-            _ => &self.quads[0],
+            (Side::Right, Some(_)) => Some(&q[1]),
+            _ => Some(&q[0]),
         }
     }
 

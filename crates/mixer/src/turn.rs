@@ -27,7 +27,7 @@
 //! [`Correction`](crate::step::Correction) carries that difference and fades it out, so the
 //! steps still connect to rounding.
 
-use crate::mix::{Corners, Mix, TurnSet, bilinear, normal_x};
+use crate::mix::{Corners, Mix, Quads, TurnSet, bilinear, normal_x};
 
 /// The two corner angles around `theta` (rad, in `[0, θ₂]`) as (index into `(0, θ₁, θ₂)`,
 /// weight), weights summing to one; a single term (the other of weight 0) at a corner angle.
@@ -57,14 +57,10 @@ pub fn straight(c: &Corners, x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Mix> 
     Some(m)
 }
 
-/// The corners `Q(gᵢ, gⱼ)` (module docs) of one turning type and foot role, `[i][j]` over the
-/// angles `(0, θ₁, θ₂)`; `None` where the library cannot make one.
-pub type Quads = [[Option<Mix>; 3]; 3];
-
 /// [`Quads`] of every turning type and foot role of the swing foot's `corners`:
 /// `[backward][outer]`. They depend on the library alone (the segments and the turning
-/// stride), not on a footprint, so [`crate::mix::Patterns`] makes them once when it loads and
-/// every turning step adds two to four of them instead of building them again.
+/// stride), not on a footprint, so the generator has [`crate::mix::Patterns`] make them once
+/// and every turning step adds two to four of them instead of building them again.
 pub fn quads(corners: &Corners) -> [[Quads; 2]; 2] {
     let mut t = [[[[None; 3]; 3]; 2]; 2];
     for (b, by_role) in t.iter_mut().enumerate() {

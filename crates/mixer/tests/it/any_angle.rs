@@ -243,7 +243,8 @@ fn turning_corners_made_at_load_start_and_end_on_the_regular_footprints() {
     let mut checked = 0;
     for swing in [Side::Left, Side::Right] {
         let c = p.corners_for(swing);
-        for (b, by_role) in p.quads_for(swing).iter().enumerate() {
+        let made = p.quads_for(swing).expect("the generator makes them");
+        for (b, by_role) in made.iter().enumerate() {
             let s = if b == 1 {
                 -c.turn_stride
             } else {
