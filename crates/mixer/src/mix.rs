@@ -311,6 +311,20 @@ pub enum Edge {
     Tail,
 }
 
+/// `out[k][channels[c]] += w × rows[k][c]`: one pattern's term of [`Patterns::accumulate_edge`].
+fn add_rows<const W: usize>(
+    out: &mut [[f64; gaitmix_core::library::CHANNELS]; 3],
+    rows: &[[f64; W]; 3],
+    channels: &[usize; W],
+    w: f64,
+) {
+    for (o, row) in out.iter_mut().zip(rows) {
+        for (&c, &x) in channels.iter().zip(row) {
+            o[c] += w * x;
+        }
+    }
+}
+
 const TOL: f64 = 1e-9;
 
 fn near(a: f64, b: f64) -> bool {
@@ -534,20 +548,8 @@ impl<'a> Patterns<'a> {
             let w = scale * m.w[k];
             let e = &self.edges[i];
             match at {
-                Edge::Head => {
-                    for (o, x) in out.iter_mut().zip(&e.head) {
-                        for (&c, &x) in Edges::HEAD.iter().zip(x) {
-                            o[c] += w * x;
-                        }
-                    }
-                }
-                Edge::Tail => {
-                    for (o, x) in out.iter_mut().zip(&e.tail) {
-                        for (&c, &x) in Edges::TAIL.iter().zip(x) {
-                            o[c] += w * x;
-                        }
-                    }
-                }
+                Edge::Head => add_rows(out, &e.head, &Edges::HEAD, w),
+                Edge::Tail => add_rows(out, &e.tail, &Edges::TAIL, w),
             }
         }
         true
