@@ -157,30 +157,21 @@ const TURN_TOL: f64 = 1e-6;
 /// footprint (m) need no displacement: the step is the segments' own.
 const SAME_POSE: f64 = 1e-9;
 
-/// A step's mixtures before the displacement to the commanded footprint.
-// A value on the stack of one plan, never stored: no_std without alloc cannot box it.
-#[allow(clippy::large_enum_variant)]
-enum Mixed {
-    /// The perpendicular mixture of Section 5.2: x-z and y-z mixtures (start and normal steps).
-    Straight(Mix, Mix),
-    /// A turning mixture (start, regular or end of turning, Section 6.2).
-    Turning(Mix),
-}
-
 /// The swing sole at the start and at the end of mixture `m`, relative to the stance sole
 /// (left-step frame): the mixture of its patterns' boundary footprints (the mixed motion is
 /// linear in the weights). Weights summing to zero give the change they make.
 pub fn ends(p: &Patterns, m: &Mix) -> (GroundPose, GroundPose) {
     let (mut a, mut b) = (GroundPose::default(), GroundPose::default());
-    for k in 0..m.n {
-        if let Some(info) = p.info(m.idx[k]) {
-            let w = m.w[k];
-            a.x += w * info.start.x;
-            a.y += w * info.start.y;
-            a.yaw += w * info.start.yaw;
-            b.x += w * info.end.x;
-            b.y += w * info.end.y;
-            b.yaw += w * info.end.yaw;
+    let n = m.n.min(mix::MIX_TERMS);
+    for (&i, &w) in m.idx[..n].iter().zip(&m.w[..n]) {
+        if let Some(e) = p.edges(i) {
+            let [s, t] = &e.ends;
+            a.x += w * s.x;
+            a.y += w * s.y;
+            a.yaw += w * s.yaw;
+            b.x += w * t.x;
+            b.y += w * t.y;
+            b.yaw += w * t.yaw;
         }
     }
     (a, b)
@@ -193,23 +184,28 @@ pub fn ends(p: &Patterns, m: &Mix) -> (GroundPose, GroundPose) {
 /// moved step leaves the domain of Eq. (11) (a reversal beyond `|x₁| + |x₂| ≤ X`): the
 /// commanded step, seen as a straight one, is a reversal the patterns do not cover.
 fn displacement(c: &Corners, eq: [f64; 4], delta: [f64; 4]) -> Option<Mix> {
-    let mut m = mix::normal_x(c, eq[0] + delta[0], eq[2] + delta[2])?;
+    let (mut m, mut t) = (Mix::empty(), Mix::empty());
+    if !mix::normal_x_into(&mut m, c, eq[0] + delta[0], eq[2] + delta[2]) {
+        return None;
+    }
     // The straight step at `eq`; where it is a reversal beyond the triangle (a turning step
     // mixed from the end of one turning walk and the start of another), the sum of its two
     // halves through the feet side by side, as the turning mixture itself is made.
-    let base = match mix::normal_x(c, eq[0], eq[2]) {
-        Some(b) => b,
-        None => {
-            let mut b = mix::normal_x(c, eq[0], 0.0)?;
-            b.add(&mix::normal_x(c, 0.0, eq[2])?, 1.0).ok()?;
-            b.add(&Mix::single(c.normal_x[0]), -1.0).ok()?;
-            b
+    if !mix::normal_x_into(&mut t, c, eq[0], eq[2]) {
+        let mut u = Mix::empty();
+        if !(mix::normal_x_into(&mut t, c, eq[0], 0.0) && mix::normal_x_into(&mut u, c, 0.0, eq[2]))
+        {
+            return None;
         }
-    };
-    m.add(&base, -1.0).ok()?;
-    let ny = |a: f64, b: f64| mix::bilinear(c.normal_y, a / c.y, b / c.y);
-    m.add(&ny(eq[1] + delta[1], eq[3] + delta[3]), 1.0).ok()?;
-    m.add(&ny(eq[1], eq[3]), -1.0).ok()?;
+        t.add(&u, 1.0).ok()?;
+        t.add_term(c.normal_x[0], -1.0).ok()?;
+    }
+    m.add(&t, -1.0).ok()?;
+    let (y1, y2) = (eq[1] + delta[1], eq[3] + delta[3]);
+    mix::bilinear_into(&mut t, c.normal_y, y1 / c.y, y2 / c.y);
+    m.add(&t, 1.0).ok()?;
+    mix::bilinear_into(&mut t, c.normal_y, eq[1] / c.y, eq[3] / c.y);
+    m.add(&t, -1.0).ok()?;
     Some(m)
 }
 
@@ -496,6 +492,37 @@ impl<'a> Generator<'a> {
         fp: &Footprint,
         step_time: Option<f64>,
     ) -> Result<(Step, GenState), StepError> {
+        // The step is made in place: its two mixtures are most of its size, and when each
+        // stage of a plan returned its mixture by value, half of a straight step's time under
+        // `perf` was copying them.
+        let mut step = Step {
+            kind: StepKind::Normal,
+            swing: s.swing,
+            stance: s.stance,
+            stance_sc: [0.0; 2],
+            x_mix: Mix::empty(),
+            y_mix: Mix::empty(),
+            base: None,
+            samples: 0,
+            start: s.start,
+            end: GroundPose::default(),
+            footprint: Footprint::default(),
+            correction: None,
+            pace: None,
+        };
+        let next = self.plan_into(s, fp, step_time, &mut step)?;
+        Ok((step, next))
+    }
+
+    /// [`plan_paced_from`](Self::plan_paced_from) into `step`, returning the state after it.
+    /// On an error `step` holds no step to play.
+    fn plan_into(
+        &self,
+        s: &GenState,
+        fp: &Footprint,
+        step_time: Option<f64>,
+        step: &mut Step,
+    ) -> Result<GenState, StepError> {
         if let Some(t) = step_time {
             self.validate_pace(t)?;
         }
@@ -529,33 +556,32 @@ impl<'a> Generator<'a> {
                 was
             }
         };
-        let (kind, mixed, end, mode) = match (s.mode, turn) {
+        let reversal = StepError::Reversal {
+            start_mm: x1 * 1e3,
+            end_mm: fwd * 1e3,
+            limit_mm: c.x * 1e3,
+        };
+        let (xm, ym) = (&mut step.x_mix, &mut step.y_mix);
+        let (kind, end, mode, turning) = match (s.mode, turn) {
             (Mode::Rest, _) => {
                 // A turn commanded at rest starts with a straight start step (the start
                 // patterns' timing is not the turning segments'); turning begins on the next
                 // step. The step's footprint says what is played.
                 let side = side.max(0.0);
-                let xm = mix::lin3(c.start_x, fwd, c.x);
-                let ym = mix::lin2(c.start_y, side, c.y);
+                mix::lin3_into(xm, c.start_x, fwd, c.x);
+                mix::lin2_into(ym, c.start_y, side, c.y);
                 let end = GroundPose {
                     y: c.w0 + side,
                     ..straight_end
                 };
-                (StepKind::Start, Mixed::Straight(xm, ym), end, Mode::Walking)
+                (StepKind::Start, end, Mode::Walking, false)
             }
             (Mode::Walking, None) => {
-                let xm = mix::normal_x(c, x1, fwd).ok_or(StepError::Reversal {
-                    start_mm: x1 * 1e3,
-                    end_mm: fwd * 1e3,
-                    limit_mm: c.x * 1e3,
-                })?;
-                let ym = mix::bilinear(c.normal_y, y1 / c.y, side / c.y);
-                (
-                    StepKind::Normal,
-                    Mixed::Straight(xm, ym),
-                    straight_end,
-                    Mode::Walking,
-                )
+                if !mix::normal_x_into(xm, c, x1, fwd) {
+                    return Err(reversal);
+                }
+                mix::bilinear_into(ym, c.normal_y, y1 / c.y, side / c.y);
+                (StepKind::Normal, straight_end, Mode::Walking, false)
             }
             (Mode::Walking, Some(theta)) => {
                 let backward = backward_of(x1 > 1e-12);
@@ -564,13 +590,15 @@ impl<'a> Generator<'a> {
                 // by the displacement below); between the library's angles, mixed
                 // (crate::turn).
                 let (ax1, ay1) = seg.start_area(x1, y1);
-                let m = seg.start(ax1, ay1, theta).ok_or(refused)?;
+                if !seg.start_into(xm, ax1, ay1, theta) {
+                    return Err(refused);
+                }
                 let mode = Mode::Turning {
                     angle: theta,
                     backward,
                     left,
                 };
-                (StepKind::StartTurn, Mixed::Turning(m), straight_end, mode)
+                (StepKind::StartTurn, straight_end, mode, true)
             }
             (
                 Mode::Turning {
@@ -586,13 +614,10 @@ impl<'a> Generator<'a> {
                         // End of turning into the end area (the rest of the footprint by the
                         // displacement below).
                         let (ax2, ay2) = from.end_area(fwd, side);
-                        let m = from.end(angle, ax2, ay2).ok_or(refused)?;
-                        (
-                            StepKind::EndTurn,
-                            Mixed::Turning(m),
-                            straight_end,
-                            Mode::Walking,
-                        )
+                        if !from.end_into(xm, angle, ax2, ay2) {
+                            return Err(refused);
+                        }
+                        (StepKind::EndTurn, straight_end, Mode::Walking, true)
                     }
                     Some(theta) => {
                         let backward = backward_of(was_back);
@@ -602,23 +627,25 @@ impl<'a> Generator<'a> {
                             left,
                         };
                         let to = self.segments(backward, left, s.swing);
-                        let m = if left == was_left && backward == was_back {
+                        let made = if left == was_left && backward == was_back {
                             // Regular turning (theta = angle) or a change of angle on the way.
-                            from.turning(angle, theta).ok_or(refused)?
+                            from.turning_into(xm, angle, theta)
                         } else {
                             // The other way or the other direction: the end of this turning
                             // walk to the feet side by side, plus the start of the new one
                             // from there, minus the step in place they share (the corner
                             // superposition of crate::turn at the end-area and start-area
                             // corner (0, 0)).
-                            let mut m = from.end(angle, 0.0, 0.0).ok_or(refused)?;
-                            m.add(&to.start(0.0, 0.0, theta).ok_or(refused)?, 1.0)
-                                .map_err(|_| refused)?;
-                            m.add(&Mix::single(c.normal_x[0]), -1.0)
-                                .map_err(|_| refused)?;
-                            m
+                            let mut start = Mix::empty();
+                            from.end_into(xm, angle, 0.0, 0.0)
+                                && to.start_into(&mut start, 0.0, 0.0, theta)
+                                && xm.add(&start, 1.0).is_ok()
+                                && xm.add_term(c.normal_x[0], -1.0).is_ok()
                         };
-                        (StepKind::RegularTurn, Mixed::Turning(m), straight_end, mode)
+                        if !made {
+                            return Err(refused);
+                        }
+                        (StepKind::RegularTurn, straight_end, mode, true)
                     }
                 }
             }
@@ -628,55 +655,48 @@ impl<'a> Generator<'a> {
         // difference between the two (Section 5.2: x-z and y-z mixtures superposed on the
         // turning segments). The turn stays the segments' own; at their own footprints the
         // displacement is zero and the step is exactly Section 6.2's.
-        let (x_mix, y_mix, end, displaced) = match mixed {
-            Mixed::Straight(xm, ym) => (xm, ym, end, false),
-            Mixed::Turning(m) => {
-                let (m0, m1) = ends(&self.patterns, &m);
-                let at = [m0.x, m0.y - c.w0, m1.x, m1.y - c.w0];
-                let to = [x1, y1, fwd, side];
-                let end = GroundPose { yaw: m1.yaw, ..end };
-                let mut delta = [0.0; 4];
-                for k in 0..4 {
-                    delta[k] = to[k] - at[k];
-                }
-                if delta.iter().all(|d| d.abs() <= SAME_POSE) {
-                    (m, m, end, false)
-                } else {
-                    // The commanded step seen as a straight one: from the walk's start
-                    // without the turn it starts from (the previous stride and width) to the
-                    // commanded footprint. The displacement moves the mixture's start and
-                    // end exactly onto the walk's, from the straight step that far back.
-                    let (ux, uy) = unturned_start(&s.start);
-                    let eq = [
-                        ux - delta[0],
-                        uy - c.w0 - delta[1],
-                        fwd - delta[2],
-                        side - delta[3],
-                    ];
-                    let d = displacement(c, eq, delta).ok_or(StepError::Reversal {
-                        start_mm: x1 * 1e3,
-                        end_mm: fwd * 1e3,
-                        limit_mm: c.x * 1e3,
-                    })?;
-                    let mut m = m;
-                    m.add(&d, 1.0).map_err(|_| refused)?;
-                    (m, m, end, true)
-                }
+        let mut end = end;
+        let mut displaced = false;
+        if turning {
+            let (m0, m1) = ends(&self.patterns, &step.x_mix);
+            let at = [m0.x, m0.y - c.w0, m1.x, m1.y - c.w0];
+            let to = [x1, y1, fwd, side];
+            end.yaw = m1.yaw;
+            let mut delta = [0.0; 4];
+            for k in 0..4 {
+                delta[k] = to[k] - at[k];
             }
-        };
+            if delta.iter().any(|d| d.abs() > SAME_POSE) {
+                // The commanded step seen as a straight one: from the walk's start without
+                // the turn it starts from (the previous stride and width) to the commanded
+                // footprint. The displacement moves the mixture's start and end exactly onto
+                // the walk's, from the straight step that far back.
+                let (ux, uy) = unturned_start(&s.start);
+                let eq = [
+                    ux - delta[0],
+                    uy - c.w0 - delta[1],
+                    fwd - delta[2],
+                    side - delta[3],
+                ];
+                let d = displacement(c, eq, delta).ok_or(reversal)?;
+                step.x_mix.add(&d, 1.0).map_err(|_| refused)?;
+                displaced = true;
+            }
+            step.y_mix = step.x_mix;
+        }
         let base = match kind {
             StepKind::Start => Some(c.start_x[1]),
             StepKind::Normal => Some(c.normal_x[0]),
             _ => None,
         };
-        let mut step = self.make(kind, s, x_mix, y_mix, base, end);
+        self.fill(step, kind, s, base, end);
         if let Some(t) = step_time {
-            self.apply_pace(&mut step, t)?;
+            self.apply_pace(step, t)?;
         }
         if needs_correction(s) {
-            step.correction = Some(self.correction(s, &step));
+            step.correction = Some(self.correction(s, step));
         }
-        Ok((step, self.after(s, &step, mode, displaced)))
+        Ok(self.after(s, step, mode, displaced))
     }
 
     fn segments(&self, backward: bool, left: bool, swing: Side) -> Segments<'_> {
@@ -813,30 +833,54 @@ impl<'a> Generator<'a> {
         base: Option<u16>,
         end: GroundPose,
     ) -> Step {
+        let mut step = Step {
+            kind,
+            swing: s.swing,
+            stance: s.stance,
+            stance_sc: [0.0; 2],
+            x_mix,
+            y_mix,
+            base,
+            samples: 0,
+            start: s.start,
+            end,
+            footprint: Footprint::default(),
+            correction: None,
+            pace: None,
+        };
+        self.fill(&mut step, kind, s, base, end);
+        step
+    }
+
+    /// Everything of `step` but its mixtures, for a step of `kind` from `s` to `end`.
+    fn fill(
+        &self,
+        step: &mut Step,
+        kind: StepKind,
+        s: &GenState,
+        base: Option<u16>,
+        end: GroundPose,
+    ) {
         let w0 = self.patterns.corners.w0;
         let turn = match s.swing {
             Side::Left => end.yaw,
             Side::Right => -end.yaw,
         };
-        Step {
-            kind,
-            swing: s.swing,
-            stance: s.stance,
-            stance_sc: s.stance.sin_cos(),
-            x_mix,
-            y_mix,
-            base,
-            samples: self.patterns.samples(&x_mix),
-            start: s.start,
-            end,
-            footprint: Footprint {
-                forward: end.x,
-                sideward: end.y - w0,
-                turn,
-            },
-            correction: None,
-            pace: None,
-        }
+        step.kind = kind;
+        step.swing = s.swing;
+        step.stance = s.stance;
+        step.stance_sc = s.stance.sin_cos();
+        step.base = base;
+        step.samples = self.patterns.samples(&step.x_mix);
+        step.start = s.start;
+        step.end = end;
+        step.footprint = Footprint {
+            forward: end.x,
+            sideward: end.y - w0,
+            turn,
+        };
+        step.correction = None;
+        step.pace = None;
     }
 
     fn after(&self, s: &GenState, step: &Step, mode: Mode, displaced: bool) -> GenState {

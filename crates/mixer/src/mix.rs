@@ -29,6 +29,9 @@ pub const MAX_PATTERNS: usize = 256;
 /// displacement that lands it on any commanded footprint ([`crate::generator`]).
 pub const MIX_TERMS: usize = 32;
 
+/// Terms of a mixture [`Mix::add`] places by a search rather than a table of every index.
+const SMALL_ADD: usize = 6;
+
 /// The corners `Q(gᵢ, gⱼ)` of the turning steps of one turning type and foot role, `[i][j]`
 /// over the angles `(0, θ₁, θ₂)` (`crate::turn`); `None` where the library cannot make one.
 pub type Quads = [[Option<Mix>; 3]; 3];
@@ -73,20 +76,24 @@ impl Mix {
     /// (`self` is then unchanged).
     pub fn add(&mut self, other: &Mix, scale: f64) -> Result<(), MixFull> {
         // First where each term of `other` goes (no weights): a sum beyond MIX_TERMS is
-        // refused before anything changes, without a copy of the whole mixture to fall back
-        // on. A bit per pattern index says which ones the sum holds, so a new pattern is
-        // known new without a search through the terms.
-        let mut held = [0u64; MAX_PATTERNS / 64];
-        let mark = |held: &mut [u64; MAX_PATTERNS / 64], i: u16| {
-            if let Some(b) = held.get_mut(usize::from(i) / 64) {
-                *b |= 1 << (i % 64);
-            }
-        };
-        let n0 = self.n.min(MIX_TERMS);
-        for &i in &self.idx[..n0] {
-            mark(&mut held, i);
+        // refused before any weight changes, the new indices taken back. A byte per pattern
+        // index says where the sum holds it (`NOT_HELD`: nowhere), so no term is searched
+        // for and marking one is a store. The new terms are written in place: the unused
+        // tail of `idx` and `w` is zero (every constructor leaves it so), which is also where
+        // a new term's weight starts.
+        if other.n <= SMALL_ADD {
+            return self.add_small(other, scale);
         }
-        let mut idx = self.idx;
+        const NOT_HELD: u8 = u8::MAX;
+        let mut at = [NOT_HELD; MAX_PATTERNS];
+        let n0 = self.n.min(MIX_TERMS);
+        // Backwards, so that the first of any repeated index is the one kept, as a search
+        // would find it.
+        for (k, &i) in self.idx[..n0].iter().enumerate().rev() {
+            if let Some(a) = at.get_mut(usize::from(i)) {
+                *a = k as u8;
+            }
+        }
         let mut n = n0;
         let mut slot = [0u8; MIX_TERMS];
         let terms = other.n.min(MIX_TERMS);
@@ -95,19 +102,26 @@ impl Mix {
             if scale * w == 0.0 {
                 continue;
             }
-            let maybe_held = held
-                .get(usize::from(i) / 64)
-                .is_none_or(|b| b & (1 << (i % 64)) != 0);
-            if maybe_held && let Some(p) = idx[..n].iter().position(|&j| j == i) {
+            let at = at.get_mut(usize::from(i));
+            let held = match &at {
+                Some(a) if **a != NOT_HELD => Some(usize::from(**a)),
+                Some(_) => None,
+                // An index beyond any library's: found by a search.
+                None => self.idx[..n].iter().position(|&j| j == i),
+            };
+            if let Some(p) = held {
                 *slot = p as u8;
                 continue;
             }
             if n == MIX_TERMS {
+                self.idx[n0..n].fill(0);
                 return Err(MixFull);
             }
-            idx[n] = i;
+            self.idx[n] = i;
             *slot = n as u8;
-            mark(&mut held, i);
+            if let Some(a) = at {
+                *a = n as u8;
+            }
             n += 1;
         }
         // Then the weights, term by term in the same order (so to the same sums; a new term
@@ -119,26 +133,93 @@ impl Mix {
                 self.w[usize::from(slot)] += w;
             }
         }
-        self.idx = idx;
         self.n = n;
         Ok(())
     }
 
-    fn from(terms: &[(u16, f64)]) -> Mix {
-        let mut m = Mix::empty();
-        for &(i, w) in terms {
-            // Drop zero terms: fewer reads per sample, same motion.
-            if w != 0.0 && m.n < MIX_TERMS {
-                m.idx[m.n] = i;
-                m.w[m.n] = w;
-                m.n += 1;
+    /// [`add`](Self::add) by a search through the terms: for a few terms, quicker than the
+    /// table `add` fills first. The same sums in the same order.
+    fn add_small(&mut self, other: &Mix, scale: f64) -> Result<(), MixFull> {
+        let n0 = self.n.min(MIX_TERMS);
+        let mut n = n0;
+        let mut slot = [0u8; SMALL_ADD];
+        let terms = other.n.min(SMALL_ADD);
+        let others = other.idx[..terms].iter().zip(&other.w[..terms]);
+        for ((&i, &w), slot) in others.zip(&mut slot) {
+            if scale * w == 0.0 {
+                continue;
+            }
+            if let Some(p) = self.idx[..n].iter().position(|&j| j == i) {
+                *slot = p as u8;
+                continue;
+            }
+            if n == MIX_TERMS {
+                self.idx[n0..n].fill(0);
+                return Err(MixFull);
+            }
+            self.idx[n] = i;
+            *slot = n as u8;
+            n += 1;
+        }
+        self.w[n0..n].fill(0.0);
+        for (&w, &slot) in other.w[..terms].iter().zip(&slot) {
+            let w = scale * w;
+            if w != 0.0 {
+                self.w[usize::from(slot)] += w;
             }
         }
-        if m.n == 0 {
-            // All weight on one corner that happened to be listed with 0: keep the first.
-            m = Mix::single(terms[0].0);
+        self.n = n;
+        Ok(())
+    }
+
+    /// [`add`](Self::add) of the single pattern `i` at weight `w` (the same sum as adding
+    /// `Mix::single(i)` scaled by `w`, without making it).
+    pub fn add_term(&mut self, i: u16, w: f64) -> Result<(), MixFull> {
+        if w == 0.0 {
+            return Ok(());
         }
-        m
+        let n = self.n.min(MIX_TERMS);
+        if let Some(p) = self.idx[..n].iter().position(|&j| j == i) {
+            self.w[p] += w;
+            return Ok(());
+        }
+        if n == MIX_TERMS {
+            return Err(MixFull);
+        }
+        self.idx[n] = i;
+        self.w[n] = 0.0 + w;
+        self.n = n + 1;
+        Ok(())
+    }
+
+    /// Back to no terms, the unused tail zero as [`Mix::empty`] leaves it.
+    pub fn clear(&mut self) {
+        let n = self.n.min(MIX_TERMS);
+        self.idx[..n].fill(0);
+        self.w[..n].fill(0.0);
+        self.n = 0;
+    }
+
+    /// The terms `terms` in place of this mixture's, zero weights dropped (all zero: the
+    /// first pattern alone, at weight 1).
+    fn set(&mut self, terms: &[(u16, f64)]) {
+        self.clear();
+        for &(i, w) in terms {
+            // Drop zero terms: fewer reads per sample, same motion.
+            if w != 0.0 && self.n < MIX_TERMS {
+                self.idx[self.n] = i;
+                self.w[self.n] = w;
+                self.n += 1;
+            }
+        }
+        if self.n == 0
+            && let Some(&(i, _)) = terms.first()
+        {
+            // All weight on one corner that happened to be listed with 0: keep the first.
+            self.idx[0] = i;
+            self.w[0] = 1.0;
+            self.n = 1;
+        }
     }
 }
 
@@ -270,6 +351,11 @@ pub struct Edges {
     /// Samples `n − 1`, `n − 2` and `n − 3` of [`Edges::TAIL`] (`n` the pattern's samples; the
     /// first held in a shorter pattern).
     pub tail: [[f64; 2]; 3],
+    /// The pattern's samples (0: no pattern at this index).
+    pub samples: usize,
+    /// The swing sole at the pattern's start and end, relative to the stance sole
+    /// ([`PatternInfo`]'s `start` and `end`).
+    pub ends: [GroundPose; 2],
 }
 
 impl Edges {
@@ -288,7 +374,11 @@ impl Edges {
 
     fn of(lib: &PatternLibrary, info: &PatternInfo) -> Edges {
         let last = info.samples.saturating_sub(1);
-        let mut e = Edges::default();
+        let mut e = Edges {
+            samples: info.samples,
+            ends: [info.start, info.end],
+            ..Edges::default()
+        };
         for k in 0..3 {
             if let Some(v) = lib.sample(info, k.min(last)) {
                 e.head[k] = Self::HEAD.map(|c| v[c]);
@@ -311,16 +401,34 @@ pub enum Edge {
     Tail,
 }
 
-/// `out[k][channels[c]] += w × rows[k][c]`: one pattern's term of [`Patterns::accumulate_edge`].
-fn add_rows<const W: usize>(
-    out: &mut [[f64; gaitmix_core::library::CHANNELS]; 3],
-    rows: &[[f64; W]; 3],
+/// The channels `channels` of the three samples `out`, gathered into `W` columns so that a
+/// sum over a mixture's terms runs in registers (scattered through `out` it waits on each
+/// store); [`scatter`] writes them back.
+fn gather<const W: usize>(
+    out: &[[f64; gaitmix_core::library::CHANNELS]; 3],
     channels: &[usize; W],
-    w: f64,
+) -> [[f64; W]; 3] {
+    out.map(|o| channels.map(|c| o[c]))
+}
+
+/// Writes [`gather`]'s columns back into `out`.
+fn scatter<const W: usize>(
+    out: &mut [[f64; gaitmix_core::library::CHANNELS]; 3],
+    acc: &[[f64; W]; 3],
+    channels: &[usize; W],
 ) {
-    for (o, row) in out.iter_mut().zip(rows) {
-        for (&c, &x) in channels.iter().zip(row) {
-            o[c] += w * x;
+    for (o, a) in out.iter_mut().zip(acc) {
+        for (&c, &x) in channels.iter().zip(a) {
+            o[c] = x;
+        }
+    }
+}
+
+/// `acc[k][c] += w × rows[k][c]`: one pattern's term of [`Patterns::accumulate_edge`].
+fn add_rows<const W: usize>(acc: &mut [[f64; W]; 3], rows: &[[f64; W]; 3], w: f64) {
+    for (a, row) in acc.iter_mut().zip(rows) {
+        for (a, &x) in a.iter_mut().zip(row) {
+            *a += w * x;
         }
     }
 }
@@ -533,26 +641,43 @@ impl<'a> Patterns<'a> {
         out: &mut [[f64; gaitmix_core::library::CHANNELS]; 3],
     ) -> bool {
         let terms = m.n.min(MIX_TERMS);
+        // Only the table is read (not the patterns' infos): a plan's few lines of memory.
+        let edge = |i: u16| self.edges.get(usize::from(i)).filter(|e| e.samples > 0);
         if at == Edge::Tail
             && m.idx[..terms]
                 .iter()
-                .any(|&i| self.info(i).is_some_and(|p| p.samples != samples))
+                .any(|&i| edge(i).is_some_and(|e| e.samples != samples))
         {
             return false;
         }
-        for k in 0..terms {
-            let i = usize::from(m.idx[k]);
-            if self.infos.get(i).is_none_or(|p| p.is_none()) {
-                continue;
+        // The same products added in the same order as term by term into `out`: the sums
+        // start from `out`'s values and go back there.
+        let live = m.idx[..terms]
+            .iter()
+            .zip(&m.w[..terms])
+            .filter_map(|(&i, &w)| Some((edge(i)?, scale * w)));
+        match at {
+            Edge::Head => {
+                let mut acc = gather(out, &Edges::HEAD);
+                for (e, w) in live {
+                    add_rows(&mut acc, &e.head, w);
+                }
+                scatter(out, &acc, &Edges::HEAD);
             }
-            let w = scale * m.w[k];
-            let e = &self.edges[i];
-            match at {
-                Edge::Head => add_rows(out, &e.head, &Edges::HEAD, w),
-                Edge::Tail => add_rows(out, &e.tail, &Edges::TAIL, w),
+            Edge::Tail => {
+                let mut acc = gather(out, &Edges::TAIL);
+                for (e, w) in live {
+                    add_rows(&mut acc, &e.tail, w);
+                }
+                scatter(out, &acc, &Edges::TAIL);
             }
         }
         true
+    }
+
+    /// The [`Edges`] of pattern `i`; `None` where the library has no pattern.
+    pub fn edges(&self, i: u16) -> Option<&Edges> {
+        self.edges.get(usize::from(i)).filter(|e| e.samples > 0)
     }
 
     /// Samples of a mix (all terms of a mix share the group's step time).
@@ -750,53 +875,80 @@ fn index(infos: &[Option<PatternInfo>; MAX_PATTERNS], foot: Side) -> Result<Corn
 
 /// Linear weights over `{−X, 0, X}` at `v ∈ [−X, X]`.
 pub fn lin3(idx: [u16; 3], v: f64, x: f64) -> Mix {
+    let mut m = Mix::empty();
+    lin3_into(&mut m, idx, v, x);
+    m
+}
+
+/// [`lin3`] written into `m`.
+pub fn lin3_into(m: &mut Mix, idx: [u16; 3], v: f64, x: f64) {
     if v <= 0.0 {
         let a = -v / x;
-        Mix::from(&[(idx[1], 1.0 - a), (idx[0], a)])
+        m.set(&[(idx[1], 1.0 - a), (idx[0], a)]);
     } else {
         let a = v / x;
-        Mix::from(&[(idx[1], 1.0 - a), (idx[2], a)])
+        m.set(&[(idx[1], 1.0 - a), (idx[2], a)]);
     }
 }
 
 /// Linear weights over `{0, Y}` at `v ∈ [0, Y]`.
 pub fn lin2(idx: [u16; 2], v: f64, y: f64) -> Mix {
+    let mut m = Mix::empty();
+    lin2_into(&mut m, idx, v, y);
+    m
+}
+
+/// [`lin2`] written into `m`.
+pub fn lin2_into(m: &mut Mix, idx: [u16; 2], v: f64, y: f64) {
     let a = v / y;
-    Mix::from(&[(idx[0], 1.0 - a), (idx[1], a)])
+    m.set(&[(idx[0], 1.0 - a), (idx[1], a)]);
 }
 
 /// Bilinear weights over corners `(0,0), (1,0), (0,1), (1,1)` at `(a, b) ∈ [0,1]²`.
 pub fn bilinear(idx: [u16; 4], a: f64, b: f64) -> Mix {
-    Mix::from(&[
+    let mut m = Mix::empty();
+    bilinear_into(&mut m, idx, a, b);
+    m
+}
+
+/// [`bilinear`] written into `m`.
+pub fn bilinear_into(m: &mut Mix, idx: [u16; 4], a: f64, b: f64) {
+    m.set(&[
         (idx[0], (1.0 - a) * (1.0 - b)),
         (idx[1], a * (1.0 - b)),
         (idx[2], (1.0 - a) * b),
         (idx[3], a * b),
-    ])
+    ]);
 }
 
 /// Eq. (11) over the whole `(x₁, x₂)` domain (see the module docs). `None` outside the
 /// triangles of the same-sign quadrants.
 pub fn normal_x(c: &Corners, x1: f64, x2: f64) -> Option<Mix> {
+    let mut m = Mix::empty();
+    normal_x_into(&mut m, c, x1, x2).then_some(m)
+}
+
+/// [`normal_x`] written into `m`; `false`, with `m` unchanged, outside its domain.
+pub fn normal_x_into(m: &mut Mix, c: &Corners, x1: f64, x2: f64) -> bool {
     let n = &c.normal_x;
     let x = c.x;
-    let m = if x1 <= 0.0 && x2 >= 0.0 {
+    if x1 <= 0.0 && x2 >= 0.0 {
         // Eq. (11): D4 (0,0), D3 (X₁,0), D5 (0,X₂), D6 (X₁,X₂).
-        bilinear([n[0], n[1], n[2], n[3]], -x1 / x, x2 / x)
+        bilinear_into(m, [n[0], n[1], n[2], n[3]], -x1 / x, x2 / x);
     } else if x1 >= 0.0 && x2 <= 0.0 {
-        bilinear([n[0], n[4], n[5], n[6]], x1 / x, -x2 / x)
+        bilinear_into(m, [n[0], n[4], n[5], n[6]], x1 / x, -x2 / x);
     } else if x1 < 0.0 && x2 < 0.0 {
         let (a, b) = (-x1 / x, -x2 / x);
         if a + b > 1.0 + 1e-12 {
-            return None;
+            return false;
         }
-        Mix::from(&[(n[0], 1.0 - a - b), (n[1], a), (n[5], b)])
+        m.set(&[(n[0], 1.0 - a - b), (n[1], a), (n[5], b)]);
     } else {
         let (a, b) = (x1 / x, x2 / x);
         if a + b > 1.0 + 1e-12 {
-            return None;
+            return false;
         }
-        Mix::from(&[(n[0], 1.0 - a - b), (n[4], a), (n[2], b)])
-    };
-    Some(m)
+        m.set(&[(n[0], 1.0 - a - b), (n[4], a), (n[2], b)]);
+    }
+    true
 }

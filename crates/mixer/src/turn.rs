@@ -27,7 +27,7 @@
 //! [`Correction`](crate::step::Correction) carries that difference and fades it out, so the
 //! steps still connect to rounding.
 
-use crate::mix::{Corners, Mix, Quads, TurnSet, bilinear, normal_x};
+use crate::mix::{Corners, Mix, Quads, TurnSet, bilinear_into, normal_x_into};
 
 /// The two corner angles around `theta` (rad, in `[0, θ₂]`) as (index into `(0, θ₁, θ₂)`,
 /// weight), weights summing to one; a single term (the other of weight 0) at a corner angle.
@@ -51,10 +51,19 @@ pub fn is_corner(c: &Corners, theta: f64) -> bool {
 /// The normal step `(x₁, y₁) → (x₂, y₂)` as one mixture: `x-z mix + y-z mix − in-place`
 /// (Section 5.2, see [`crate::step::Step::base`]). `None` outside the domain of Eq. (11).
 pub fn straight(c: &Corners, x1: f64, y1: f64, x2: f64, y2: f64) -> Option<Mix> {
-    let mut m = normal_x(c, x1, x2)?;
-    m.add(&bilinear(c.normal_y, y1 / c.y, y2 / c.y), 1.0).ok()?;
-    m.add(&Mix::single(c.normal_x[0]), -1.0).ok()?;
-    Some(m)
+    let mut m = Mix::empty();
+    straight_into(&mut m, c, x1, y1, x2, y2).then_some(m)
+}
+
+/// [`straight`] written into `m`; `false` outside the domain of Eq. (11) (`m` then holds no
+/// mixture to use).
+pub fn straight_into(m: &mut Mix, c: &Corners, x1: f64, y1: f64, x2: f64, y2: f64) -> bool {
+    if !normal_x_into(m, c, x1, x2) {
+        return false;
+    }
+    let mut y = Mix::empty();
+    bilinear_into(&mut y, c.normal_y, y1 / c.y, y2 / c.y);
+    m.add(&y, 1.0).is_ok() && m.add_term(c.normal_x[0], -1.0).is_ok()
 }
 
 /// [`Quads`] of every turning type and foot role of the swing foot's `corners`:
@@ -102,21 +111,27 @@ impl Segments<'_> {
         if self.backward { -s } else { s }
     }
 
-    /// Start of turning from `(x₁, y₁)` to corner angle `k` of `(0, θ₁, θ₂)`.
-    fn start_at(&self, k: usize, x1: f64, y1: f64) -> Option<Mix> {
+    /// Start of turning from `(x₁, y₁)` to corner angle `k` of `(0, θ₁, θ₂)`, into `m`.
+    fn start_at(&self, m: &mut Mix, k: usize, x1: f64, y1: f64) -> bool {
         let c = self.corners;
         match k {
-            0 => straight(c, x1, y1, self.stride(), 0.0),
-            _ => Some(bilinear(self.sets[k - 1].start, x1.abs() / c.x, y1 / c.y)),
+            0 => straight_into(m, c, x1, y1, self.stride(), 0.0),
+            _ => {
+                bilinear_into(m, self.sets[k - 1].start, x1.abs() / c.x, y1 / c.y);
+                true
+            }
         }
     }
 
-    /// End of turning from corner angle `k` to `(x₂, y₂)`.
-    fn end_at(&self, k: usize, x2: f64, y2: f64) -> Option<Mix> {
+    /// End of turning from corner angle `k` to `(x₂, y₂)`, into `m`.
+    fn end_at(&self, m: &mut Mix, k: usize, x2: f64, y2: f64) -> bool {
         let c = self.corners;
         match k {
-            0 => straight(c, -self.stride(), 0.0, x2, y2),
-            _ => Some(bilinear(self.sets[k - 1].end, x2.abs() / c.x, y2 / c.y)),
+            0 => straight_into(m, c, -self.stride(), 0.0, x2, y2),
+            _ => {
+                bilinear_into(m, self.sets[k - 1].end, x2.abs() / c.x, y2 / c.y);
+                true
+            }
         }
     }
 
@@ -129,8 +144,11 @@ impl Segments<'_> {
                 _ => Some(Mix::single(self.sets[i - 1].regular)),
             };
         }
-        let mut m = self.end_at(i, s, 0.0)?;
-        m.add(&self.start_at(j, -s, 0.0)?, 1.0).ok()?;
+        let (mut m, mut t) = (Mix::empty(), Mix::empty());
+        if !(self.end_at(&mut m, i, s, 0.0) && self.start_at(&mut t, j, -s, 0.0)) {
+            return None;
+        }
+        m.add(&t, 1.0).ok()?;
         m.add(&self.q(0, 0)?, -1.0).ok()?;
         Some(m)
     }
@@ -162,43 +180,73 @@ impl Segments<'_> {
     /// Start of turning from the start area `(x₁, y₁)` to the turning angle `theta` (rad).
     pub fn start(&self, x1: f64, y1: f64, theta: f64) -> Option<Mix> {
         let mut m = Mix::empty();
+        self.start_into(&mut m, x1, y1, theta).then_some(m)
+    }
+
+    /// [`start`](Self::start) written into `m`; `false` where it is `None` (`m` then holds
+    /// no mixture to use).
+    pub fn start_into(&self, m: &mut Mix, x1: f64, y1: f64, theta: f64) -> bool {
+        m.clear();
+        let mut t = Mix::empty();
         for (k, w) in bracket(self.corners, theta) {
-            if w != 0.0 {
-                m.add(&self.start_at(k, x1, y1)?, w).ok()?;
+            if w != 0.0 && !(self.start_at(&mut t, k, x1, y1) && m.add(&t, w).is_ok()) {
+                return false;
             }
         }
-        Some(m)
+        true
     }
 
     /// End of turning from the turning angle `theta` to the end area `(x₂, y₂)`.
     pub fn end(&self, theta: f64, x2: f64, y2: f64) -> Option<Mix> {
         let mut m = Mix::empty();
+        self.end_into(&mut m, theta, x2, y2).then_some(m)
+    }
+
+    /// [`end`](Self::end) written into `m`; `false` where it is `None`.
+    pub fn end_into(&self, m: &mut Mix, theta: f64, x2: f64, y2: f64) -> bool {
+        m.clear();
+        let mut t = Mix::empty();
         for (k, w) in bracket(self.corners, theta) {
-            if w != 0.0 {
-                m.add(&self.end_at(k, x2, y2)?, w).ok()?;
+            if w != 0.0 && !(self.end_at(&mut t, k, x2, y2) && m.add(&t, w).is_ok()) {
+                return false;
             }
         }
-        Some(m)
+        true
     }
 
     /// A turning step from the angle `from` to the angle `to` (regular turning when equal).
     pub fn turning(&self, from: f64, to: f64) -> Option<Mix> {
         let mut m = Mix::empty();
+        self.turning_into(&mut m, from, to).then_some(m)
+    }
+
+    /// [`turning`](Self::turning) written into `m`; `false` where it is `None`.
+    pub fn turning_into(&self, m: &mut Mix, from: f64, to: f64) -> bool {
+        m.clear();
         for (i, wi) in bracket(self.corners, from) {
             for (j, wj) in bracket(self.corners, to) {
-                if wi * wj != 0.0 {
-                    let made;
-                    let q = match self.quads {
-                        Some(t) => t[i][j].as_ref()?,
-                        None => {
-                            made = self.q(i, j)?;
+                if wi * wj == 0.0 {
+                    continue;
+                }
+                let made;
+                let q = match self.quads {
+                    Some(t) => match t[i][j].as_ref() {
+                        Some(q) => q,
+                        None => return false,
+                    },
+                    None => match self.q(i, j) {
+                        Some(q) => {
+                            made = q;
                             &made
                         }
-                    };
-                    m.add(q, wi * wj).ok()?;
+                        None => return false,
+                    },
+                };
+                if m.add(q, wi * wj).is_err() {
+                    return false;
                 }
             }
         }
-        Some(m)
+        true
     }
 }
