@@ -71,29 +71,11 @@ fn terns_steps_pass_the_checks_on_both_feet() {
     let all = sweeps_at(&robot.model, lib, 6, 5, 2).expect("sweeps");
     let mut mean = [0.0; 2];
     let mut n = [0usize; 2];
-    // Turning to any footprint holds the cell bounds on Tern up to 60 % of its forward limit
-    // (the grid's inner columns); at the full 160 mm stride with 15-20 deg turns the mixture
-    // of its 80 mm turning segments with the straight walk reaches about 1.2 / 4.0 mm (the
-    // figures printed below). Those cells are reported, not checked.
-    let reach = 0.6
-        * gaitmix_mixer::Walker::from_library(lib, &robot.model, Side::Left)
-            .expect("walker")
-            .generator()
-            .limits
-            .forward;
+    // Every cell, turning to any footprint over the whole domain included: Tern's turning
+    // stride (136 mm, models/tern/robot.toml) keeps the 160 mm strides within the bounds (with
+    // 88 mm the 15-20 deg steps there reached 1.20 / 4.03 mm).
     for s in &all {
         for c in &s.cells {
-            if s.name.contains("any footprint") && c.at[0].abs() > reach + 1e-9 {
-                println!(
-                    "beyond {:.0} mm: {} {}: {:.4} / {:.4} mm",
-                    reach * 1e3,
-                    s.name,
-                    c.label,
-                    c.eval.avg * 1e3,
-                    c.eval.max * 1e3
-                );
-                continue;
-            }
             super::verify_bounds::assert_cell(&s.name, c);
             // The feet compared on the sweeps both have (the 1 deg turning-angle sweeps
             // are of left-foot steps only).

@@ -11,7 +11,14 @@
 //!
 //! Measured again when Tern's leg servos came down from kp 60 000 to 20 000 N·m/rad (its 40 N·m
 //! ankle rolls reach their torque limit at 2 mrad of error, as H6's servos do at theirs): the
-//! demo timeline 12.9 / 31.5 mm, the footprint range 10.4 / 27.1 mm; the bounds are those + 15 %.
+//! demo timeline 12.9 / 31.5 mm, the footprint range 10.4 / 27.1 mm.
+//!
+//! And again when Tern's turning stride went from 88 to 136 mm (models/tern/robot.toml: at 88 mm
+//! turning steps to the 160 mm strides missed `gaitmix verify`'s bounds): the demo's turning
+//! steps are 96 mm strides (its 0.6 forward of the 160 mm limit), 8 mm from the turning walk's own
+//! before and 40 mm now, so more of each is the straight walk's displacement; the demo timeline
+//! 14.1 / 36.6 mm (its bound now those + 15 %), the footprint range 10.5 / 27.2 mm (inside its
+//! bound of before, 10.4 / 27.1 mm + 15 %).
 
 use gaitmix_mixer::scenario::Scenario;
 use gaitmix_sim::closed_loop::{LoopConfig, run};
@@ -37,7 +44,7 @@ fn walk(sc: Scenario, mean_mm: f64, p95_mm: f64) {
 #[test]
 fn tern_walks_the_demo_timeline() {
     let sc = Scenario::parse(include_str!("../../../../examples/demo.toml")).expect("demo");
-    walk(sc, 12.9 * 1.15, 31.5 * 1.15);
+    walk(sc, 14.1 * 1.15, 36.6 * 1.15);
 }
 
 #[test]
