@@ -75,15 +75,13 @@ impl Mix {
     /// terms of zero weight. `Err(())` when the sum would need more than [`MIX_TERMS`] terms
     /// (`self` is then unchanged).
     pub fn add(&mut self, other: &Mix, scale: f64) -> Result<(), MixFull> {
-        // First where each term of `other` goes (no weights): a sum beyond MIX_TERMS is
-        // refused before any weight changes, the new indices taken back. A byte per pattern
-        // index says where the sum holds it (`NOT_HELD`: nowhere), so no term is searched
-        // for and marking one is a store. The new terms are written in place: the unused
-        // tail of `idx` and `w` is zero (every constructor leaves it so), which is also where
-        // a new term's weight starts.
         if other.n <= SMALL_ADD {
             return self.add_small(other, scale);
         }
+        // First where each term of `other` goes (no weights): a sum beyond MIX_TERMS is
+        // refused before any weight changes, the new indices taken back. A byte per pattern
+        // index says where the sum holds it (`NOT_HELD`: nowhere), so no term is searched
+        // for and marking one is a store.
         const NOT_HELD: u8 = u8::MAX;
         let mut at = [NOT_HELD; MAX_PATTERNS];
         let n0 = self.n.min(MIX_TERMS);
@@ -109,31 +107,15 @@ impl Mix {
                 // An index beyond any library's: found by a search.
                 None => self.idx[..n].iter().position(|&j| j == i),
             };
-            if let Some(p) = held {
-                *slot = p as u8;
-                continue;
-            }
-            if n == MIX_TERMS {
-                self.idx[n0..n].fill(0);
-                return Err(MixFull);
-            }
-            self.idx[n] = i;
-            *slot = n as u8;
+            *slot = match held {
+                Some(p) => p as u8,
+                None => self.push(i, n0, &mut n)?,
+            };
             if let Some(a) = at {
-                *a = n as u8;
-            }
-            n += 1;
-        }
-        // Then the weights, term by term in the same order (so to the same sums; a new term
-        // starts at 0, and 0 + w is w to the bit).
-        self.w[n0..n].fill(0.0);
-        for (&w, &slot) in other.w[..terms].iter().zip(&slot) {
-            let w = scale * w;
-            if w != 0.0 {
-                self.w[usize::from(slot)] += w;
+                *a = *slot;
             }
         }
-        self.n = n;
+        self.add_weights(other, &slot[..terms], scale, n0, n);
         Ok(())
     }
 
@@ -149,27 +131,40 @@ impl Mix {
             if scale * w == 0.0 {
                 continue;
             }
-            if let Some(p) = self.idx[..n].iter().position(|&j| j == i) {
-                *slot = p as u8;
-                continue;
-            }
-            if n == MIX_TERMS {
-                self.idx[n0..n].fill(0);
-                return Err(MixFull);
-            }
-            self.idx[n] = i;
-            *slot = n as u8;
-            n += 1;
+            *slot = match self.idx[..n].iter().position(|&j| j == i) {
+                Some(p) => p as u8,
+                None => self.push(i, n0, &mut n)?,
+            };
         }
+        self.add_weights(other, &slot[..terms], scale, n0, n);
+        Ok(())
+    }
+
+    /// Places pattern `i` as term `n` (written in place: the unused tail of `idx` and `w` is
+    /// zero, as every constructor leaves it, which is also where a new term's weight starts).
+    /// A full mixture takes back the terms placed from `n0` on and refuses.
+    fn push(&mut self, i: u16, n0: usize, n: &mut usize) -> Result<u8, MixFull> {
+        if *n >= MIX_TERMS {
+            self.idx[n0..MIX_TERMS].fill(0);
+            return Err(MixFull);
+        }
+        self.idx[*n] = i;
+        *n += 1;
+        Ok((*n - 1) as u8)
+    }
+
+    /// The weights of a sum whose terms are placed (`slot[k]`: where term `k` of `other` goes,
+    /// `n` terms in all): term by term in `other`'s order, so to the same sums; a new term
+    /// starts at 0, and 0 + w is w to the bit.
+    fn add_weights(&mut self, other: &Mix, slot: &[u8], scale: f64, n0: usize, n: usize) {
         self.w[n0..n].fill(0.0);
-        for (&w, &slot) in other.w[..terms].iter().zip(&slot) {
+        for (&w, &slot) in other.w.iter().zip(slot) {
             let w = scale * w;
             if w != 0.0 {
                 self.w[usize::from(slot)] += w;
             }
         }
         self.n = n;
-        Ok(())
     }
 
     /// [`add`](Self::add) of the single pattern `i` at weight `w` (the same sum as adding
