@@ -225,6 +225,26 @@ fn needs_correction(s: &GenState) -> bool {
     s.torso != [0.0; 4]
 }
 
+/// A step from `s` with mixtures `x_mix` and `y_mix`, everything else still to fill
+/// ([`Generator::fill`]).
+fn blank_step(s: &GenState, x_mix: Mix, y_mix: Mix) -> Step {
+    Step {
+        kind: StepKind::Normal,
+        swing: s.swing,
+        stance: s.stance,
+        stance_sc: [0.0; 2],
+        x_mix,
+        y_mix,
+        base: None,
+        samples: 0,
+        start: s.start,
+        end: GroundPose::default(),
+        footprint: Footprint::default(),
+        correction: None,
+        pace: None,
+    }
+}
+
 /// The inverse of a relative footprint mirrored into the other foot's left-step frame: where the
 /// next swing foot starts, given where this one landed.
 pub fn next_start(end: GroundPose) -> GroundPose {
@@ -495,21 +515,7 @@ impl<'a> Generator<'a> {
         // The step is made in place: its two mixtures are most of its size, and when each
         // stage of a plan returned its mixture by value, half of a straight step's time under
         // `perf` was copying them.
-        let mut step = Step {
-            kind: StepKind::Normal,
-            swing: s.swing,
-            stance: s.stance,
-            stance_sc: [0.0; 2],
-            x_mix: Mix::empty(),
-            y_mix: Mix::empty(),
-            base: None,
-            samples: 0,
-            start: s.start,
-            end: GroundPose::default(),
-            footprint: Footprint::default(),
-            correction: None,
-            pace: None,
-        };
+        let mut step = blank_step(s, Mix::empty(), Mix::empty());
         let next = self.plan_into(s, fp, step_time, &mut step)?;
         Ok((step, next))
     }
@@ -833,21 +839,7 @@ impl<'a> Generator<'a> {
         base: Option<u16>,
         end: GroundPose,
     ) -> Step {
-        let mut step = Step {
-            kind,
-            swing: s.swing,
-            stance: s.stance,
-            stance_sc: [0.0; 2],
-            x_mix,
-            y_mix,
-            base,
-            samples: 0,
-            start: s.start,
-            end,
-            footprint: Footprint::default(),
-            correction: None,
-            pace: None,
-        };
+        let mut step = blank_step(s, x_mix, y_mix);
         self.fill(&mut step, kind, s, base, end);
         step
     }

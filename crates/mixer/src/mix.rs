@@ -173,17 +173,14 @@ impl Mix {
         if w == 0.0 {
             return Ok(());
         }
-        let n = self.n.min(MIX_TERMS);
-        if let Some(p) = self.idx[..n].iter().position(|&j| j == i) {
-            self.w[p] += w;
-            return Ok(());
-        }
-        if n == MIX_TERMS {
-            return Err(MixFull);
-        }
-        self.idx[n] = i;
-        self.w[n] = 0.0 + w;
-        self.n = n + 1;
+        let mut n = self.n.min(MIX_TERMS);
+        let p = match self.idx[..n].iter().position(|&j| j == i) {
+            Some(p) => p,
+            None => usize::from(self.push(i, n, &mut n)?),
+        };
+        // A new term's weight starts at the zero of the unused tail.
+        self.w[p] += w;
+        self.n = n;
         Ok(())
     }
 
@@ -396,34 +393,26 @@ pub enum Edge {
     Tail,
 }
 
-/// The channels `channels` of the three samples `out`, gathered into `W` columns so that a
-/// sum over a mixture's terms runs in registers (scattered through `out` it waits on each
-/// store); [`scatter`] writes them back.
-fn gather<const W: usize>(
-    out: &[[f64; gaitmix_core::library::CHANNELS]; 3],
-    channels: &[usize; W],
-) -> [[f64; W]; 3] {
-    out.map(|o| channels.map(|c| o[c]))
-}
-
-/// Writes [`gather`]'s columns back into `out`.
-fn scatter<const W: usize>(
+/// `out[k][channels[c]] += w × rows[k][c]` over the terms `(rows, w)` of a mixture, in their
+/// order: the same products added in the same order as term by term into `out`, but summed in
+/// `W` columns gathered from `out` (in registers; scattered through `out` each sum waits on
+/// the store before it) and written back at the end. One end of [`Patterns::accumulate_edge`].
+fn sum_rows<'e, const W: usize>(
     out: &mut [[f64; gaitmix_core::library::CHANNELS]; 3],
-    acc: &[[f64; W]; 3],
     channels: &[usize; W],
+    terms: impl Iterator<Item = (&'e [[f64; W]; 3], f64)>,
 ) {
-    for (o, a) in out.iter_mut().zip(acc) {
-        for (&c, &x) in channels.iter().zip(a) {
-            o[c] = x;
+    let mut acc = out.map(|o| channels.map(|c| o[c]));
+    for (rows, w) in terms {
+        for (a, row) in acc.iter_mut().zip(rows) {
+            for (a, &x) in a.iter_mut().zip(row) {
+                *a += w * x;
+            }
         }
     }
-}
-
-/// `acc[k][c] += w × rows[k][c]`: one pattern's term of [`Patterns::accumulate_edge`].
-fn add_rows<const W: usize>(acc: &mut [[f64; W]; 3], rows: &[[f64; W]; 3], w: f64) {
-    for (a, row) in acc.iter_mut().zip(rows) {
-        for (a, &x) in a.iter_mut().zip(row) {
-            *a += w * x;
+    for (o, a) in out.iter_mut().zip(&acc) {
+        for (&c, &x) in channels.iter().zip(a) {
+            o[c] = x;
         }
     }
 }
@@ -637,35 +626,20 @@ impl<'a> Patterns<'a> {
     ) -> bool {
         let terms = m.n.min(MIX_TERMS);
         // Only the table is read (not the patterns' infos): a plan's few lines of memory.
-        let edge = |i: u16| self.edges.get(usize::from(i)).filter(|e| e.samples > 0);
         if at == Edge::Tail
             && m.idx[..terms]
                 .iter()
-                .any(|&i| edge(i).is_some_and(|e| e.samples != samples))
+                .any(|&i| self.edges(i).is_some_and(|e| e.samples != samples))
         {
             return false;
         }
-        // The same products added in the same order as term by term into `out`: the sums
-        // start from `out`'s values and go back there.
         let live = m.idx[..terms]
             .iter()
             .zip(&m.w[..terms])
-            .filter_map(|(&i, &w)| Some((edge(i)?, scale * w)));
+            .filter_map(|(&i, &w)| Some((self.edges(i)?, scale * w)));
         match at {
-            Edge::Head => {
-                let mut acc = gather(out, &Edges::HEAD);
-                for (e, w) in live {
-                    add_rows(&mut acc, &e.head, w);
-                }
-                scatter(out, &acc, &Edges::HEAD);
-            }
-            Edge::Tail => {
-                let mut acc = gather(out, &Edges::TAIL);
-                for (e, w) in live {
-                    add_rows(&mut acc, &e.tail, w);
-                }
-                scatter(out, &acc, &Edges::TAIL);
-            }
+            Edge::Head => sum_rows(out, &Edges::HEAD, live.map(|(e, w)| (&e.head, w))),
+            Edge::Tail => sum_rows(out, &Edges::TAIL, live.map(|(e, w)| (&e.tail, w))),
         }
         true
     }
