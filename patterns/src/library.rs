@@ -116,6 +116,56 @@ pub enum CompactError {
         /// The stride asked for.
         stride: usize,
     },
+    /// No stride from 2 up divides every pattern's sample count less one.
+    #[error(
+        "no stride fits: the patterns' sample counts less one have no common divisor above 1 \
+         (pattern {pattern} has {samples} samples); keep this library full"
+    )]
+    NoStride {
+        /// A pattern whose count leaves no common divisor.
+        pattern: usize,
+        /// Its samples.
+        samples: usize,
+    },
+}
+
+/// The stride of [`compact`] nearest `wanted` that fits every pattern of the full library
+/// `full`: a divisor from 2 up of every pattern's `samples − 1`, the finer of two equally near.
+/// A pace family's steps last their own whole number of samples (Tern's 981 ms family: 981
+/// and 1170 intervals, whose common divisors are 3 and 9), so the stride of the nominal
+/// library need not fit it.
+pub fn stride_for(full: &[u8], wanted: usize) -> Result<usize, CompactError> {
+    let lib = PatternLibrary::parse(full).map_err(CompactError::Library)?;
+    if lib.stride != 1 {
+        return Err(CompactError::AlreadyCompact(lib.stride));
+    }
+    if !(2..=MAX_STRIDE).contains(&wanted) {
+        return Err(CompactError::Stride(wanted));
+    }
+    let gcd = |mut a: usize, mut b: usize| {
+        while b != 0 {
+            (a, b) = (b, a % b);
+        }
+        a
+    };
+    let (mut g, mut last) = (0, (0, 0));
+    for i in 0..lib.len() {
+        let samples = lib
+            .samples_of(i)
+            .ok_or(CompactError::Library(LibraryError::BadField("entry")))?;
+        g = gcd(g, samples.saturating_sub(1));
+        last = (i, samples);
+        if g == 1 {
+            break;
+        }
+    }
+    (2..=g.min(MAX_STRIDE))
+        .filter(|k| g % k == 0)
+        .min_by_key(|&k| (k.abs_diff(wanted), k))
+        .ok_or(CompactError::NoStride {
+            pattern: last.0,
+            samples: last.1,
+        })
 }
 
 /// Second derivatives `M` of the clamped cubic spline through `y` (two knots or more, `h`

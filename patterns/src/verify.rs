@@ -785,8 +785,8 @@ fn angle_sweeps(g: &Generator, foot: Side, step_deg: usize) -> Vec<SweepDef> {
 }
 
 /// The step-time sweeps for steps of `foot`, every [`PACE_STEP_S`] over the pace
-/// families' range (H6: 0.6 to 1.4 s) against one footprint coordinate at as many points (none
-/// for a library of one family):
+/// families' range (H6: 0.6 to 1.4 s) and at each family's own step time, against one
+/// footprint coordinate at as many points (none for a library of one family):
 ///
 /// - `pace: forward (T, x2)`: a normal step from `x1 = −x2` (steady walking) to `x2`;
 /// - `pace: sideward (T, y2)`: a normal step from the neutral stance out to `y2`;
@@ -799,10 +799,20 @@ fn pace_sweeps(g: &Generator, foot: Side) -> Vec<SweepDef> {
         return Vec::new();
     }
     let steps = ((hi - lo) / PACE_STEP_S).round() as usize;
-    let times: Vec<f64> = (0..=steps)
+    let mut times: Vec<f64> = (0..=steps)
         .map(|k| ((lo + k as f64 * PACE_STEP_S) * 1e3).round() * 1e-3)
         .filter(|t| *t <= hi + 1e-9)
         .collect();
+    // Every family's own step time is a row too, the corners of the mixture, where the grid
+    // misses it (Tern's families, 981 to 1526 ms, are not 50 ms apart).
+    let p = &g.patterns;
+    for &n in &p.paces.step_samples[..p.paces.count] {
+        let t = n as f64 * p.lib.sample_period;
+        if !times.iter().any(|u| (u - t).abs() < 1e-9) {
+            times.push(t);
+        }
+    }
+    times.sort_by(f64::total_cmp);
     let n = times.len().max(2);
     let c = g.patterns.corners_for(foot);
     let l = g.limits;

@@ -3,10 +3,10 @@
 //!
 //! **Time limits.** `run` and `sim` play a scenario for at most `--max-s` seconds. Without
 //! `--max-s`, a scenario whose walk may be longer than the command's default limit (its
-//! [`Scenario::duration_bound`]: a step per footprint of the longest step time, plus the
-//! stopping steps) is refused before anything runs, and so is a timeline whose last input never
-//! stops the walk; with `--max-s`, the walk is cut there deliberately and the command warns on
-//! standard error when it was. A walk is never cut without a word.
+//! [`Scenario::duration_bound`]: a step per footprint of the longest step time, or of its own
+//! `step_ms`, plus the stopping steps) is refused before anything runs, and so is a timeline
+//! whose last input never stops the walk; with `--max-s`, the walk is cut there deliberately
+//! and the command warns on standard error when it was. A walk is never cut without a word.
 
 use std::path::{Path, PathBuf};
 

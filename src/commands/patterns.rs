@@ -19,17 +19,20 @@ pub enum Command {
         #[arg(long)]
         robot: Option<PathBuf>,
     },
-    /// Write a compact copy of a library (format v2: every STRIDE-th sample as the knots of a
-    /// cubic spline; H6 at stride 5: 7.6 MB -> 2.3 MB, 3.3 times smaller) for controllers with
-    /// little memory, and its manifest with the compact library's own figures (each pattern
-    /// played from the compact file and evaluated on the whole body).
+    /// Write a compact copy of a library folder (format v2: every STRIDE-th sample as the knots
+    /// of a cubic spline; H6 at stride 5: 7.6 MB -> 2.3 MB, 3.3 times smaller) for controllers
+    /// with little memory: library.gmp and every pace family beside it, each with its manifest
+    /// holding the compact library's own figures (each pattern played from the compact file and
+    /// evaluated on the whole body).
     Compact {
         /// The full library's folder.
         dir: PathBuf,
-        /// The folder to write the compact library.gmp and its manifest.toml into.
+        /// The folder to write the compact library.gmp, its manifest.toml and the pace families
+        /// into.
         #[arg(long)]
         out: PathBuf,
-        /// Samples per knot.
+        /// Samples per knot; for a library whose patterns it does not fit (their sample counts
+        /// less one are not multiples of it), the nearest stride that fits, said in the output.
         #[arg(long, default_value_t = 5)]
         stride: usize,
         /// The robot the library is for (robot.toml), to measure the figures; the built-in H6
@@ -58,25 +61,94 @@ fn compact(
     stride: usize,
     robot: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
-    let src = dir.join(LIBRARY_FILE);
     let robot_toml = robot;
     let robot = super::load_robot(robot)?;
-    // The compact copy goes beside the full library only in another folder: written over it,
-    // the folder would hold the compact library.gmp beside the full pace families.
-    let read = super::inputs(robot_toml, Some(&robot), Some(dir), &[]);
-    for name in [LIBRARY_FILE, MANIFEST_FILE] {
-        super::refuse_input(&out.join(name), &read)?;
+    // The library and each pace family beside it (`pace-<ms>ms.gmp` with its `.toml`), every
+    // one compacted: a folder that held the compact library beside full pace families would
+    // not be the compact copy of the folder.
+    let mut files = vec![(LIBRARY_FILE.to_string(), MANIFEST_FILE.to_string())];
+    for name in pace_files(dir)? {
+        let man = name.replace(".gmp", ".toml");
+        files.push((name, man));
     }
+    // Written over its input, the folder would lose the full library it was made from.
+    let read = super::inputs(robot_toml, Some(&robot), Some(dir), &[]);
+    for (lib, man) in &files {
+        super::refuse_input(&out.join(lib), &read)?;
+        super::refuse_input(&out.join(man), &read)?;
+    }
+    // Every file compacted and measured before any is written: an error leaves `out` as it was.
+    let mut made = Vec::with_capacity(files.len());
+    for (lib_name, man_name) in &files {
+        made.push(compact_one(dir, lib_name, man_name, stride, &robot.model)?);
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("making the folder {}", out.display()))?;
+    for ((lib_name, man_name), c) in files.iter().zip(&made) {
+        let dst = out.join(lib_name);
+        gaitmix::output::write_file(&dst, &c.bytes)
+            .with_context(|| format!("writing {}", dst.display()))?;
+        let man_dst = out.join(man_name);
+        gaitmix::output::write_file(&man_dst, c.manifest.as_bytes())
+            .with_context(|| format!("writing {}", man_dst.display()))?;
+        outln!(
+            "{}: every pattern of the compact library on the whole body: mean ZMP error <= {:.4} mm, max {:.4} mm",
+            man_dst.display(),
+            c.worst_avg_mm,
+            c.worst_max_mm
+        )?;
+        let fitted = if c.stride == stride {
+            String::new()
+        } else {
+            format!(
+                "; {stride} does not divide its patterns' sample counts less one, {} is the nearest that does",
+                c.stride
+            )
+        };
+        outln!(
+            "{}: {:.2} MB -> {}: {:.2} MB (stride {}, {:.1}x smaller{fitted})",
+            dir.join(lib_name).display(),
+            c.full_len as f64 / 1e6,
+            dst.display(),
+            c.bytes.len() as f64 / 1e6,
+            c.stride,
+            c.full_len as f64 / c.bytes.len() as f64
+        )?;
+    }
+    Ok(())
+}
+
+/// One library of a folder compacted, with its manifest's text and figures.
+struct Compacted {
+    bytes: Vec<u8>,
+    manifest: String,
+    stride: usize,
+    full_len: usize,
+    worst_avg_mm: f64,
+    worst_max_mm: f64,
+}
+
+/// The compact copy of `dir/lib_name` at the stride nearest `stride` that fits its patterns
+/// (`gaitmix_patterns::library::stride_for`), and its manifest `dir/man_name` with the figures
+/// measured on the compact copy itself (the same names, corners, footprints, timing and the
+/// build's iterations).
+fn compact_one(
+    dir: &std::path::Path,
+    lib_name: &str,
+    man_name: &str,
+    stride: usize,
+    model: &gaitmix::core::model::RobotModel,
+) -> anyhow::Result<Compacted> {
+    let src = dir.join(lib_name);
     let full = read_library(&src)?;
-    let bytes = gaitmix_patterns::library::compact(&full, stride)
+    let fit = gaitmix_patterns::library::stride_for(&full, stride)
         .with_context(|| format!("compacting {}", src.display()))?;
-    // The manifest names the same patterns (names, corners, footprints, timing, the build's
-    // iterations); its figures are measured on the compact library itself.
-    let man = dir.join(MANIFEST_FILE);
+    let bytes = gaitmix_patterns::library::compact(&full, fit)
+        .with_context(|| format!("compacting {}", src.display()))?;
+    let man = dir.join(man_name);
     let text = read_manifest(&man)?;
     let mut m: Manifest =
         toml::from_str(&text).with_context(|| format!("parsing {}", man.display()))?;
-    let figures = gaitmix_patterns::figures::measure(&robot.model, &bytes)
+    let figures = gaitmix_patterns::figures::measure(model, &bytes)
         .with_context(|| format!("measuring the compact copy of {}", src.display()))?;
     if figures.len() != m.pattern.len() {
         anyhow::bail!(
@@ -90,32 +162,17 @@ fn compact(
     for (p, f) in m.pattern.iter_mut().zip(&figures) {
         compact_figures(p, f);
     }
-    std::fs::create_dir_all(out).with_context(|| format!("making the folder {}", out.display()))?;
-    let dst = out.join(LIBRARY_FILE);
-    gaitmix::output::write_file(&dst, &bytes)
-        .with_context(|| format!("writing {}", dst.display()))?;
-    let text = toml::to_string(&m).context("serialising the manifest")?;
-    let man_dst = out.join(MANIFEST_FILE);
-    gaitmix::output::write_file(&man_dst, text.as_bytes())
-        .with_context(|| format!("writing {}", man_dst.display()))?;
     let worst = |f: fn(&gaitmix_patterns::figures::PatternFigures) -> f64| {
         figures.iter().map(f).fold(0.0, f64::max) * 1e3
     };
-    outln!(
-        "{}: every pattern of the compact library on the whole body: mean ZMP error <= {:.4} mm, max {:.4} mm",
-        man_dst.display(),
-        worst(|f| f.avg_error),
-        worst(|f| f.max_error)
-    )?;
-    outln!(
-        "{}: {:.2} MB -> {}: {:.2} MB (stride {stride}, {:.1}x smaller)",
-        src.display(),
-        full.len() as f64 / 1e6,
-        dst.display(),
-        bytes.len() as f64 / 1e6,
-        full.len() as f64 / bytes.len() as f64
-    )?;
-    Ok(())
+    Ok(Compacted {
+        manifest: toml::to_string(&m).context("serialising the manifest")?,
+        stride: fit,
+        full_len: full.len(),
+        worst_avg_mm: worst(|f| f.avg_error),
+        worst_max_mm: worst(|f| f.max_error),
+        bytes,
+    })
 }
 
 /// A library file, of at most [`gaitmix::robots::MAX_LIBRARY_BYTES`].

@@ -479,9 +479,10 @@ fn plot_warns_of_a_killed_log_and_refuses_a_corrupted_one() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// `cadence = "natural"` with a library that has no pace families (Tern's: one step time) is not
-/// refused, but it is not quiet either: every step takes the nominal step time, and a warning
-/// says so; H6's library (three families) walks it without the warning.
+/// `cadence = "natural"` with a library that has no pace families (Tern's library file alone,
+/// without the folder's `pace-<ms>ms.gmp` beside it: one step time) is not refused, but it is
+/// not quiet either: every step takes the nominal step time, and a warning says so; H6's
+/// library (five families) and Tern's folder (four) walk it without the warning.
 #[test]
 fn a_natural_cadence_without_pace_families_is_warned_about() {
     let dir = scratch("unpaced");
@@ -497,7 +498,7 @@ fn a_natural_cadence_without_pace_families_is_warned_about() {
         "--robot",
         "models/tern/robot.toml",
         "--library",
-        "patterns/tern",
+        "patterns/tern/library.gmp",
     ]);
     assert!(
         tern.status.success(),
@@ -510,12 +511,22 @@ fn a_natural_cadence_without_pace_families_is_warned_about() {
         "{err}"
     );
     let h6 = gaitmix(&["run", p(&sc)]);
-    assert!(h6.status.success());
-    assert!(
-        !String::from_utf8_lossy(&h6.stderr).contains("no pace families"),
-        "{}",
-        String::from_utf8_lossy(&h6.stderr)
-    );
+    let paced = gaitmix(&[
+        "run",
+        p(&sc),
+        "--robot",
+        "models/tern/robot.toml",
+        "--library",
+        "patterns/tern",
+    ]);
+    for out in [h6, paced] {
+        assert!(out.status.success());
+        assert!(
+            !String::from_utf8_lossy(&out.stderr).contains("no pace families"),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
 }
 
 /// `/dev/zero` as a scenario, a robot.toml, a URDF or a library was read until memory ran out:

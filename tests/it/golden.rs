@@ -4,6 +4,7 @@
 //!
 //! - `gaitmix run examples/<name>.toml --export` for every example scenario: the FNV-1a 64
 //!   digest of the CSV bytes (whole-body motion at 1 ms, every value as shortest round-trip text);
+//!   H6's walks, and Tern's (`examples/tern_*.toml`) on `models/tern/` and `patterns/tern/`;
 //! - `gaitmix demo --quick --log`: per topic, the digest of every message's log time, publish
 //!   time and JSON payload, in file order (the simulated walk on rapier, balancer on);
 //! - `patterns/h6/library.gmp`: the digest of its bytes (the rebuild test in
@@ -62,12 +63,22 @@ fn run_exports() -> BTreeMap<String, String> {
     for ex in examples {
         let stem = ex.file_stem().expect("stem").to_string_lossy().to_string();
         let csv = dir.join(format!("{stem}.csv"));
-        cli(&[
+        let mut args = vec![
             "run",
             ex.to_str().expect("utf-8 path"),
             "--export",
             csv.to_str().expect("utf-8 path"),
-        ]);
+        ];
+        // An example named for Tern is Tern's walk, on its library and pace families.
+        if stem.starts_with("tern_") {
+            args.extend([
+                "--robot",
+                "models/tern/robot.toml",
+                "--library",
+                "patterns/tern",
+            ]);
+        }
+        cli(&args);
         let bytes = std::fs::read(&csv).expect("the export");
         out.insert(stem, hex(fnv1a64(FNV_OFFSET, &bytes)));
     }

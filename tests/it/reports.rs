@@ -205,6 +205,36 @@ fn the_compact_manifest_holds_the_compact_librarys_own_figures() {
         "{differ} of {} differ",
         fresh.len()
     );
+    // Every pace family beside the library is compacted too (H6's steps of 0.6 to 1.4 s all
+    // fit the stride 5), each with its manifest of its own figures, every pattern within the
+    // bounds `verify` sets a mixed step (the quicker the steps, the larger the spline's error
+    // at the same stride: H6's 600 ms family measures 0.096 mm mean and 1.50 mm at most).
+    let mut paces = 0;
+    for entry in std::fs::read_dir(&full).expect("the folder") {
+        let name = entry.expect("entry").file_name();
+        let name = name.to_str().expect("utf-8");
+        if !(name.starts_with("pace-") && name.ends_with(".gmp")) {
+            continue;
+        }
+        paces += 1;
+        let bytes = std::fs::read(dir.join("c").join(name)).expect("compacted");
+        let lib = gaitmix::core::library::PatternLibrary::parse(&bytes).expect("valid");
+        assert_eq!(lib.stride, 5, "{name}");
+        let man: gaitmix::patterns::library::Manifest = toml::from_str(
+            &std::fs::read_to_string(dir.join("c").join(name.replace(".gmp", ".toml")))
+                .expect("its manifest"),
+        )
+        .expect("parses");
+        assert_eq!(man.pattern.len(), lib.len(), "{name}");
+        use gaitmix::patterns::verify::{CELL_AVG_MM, CELL_MAX_MM};
+        assert!(
+            man.pattern
+                .iter()
+                .all(|p| p.avg_error_mm <= CELL_AVG_MM && p.max_error_mm <= CELL_MAX_MM),
+            "{name}"
+        );
+    }
+    assert_eq!(paces, gaitmix::robots::h6::PACES.len());
     // `patterns inspect` shows them.
     let out = gaitmix(&dir, &["patterns", "inspect", "c"]);
     let stdout = String::from_utf8_lossy(&out.stdout);

@@ -318,17 +318,23 @@ impl Scenario {
     }
 
     /// An upper bound of the walk's duration on a robot with the step timing of `params`, s:
-    /// every footprint one step, plus the automatic end-of-turning and stop steps and one step
-    /// of slack, each of the longest step time; for a timeline, its last time plus as much.
-    /// `None` for a timeline whose last input keeps walking (never in the dead zone): that walk
-    /// never ends.
+    /// every footprint one step, of the longest step time or, with its own `step_ms`, of that
+    /// time scaled as the start and stop steps scale theirs; plus the automatic end-of-turning
+    /// and stop steps and one step of slack, each of the longest step time; for a timeline, its
+    /// last time plus as much. `None` for a timeline whose last input keeps walking (never in
+    /// the dead zone): that walk never ends.
     pub fn duration_bound(&self, params: &RobotParams) -> Option<f64> {
         let step = params
             .start_step
             .max(params.normal_step)
             .max(params.stop_step);
         match &self.commands {
-            Commands::Footprints(v) => Some((v.len() as f64 + 3.0) * step),
+            Commands::Footprints(v) => {
+                let own = |i: usize| self.step_times.get(i).copied().flatten();
+                let paced: f64 = (0..v.len()).filter_map(own).sum();
+                let unpaced = (0..v.len()).filter(|&i| own(i).is_none()).count();
+                Some((unpaced as f64 + 3.0) * step + paced * (step / params.normal_step))
+            }
             Commands::Timeline(v) => match v.last() {
                 Some(last) if !last.input.is_stop() => None,
                 _ => Some(v.iter().map(|i| i.t).fold(0.0, f64::max) + 3.0 * step),
@@ -336,12 +342,16 @@ impl Scenario {
         }
     }
 
-    /// A rough duration of the scenario, s: the timeline's last time, or 1.1 s per footprint,
-    /// plus 4 s for starting and stopping (for progress bars).
+    /// A rough duration of the scenario, s: the timeline's last time, or each footprint's
+    /// `step_ms` (1.1 s where it has none), plus 4 s for starting and stopping (for progress
+    /// bars).
     pub fn expected_duration(&self) -> f64 {
         match &self.commands {
             Commands::Timeline(v) => v.iter().map(|i| i.t).fold(0.0, f64::max) + 4.0,
-            Commands::Footprints(v) => v.len() as f64 * 1.1 + 4.0,
+            Commands::Footprints(v) => {
+                let own = |i: usize| self.step_times.get(i).copied().flatten().unwrap_or(1.1);
+                (0..v.len()).map(own).sum::<f64>() + 4.0
+            }
         }
     }
 }

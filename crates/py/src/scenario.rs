@@ -110,7 +110,8 @@ impl Scenario {
             .collect()
     }
 
-    /// A rough duration, s: the timeline's last time or 1.1 s per footprint, plus 4 s.
+    /// A rough duration, s: the timeline's last time or each footprint's `step_ms` (1.1 s
+    /// where it has none), plus 4 s.
     #[getter]
     fn expected_duration(&self) -> f64 {
         self.inner.expected_duration()

@@ -34,7 +34,7 @@ What the two computations share is the motion (the CSV's base pose and joint ang
 numbers gaitmix's evaluation uses: shortest round-trip decimals) and the URDF. What differs:
 the multibody code (MuJoCo's recursive Newton-Euler with its composite inertias against the
 link-by-link sums of Eq. (1)); the URDF parser (masses, CoMs, inertias: the total mass agrees to
-1e-12, and H6's inertias are diagonal, so MuJoCo's diagonalization of them is exact); and the
+1e-12, and H6's and Tern's inertias are diagonal, so MuJoCo's diagonalization of them is exact); and the
 derivative scheme (joint-space differences propagated through MuJoCo's kinematics against
 differences of each link's CoM position and orientation). For the same sampled motion both are
 exact but for the derivative scheme: each is a second-order central difference, off the
@@ -106,14 +106,20 @@ def _exe() -> Path:
     return ROOT / "target/release/gaitmix"
 
 
-@pytest.fixture(scope="module")
-def model() -> mujoco.MjModel:
-    """H6 in MuJoCo for inverse dynamics: the URDF through MuJoCo's import (as
-    examples/mujoco_h6.py reads it), a free joint on the torso link, no actuator, no
+#: The robots of the walks checked: robot.toml and library folder (None: the built-in H6).
+ROBOTS = {
+    "h6": (mujoco_h6.H6_TOML, None),
+    "tern": (ROOT / "models" / "tern" / "robot.toml", ROOT / "patterns" / "tern"),
+}
+
+
+def inverse_model(robot_toml: Path) -> mujoco.MjModel:
+    """The robot of ``robot_toml`` in MuJoCo for inverse dynamics: the URDF through MuJoCo's
+    import (as examples/mujoco_h6.py reads it), a free joint on the torso link, no actuator, no
     constraint, no passive force."""
-    with open(mujoco_h6.H6_TOML, "rb") as f:
+    with open(robot_toml, "rb") as f:
         cfg = tomllib.load(f)
-    spec = mujoco.MjSpec.from_file(str(mujoco_h6.mujoco_urdf(mujoco_h6.H6_TOML.parent / cfg["urdf"])))
+    spec = mujoco.MjSpec.from_file(str(mujoco_h6.mujoco_urdf(Path(robot_toml).parent / cfg["urdf"])))
     spec.compiler.fusestatic = False
     torso = spec.body(cfg["torso_link"])
     assert torso.parent.name == "world", "the torso link is the URDF's root"
@@ -131,8 +137,15 @@ def model() -> mujoco.MjModel:
     assert m.jnt_type[root] == mujoco.mjtJoint.mjJNT_FREE
     assert m.jnt_qposadr[root] == 0 and m.jnt_dofadr[root] == 0, "the free joint comes first"
     # The same robot as gaitmix's: the URDF's mass, read by MuJoCo's parser.
-    assert m.body_subtreemass[m.jnt_bodyid[root]] == pytest.approx(gaitmix.Robot().mass, rel=1e-12)
+    mass = gaitmix.Robot(robot_toml).mass
+    assert m.body_subtreemass[m.jnt_bodyid[root]] == pytest.approx(mass, rel=1e-12)
     return m
+
+
+@pytest.fixture(scope="module")
+def model() -> mujoco.MjModel:
+    """H6 in MuJoCo for inverse dynamics (:func:`inverse_model`)."""
+    return inverse_model(mujoco_h6.H6_TOML)
 
 
 def ground_wrench(qfrc: np.ndarray, base: np.ndarray, quat: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -246,15 +259,23 @@ def test_standing_still_the_zmp_is_under_the_centre_of_mass(model):
     np.testing.assert_allclose(zmp[0], d.subtree_com[m.jnt_bodyid[0], 0:2], rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("scenario", ["forward.toml", "random_paced_walk.toml"])
-def test_mujoco_inverse_dynamics_agrees_with_gaitmix_zmp(model, scenario, tmp_path):
+@pytest.mark.parametrize(
+    "robot, scenario",
+    [("h6", "forward.toml"), ("h6", "random_paced_walk.toml"), ("tern", "tern_random_paced_walk.toml")],
+)
+def test_mujoco_inverse_dynamics_agrees_with_gaitmix_zmp(model, robot, scenario, tmp_path):
     """The walk's whole-body ZMP error by MuJoCo's inverse dynamics is gaitmix's printed one
     within the O(dt^2) truncation of the central differences (see the module's header), and
-    keeps the paper's figure."""
+    keeps the paper's figure. Tern's walk is the same kind over its own limits and pace
+    families (0.99-1.52 s steps), on its library with right-foot patterns of its own."""
+    robot_toml, library = ROBOTS[robot]
+    if robot != "h6":
+        model = inverse_model(robot_toml)
     out = tmp_path / "walk.csv"
     start = time.perf_counter()
+    chosen = [] if library is None else ["--robot", str(robot_toml), "--library", str(library)]
     run = subprocess.run(
-        [str(_exe()), "run", str(ROOT / "examples" / scenario), "--export", str(out)],
+        [str(_exe()), "run", str(ROOT / "examples" / scenario), "--export", str(out), *chosen],
         cwd=ROOT, check=True, capture_output=True, text=True,
     )
     found = SUMMARY.search(run.stdout)

@@ -52,14 +52,24 @@ pub mod h6 {
 
 /// Tern: 33 kg, 1.18 m, made up for gaitmix (`models/tern/`): numerical IK, right-leg axes not
 /// mirrored, the CoM 10 mm off the mid-plane, 52 mm wide feet with +-15 deg of ankle roll. Its
-/// library holds right-foot patterns of its own (format version 4, compact).
+/// library holds right-foot patterns of its own (format version 4, compact), with pace families
+/// from 0.98 to 1.53 s.
 pub mod tern {
-    /// Its `robot.toml` (`gaitmix robot init` + one documented edit).
+    /// Its `robot.toml` (`gaitmix robot init` + its `[patterns]` section, commented in the file).
     pub const ROBOT_TOML: &str = include_str!("../../../models/tern/robot.toml");
     /// Its URDF.
     pub const URDF: &str = include_str!("../../../models/tern/tern.urdf");
     /// Its pattern library (compact, stride 5, both feet).
     pub static LIBRARY: &[u8] = include_bytes!("../../../patterns/tern/library.gmp");
+    /// Its other pace families (robot.toml `[patterns] step_times_ms`: 981, 1199, 1308 and
+    /// 1526 ms beside the 1090 ms of [`LIBRARY`]), ascending: `patterns/tern/pace-<ms>ms.gmp`,
+    /// compact at strides 3, 11, 4 and 7 (the nearest to 5 that fit their steps' sample counts).
+    pub static PACES: &[&[u8]] = &[
+        include_bytes!("../../../patterns/tern/pace-981ms.gmp"),
+        include_bytes!("../../../patterns/tern/pace-1199ms.gmp"),
+        include_bytes!("../../../patterns/tern/pace-1308ms.gmp"),
+        include_bytes!("../../../patterns/tern/pace-1526ms.gmp"),
+    ];
 
     /// The loaded and validated Tern.
     #[cfg(feature = "load")]

@@ -7,7 +7,8 @@
 //! the walk's whole-body ZMP (Eq. (2) through IK, at 1 ms) must follow its reference as the
 //! paper's mixtures do: mean at most 0.6 mm (the paper's forward figure) and at most 3 mm
 //! anywhere (the bound of every cell of `verify`). And the same with a step time per step,
-//! 600..1400 ms (`examples/random_paced_walk.toml`).
+//! 600..1400 ms (`examples/random_paced_walk.toml`), and on Tern over its own limits and step
+//! times.
 
 use gaitmix_core::model::Side;
 use gaitmix_core::pose::{BodyReference, GroundPose};
@@ -50,7 +51,12 @@ fn yaw_diff(a: f64, b: f64) -> f64 {
 
 #[test]
 fn a_random_walk_over_the_whole_domain_lands_every_footprint_as_commanded() {
-    walk("random_walk.toml");
+    walk(
+        h6(),
+        H6_LIBRARY,
+        gaitmix_robots::h6::PACES,
+        "random_walk.toml",
+    );
 }
 
 /// The same over H6's step times: each step at its own `step_ms`, 600..1400 ms, mixed from the
@@ -58,14 +64,34 @@ fn a_random_walk_over_the_whole_domain_lands_every_footprint_as_commanded() {
 /// 1400`), each step lasting its step time to the millisecond.
 #[test]
 fn a_random_walk_at_any_step_time_lands_every_footprint_as_commanded() {
-    walk("random_paced_walk.toml");
+    walk(
+        h6(),
+        H6_LIBRARY,
+        gaitmix_robots::h6::PACES,
+        "random_paced_walk.toml",
+    );
 }
 
-fn walk(file: &str) {
-    let robot = gaitmix_robots::h6::robot().expect("H6");
+/// Tern's walk of the same kind over its own limits and step times (forward -160..160 mm,
+/// sideward 0..44 mm, 990..1520 ms inside its pace families' 981..1526 ms;
+/// `examples/tern_random_paced_walk.toml`), on its library and pace families, both feet built.
+#[test]
+fn terns_random_walk_at_any_step_time_lands_every_footprint_as_commanded() {
+    walk(
+        gaitmix_robots::tern::robot().expect("Tern"),
+        gaitmix_robots::tern::LIBRARY,
+        gaitmix_robots::tern::PACES,
+        "tern_random_paced_walk.toml",
+    );
+}
+
+fn h6() -> gaitmix_core::load::LoadedRobot {
+    gaitmix_robots::h6::robot().expect("H6")
+}
+
+fn walk(robot: gaitmix_core::load::LoadedRobot, lib: &[u8], paces: &[&[u8]], file: &str) {
     let (first, fps, times) = footprints(file);
-    let mut w = Walker::from_paces(H6_LIBRARY, gaitmix_robots::h6::PACES, &robot.model, first)
-        .expect("walker");
+    let mut w = Walker::from_paces(lib, paces, &robot.model, first).expect("walker");
     let turning = fps.iter().filter(|f| f.turn != 0.0).count();
     println!("{} footprints, {turning} turning", fps.len());
     assert_eq!((fps.len(), turning), (200, 100));
@@ -105,8 +131,14 @@ fn walk(file: &str) {
         let (_, step) = &played[k];
         let expect = *fp;
         if let Some(t) = times.get(k).copied().flatten() {
-            // A normal step of its step time (a start step keeps its group's share of it).
-            let share = if k == 0 { 1.2 } else { 1.0 };
+            // A normal step of its step time (a start step keeps its group's share of it: H6
+            // 1.2 / 1.0 s, Tern 1.3 / 1.09 s).
+            let pr = &robot.model.params;
+            let share = if k == 0 {
+                pr.start_step / pr.normal_step
+            } else {
+                1.0
+            };
             let d = step.duration(dt);
             assert!(
                 (d - share * t).abs() <= dt + 1e-9,

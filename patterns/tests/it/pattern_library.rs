@@ -7,7 +7,7 @@ use std::path::Path;
 use gaitmix_core::ik::leg_ik;
 use gaitmix_core::kinematics::{LinkPoses, forward_kinematics};
 use gaitmix_core::library::{
-    CHANNELS, Family, Group, LibraryError, PatternInfo, PatternLibrary, channel,
+    CHANNELS, Family, Group, LibraryError, MAX_STRIDE, PatternInfo, PatternLibrary, channel,
 };
 use gaitmix_core::model::{JointKind, RobotModel, Side};
 use gaitmix_core::posture::{KNEE_BENT_SEED, fill_nominal, set_leg};
@@ -144,6 +144,50 @@ fn evaluate(model: &RobotModel, s: &[[f64; CHANNELS]], dt: f64) -> Figures {
 #[test]
 fn every_pattern_follows_its_zmp_on_the_whole_body_inside_the_support_and_the_joint_limits() {
     check_every_pattern(&library_bytes());
+}
+
+/// The stride `patterns compact` gives a library is the divisor of every pattern's sample
+/// count less one nearest the one asked, the finer of two equally near: H6's steps last 1000
+/// and 1200 samples less one (start and stop steps 1.2 s, every other 1.0 s), whose common
+/// divisors are those of 200; a stride out of range is refused.
+#[test]
+fn the_compact_stride_is_the_nearest_that_fits_every_pattern() {
+    use gaitmix_patterns::library::{CompactError, stride_for};
+    let full = library_bytes();
+    let lib = PatternLibrary::parse(&full).expect("valid");
+    let mut counts: Vec<usize> = (0..lib.len())
+        .map(|i| lib.samples_of(i).expect("entry") - 1)
+        .collect();
+    counts.sort_unstable();
+    counts.dedup();
+    assert_eq!(counts, [1000, 1200]);
+    for (wanted, fits) in [
+        (5, 5),
+        (7, 8),
+        (3, 2),
+        (30, 25),
+        (2, 2),
+        (200, 200),
+        (999, 200),
+    ] {
+        assert_eq!(
+            stride_for(&full, wanted).expect("a stride fits"),
+            fits,
+            "{wanted}"
+        );
+        assert!(counts.iter().all(|n| n % fits == 0));
+        gaitmix_patterns::library::compact(&full, fits).expect("compacts at that stride");
+    }
+    assert!(matches!(stride_for(&full, 1), Err(CompactError::Stride(1))));
+    assert!(matches!(
+        stride_for(&full, MAX_STRIDE + 1),
+        Err(CompactError::Stride(_))
+    ));
+    let compact = gaitmix_patterns::library::compact(&full, 5).expect("compacts");
+    assert!(matches!(
+        stride_for(&compact, 5),
+        Err(CompactError::AlreadyCompact(5))
+    ));
 }
 
 /// The compact copy (every 5th sample + spline, `gaitmix patterns compact`) is held to the same

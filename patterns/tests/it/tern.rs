@@ -1,7 +1,8 @@
 //! Tern, the robot nothing in the project was tuned for: its robot.toml (`gaitmix robot init` +
-//! one edit) builds at once, the build gives the committed library's bytes, the paper's checks
-//! and the sweeps pass on both feet with the right foot's steps as good as the left's (within
-//! 2x), and the grid shrinks to what the robot can do when robot.toml asks for more.
+//! its `[patterns]` section) builds at once, the build gives the committed bytes of its library and of its pace
+//! families, the paper's checks and the sweeps pass on both feet with the right foot's steps as
+//! good as the left's (within 2x), and the grid shrinks to what the robot can do when robot.toml
+//! asks for more.
 
 use gaitmix_core::model::Side;
 use gaitmix_patterns::build::Settings;
@@ -49,6 +50,28 @@ fn terns_library_builds_at_once_and_gives_the_committed_bytes() {
         compact == gaitmix_robots::tern::LIBRARY,
         "the rebuilt library differs from patterns/tern/library.gmp (rebuild: gaitmix build-patterns --robot models/tern/robot.toml --out DIR && gaitmix patterns compact DIR --out patterns/tern)"
     );
+    // The pace families (981, 1199, 1308 and 1526 ms) in the same build, each compacted at the
+    // stride `patterns compact` gives it (the nearest to 5 that fits its steps: 3, 11, 4, 7).
+    let shipped = gaitmix_robots::tern::PACES;
+    assert_eq!(f.library.paces.len(), shipped.len());
+    let mut strides = Vec::new();
+    for (pace, shipped) in f.library.paces.iter().zip(shipped) {
+        let full = gaitmix_patterns::library::encode(
+            &pace.patterns,
+            m.hash(),
+            m.params.sample_period,
+            &f.library.constants,
+        );
+        let stride = gaitmix_patterns::library::stride_for(&full, 5).expect("a stride fits");
+        strides.push(stride);
+        let compact = gaitmix_patterns::library::compact(&full, stride).expect("compacts");
+        assert!(
+            compact == *shipped,
+            "the rebuilt {} differs from the shipped one (rebuild as above)",
+            gaitmix_patterns::build::pace_file(pace.step_time)
+        );
+    }
+    assert_eq!(strides, [3, 11, 4, 7]);
 }
 
 #[test]
@@ -99,6 +122,9 @@ fn terns_steps_pass_the_checks_on_both_feet() {
 fn the_grid_shrinks_to_what_tern_can_do() {
     let robot = gaitmix_robots::tern::robot().expect("Tern");
     let mut s = Settings::for_robot(&robot);
+    // The fit of the nominal family alone: the grid is fitted over every family at once, and
+    // the sideward corner stops at the nominal steps' joints.
+    s.step_time_count = 0;
     // 53 mm of side step needs more than Tern's 15 degrees of ankle roll (less its 1 degree margin).
     s.grid.y = 0.053;
     let f = build_fitted(&robot.model, &s, 2, false, &|_, _, _, _| {}).expect("fits");
@@ -128,6 +154,7 @@ fn the_grid_shrinks_to_what_tern_can_do() {
 fn a_margin_no_grid_can_give_is_an_error_that_names_the_fix() {
     let robot = gaitmix_robots::tern::robot().expect("Tern");
     let mut s = Settings::for_robot(&robot);
+    s.step_time_count = 0;
     // Tern's sole is 52 mm wide: no ZMP can stay 30 mm inside it, however short the steps.
     s.zmp_margin = 0.030;
     match build_fitted(&robot.model, &s, 2, false, &|_, _, _, _| {}) {

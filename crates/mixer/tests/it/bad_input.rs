@@ -88,7 +88,8 @@ fn a_footprint_a_hair_beyond_its_limit_prints_the_digits_that_differ() {
 }
 
 /// The bound `gaitmix run` and `sim` compare with their time limit: a step per footprint of the
-/// longest step time plus three; none for a timeline that never stops.
+/// longest step time (of its own step time, scaled alike, where it has one) plus three; none
+/// for a timeline that never stops.
 #[test]
 fn the_duration_bound_counts_every_footprint_and_sees_endless_timelines() {
     let params = h6::robot().expect("H6").model.params;
@@ -98,6 +99,17 @@ fn the_duration_bound_counts_every_footprint_and_sees_endless_timelines() {
     }
     let sc = Scenario::parse(&text).expect("valid");
     assert_eq!(sc.duration_bound(&params), Some(103.0 * 1.2));
+    // A footprint with its own step time counts that time, scaled as the longest step (H6's
+    // 1.2 s start and stop steps against its 1.0 s normal one): 100 steps of 1.4 s take 140 s,
+    // more than 103 of 1.2 s.
+    let slow = text.replace("forward_mm = 90\n", "forward_mm = 90\nstep_ms = 1400\n");
+    let sc = Scenario::parse(&slow).expect("valid");
+    let bound = sc.duration_bound(&params).expect("ends");
+    assert!(
+        (bound - (100.0 * 1.4 * 1.2 + 3.0 * 1.2)).abs() < 1e-9,
+        "{bound}"
+    );
+    assert!((sc.expected_duration() - (100.0 * 1.4 + 4.0)).abs() < 1e-9);
     let walking = Scenario::parse("[[input]]\nt_s = 0.0\nforward = 1.0\n").expect("valid");
     assert_eq!(walking.duration_bound(&params), None);
     let stopping = Scenario::parse("[[input]]\nt_s = 0.0\nforward = 1.0\n[[input]]\nt_s = 20.0\n")
