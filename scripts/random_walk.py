@@ -9,7 +9,8 @@ apart, sideward in [0, sideward] mm, and, for half of the steps (chosen at rando
 [-turn, turn] deg (at least 1 deg either way); the other half side-step. The first footprint is
 straight (a turn commanded at rest starts with a straight start step). The defaults are H6's
 limits; `examples/random_walk.toml` is the default output, `examples/random_paced_walk.toml`
-the same with `--step-ms 600 1400`.
+the same with `--step-ms 600 1400`, and `examples/tern_random_paced_walk.toml` Tern's (`--forward
+160 --sideward 44 --step-ms 990 1520`: whole tens of ms inside its pace families' 981-1526 ms).
 """
 import argparse
 import random

@@ -53,7 +53,7 @@ fn h6s_urdf_gives_h6s_legs_soles_and_sensors() {
 }
 
 #[test]
-fn terns_robot_toml_is_the_proposal_plus_its_one_edit() {
+fn terns_robot_toml_is_the_proposal_plus_its_patterns_section() {
     let p = gaitmix_robots::init::propose(
         &root().join("models/tern/tern.urdf"),
         &root().join("models/tern"),
@@ -61,8 +61,8 @@ fn terns_robot_toml_is_the_proposal_plus_its_one_edit() {
     .expect("proposes");
     let committed = gaitmix_robots::tern::ROBOT_TOML;
     let edit = committed
-        .find("\n# The one edit after")
-        .expect("the edit is marked");
+        .find("\n# The edits after")
+        .expect("the edits are marked");
     assert_eq!(committed[..edit].trim_end(), p.toml.trim_end());
     assert!(committed[edit..].contains("[patterns]"));
 }
