@@ -322,11 +322,23 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     }
     // The pace families beside it, read and checked as `run` and `sim` read them.
     let pace_names = pace_files(dir)?;
+    let mut pace_rows = Vec::with_capacity(pace_names.len());
     for name in &pace_names {
         let path = dir.join(name);
         let pace = read_library(&path)?;
         gaitmix::mixer::walker::patterns_of(&bytes, &[&pace], &robot.model)
             .with_context(|| format!("validating {}", path.display()))?;
+        // Validated just above; its stride says how it was compacted (1: every sample).
+        let stride = PatternLibrary::parse(&pace).map_or(0, |l| l.stride);
+        pace_rows.push(format!(
+            "{name} ({}, {:.1} MB)",
+            if stride > 1 {
+                format!("stride {stride}")
+            } else {
+                "every sample".to_string()
+            },
+            pace.len() as f64 / 1e6
+        ));
     }
     outln!(
         "{}: {} patterns for {} (model {:016x}), format v{version}, {:.1} ms samples, {:.1} MB",
@@ -349,7 +361,7 @@ fn inspect(dir: &std::path::Path, robot: Option<&std::path::Path>) -> anyhow::Re
     if !pace_names.is_empty() {
         outln!(
             "pace families beside it (each read and checked): {}",
-            pace_names.join(", ")
+            pace_rows.join(", ")
         )?;
     }
     {

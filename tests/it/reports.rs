@@ -235,9 +235,13 @@ fn the_compact_manifest_holds_the_compact_librarys_own_figures() {
         );
     }
     assert_eq!(paces, gaitmix::robots::h6::PACES.len());
-    // `patterns inspect` shows them.
+    // `patterns inspect` shows them, and each pace family's stride.
     let out = gaitmix(&dir, &["patterns", "inspect", "c"]);
     let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("pace-600ms.gmp (stride 5, 1.4 MB)"),
+        "{stdout}"
+    );
     let p = &compact_man.pattern[0];
     assert!(
         stdout.contains(&format!(
