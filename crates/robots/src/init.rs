@@ -9,7 +9,8 @@
 //! - **torso**: the URDF's root link;
 //! - **legs**: on each side (y > 0 left, at zero angles), the lowest link that ends a chain of
 //!   exactly six revolute joints from the torso (through fixed joints, in any order of axes) is
-//!   the foot; a revolute joint below the foot is its toe;
+//!   the foot; a revolute joint below the foot is its toe. One pass down the link tree finds
+//!   them (the cost is linear in the number of links);
 //! - **sole frame**: a link fixed to the foot whose name contains `sole`; otherwise the centre of
 //!   the foot's lowest points (below), as `sole_origin_mm`;
 //! - **load cells**: the links fixed to the foot whose names contain `sensor` or `force`, when
@@ -32,7 +33,7 @@
 //!   their torque limit at 2 mrad of error; stiffer, a weak ankle saturates at every touchdown);
 //!   **balancer**: H6's law with the largest offset scaled by `L / 0.5 m`.
 
-use std::cell::RefCell;
+use std::cell::{Cell, RefCell};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -114,6 +115,8 @@ pub struct Proposal {
 
 struct Tree {
     links: Vec<String>,
+    /// Each link's index in `links` (and in `robot.links`).
+    index: BTreeMap<String, usize>,
     parent: BTreeMap<String, (String, usize)>,
     children: BTreeMap<String, Vec<usize>>,
     joints: Vec<urdf_rs::Joint>,
@@ -121,6 +124,18 @@ struct Tree {
     /// The URDF's path, against which mesh files are resolved.
     path: PathBuf,
     meshes: RefCell<MeshCache>,
+    /// How many times the leg search has stepped onto a link ([`Tree::step`]): its cost, which
+    /// [`leg_search_steps`] gives the tests that bound it.
+    steps: Cell<usize>,
+}
+
+/// What one pass down the tree from the root ([`Tree::survey`]) finds of every link, by link
+/// index.
+struct Survey {
+    /// The link's world pose at zero joint angles, the root at the origin.
+    pose: Vec<Isometry3<f64>>,
+    /// How many revolute (or continuous) joints lie between the root and the link.
+    revolute: Vec<usize>,
 }
 
 fn iso(o: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -131,41 +146,100 @@ fn iso(o: &urdf_rs::Pose) -> Isometry3<f64> {
 }
 
 impl Tree {
-    fn new(robot: urdf_rs::Robot, path: &Path) -> Self {
+    /// The tree of `robot`'s joints; a URDF that is not a tree of distinct link names (a link
+    /// that two joints name as their child, two links of one name) is refused here, before
+    /// anything walks it.
+    fn new(robot: urdf_rs::Robot, path: &Path) -> Result<Self, InitError> {
+        let mut index = BTreeMap::new();
+        for (i, l) in robot.links.iter().enumerate() {
+            if index.insert(l.name.clone(), i).is_some() {
+                return Err(InitError::Urdf(format!("two links are named `{}`", l.name)));
+            }
+        }
         let mut parent = BTreeMap::new();
         let mut children: BTreeMap<String, Vec<usize>> = BTreeMap::new();
         for (k, j) in robot.joints.iter().enumerate() {
-            parent.insert(j.child.link.clone(), (j.parent.link.clone(), k));
+            if let Some((_, first)) =
+                parent.insert(j.child.link.clone(), (j.parent.link.clone(), k))
+            {
+                return Err(InitError::Urdf(format!(
+                    "link `{}` is the child of two joints, `{}` and `{}` (a URDF is a tree)",
+                    j.child.link, robot.joints[first].name, j.name
+                )));
+            }
             children.entry(j.parent.link.clone()).or_default().push(k);
         }
-        Tree {
+        Ok(Tree {
             links: robot.links.iter().map(|l| l.name.clone()).collect(),
+            index,
             parent,
             children,
             joints: robot.joints.clone(),
             robot,
             path: path.to_path_buf(),
             meshes: RefCell::new(MeshCache::default()),
-        }
+            steps: Cell::new(0),
+        })
     }
 
-    fn root(&self) -> Option<&String> {
-        self.links.iter().find(|l| !self.parent.contains_key(*l))
+    /// The index of the root link: the first that is no joint's child.
+    fn root(&self) -> Option<usize> {
+        self.links.iter().position(|l| !self.parent.contains_key(l))
     }
 
-    /// World pose of every link at zero joint angles, the root at the origin.
-    fn zero_poses(&self) -> BTreeMap<String, Isometry3<f64>> {
-        let mut out = BTreeMap::new();
-        let Some(root) = self.root() else { return out };
-        let mut stack = vec![(root.clone(), Isometry3::identity())];
-        while let Some((l, p)) = stack.pop() {
-            for &k in self.children.get(&l).map(|v| v.as_slice()).unwrap_or(&[]) {
-                let j = &self.joints[k];
-                stack.push((j.child.link.clone(), p * iso(&j.origin)));
+    /// Counts one step of the leg search onto a link (see `steps`).
+    fn step(&self) {
+        self.steps.set(self.steps.get() + 1);
+    }
+
+    /// The joints whose parent is `link`, in URDF order.
+    fn children_of(&self, link: &str) -> &[usize] {
+        self.children.get(link).map_or(&[], |v| v.as_slice())
+    }
+
+    /// One pass down the tree from `root` (an explicit stack, each link visited once): every
+    /// link's pose at zero angles and its count of revolute joints from the root. Refuses a URDF
+    /// with a joint to an undefined link or a link not connected to the root: the walk cannot
+    /// place such a link.
+    fn survey(&self, root: usize) -> Result<Survey, InitError> {
+        let n = self.links.len();
+        let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; n];
+        let mut revolute = vec![0; n];
+        let mut stack = vec![(root, Isometry3::identity(), 0)];
+        while let Some((l, p, r)) = stack.pop() {
+            self.step();
+            // Each link has at most one parent (`Tree::new`) and the root none, so no link is
+            // reached twice; checked all the same, so that no URDF can make the walk loop.
+            if pose[l].is_some() {
+                return Err(InitError::Urdf(format!(
+                    "link `{}` is reached twice from the root",
+                    self.links[l]
+                )));
             }
-            out.insert(l, p);
+            pose[l] = Some(p);
+            revolute[l] = r;
+            for &k in self.children_of(&self.links[l]) {
+                let j = &self.joints[k];
+                let Some(&c) = self.index.get(&j.child.link) else {
+                    return Err(InitError::Urdf(format!(
+                        "joint `{}` names the child link `{}`, which the URDF does not define",
+                        j.name, j.child.link
+                    )));
+                };
+                let r = r + usize::from(self.revolute(k));
+                stack.push((c, p * iso(&j.origin), r));
+            }
         }
-        out
+        let pose: Vec<Isometry3<f64>> = match pose.iter().position(Option::is_none) {
+            Some(l) => {
+                return Err(InitError::Urdf(format!(
+                    "link `{}` is not connected to the root link `{}` (a URDF is one tree)",
+                    self.links[l], self.links[root]
+                )));
+            }
+            None => pose.into_iter().flatten().collect(),
+        };
+        Ok(Survey { pose, revolute })
     }
 
     fn revolute(&self, k: usize) -> bool {
@@ -180,6 +254,7 @@ impl Tree {
         let mut out = Vec::new();
         let mut l = link.to_string();
         while l != root {
+            self.step();
             let (p, k) = self.parent.get(&l)?;
             if self.revolute(*k) {
                 out.push(*k);
@@ -210,7 +285,7 @@ impl Tree {
     /// The geometry `robot init` reads a foot's sole off: the link's collision elements, or its
     /// visual elements when it has none (the loader does the same for feet), as shapes.
     fn shapes(&self, link: &str) -> Result<Vec<(Isometry3<f64>, Shape)>, InitError> {
-        let Some(l) = self.robot.links.iter().find(|x| x.name == link) else {
+        let Some(l) = self.index.get(link).map(|&i| &self.robot.links[i]) else {
             return Ok(Vec::new());
         };
         let parts = contact_elements(l);
@@ -405,45 +480,86 @@ fn side_of(pose: &Isometry3<f64>) -> Option<usize> {
     (y != 0.0).then_some(usize::from(y < 0.0))
 }
 
-/// The lowest link (least z at zero angles) on `side` ([`side_of`]).
-fn lowest_on_side<'a>(
-    tree: &'a Tree,
-    poses: &BTreeMap<String, Isometry3<f64>>,
-    side: usize,
-) -> Option<&'a String> {
-    tree.links
-        .iter()
-        .filter(|l| side_of(&poses[*l]) == Some(side))
-        .min_by(|a, b| {
-            poses[*a]
-                .translation
-                .vector
-                .z
-                .total_cmp(&poses[*b].translation.vector.z)
-        })
+/// The end of a leg found by [`find_legs`]: the foot link and the revolute joints from the
+/// root down to it.
+type LegEnd = (String, Vec<usize>);
+
+/// The legs' ends, left then right, or for a side why it has none: on each side, the lowest of
+/// the links that end a chain of exactly six revolute joints from `root` (the first in URDF
+/// order of equals), when it is among the side's lowest links. One scan of the links (`survey`
+/// has the counts and heights), then a chain built for each foot found.
+fn find_legs(tree: &Tree, root: usize, survey: &Survey) -> [Result<LegEnd, InitError>; 2] {
+    let z = |l: usize| survey.pose[l].translation.vector.z;
+    // Each side's lowest link: the first of the least z (`total_cmp`).
+    let mut lowest: [Option<usize>; 2] = [None, None];
+    for l in 0..tree.links.len() {
+        tree.step();
+        if let Some(s) = side_of(&survey.pose[l])
+            && lowest[s].is_none_or(|b| z(l).total_cmp(&z(b)).is_lt())
+        {
+            lowest[s] = Some(l);
+        }
+    }
+    let mut found: [Option<usize>; 2] = [None, None];
+    for (l, name) in tree.links.iter().enumerate() {
+        tree.step();
+        let ends_in_revolute = tree
+            .parent
+            .get(name)
+            .is_some_and(|&(_, k)| tree.revolute(k));
+        if survey.revolute[l] != 6 || !ends_in_revolute {
+            continue;
+        }
+        let Some(side) = side_of(&survey.pose[l]) else {
+            continue;
+        };
+        if found[side].is_none_or(|f| z(l) < z(f)) {
+            found[side] = Some(l);
+        }
+    }
+    let root = &tree.links[root];
+    [0, 1].map(|side| {
+        // A foot is among the side's lowest links: not an arm's six joints from the torso
+        // (through a waist) when the leg has fewer.
+        let low = lowest[side].map_or(f64::INFINITY, z);
+        found[side]
+            .filter(|&l| z(l) <= 0.8 * low)
+            .and_then(|l| {
+                let foot = &tree.links[l];
+                tree.chain(root, foot).map(|chain| (foot.clone(), chain))
+            })
+            .ok_or_else(|| no_leg(tree, root, lowest[side], side))
+    })
 }
 
-/// The error for a side without a six-joint leg, naming that side's lowest link and the
-/// revolute joints above it.
-fn no_leg(
-    tree: &Tree,
-    root: &str,
-    poses: &BTreeMap<String, Isometry3<f64>>,
-    side: usize,
-) -> InitError {
+/// How many joint names a refusal lists before it elides the middle of a long chain.
+const NAMES_LISTED: usize = 12;
+
+/// The error for a side without a leg, naming that side's `lowest` link and the revolute joints
+/// above it (the middle of a long chain elided).
+fn no_leg(tree: &Tree, root: &str, lowest: Option<usize>, side: usize) -> InitError {
     let name = ["left (y > 0)", "right (y < 0)"][side];
-    InitError::NoLegs(match lowest_on_side(tree, poses, side) {
+    InitError::NoLegs(match lowest.map(|l| &tree.links[l]) {
         Some(l) => {
-            let joints: Vec<String> = tree
+            let joints: Vec<&str> = tree
                 .chain(root, l)
                 .unwrap_or_default()
                 .iter()
-                .map(|&k| tree.joints[k].name.clone())
+                .map(|&k| tree.joints[k].name.as_str())
                 .collect();
-            format!(
-                "no chain of six revolute joints from {root} on the {name} side; its lowest link, `{l}`, is {} revolute joint(s) below {root} ({}); a leg needs six (hip, knee, ankle)",
-                joints.len(),
+            let listed = if joints.len() <= NAMES_LISTED {
                 joints.join(", ")
+            } else {
+                format!(
+                    "{}, ... {} more ..., {}",
+                    joints[..6].join(", "),
+                    joints.len() - 9,
+                    joints[joints.len() - 3..].join(", ")
+                )
+            };
+            format!(
+                "no chain of six revolute joints from {root} on the {name} side; its lowest link, `{l}`, is {} revolute joint(s) below {root} ({listed}); a leg needs six (hip, knee, ankle)",
+                joints.len(),
             )
         }
         None => format!("no link on the {name} side of {root} at zero angles"),
@@ -544,43 +660,26 @@ pub fn propose_with(
             .map_err(|e| InitError::Urdf(format!("{}: {e}", urdf_path.display())))?;
     let robot = urdf_rs::read_from_string(&text).map_err(|e| InitError::Urdf(e.to_string()))?;
     let name = robot.name.clone();
-    let tree = Tree::new(robot, urdf_path);
-    let root = tree
+    let tree = Tree::new(robot, urdf_path)?;
+    let root_index = tree
         .root()
-        .cloned()
         .ok_or_else(|| InitError::Urdf("no root link".into()))?;
-    let poses = tree.zero_poses();
+    let root = tree.links[root_index].clone();
+    let survey = tree.survey(root_index)?;
+    let poses: BTreeMap<String, Isometry3<f64>> = tree
+        .links
+        .iter()
+        .cloned()
+        .zip(survey.pose.iter().copied())
+        .collect();
     let mut notes = vec![format!("torso_link = {root:?}: the URDF's root link")];
-    // Candidate feet: links at the end of exactly six revolute joints, the lowest on each side
-    // (y > 0 left) at zero angles.
-    let z_of = |l: &String| poses[l].translation.vector.z;
-    let mut candidates: [Option<(String, Vec<usize>)>; 2] = [None, None];
-    for link in &tree.links {
-        let Some(chain) = tree.chain(&root, link) else {
-            continue;
-        };
-        if chain.len() != 6 || !tree.revolute(tree.parent[link].1) {
-            continue;
-        }
-        let Some(side) = side_of(&poses[link]) else {
-            continue;
-        };
-        if candidates[side]
-            .as_ref()
-            .is_none_or(|(l, _)| z_of(link) < z_of(l))
-        {
-            candidates[side] = Some((link.clone(), chain));
-        }
-    }
     let mut legs: Vec<LegFound> = Vec::new();
-    for (side, found) in candidates.iter().enumerate() {
-        // A foot is among the side's lowest links: not an arm's six joints from the torso
-        // (through a waist) when the leg has fewer.
-        let lowest = lowest_on_side(&tree, &poses, side).map_or(f64::INFINITY, z_of);
-        let Some((link, chain)) = found.as_ref().filter(|(l, _)| z_of(l) <= 0.8 * lowest) else {
-            return Err(no_leg(&tree, &root, &poses, side));
-        };
-        let mut leg = find_foot(&tree, link, chain, &poses)?;
+    for (side, end) in find_legs(&tree, root_index, &survey)
+        .into_iter()
+        .enumerate()
+    {
+        let (link, chain) = end?;
+        let mut leg = find_foot(&tree, &link, &chain, &poses)?;
         if leg.sole_frame.is_none() && choices.sole_inset > 0.0 {
             // Towards the other foot: -y for the left foot, +y for the right one.
             let half = (leg.extent[2] + leg.extent[3]) / 2.0;
@@ -848,6 +947,29 @@ pub fn propose_with(
         notes,
         robot,
     })
+}
+
+/// The cost of the leg search on the URDF `text`, for the tests that bound it: how many times it
+/// stepped onto a link (the pass down the tree and back up, the scans of the links, the chains
+/// built), and the feet it found (left, right) or its error. Not an interface: [`propose`] is.
+#[doc(hidden)]
+pub fn leg_search_steps(text: &str) -> (usize, Result<[String; 2], InitError>) {
+    let tree = match urdf_rs::read_from_string(text)
+        .map_err(|e| InitError::Urdf(e.to_string()))
+        .and_then(|robot| Tree::new(robot, Path::new("")))
+    {
+        Ok(t) => t,
+        Err(e) => return (0, Err(e)),
+    };
+    let feet = (|| {
+        let root = tree
+            .root()
+            .ok_or_else(|| InitError::Urdf("no root link".into()))?;
+        let survey = tree.survey(root)?;
+        let [left, right] = find_legs(&tree, root, &survey);
+        Ok([left?.0, right?.0])
+    })();
+    (tree.steps.get(), feet)
 }
 
 /// `path` relative to `dir` when it lies below it, else absolute.
