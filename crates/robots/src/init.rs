@@ -8,9 +8,11 @@
 //!
 //! - **torso**: the URDF's root link;
 //! - **legs**: on each side (y > 0 left, at zero angles), the lowest link that ends a chain of
-//!   exactly six revolute joints from the torso (through fixed joints, in any order of axes) is
-//!   the foot; a revolute joint below the foot is its toe. One pass down the link tree finds
-//!   them (the cost is linear in the number of links);
+//!   exactly six revolute joints from the torso (through fixed joints, in any order of axes) and
+//!   ends it where the side is lowest (the link, a toe of it or a link fixed to either lies
+//!   within 10 mm of the side's lowest link at zero angles: not an arm, nor a toe after a
+//!   five-joint leg) is the foot; a revolute joint below the foot is its toe. One pass down the
+//!   link tree and one back up find them (the cost is linear in the number of links);
 //! - **sole frame**: a link fixed to the foot whose name contains `sole`; otherwise the centre of
 //!   the foot's lowest points (below), as `sole_origin_mm`;
 //! - **load cells**: the links fixed to the foot whose names contain `sensor` or `force`, when
@@ -136,6 +138,10 @@ struct Survey {
     pose: Vec<Isometry3<f64>>,
     /// How many revolute (or continuous) joints lie between the root and the link.
     revolute: Vec<usize>,
+    /// Per side ([`side_of`]): the least z at zero angles among the links that would make the
+    /// link's foot, were it a leg's end (the link, its revolute children, and the links fixed
+    /// to either, as [`find_foot`] reads them); infinite when none of them is on that side.
+    foot_lowest: Vec<[f64; 2]>,
 }
 
 fn iso(o: &urdf_rs::Pose) -> Isometry3<f64> {
@@ -197,16 +203,20 @@ impl Tree {
         self.children.get(link).map_or(&[], |v| v.as_slice())
     }
 
-    /// One pass down the tree from `root` (an explicit stack, each link visited once): every
-    /// link's pose at zero angles and its count of revolute joints from the root. Refuses a URDF
-    /// with a joint to an undefined link or a link not connected to the root: the walk cannot
-    /// place such a link.
+    /// One pass down the tree from `root` (an explicit stack, each link visited once), then one
+    /// back up it: every link's pose at zero angles, its count of revolute joints from the root
+    /// and the lowest z of the links that would make its foot. Refuses a URDF with a joint to an
+    /// undefined link or a link not connected to the root: the walk cannot place such a link.
     fn survey(&self, root: usize) -> Result<Survey, InitError> {
         let n = self.links.len();
         let mut pose: Vec<Option<Isometry3<f64>>> = vec![None; n];
         let mut revolute = vec![0; n];
-        let mut stack = vec![(root, Isometry3::identity(), 0)];
-        while let Some((l, p, r)) = stack.pop() {
+        // The parent of each link and the joint to it, and the links in the order visited
+        // (each after its parent).
+        let mut up: Vec<Option<(usize, usize)>> = vec![None; n];
+        let mut order = Vec::with_capacity(n);
+        let mut stack = vec![(root, Isometry3::identity(), 0, None)];
+        while let Some((l, p, r, from)) = stack.pop() {
             self.step();
             // Each link has at most one parent (`Tree::new`) and the root none, so no link is
             // reached twice; checked all the same, so that no URDF can make the walk loop.
@@ -218,6 +228,8 @@ impl Tree {
             }
             pose[l] = Some(p);
             revolute[l] = r;
+            up[l] = from;
+            order.push(l);
             for &k in self.children_of(&self.links[l]) {
                 let j = &self.joints[k];
                 let Some(&c) = self.index.get(&j.child.link) else {
@@ -227,7 +239,7 @@ impl Tree {
                     )));
                 };
                 let r = r + usize::from(self.revolute(k));
-                stack.push((c, p * iso(&j.origin), r));
+                stack.push((c, p * iso(&j.origin), r, Some((l, k))));
             }
         }
         let pose: Vec<Isometry3<f64>> = match pose.iter().position(Option::is_none) {
@@ -239,7 +251,42 @@ impl Tree {
             }
             None => pose.into_iter().flatten().collect(),
         };
-        Ok(Survey { pose, revolute })
+        // Back up the tree (children before parents): the lowest z per side of each link with
+        // the links fixed below it, and of its revolute children (toes) with theirs.
+        let own = |l: usize| {
+            let mut z = [f64::INFINITY; 2];
+            if let Some(s) = side_of(&pose[l]) {
+                z[s] = pose[l].translation.vector.z;
+            }
+            z
+        };
+        let mut fixed: Vec<[f64; 2]> = (0..n).map(own).collect();
+        let mut toes = vec![[f64::INFINITY; 2]; n];
+        for &l in order.iter().rev() {
+            self.step();
+            let Some((u, k)) = up[l] else { continue };
+            let below = fixed[l];
+            let into = if matches!(self.joints[k].joint_type, urdf_rs::JointType::Fixed) {
+                &mut fixed[u]
+            } else if self.revolute(k) {
+                &mut toes[u]
+            } else {
+                continue;
+            };
+            for s in 0..2 {
+                into[s] = into[s].min(below[s]);
+            }
+        }
+        let foot_lowest = fixed
+            .iter()
+            .zip(&toes)
+            .map(|(f, t)| [f[0].min(t[0]), f[1].min(t[1])])
+            .collect();
+        Ok(Survey {
+            pose,
+            revolute,
+            foot_lowest,
+        })
     }
 
     fn revolute(&self, k: usize) -> bool {
@@ -480,14 +527,23 @@ fn side_of(pose: &Isometry3<f64>) -> Option<usize> {
     (y != 0.0).then_some(usize::from(y < 0.0))
 }
 
+/// How far above its side's lowest link (at zero angles) the lowest of a leg's foot links may
+/// lie, m: a leg ends in a foot, and the foot is where the side is lowest. Link frames only (the
+/// geometry is read later, off the foot found): a sole frame or a load cell is that low on a
+/// foot that has them, the foot's own frame (its ankle) otherwise.
+const FOOT_REGION_TOLERANCE: f64 = 0.01;
+
 /// The end of a leg found by [`find_legs`]: the foot link and the revolute joints from the
 /// root down to it.
 type LegEnd = (String, Vec<usize>);
 
-/// The legs' ends, left then right, or for a side why it has none: on each side, the lowest of
-/// the links that end a chain of exactly six revolute joints from `root` (the first in URDF
-/// order of equals), when it is among the side's lowest links. One scan of the links (`survey`
-/// has the counts and heights), then a chain built for each foot found.
+/// The legs' ends, left then right, or for a side why it has none: on each side, of the links
+/// that end a chain of exactly six revolute joints from `root` and whose foot (the link, its
+/// revolute children and the links fixed to either) reaches within [`FOOT_REGION_TOLERANCE`]
+/// of the side's lowest link, the lowest (the first in URDF order of equals). An arm's six
+/// joints, a toe at the end of a five-joint leg or the top of a long chain end where the side
+/// is not lowest: not legs. One scan of the links (`survey` has the counts and heights), then a
+/// chain built for each foot found.
 fn find_legs(tree: &Tree, root: usize, survey: &Survey) -> [Result<LegEnd, InitError>; 2] {
     let z = |l: usize| survey.pose[l].translation.vector.z;
     // Each side's lowest link: the first of the least z (`total_cmp`).
@@ -513,17 +569,15 @@ fn find_legs(tree: &Tree, root: usize, survey: &Survey) -> [Result<LegEnd, InitE
         let Some(side) = side_of(&survey.pose[l]) else {
             continue;
         };
-        if found[side].is_none_or(|f| z(l) < z(f)) {
+        let reaches = lowest[side]
+            .is_some_and(|b| survey.foot_lowest[l][side] <= z(b) + FOOT_REGION_TOLERANCE);
+        if reaches && found[side].is_none_or(|f| z(l) < z(f)) {
             found[side] = Some(l);
         }
     }
     let root = &tree.links[root];
     [0, 1].map(|side| {
-        // A foot is among the side's lowest links: not an arm's six joints from the torso
-        // (through a waist) when the leg has fewer.
-        let low = lowest[side].map_or(f64::INFINITY, z);
         found[side]
-            .filter(|&l| z(l) <= 0.8 * low)
             .and_then(|l| {
                 let foot = &tree.links[l];
                 tree.chain(root, foot).map(|chain| (foot.clone(), chain))
@@ -790,6 +844,26 @@ pub fn propose_with(
     }
     // Sole rectangle: front, back; inner = towards the other foot (right for the left foot).
     let e = left.extent;
+    // A sole frame outside the rectangle of the foot's lowest points (a foot whose geometry is
+    // all on its toe, say) leaves a side of the rectangle at or behind it: the loader refuses a
+    // sole extent that is not positive as written (to 0.1 mm), so it is refused here, naming
+    // the foot and its frame.
+    if e.iter().map(|&v| mm(v)).any(|v| v.is_nan() || v <= 0.0) {
+        return Err(InitError::NoSole {
+            link: left.foot.clone(),
+            message: format!(
+                "its sole frame{} is not inside the rectangle of its {} lowest point(s) at zero angles (front {:.1}, back {:.1}, outer {:.1}, inner {:.1} mm about it); the sole frame must lie on the sole",
+                left.sole_frame
+                    .as_ref()
+                    .map_or(String::new(), |f| format!(" `{f}`")),
+                left.contacts,
+                e[0] * 1e3,
+                e[1] * 1e3,
+                e[2] * 1e3,
+                e[3] * 1e3
+            ),
+        });
+    }
     let _ = writeln!(t, "[sole]");
     let _ = writeln!(t, "front_mm = {}", mm(e[0]));
     let _ = writeln!(t, "back_mm = {}", mm(e[1]));
