@@ -61,7 +61,16 @@ fn describe(s: &ExitStatus) -> String {
     use std::os::unix::process::ExitStatusExt;
     match (s.code(), s.signal()) {
         (Some(c), _) => format!("exit code {c}"),
-        (None, Some(sig)) => format!("killed by signal {sig}"),
+        (None, Some(sig)) => {
+            let name = match sig {
+                libc::SIGBUS => " (SIGBUS: a mapped shared-memory file truncated under it)",
+                libc::SIGSEGV => " (SIGSEGV)",
+                libc::SIGKILL => " (SIGKILL)",
+                libc::SIGTERM => " (SIGTERM)",
+                _ => "",
+            };
+            format!("killed by signal {sig}{name}")
+        }
         _ => "ended".to_string(),
     }
 }
@@ -79,6 +88,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let ns = namespace(args.run.ns.as_deref(), robot.model.name.as_str())?;
     // A run of this namespace must not be alive; the files of a killed one are removed here.
+    // Files no process maps are left over whatever they hold (a killed run's, or garbage that
+    // iceoryx2 would wait on forever): removed before iceoryx2 reads any of them.
+    if !ns.in_use() {
+        let stale = ns.purge_files();
+        if stale > 0 {
+            eprintln!(
+                "[launch] removed {stale} files of namespace {} that no process uses (an earlier run's)",
+                ns.as_str()
+            );
+        }
+    }
     {
         let ipc = Ipc::inspector(&ns, "launch")?;
         let peers = ipc.peers()?;
@@ -128,6 +148,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         max_s.to_string(),
         "--liveness-ms".into(),
         args.run.liveness_ms.to_string(),
+        "--peer-timeout-s".into(),
+        args.run.peer_timeout_s.to_string(),
     ];
     // A run watched live plays at the speed it walks (as `sim --live` does); the logger node
     // serves the view.
@@ -159,6 +181,24 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         // Its own process group: a terminal's Ctrl-C reaches launch only, which stops the nodes
         // in order.
         cmd.process_group(0);
+        // A node outlives no launch: when launch dies (SIGKILL included), the kernel sends each
+        // node SIGTERM, on which it stops as it does when launch ends the run.
+        let parent = std::process::id() as libc::pid_t;
+        // SAFETY: between fork and exec only async-signal-safe calls (prctl, getppid).
+        unsafe {
+            cmd.pre_exec(move || {
+                if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) != 0 {
+                    return Err(std::io::Error::last_os_error());
+                }
+                // Launch died before the prctl: nobody will send the signal.
+                if libc::getppid() != parent {
+                    return Err(std::io::Error::other(
+                        "gaitmix launch ended before its node started",
+                    ));
+                }
+                Ok(())
+            });
+        }
         if let Some(log) = &args.common.log {
             cmd.arg("--log").arg(log);
         }

@@ -85,6 +85,11 @@ pub struct RunArgs {
     /// How long a wait for a peer goes before the peer's liveness is checked, ms.
     #[arg(long, default_value_t = 20)]
     pub liveness_ms: u64,
+    /// Lockstep: how long a wait for a live peer's answer goes before the peer is taken for
+    /// hung (alive but not answering, or only with messages that are refused), s. Real time
+    /// waits end at the tick's deadline (`--deadline-us`).
+    #[arg(long, default_value_t = gaitmix_nodes::GIVE_UP.as_secs_f64())]
+    pub peer_timeout_s: f64,
     /// No status lines.
     #[arg(long)]
     pub quiet: bool,
@@ -190,6 +195,7 @@ pub(super) fn time_limit(
 /// `gaitmix node`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
+    gaitmix_ipc::signal::contain_memory_faults(args.module.name());
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim_args::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
@@ -203,6 +209,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Timing::Lockstep
     };
     opts.liveness = Duration::from_millis(args.run.liveness_ms.max(1));
+    let pt = args.run.peer_timeout_s;
+    if !(pt.is_finite() && (0.01..=86_400.0).contains(&pt)) {
+        anyhow::bail!("--peer-timeout-s {pt} must be a time in [0.01, 86400] s");
+    }
+    opts.peer_timeout = Duration::from_secs_f64(pt);
     if args.run.quiet {
         opts.status_every = None;
     }
@@ -235,7 +246,31 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Duration::from_secs_f64(args.wait_peers_s),
         done.clone(),
     );
-    let ran = run_module(args, name, &robot, &lib, &sc, &opts, cfg, &paces);
+    // iceoryx2 panics on some corrupted structures of the run's shared memory (its dynamic
+    // config of another messaging pattern, seen when a port closes): the node ends with one line
+    // saying so, not with the panic's kilobytes of debug output, and its files are handled below
+    // as on any other end.
+    std::panic::set_hook(Box::new(move |info| {
+        let text = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        let text: String = text.chars().take(160).collect();
+        let place = info
+            .location()
+            .map_or(String::new(), |l| format!(" at {}:{}", l.file(), l.line()));
+        eprintln!("[{name}] panicked{place}: {text}…");
+    }));
+    let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        run_module(args, name, &robot, &lib, &sc, &opts, cfg, &paces)
+    }))
+    .unwrap_or_else(|_| {
+        Err(anyhow::anyhow!(
+            "{name}: a panic inside the transport, most likely the run's shared memory corrupted by another process"
+        ))
+    });
     // The watch's own node ends before the process does (a thread cut off at exit would leave
     // its files, as a killed node's).
     done.store(true, std::sync::atomic::Ordering::SeqCst);

@@ -390,9 +390,13 @@ fn the_next_start_cleans_up_after_a_whole_run_killed() {
         .expect("launch");
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(out.status.success(), "the next start: {stderr}");
+    // No process maps the killed run's files: they go before iceoryx2 reads any of them.
     assert!(
-        stderr.contains("cleaned up after a killed run"),
-        "the start found the dead nodes and removed them: {stderr}"
+        stderr.contains(&format!(
+            "files of namespace {} that no process uses",
+            run.ns
+        )),
+        "the start found the dead run's files and removed them: {stderr}"
     );
     assert_eq!(
         ns.files(),

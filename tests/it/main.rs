@@ -7,6 +7,7 @@ mod demo;
 mod fuzz_seeds;
 mod golden;
 mod ipc_faults;
+mod ipc_garbage;
 mod ipc_lockstep;
 #[cfg(feature = "live")]
 mod live;

@@ -90,6 +90,41 @@ impl Namespace {
         out
     }
 
+    /// True when some process of this machine maps or holds open a file of this namespace in
+    /// `/dev/shm` (read from `/proc/*/maps` and `/proc/*/fd`; processes this one may not inspect
+    /// are skipped). False means every such file is left over by processes that are gone, and
+    /// [`Namespace::purge_files`] is safe even when the files themselves are garbage (a truncated
+    /// or overwritten management file that iceoryx2 would wait on forever).
+    pub fn in_use(&self) -> bool {
+        let shm = format!("/dev/shm/{}", self.file_prefix());
+        let me = std::process::id().to_string();
+        let Ok(procs) = std::fs::read_dir("/proc") else {
+            return true;
+        };
+        for p in procs.flatten() {
+            let pid = p.file_name();
+            let Some(pid) = pid.to_str() else { continue };
+            if pid == me || !pid.bytes().all(|b| b.is_ascii_digit()) {
+                continue;
+            }
+            let dir = p.path();
+            if let Ok(maps) = std::fs::read_to_string(dir.join("maps"))
+                && maps.lines().any(|l| l.contains(&shm))
+            {
+                return true;
+            }
+            if let Ok(fds) = std::fs::read_dir(dir.join("fd"))
+                && fds.flatten().any(|f| {
+                    std::fs::read_link(f.path())
+                        .is_ok_and(|t| t.to_string_lossy().starts_with(&shm))
+                })
+            {
+                return true;
+            }
+        }
+        false
+    }
+
     /// Deletes every iceoryx2 file of this namespace; returns how many. Only when no process of
     /// the namespace is alive (a test's teardown, or `gaitmix launch` after its children ended).
     pub fn purge_files(&self) -> usize {

@@ -38,3 +38,209 @@ pub fn signal_received() -> Option<i32> {
 pub fn request_stop() {
     STOP.store(true, Ordering::SeqCst);
 }
+
+/// The tag of [`contain_memory_faults`]'s message (a `&'static str`, as pointer and length).
+static TAG_PTR: core::sync::atomic::AtomicPtr<u8> =
+    core::sync::atomic::AtomicPtr::new(core::ptr::null_mut());
+static TAG_LEN: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
+
+/// A line of at most `N` bytes built without allocation (in a signal handler).
+struct Line<const N: usize> {
+    buf: [u8; N],
+    len: usize,
+}
+
+impl<const N: usize> Line<N> {
+    const fn new() -> Self {
+        Line {
+            buf: [0; N],
+            len: 0,
+        }
+    }
+    fn push(&mut self, s: &[u8]) {
+        for &b in s {
+            if self.len < N {
+                self.buf[self.len] = b;
+                self.len += 1;
+            }
+        }
+    }
+    fn hex(&mut self, v: usize) {
+        let digits = b"0123456789abcdef";
+        let mut started = false;
+        for shift in (0..usize::BITS / 4).rev() {
+            let d = (v >> (shift * 4)) & 0xf;
+            if d != 0 || started || shift == 0 {
+                started = true;
+                self.push(&[digits[d]]);
+            }
+        }
+    }
+    fn bytes(&self) -> &[u8] {
+        &self.buf[..self.len]
+    }
+}
+
+/// Parses a `/proc/self/maps` line's address range (`start-end ...`) and its path (the sixth
+/// field, if any).
+fn maps_line(line: &[u8]) -> Option<(usize, usize, &[u8])> {
+    let mut fields = line.split(|&b| b == b' ').filter(|f| !f.is_empty());
+    let range = fields.next()?;
+    let dash = range.iter().position(|&b| b == b'-')?;
+    let parse = |s: &[u8]| -> Option<usize> {
+        let mut v: usize = 0;
+        for &b in s {
+            let d = (b as char).to_digit(16)? as usize;
+            v = v.checked_mul(16)?.checked_add(d)?;
+        }
+        Some(v)
+    };
+    let (start, end) = (parse(&range[..dash])?, parse(&range[dash + 1..])?);
+    let path = fields.nth(4).unwrap_or(&[]);
+    Some((start, end, path))
+}
+
+/// The file mapped at `addr` in this process, read from `/proc/self/maps` with raw system calls
+/// (async-signal-safe: open, read, close), into `out`.
+fn mapped_file(addr: usize, out: &mut Line<256>) -> bool {
+    // SAFETY: open/read/close on a NUL-terminated path and a stack buffer.
+    let fd = unsafe {
+        libc::open(
+            c"/proc/self/maps".as_ptr(),
+            libc::O_RDONLY | libc::O_CLOEXEC,
+        )
+    };
+    if fd < 0 {
+        return false;
+    }
+    let mut line = Line::<512>::new();
+    let mut chunk = [0u8; 256];
+    let mut found = false;
+    'read: loop {
+        // SAFETY: reads at most chunk.len() bytes into chunk.
+        let n = unsafe { libc::read(fd, chunk.as_mut_ptr().cast(), chunk.len()) };
+        if n <= 0 {
+            break;
+        }
+        for &b in &chunk[..n as usize] {
+            if b != b'\n' {
+                line.push(&[b]);
+                continue;
+            }
+            if let Some((start, end, path)) = maps_line(line.bytes())
+                && (start..end).contains(&addr)
+            {
+                out.push(path);
+                found = !path.is_empty();
+                break 'read;
+            }
+            line.len = 0;
+        }
+    }
+    // SAFETY: closes the descriptor opened above.
+    unsafe { libc::close(fd) };
+    found
+}
+
+extern "C" fn on_memory_fault(sig: libc::c_int, info: *mut libc::siginfo_t, _: *mut libc::c_void) {
+    // SAFETY: the kernel passes a valid siginfo for SA_SIGINFO handlers of SIGBUS and SIGSEGV.
+    let addr = unsafe { (*info).si_addr() } as usize;
+    let mut msg = Line::<768>::new();
+    let (p, n) = (
+        TAG_PTR.load(Ordering::Relaxed),
+        TAG_LEN.load(Ordering::Relaxed),
+    );
+    if !p.is_null() {
+        msg.push(b"[");
+        // SAFETY: pointer and length of a `&'static str` stored by `contain_memory_faults`.
+        msg.push(unsafe { core::slice::from_raw_parts(p, n) });
+        msg.push(b"] ");
+    }
+    msg.push(if sig == libc::SIGBUS {
+        b"SIGBUS"
+    } else {
+        b"SIGSEGV"
+    });
+    msg.push(b" at 0x");
+    msg.hex(addr);
+    let mut path = Line::<256>::new();
+    if mapped_file(addr, &mut path) {
+        msg.push(b" in ");
+        msg.push(path.bytes());
+        msg.push(b": the run's shared memory was truncated or overwritten under this process");
+    } else {
+        msg.push(b", in no mapped file: a corrupted shared-memory structure (an offset or a size) led this process astray");
+    }
+    msg.push(b"; it ends here\n");
+    // SAFETY: write(2) of a stack buffer to stderr, async-signal-safe.
+    unsafe { libc::write(2, msg.buf.as_ptr().cast(), msg.len) };
+    // SA_RESETHAND restored the default action: the faulting access runs again and ends the
+    // process by the same signal, which its parent sees.
+}
+
+/// Makes a SIGBUS or SIGSEGV (a mapped shared-memory file truncated or overwritten by another
+/// process, an iceoryx2 structure with garbage offsets) end the process with a line on stderr
+/// that names the signal, the address and the mapped file, before the default action kills it
+/// by that signal: the parent (`gaitmix launch`) then ends the run naming the node. Nothing is
+/// recovered: after such a fault the process's view of the run cannot be trusted.
+pub fn contain_memory_faults(tag: &'static str) {
+    TAG_PTR.store(tag.as_ptr().cast_mut(), Ordering::Relaxed);
+    TAG_LEN.store(tag.len(), Ordering::Relaxed);
+    // SAFETY: a zeroed sigaction with an SA_SIGINFO handler, an empty mask, the alternate stack
+    // Rust's runtime sets up for its threads (SA_ONSTACK) and reset to the default on entry.
+    unsafe {
+        let mut sa: libc::sigaction = core::mem::zeroed();
+        sa.sa_sigaction = on_memory_fault as *const () as libc::sighandler_t;
+        sa.sa_flags = libc::SA_SIGINFO | libc::SA_ONSTACK | libc::SA_RESETHAND;
+        libc::sigemptyset(&mut sa.sa_mask);
+        libc::sigaction(libc::SIGBUS, &sa, core::ptr::null_mut());
+        libc::sigaction(libc::SIGSEGV, &sa, core::ptr::null_mut());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_maps_line_gives_its_range_and_path() {
+        let l = b"7f12a0000000-7f12a0001000 rw-s 00000000 00:1a 4242                       /dev/shm/gx_H6_bell_robot";
+        assert_eq!(
+            maps_line(l),
+            Some((
+                0x7f12a0000000,
+                0x7f12a0001000,
+                &b"/dev/shm/gx_H6_bell_robot"[..]
+            ))
+        );
+        let anon = b"7ffd1000-7ffd2000 rw-p 00000000 00:00 0 ";
+        assert_eq!(maps_line(anon), Some((0x7ffd1000, 0x7ffd2000, &b""[..])));
+        assert_eq!(maps_line(b"zz-1 r"), None);
+    }
+
+    #[test]
+    fn this_process_maps_a_file_it_mapped() {
+        let f = std::fs::File::open("/proc/self/exe").unwrap();
+        // SAFETY: a private read-only mapping of one page of this executable, unmapped below.
+        let p = unsafe {
+            libc::mmap(
+                core::ptr::null_mut(),
+                4096,
+                libc::PROT_READ,
+                libc::MAP_PRIVATE,
+                std::os::fd::AsRawFd::as_raw_fd(&f),
+                0,
+            )
+        };
+        assert_ne!(p, libc::MAP_FAILED);
+        let mut out = Line::<256>::new();
+        assert!(mapped_file(p as usize + 10, &mut out));
+        let exe = std::fs::read_link("/proc/self/exe").unwrap();
+        assert_eq!(out.bytes(), exe.as_os_str().as_encoded_bytes());
+        // SAFETY: the mapping made above.
+        unsafe { libc::munmap(p, 4096) };
+        let mut line = Line::<8>::new();
+        line.hex(0x1f);
+        assert_eq!(line.bytes(), b"1f");
+    }
+}

@@ -54,23 +54,56 @@ pub const MAX_NODES: usize = 16;
 /// Attribute every gaitmix service carries; a process of another schema fails to open it.
 pub const SCHEMA_KEY: &str = "gaitmix.schema";
 /// The schema version (the message layouts and wake-ups of this build; 2: the round trip's
-/// [`crate::Bell`]s).
-pub const SCHEMA_VERSION: &str = "2";
+/// [`crate::Bell`]s; 3: every slot and stream head sealed with its check, [`seal`]).
+pub const SCHEMA_VERSION: &str = "3";
 
 /// The event id of "new data".
 const DATA: EventId = EventId::new(1);
 
-/// The slot of a blackboard entry: the writer's id, its message counter, the message.
+/// The slot of a blackboard entry: the writer's id, its message counter, its check, the message.
 pub(crate) trait SlotType: Copy + Debug + ZeroCopySend + 'static {
     type Msg: Copy + Debug;
     fn new(writer: u64, count: u64, msg: Self::Msg) -> Self;
     fn writer(&self) -> u64;
     fn count(&self) -> u64;
     fn msg(&self) -> &Self::Msg;
+    /// The slot's check matches its writer, counter and message ([`seal`]).
+    fn intact(&self) -> bool;
 }
 
-/// A stream's head: `[writer id, messages written]`.
-type Head = [u64; 2];
+/// The check of a slot or a stream head: XXH3-64 of `payload` (the message's bytes; empty for a
+/// head) with the XXH3-64 of `writer` and `count` (16 bytes, little-endian) as its seed.
+///
+/// Shared memory is input from other processes: anything with write access to `/dev/shm` can
+/// change a slot under its reader. A reader takes a slot only when its check matches, so zeroed,
+/// truncated-and-regrown or random bytes are refused (and counted) instead of read as a message
+/// or followed as a writer's lane. Not a defence against a writer that forges checks.
+pub fn seal(writer: u64, count: u64, payload: &[u8]) -> u64 {
+    let mut key = [0u8; 16];
+    key[..8].copy_from_slice(&writer.to_le_bytes());
+    key[8..].copy_from_slice(&count.to_le_bytes());
+    xxhash_rust::xxh3::xxh3_64_with_seed(payload, xxhash_rust::xxh3::xxh3_64(&key))
+}
+
+/// The bytes of a message, for [`seal`].
+fn bytes_of<M: Copy>(msg: &M) -> &[u8] {
+    // SAFETY: every message is `#[repr(C)]` plain data whose fields fill it with no hidden
+    // padding (explicit `_pad*` fields: `crates/ipc/tests/it/layout.rs` checks each type), so
+    // every byte is initialised; the slice lives as long as the borrow of `msg`.
+    unsafe { core::slice::from_raw_parts((msg as *const M).cast::<u8>(), size_of::<M>()) }
+}
+
+/// A stream's head: `[writer id, messages written, check]` (the check [`seal`] of the two with
+/// no payload).
+type Head = [u64; 3];
+
+fn head(writer: u64, count: u64) -> Head {
+    [writer, count, seal(writer, count, &[])]
+}
+
+fn head_intact(h: &Head) -> bool {
+    h[2] == seal(h[0], h[1], &[])
+}
 
 fn attributes() -> Result<(AttributeSpecifier, AttributeVerifier), IpcError> {
     let key: iceoryx2::service::attribute::AttributeKey = SCHEMA_KEY
@@ -306,6 +339,8 @@ pub(crate) struct LatestReader<S: SlotType> {
     entries: Vec<EntryHandle<Svc, u64, S>>,
     listener: Option<Listener<Svc>>,
     seen: (u64, u64),
+    /// Slots read whose check failed ([`seal`]).
+    corrupt: core::cell::Cell<u64>,
 }
 
 impl<S: SlotType + Default> LatestReader<S> {
@@ -325,6 +360,7 @@ impl<S: SlotType + Default> LatestReader<S> {
             entries,
             listener,
             seen: (0, 0),
+            corrupt: core::cell::Cell::new(0),
         })
     }
 
@@ -333,6 +369,14 @@ impl<S: SlotType + Default> LatestReader<S> {
         let mut best: Option<S> = None;
         for e in &self.entries {
             let s = *e.get();
+            if s.count() == 0 && s.writer() == 0 {
+                // Never written (the lane's initial value).
+                continue;
+            }
+            if !s.intact() {
+                self.corrupt.set(self.corrupt.get() + 1);
+                continue;
+            }
             if s.count() > 0
                 && best.is_none_or(|b| (s.writer(), s.count()) > (b.writer(), b.count()))
             {
@@ -358,6 +402,10 @@ impl<S: SlotType + Default> LatestReader<S> {
         self.newest().map(|s| *s.msg())
     }
 
+    pub(crate) fn corrupt(&self) -> u64 {
+        self.corrupt.get()
+    }
+
     woken_reader!();
 }
 
@@ -367,7 +415,7 @@ fn stream_define<S: SlotType + Default>(
     let mut c = c;
     for lane in 0..LANES as u64 {
         let base = lane * (RING as u64 + 1);
-        c = c.add::<Head>(base, [0, 0]);
+        c = c.add::<Head>(base, [0, 0, 0]);
         for i in 0..RING as u64 {
             c = c.add::<S>(base + 1 + i, S::default());
         }
@@ -428,7 +476,7 @@ impl<S: SlotType + Default> StreamWriter<S> {
         self.count += 1;
         let i = ((self.count - 1) % RING as u64) as usize;
         self.ring[i].update_with_copy(S::new(self.id, self.count, *msg));
-        self.head.update_with_copy([self.id, self.count]);
+        self.head.update_with_copy(head(self.id, self.count));
         notify(&self.notifier, &self.services.name)
     }
 
@@ -452,6 +500,7 @@ pub(crate) struct StreamReader<S: SlotType> {
     lane: usize,
     next: u64,
     lost: u64,
+    corrupt: u64,
 }
 
 impl<S: SlotType + Default> StreamReader<S> {
@@ -481,6 +530,7 @@ impl<S: SlotType + Default> StreamReader<S> {
             lane: 0,
             next: 1,
             lost: 0,
+            corrupt: 0,
         })
     }
 
@@ -491,6 +541,14 @@ impl<S: SlotType + Default> StreamReader<S> {
         let mut best: Option<(usize, Head)> = None;
         for (lane, h) in self.heads.iter().enumerate() {
             let head = *h.get();
+            if head == [0, 0, 0] {
+                // Never written.
+                continue;
+            }
+            if !head_intact(&head) {
+                self.corrupt += 1;
+                continue;
+            }
             if head[1] > 0 && best.is_none_or(|(_, b)| head[0] > b[0]) {
                 best = Some((lane, head));
             }
@@ -504,6 +562,13 @@ impl<S: SlotType + Default> StreamReader<S> {
         let ring = &self.rings[self.lane];
         while self.next <= head[1] {
             let s = *ring[((self.next - 1) % RING as u64) as usize].get();
+            if !s.intact() {
+                // Changed under the stream (not by its writer): that message is lost.
+                self.corrupt += 1;
+                self.lost += 1;
+                self.next += 1;
+                continue;
+            }
             if s.writer() == self.writer && s.count() == self.next {
                 self.next += 1;
                 return Some(*s.msg());
@@ -523,6 +588,10 @@ impl<S: SlotType + Default> StreamReader<S> {
 
     pub(crate) fn lost(&self) -> u64 {
         self.lost
+    }
+
+    pub(crate) fn corrupt(&self) -> u64 {
+        self.corrupt
     }
 
     pub(crate) fn position(&self) -> u64 {
@@ -545,6 +614,8 @@ macro_rules! slot {
             pub writer: u64,
             /// The writer's message counter (1, 2, …; 0: never written).
             pub count: u64,
+            /// [`seal`] of `writer`, `count` and the message's bytes.
+            pub check: u64,
             /// The message.
             pub msg: $msg,
         }
@@ -552,7 +623,16 @@ macro_rules! slot {
         impl SlotType for $slot {
             type Msg = $msg;
             fn new(writer: u64, count: u64, msg: $msg) -> Self {
-                $slot { writer, count, msg }
+                let check = seal(writer, count, bytes_of(&msg));
+                $slot {
+                    writer,
+                    count,
+                    check,
+                    msg,
+                }
+            }
+            fn intact(&self) -> bool {
+                self.check == seal(self.writer, self.count, bytes_of(&self.msg))
             }
             fn writer(&self) -> u64 {
                 self.writer
@@ -627,6 +707,11 @@ macro_rules! latest {
             pub fn peek(&self) -> Option<$msg> {
                 self.0.peek()
             }
+            /// Slots refused because their check did not match (changed in shared memory by
+            /// something other than their writer), counted at every read.
+            pub fn corrupt(&self) -> u64 {
+                self.0.corrupt()
+            }
             reader_wakeups!("a write");
         }
     };
@@ -680,9 +765,14 @@ macro_rules! stream {
             pub fn open_unwoken(ipc: &Ipc, topic: &str) -> Result<Self, IpcError> {
                 StreamReader::open(ipc, topic, false).map($reader)
             }
-            /// Messages overwritten before they were read.
+            /// Messages overwritten before they were read, or refused as corrupt.
             pub fn lost(&self) -> u64 {
                 self.0.lost()
+            }
+            /// Heads and slots refused because their check did not match (changed in shared
+            /// memory by something other than their writer).
+            pub fn corrupt(&self) -> u64 {
+                self.0.corrupt()
             }
             /// The writer's counter of the last message read or lost (its `count()` then).
             pub fn position(&self) -> u64 {

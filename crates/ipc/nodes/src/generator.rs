@@ -32,7 +32,7 @@ use gaitmix_mixer::main_planner::{Command, PlannerEvent, StepSink, respond};
 use gaitmix_mixer::planner::{Cadence, Input, plan_step};
 use gaitmix_mixer::step::Step;
 
-use crate::{Counters, GIVE_UP, NodeError, NodeOptions, RunWatch, Status, Wait, Waiter, wait_for};
+use crate::{Counters, NodeError, NodeOptions, RunWatch, Status, Wait, Waiter, wait_for};
 
 /// The generator planning from a request's state.
 struct Planning<'g, 'a> {
@@ -89,6 +89,8 @@ struct MainPlannerLink {
     /// The main planner's last answer said the script has been played.
     done: bool,
     refused: u64,
+    /// [`NodeOptions::peer_timeout`].
+    peer_timeout: Duration,
 }
 
 impl MainPlannerLink {
@@ -113,13 +115,14 @@ impl MainPlannerLink {
             waiter,
             done,
             refused,
+            peer_timeout,
             ..
         } = self;
         let got = wait_for(
             ipc,
             waiter,
             liveness,
-            GIVE_UP,
+            *peer_timeout,
             answers,
             &mut |a: &mut Answers| {
                 if let Some(f) = a.footprint.take()
@@ -231,6 +234,7 @@ impl<'a> GeneratorNode<'a> {
                 seq: 0,
                 done: false,
                 refused: 0,
+                peer_timeout: opts.peer_timeout,
             },
             sensors,
             waiter,

@@ -59,6 +59,9 @@ pub struct NodeOptions {
     pub timing: Timing,
     /// How long a wait for a peer goes before the peer's liveness is checked.
     pub liveness: Duration,
+    /// How long a lockstep wait for a live peer's answer goes before the peer is taken for
+    /// hung (alive but not answering, or answering with messages that are refused).
+    pub peer_timeout: Duration,
     /// Print a status line to stderr every this often (`None`: never).
     pub status_every: Option<Duration>,
 }
@@ -70,6 +73,7 @@ impl NodeOptions {
             ns,
             timing: Timing::Lockstep,
             liveness: Duration::from_millis(20),
+            peer_timeout: GIVE_UP,
             status_every: Some(Duration::from_secs(2)),
         }
     }
@@ -108,6 +112,22 @@ pub enum NodeError {
     /// A peer the node cannot run without is gone (the sequence manager, for the robot).
     #[error("{0} is gone")]
     PeerLost(&'static str),
+    /// A live peer sent nothing usable for a tick within the peer timeout, twice in a row.
+    #[error(
+        "the {peer} is alive but sent no {what} for tick {tick} within {waited_s:.1} s, twice in a row ({corrupt} slots of the run's shared memory refused as corrupt): taken for hung"
+    )]
+    Hung {
+        /// Which peer.
+        peer: &'static str,
+        /// What was waited for.
+        what: &'static str,
+        /// The tick.
+        tick: u64,
+        /// How long each wait went, s.
+        waited_s: f64,
+        /// Slots of that topic refused as corrupt.
+        corrupt: u64,
+    },
     /// The first message of a peer was refused.
     #[error("{what}: {error}")]
     Refused {
@@ -227,11 +247,13 @@ pub(crate) fn wait_for<P: Peer, T>(
         }
         let woken = waiter.wait(liveness)?;
         peer.drain();
-        if !woken {
+        if !woken || start.elapsed() > give_up {
             if let Some(v) = check(peer) {
                 return Ok(Wait::Got(v));
             }
-            if !alive(ipc, &|| peer.writers(), true) || start.elapsed() > give_up {
+            // A peer that wakes us but never sends what we wait for (its messages refused,
+            // or a stream it no longer writes to) is as hung as a silent one.
+            if start.elapsed() > give_up || !alive(ipc, &|| peer.writers(), true) {
                 return Ok(Wait::Gone);
             }
         }
@@ -290,5 +312,6 @@ pub(crate) fn period_ns(dt: f64) -> u64 {
     (dt * 1e9).round() as u64
 }
 
-/// A lockstep wait for a live peer is given up after this long (a hung peer).
-pub(crate) const GIVE_UP: Duration = Duration::from_secs(5);
+/// A lockstep wait for a live peer is given up after this long (a hung peer), unless
+/// [`NodeOptions::peer_timeout`] says otherwise.
+pub const GIVE_UP: Duration = Duration::from_secs(5);

@@ -150,6 +150,7 @@ pub struct RobotNode<'r> {
     opts: RobotOptions,
     timing: Timing,
     liveness: Duration,
+    peer_timeout: Duration,
     sensors: SensorsWriter,
     clock: TickWriter,
     targets: JointTargetsReader,
@@ -212,6 +213,7 @@ impl<'r> RobotNode<'r> {
             opts,
             timing: node.timing,
             liveness: node.liveness,
+            peer_timeout: node.peer_timeout,
             sensors,
             clock,
             targets,
@@ -281,7 +283,7 @@ impl<'r> RobotNode<'r> {
             &self.ipc,
             &mut self.refs_waiter,
             self.liveness,
-            Duration::MAX,
+            self.peer_timeout,
             &mut self.refs,
             &mut find,
         )? {
@@ -421,6 +423,8 @@ impl<'r> RobotNode<'r> {
         let mut balancer_lost_at = None;
         let mut stranded_ticks = 0u64;
         let mut held_in_a_row = 0u64;
+        // Lockstep ticks in a row without their reference from a live sequence manager.
+        let mut refs_missing_in_a_row = 0u32;
         let mut end = End::Cut;
         let timer = match self.timing {
             Timing::RealTime => Some(TimerFd::new(Duration::from_nanos(self.dt_ns))?),
@@ -472,7 +476,7 @@ impl<'r> RobotNode<'r> {
                             &self.ipc,
                             &mut self.targets_waiter,
                             self.liveness,
-                            crate::GIVE_UP,
+                            self.peer_timeout,
                             &mut self.targets,
                             &mut check,
                         )? {
@@ -546,7 +550,10 @@ impl<'r> RobotNode<'r> {
             self.publish_tick(k, &plant, false)?;
             // The reference of tick k (bookkeeping, figures, the frame).
             let mut r = match self.reference(k, &mut last_ref)? {
-                Some(r) => r,
+                Some(r) => {
+                    refs_missing_in_a_row = 0;
+                    r
+                }
                 None if self.timing == Timing::RealTime => {
                     missing += 1;
                     match last_ref {
@@ -559,6 +566,33 @@ impl<'r> RobotNode<'r> {
                 None if gaitmix_ipc::signal::stop_requested() => {
                     end = End::Stopped;
                     break;
+                }
+                // Lockstep, the sequence manager alive but no reference for this tick within
+                // the peer timeout: its message was lost (refused as corrupt in shared memory)
+                // or it hangs. Once, the tick holds the last reference and the walk goes on
+                // (its next reference comes after this tick's clock); twice in a row, it hangs.
+                None if self.refs.writers() > 0 => {
+                    refs_missing_in_a_row += 1;
+                    missing += 1;
+                    match last_ref {
+                        Some(r) if refs_missing_in_a_row == 1 => {
+                            eprintln!(
+                                "[robot] tick {k}: no reference within {:.1} s ({} of its slots refused as corrupt so far): holding the last one",
+                                self.peer_timeout.as_secs_f64(),
+                                self.refs.corrupt()
+                            );
+                            r
+                        }
+                        _ => {
+                            return Err(NodeError::Hung {
+                                peer: "sequence manager",
+                                what: "reference",
+                                tick: k,
+                                waited_s: self.peer_timeout.as_secs_f64(),
+                                corrupt: self.refs.corrupt(),
+                            });
+                        }
+                    }
                 }
                 None => return Err(NodeError::PeerLost("sequence manager")),
             };
@@ -738,7 +772,7 @@ impl<'r> RobotNode<'r> {
             &self.ipc,
             &mut self.logger_waiter,
             self.liveness,
-            crate::GIVE_UP,
+            self.peer_timeout,
             &mut self.logger,
             &mut check,
         )?;

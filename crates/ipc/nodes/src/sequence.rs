@@ -30,8 +30,8 @@ use gaitmix_mixer::mix::Patterns;
 use gaitmix_mixer::walker::Walker;
 
 use crate::{
-    Counters, GIVE_UP, NodeError, NodeOptions, RunWatch, Status, Timing, Wait, Waiter, alive,
-    period_ns, wait_for,
+    Counters, NodeError, NodeOptions, RunWatch, Status, Timing, Wait, Waiter, alive, period_ns,
+    wait_for,
 };
 
 /// The sequence manager as a process.
@@ -58,6 +58,7 @@ pub struct SequenceNode<'a> {
     dt_ns: u64,
     timing: Timing,
     liveness: Duration,
+    peer_timeout: Duration,
     watch: RunWatch,
     status: Status,
     /// What it counted.
@@ -111,6 +112,7 @@ impl<'a> SequenceNode<'a> {
             dt_ns: period_ns(dt),
             timing: opts.timing,
             liveness: opts.liveness,
+            peer_timeout: opts.peer_timeout,
             watch: RunWatch::new(),
             status: Status::new(opts.status_every),
             counters: Counters::default(),
@@ -225,7 +227,7 @@ impl<'a> SequenceNode<'a> {
                     &self.ipc,
                     &mut self.answer_waiter,
                     self.liveness,
-                    GIVE_UP,
+                    self.peer_timeout,
                     &mut self.answers,
                     &mut |a| a.take().filter(|a| a.header.seq == seq),
                 )?;

@@ -55,7 +55,7 @@ fn render() -> String {
     table!(s, StepEventMsg, ", `gaitmix.StepEvent/v1`", { header: "Header", t: "f64", index: "u64", event: "u8", kind: "u8", foot: "u8", stopping: "u8", error: "u8", _pad: "u8[3]", commanded: "f64[3]", achieved: "f64[3]", stance_commanded: "f64[3]", stance_achieved: "f64[3]", footprint: "FootprintValue", from: "FootprintValue", error_values: "f64[3]" });
     table!(s, FrameMsg, ", `gaitmix.Frame/v1`", { header: "Header", t: "f64", n_links: "u32", n_q: "u32", n_polygon: "u32", has_zmp_measured: "u8", _pad: "u8[3]", links: "f64[96][7]", q: "f64[96]", targets: "f64[96]", torso: "f64[7]", zmp_reference: "f64[2]", zmp_measured: "f64[2]", polygon: "f64[8][2]" });
     table!(s, LoggerStatusMsg, ", `gaitmix.LoggerStatus/v1`", { header: "Header", frames: "u64", events: "u64", lost: "u64", messages: "u64", finished: "u8", _pad: "u8[7]" });
-    table!(s, SensorsSlot, " (every `*Slot` is this header before its message)", { writer: "u64", count: "u64", msg: "SensorsMsg" });
+    table!(s, SensorsSlot, " (every `*Slot` is this header before its message)", { writer: "u64", count: "u64", check: "u64", msg: "SensorsMsg" });
     s
 }
 

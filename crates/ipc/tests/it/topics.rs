@@ -207,3 +207,86 @@ fn sending_receiving_and_waking_allocate_nothing() {
     }
     ns.purge_files();
 }
+
+/// Overwrites every blackboard data file of `ns` with `fill(i)` for byte `i`, keeping its length
+/// (what another process with write access to `/dev/shm` could do mid-run).
+fn overwrite_boards(ns: &Namespace, fill: &dyn Fn(usize) -> u8) -> usize {
+    let boards: Vec<_> = ns
+        .files()
+        .into_iter()
+        .filter(|f| f.to_string_lossy().ends_with(".blackboard_data"))
+        .collect();
+    for f in &boards {
+        let len = std::fs::metadata(f).expect("size").len() as usize;
+        let bytes: Vec<u8> = (0..len).map(fill).collect();
+        std::fs::write(f, bytes).expect("overwrite");
+    }
+    boards.len()
+}
+
+/// A seeded byte stream (xorshift64*), the same on every run.
+fn garbage(i: usize) -> u8 {
+    let mut x = (i as u64).wrapping_add(0x9E37_79B9_7F4A_7C15);
+    x ^= x >> 12;
+    x ^= x << 25;
+    x ^= x >> 27;
+    (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 56) as u8
+}
+
+#[test]
+fn slots_changed_in_shared_memory_are_refused_counted_and_the_writers_next_message_read() {
+    let ns = Namespace::for_test("corrupt").expect("ns");
+    {
+        let ipc = Ipc::new(&ns, "test").expect("node");
+        let mut w = SensorsWriter::open(&ipc, "sensors").expect("writer");
+        let mut r = SensorsReader::open(&ipc, "sensors").expect("reader");
+        w.write(&sensors(1)).expect("write");
+        assert_eq!(r.take().map(|m| m.header.seq), Some(1));
+        assert_eq!(r.corrupt(), 0, "an intact topic has nothing refused");
+        assert_eq!(overwrite_boards(&ns, &garbage), 1, "one board");
+        // All four lanes are garbage now: none is read as a message, each is counted.
+        assert_eq!(r.peek(), None, "garbage is not a message");
+        assert_eq!(r.corrupt(), 4, "four lanes refused");
+        w.write(&sensors(2)).expect("write");
+        assert_eq!(
+            r.take().map(|m| m.header.seq),
+            Some(2),
+            "the writer's next message is read"
+        );
+        // A zeroed board reads as never written: nothing, and nothing counted.
+        let before = r.corrupt();
+        overwrite_boards(&ns, &|_| 0);
+        assert_eq!(r.peek(), None);
+        assert_eq!(
+            r.corrupt(),
+            before,
+            "zeros are an unwritten lane, not corruption"
+        );
+        w.write(&sensors(3)).expect("write");
+        assert_eq!(r.take().map(|m| m.header.seq), Some(3));
+    }
+    ns.purge_files();
+    let ns = Namespace::for_test("corrupt-stream").expect("ns");
+    {
+        let ipc = Ipc::new(&ns, "test").expect("node");
+        let mut w = ReferenceStreamWriter::open(&ipc, "reference").expect("writer");
+        let mut r = ReferenceStreamReader::open(&ipc, "reference").expect("reader");
+        for k in 1..=3 {
+            w.push(&reference(k)).expect("push");
+        }
+        assert_eq!(r.next().map(|m| m.header.seq), Some(1));
+        // Messages 2 and 3 pushed but not read when the board is overwritten: lost, counted;
+        // the heads of all four lanes refused; the next push is read.
+        assert_eq!(overwrite_boards(&ns, &garbage), 1);
+        assert_eq!(r.next(), None, "garbage is not a message");
+        assert_eq!(r.corrupt(), 4, "four heads refused");
+        w.push(&reference(4)).expect("push");
+        let got: Vec<u64> = std::iter::from_fn(|| r.next())
+            .map(|m| m.header.seq)
+            .collect();
+        assert_eq!(got, vec![4], "only the message written after the garbage");
+        assert_eq!(r.lost(), 2, "messages 2 and 3 lost");
+        assert_eq!(r.position(), w.count());
+    }
+    ns.purge_files();
+}
