@@ -195,7 +195,10 @@ pub(super) fn time_limit(
 /// `gaitmix node`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
-    gaitmix_ipc::signal::contain_memory_faults(args.module.name());
+    // The robot survives a truncated run file (its pages then read as zeros) to end its run
+    // standing, with its report; every other node ends by the signal.
+    gaitmix_ipc::signal::contain_memory_faults(args.module.name(), args.module == Module::Robot);
+    gaitmix_ipc::signal::exit_if_stuck_after_stop(Duration::from_secs(10));
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim_args::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
@@ -374,6 +377,19 @@ fn run_module(
             if let Some(p) = &args.run.report {
                 gaitmix::output::write_file(p, report_json(&summary).to_string().as_bytes())
                     .with_context(|| format!("writing {}", p.display()))?;
+            }
+            if summary.end == End::SharedMemoryLost {
+                anyhow::bail!(
+                    "a file of the run's shared memory was truncated under the robot: the run ended at t = {:.2} s, standing = {}",
+                    summary.ticks as f64 * dt,
+                    summary.report.fell_at.is_none()
+                );
+            }
+            if summary.end == End::Hung {
+                anyhow::bail!(
+                    "the sequence manager is alive but did not answer (--peer-timeout-s {} s, twice in a row): taken for hung",
+                    args.run.peer_timeout_s
+                );
             }
             if summary.end == End::Fell {
                 anyhow::bail!(

@@ -215,8 +215,10 @@ fn beyond_bounds(o: &Outcome) -> Option<String> {
     if !o.success && !o.stderr.contains("failed: ") {
         return Some(format!("failed without naming a module: {}", o.stderr));
     }
-    if o.stderr.contains("This should never happen") {
-        return Some("iceoryx2's panic text reached the output".into());
+    // iceoryx2's debug dumps of a broken structure run to kilobytes a line; every line of the
+    // run's output is short enough to read.
+    if let Some(l) = o.stderr.lines().find(|l| l.len() > 400) {
+        return Some(format!("a line of {} bytes reached the output", l.len()));
     }
     if let Some(r) = &o.report
         && !(r["fell"] == false && r["max_tilt_deg"].as_f64().unwrap_or(99.0) < 2.0)
@@ -268,11 +270,10 @@ fn garbage_in_the_runs_shared_memory_ends_cleanly_or_is_refused() {
             bad.push(format!("{l}: {why}"));
         }
         // The slots' checks: garbage in the data never stops a walk nor fells the robot.
-        if kind == ".blackboard_data" {
-            let r = o.report.as_ref().expect("the robot's report");
-            if !(o.success && r["end"] == "Finished") {
-                bad.push(format!("{l}: the walk did not finish: {}", o.stderr));
-            }
+        if kind == ".blackboard_data"
+            && !(o.success && o.report.as_ref().is_some_and(|r| r["end"] == "Finished"))
+        {
+            bad.push(format!("{l}: the walk did not finish: {}", o.stderr));
         }
         if kind == ".dynamic" && !(o.stderr.contains("SIGBUS") && o.took < Duration::from_secs(20))
         {

@@ -116,7 +116,10 @@ impl Bell {
     /// passed; true when it rang. Returns at once when it already has.
     pub fn wait(&self, armed: u32, timeout: Duration) -> bool {
         let w = self.words();
-        w.sleepers.fetch_add(1, Ordering::SeqCst);
+        // Stored, not counted: a bell has one waiter (its node), and a count changed under it
+        // (another process zeroing the page while it slept) would stay off by one for good,
+        // every ring then missing it until its timeout.
+        w.sleepers.store(1, Ordering::SeqCst);
         if w.rings.load(Ordering::SeqCst) == armed {
             let ts = libc::timespec {
                 tv_sec: timeout.as_secs() as _,
@@ -135,7 +138,7 @@ impl Bell {
                 );
             }
         }
-        w.sleepers.fetch_sub(1, Ordering::SeqCst);
+        w.sleepers.store(0, Ordering::SeqCst);
         w.rings.load(Ordering::SeqCst) != armed
     }
 }

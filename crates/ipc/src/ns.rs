@@ -125,6 +125,20 @@ impl Namespace {
         false
     }
 
+    /// A file of this namespace in `/dev/shm` with no bytes, if there is one: truncated under the
+    /// run, or for an instant while iceoryx2 creates it. iceoryx2 0.10 waits without end to open
+    /// an empty one (it takes it for one being created), so a cleanup that would open it is
+    /// skipped.
+    pub fn empty_file(&self) -> Option<PathBuf> {
+        let prefix = self.file_prefix();
+        std::fs::read_dir("/dev/shm").ok()?.flatten().find_map(|e| {
+            let name = e.file_name();
+            (name.to_string_lossy().starts_with(&prefix)
+                && e.metadata().is_ok_and(|m| m.is_file() && m.len() == 0))
+            .then(|| e.path())
+        })
+    }
+
     /// Deletes every iceoryx2 file of this namespace; returns how many. Only when no process of
     /// the namespace is alive (a test's teardown, or `gaitmix launch` after its children ended).
     pub fn purge_files(&self) -> usize {
@@ -209,12 +223,30 @@ impl Ipc {
     /// `writers()` no longer counts them. Returns how many nodes were cleaned. Lists the node
     /// directory: a fault path, not for every tick.
     pub fn cleanup(&self) -> u64 {
+        if let Some(f) = self.ns.empty_file() {
+            Self::say_empty(&f);
+            return 0;
+        }
         self.node.try_cleanup_dead_nodes().cleanups
     }
 
-    /// The live and dead nodes of the namespace, by module name; cleans up the dead.
+    /// Once per process: why the dead-node cleanup is skipped.
+    fn say_empty(f: &Path) {
+        static SAID: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+        if !SAID.swap(true, std::sync::atomic::Ordering::Relaxed) {
+            eprintln!(
+                "[{}] {} is empty (truncated under the run): dead-node cleanup skipped from here (iceoryx2 waits forever on an empty file it opens)",
+                crate::signal::tag(),
+                f.display()
+            );
+        }
+    }
+
+    /// The live and dead nodes of the namespace, by module name; cleans up the dead (unless a
+    /// file of the namespace is empty: see [`Namespace::empty_file`]).
     pub fn peers(&self) -> Result<Peers, IpcError> {
         let mut peers = Peers::default();
+        let empty = self.ns.empty_file();
         let prefix = format!("gaitmix/{}/", self.ns.as_str());
         let module = |name: Option<String>| {
             name.map(|n| n.strip_prefix(&prefix).map_or(n.clone(), str::to_string))
@@ -229,7 +261,9 @@ impl Ipc {
                     peers.dead.push(module(
                         view.details().as_ref().map(|d| d.name().to_string()),
                     ));
-                    let _ = view.try_remove_stale_resources();
+                    if empty.is_none() {
+                        let _ = view.try_remove_stale_resources();
+                    }
                 }
                 _ => {}
             }
@@ -241,7 +275,52 @@ impl Ipc {
 }
 
 /// iceoryx2 logs warnings as multi-kB debug dumps on stderr (e.g. when it cleans a dead node);
-/// gaitmix reports faults itself. Errors still print.
+/// gaitmix reports faults itself. Errors still print, as one short line each ([`ShortLog`]).
 fn quiet() {
     set_log_level(LogLevel::Error);
+    static LOG: ShortLog = ShortLog;
+    let _ = set_logger(&LOG);
+}
+
+/// iceoryx2's messages as one line of at most 240 bytes, tagged with the process's module: its
+/// fatal errors print the whole debug dump of the structure they found broken (kilobytes, on a
+/// corrupted shared-memory file), which hides the line that says what happened. Formats into a
+/// fixed buffer: no allocation.
+struct ShortLog;
+
+impl iceoryx2_log::Log for ShortLog {
+    fn log(&self, level: LogLevel, origin: core::fmt::Arguments, message: core::fmt::Arguments) {
+        use core::fmt::Write;
+        struct Cut {
+            buf: [u8; 240],
+            len: usize,
+        }
+        impl Write for Cut {
+            fn write_str(&mut self, s: &str) -> core::fmt::Result {
+                for &b in s.as_bytes() {
+                    if self.len == self.buf.len() {
+                        return Err(core::fmt::Error);
+                    }
+                    self.buf[self.len] = if b == b'\n' { b' ' } else { b };
+                    self.len += 1;
+                }
+                Ok(())
+            }
+        }
+        let mut line = Cut {
+            buf: [0; 240],
+            len: 0,
+        };
+        let _ = write!(
+            line,
+            "[{}] iceoryx2 {level:?}: {message} ({origin})",
+            crate::signal::tag()
+        );
+        // Cut at a character boundary.
+        let text = match core::str::from_utf8(&line.buf[..line.len]) {
+            Ok(t) => t,
+            Err(e) => core::str::from_utf8(&line.buf[..e.valid_up_to()]).unwrap_or(""),
+        };
+        eprintln!("{text}");
+    }
 }

@@ -39,10 +39,55 @@ pub fn request_stop() {
     STOP.store(true, Ordering::SeqCst);
 }
 
+/// Set once a SIGBUS in a run's shared-memory file was recovered ([`contain_memory_faults`]
+/// with `recover`).
+static MEMORY_FAULT: AtomicBool = AtomicBool::new(false);
+/// [`contain_memory_faults`] recovers SIGBUS in the run's files.
+static RECOVER: AtomicBool = AtomicBool::new(false);
+
+/// True once a SIGBUS in a mapped file of the run was recovered: that file was truncated under
+/// this process, its pages read as zeros from then on, and the process's view of the run is
+/// lost (its topics read as never written).
+pub fn memory_fault() -> bool {
+    MEMORY_FAULT.load(Ordering::Relaxed)
+}
+
 /// The tag of [`contain_memory_faults`]'s message (a `&'static str`, as pointer and length).
 static TAG_PTR: core::sync::atomic::AtomicPtr<u8> =
     core::sync::atomic::AtomicPtr::new(core::ptr::null_mut());
 static TAG_LEN: core::sync::atomic::AtomicUsize = core::sync::atomic::AtomicUsize::new(0);
+
+/// The process's tag (its module's name) given to [`contain_memory_faults`], or "gaitmix".
+pub fn tag() -> &'static str {
+    let (p, n) = (
+        TAG_PTR.load(Ordering::Relaxed),
+        TAG_LEN.load(Ordering::Relaxed),
+    );
+    if p.is_null() {
+        return "gaitmix";
+    }
+    // SAFETY: pointer and length of a `&'static str` stored by `contain_memory_faults`.
+    unsafe { core::str::from_utf8_unchecked(core::slice::from_raw_parts(p, n)) }
+}
+
+/// Ends the process `grace` after SIGINT or SIGTERM if it has not ended by then, with a line
+/// saying so: a node stuck inside the transport (iceoryx2 waiting on a corrupted file) would
+/// otherwise outlive its run, `gaitmix launch` included (the nodes' SIGTERM when launch dies).
+pub fn exit_if_stuck_after_stop(grace: std::time::Duration) {
+    std::thread::spawn(move || {
+        while !stop_requested() {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+        }
+        std::thread::sleep(grace);
+        eprintln!(
+            "[{}] did not end within {:.0} s of its stop signal (stuck in the transport): exiting",
+            tag(),
+            grace.as_secs_f64()
+        );
+        // SAFETY: _exit ends the process at once; nothing of it is used after.
+        unsafe { libc::_exit(3) };
+    });
+}
 
 /// A line of at most `N` bytes built without allocation (in a signal handler).
 struct Line<const N: usize> {
@@ -164,7 +209,44 @@ extern "C" fn on_memory_fault(sig: libc::c_int, info: *mut libc::siginfo_t, _: *
     msg.push(b" at 0x");
     msg.hex(addr);
     let mut path = Line::<256>::new();
-    if mapped_file(addr, &mut path) {
+    let mapped = mapped_file(addr, &mut path);
+    let run_file = mapped && path.bytes().starts_with(b"/dev/shm/gx_");
+    if sig == libc::SIGBUS && run_file && RECOVER.load(Ordering::Relaxed) {
+        // A page past the end of a truncated file of the run: a private page of zeros in its
+        // place, and the access goes on. What the process reads there is an unwritten topic.
+        let page = addr & !4095;
+        // SAFETY: replaces one page of a shared mapping of a run file (where the fault was) with
+        // an anonymous one; mmap is a plain system call on Linux.
+        let p = unsafe {
+            libc::mmap(
+                page as *mut libc::c_void,
+                4096,
+                libc::PROT_READ | libc::PROT_WRITE,
+                libc::MAP_PRIVATE | libc::MAP_ANONYMOUS | libc::MAP_FIXED,
+                -1,
+                0,
+            )
+        };
+        if p != libc::MAP_FAILED {
+            if !MEMORY_FAULT.swap(true, Ordering::SeqCst) {
+                msg.push(b" in ");
+                msg.push(path.bytes());
+                msg.push(b": the file was truncated under this process; its pages read as zeros from here and the run ends\n");
+                // SAFETY: write(2) of a stack buffer to stderr, async-signal-safe.
+                unsafe { libc::write(2, msg.buf.as_ptr().cast(), msg.len) };
+            }
+            return;
+        }
+    }
+    // This fault ends the process: the default action, by the same signal, once the faulting
+    // access runs again.
+    // SAFETY: sigaction with SIG_DFL, async-signal-safe.
+    unsafe {
+        let mut sa: libc::sigaction = core::mem::zeroed();
+        sa.sa_sigaction = libc::SIG_DFL;
+        libc::sigaction(sig, &sa, core::ptr::null_mut());
+    }
+    if mapped {
         msg.push(b" in ");
         msg.push(path.bytes());
         msg.push(b": the run's shared memory was truncated or overwritten under this process");
@@ -174,24 +256,27 @@ extern "C" fn on_memory_fault(sig: libc::c_int, info: *mut libc::siginfo_t, _: *
     msg.push(b"; it ends here\n");
     // SAFETY: write(2) of a stack buffer to stderr, async-signal-safe.
     unsafe { libc::write(2, msg.buf.as_ptr().cast(), msg.len) };
-    // SA_RESETHAND restored the default action: the faulting access runs again and ends the
-    // process by the same signal, which its parent sees.
 }
 
 /// Makes a SIGBUS or SIGSEGV (a mapped shared-memory file truncated or overwritten by another
 /// process, an iceoryx2 structure with garbage offsets) end the process with a line on stderr
 /// that names the signal, the address and the mapped file, before the default action kills it
-/// by that signal: the parent (`gaitmix launch`) then ends the run naming the node. Nothing is
-/// recovered: after such a fault the process's view of the run cannot be trusted.
-pub fn contain_memory_faults(tag: &'static str) {
+/// by that signal: the parent (`gaitmix launch`) then ends the run naming the node.
+///
+/// With `recover`, a SIGBUS in one of the run's files (`/dev/shm/gx_*`, truncated under the
+/// process) is survived instead: the page reads as zeros from then on and [`memory_fault`] is
+/// set, for a process that must end its run in order (the robot: its report, standing). Every
+/// other fault ends the process as above.
+pub fn contain_memory_faults(tag: &'static str, recover: bool) {
     TAG_PTR.store(tag.as_ptr().cast_mut(), Ordering::Relaxed);
     TAG_LEN.store(tag.len(), Ordering::Relaxed);
-    // SAFETY: a zeroed sigaction with an SA_SIGINFO handler, an empty mask, the alternate stack
-    // Rust's runtime sets up for its threads (SA_ONSTACK) and reset to the default on entry.
+    RECOVER.store(recover, Ordering::Relaxed);
+    // SAFETY: a zeroed sigaction with an SA_SIGINFO handler, an empty mask and the alternate
+    // stack Rust's runtime sets up for its threads (SA_ONSTACK).
     unsafe {
         let mut sa: libc::sigaction = core::mem::zeroed();
         sa.sa_sigaction = on_memory_fault as *const () as libc::sighandler_t;
-        sa.sa_flags = libc::SA_SIGINFO | libc::SA_ONSTACK | libc::SA_RESETHAND;
+        sa.sa_flags = libc::SA_SIGINFO | libc::SA_ONSTACK;
         libc::sigemptyset(&mut sa.sa_mask);
         libc::sigaction(libc::SIGBUS, &sa, core::ptr::null_mut());
         libc::sigaction(libc::SIGSEGV, &sa, core::ptr::null_mut());

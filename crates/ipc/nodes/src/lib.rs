@@ -112,22 +112,6 @@ pub enum NodeError {
     /// A peer the node cannot run without is gone (the sequence manager, for the robot).
     #[error("{0} is gone")]
     PeerLost(&'static str),
-    /// A live peer sent nothing usable for a tick within the peer timeout, twice in a row.
-    #[error(
-        "the {peer} is alive but sent no {what} for tick {tick} within {waited_s:.1} s, twice in a row ({corrupt} slots of the run's shared memory refused as corrupt): taken for hung"
-    )]
-    Hung {
-        /// Which peer.
-        peer: &'static str,
-        /// What was waited for.
-        what: &'static str,
-        /// The tick.
-        tick: u64,
-        /// How long each wait went, s.
-        waited_s: f64,
-        /// Slots of that topic refused as corrupt.
-        corrupt: u64,
-    },
     /// The first message of a peer was refused.
     #[error("{what}: {error}")]
     Refused {

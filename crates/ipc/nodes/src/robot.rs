@@ -78,6 +78,22 @@ pub enum End {
     Cut,
     /// SIGINT or SIGTERM.
     Stopped,
+    /// A file of the run's shared memory was truncated under the robot (a recovered SIGBUS,
+    /// [`gaitmix_ipc::signal::memory_fault`]): it ends its run at once.
+    SharedMemoryLost,
+    /// Lockstep: the sequence manager, alive, sent no reference for two ticks in a row within
+    /// the peer timeout (hung, or its messages refused as corrupt).
+    Hung,
+}
+
+/// What the robot got for a tick's reference.
+enum Reference {
+    /// The reference.
+    Got(ReferenceMsg),
+    /// Lost on the way: a later one came, or the stream lost messages (refused as corrupt).
+    Lost,
+    /// Not there (real time: late; lockstep: the peer timeout passed, or a stop).
+    Missing,
 }
 
 /// Round-trip figures (sensors sent → targets received), ns.
@@ -240,16 +256,19 @@ impl<'r> RobotNode<'r> {
         &mut self,
         k: u64,
         last: &mut Option<ReferenceMsg>,
-    ) -> Result<Option<ReferenceMsg>, NodeError> {
+    ) -> Result<Reference, NodeError> {
         let dt_ns = self.dt_ns;
         // Real time: a tick whose reference came late passes on its step start, so the
         // bookkeeping sees every step.
         let mut carried = 0u8;
+        let lost0 = self.refs.lost();
+        // Some(Some(r)): tick k's reference; Some(None): it is lost (a later one came, or the
+        // stream lost messages, refused as corrupt); None: not there yet.
         let mut find = |refs: &mut ReferenceStreamReader| {
             if let Some(l) = last
                 && l.header.seq == k
             {
-                return Some(*l);
+                return Some(Some(*l));
             }
             for mut r in refs.by_ref() {
                 if wire::check_tick(&r.header, r.header.seq, dt_ns).is_err() {
@@ -263,9 +282,9 @@ impl<'r> RobotNode<'r> {
                 r.flags |= carried;
                 *last = Some(r);
                 if r.header.seq == k {
-                    return Some(r);
+                    return Some(Some(r));
                 }
-                return None;
+                return Some(None);
             }
             // Nothing for tick k yet: a step start among the skipped references waits in the
             // last one, to be passed on when it is used.
@@ -274,10 +293,14 @@ impl<'r> RobotNode<'r> {
             {
                 l.flags |= carried;
             }
-            None
+            (refs.lost() > lost0).then_some(None)
         };
         if self.timing == Timing::RealTime {
-            return Ok(find(&mut self.refs));
+            return Ok(match find(&mut self.refs) {
+                Some(Some(r)) => Reference::Got(r),
+                Some(None) => Reference::Lost,
+                None => Reference::Missing,
+            });
         }
         match wait_for(
             &self.ipc,
@@ -287,9 +310,32 @@ impl<'r> RobotNode<'r> {
             &mut self.refs,
             &mut find,
         )? {
-            Wait::Got(r) => Ok(Some(r)),
-            Wait::Gone | Wait::Stopped => Ok(None),
+            Wait::Got(Some(r)) => Ok(Reference::Got(r)),
+            Wait::Got(None) => Ok(Reference::Lost),
+            Wait::Gone | Wait::Stopped => Ok(Reference::Missing),
         }
+    }
+
+    /// The reference of tick `k` made from the last one that came, `r` (the sequence manager
+    /// late or silent): its step sampled `k − r.tick` samples further on, up to the step's last
+    /// sample, which is then held. Holding `r` itself froze the body mid-step (a second of a
+    /// silent sequence manager in single support tilted H6 by 6-10 deg). No step starts or
+    /// request flags are passed on; the step is the library's own, so nothing is allocated.
+    fn carried_on(&self, r: &ReferenceMsg, k: u64) -> ReferenceMsg {
+        let mut out = *r;
+        out.flags &= !(ref_flags::STEP_STARTED | ref_flags::REQUEST_NEXT | ref_flags::MOVED);
+        let ahead = k.saturating_sub(r.header.seq);
+        if ahead == 0 || r.step.kind == step_kind::NONE {
+            return out;
+        }
+        let Ok(step) = wire::step_of(&r.step, &self.patterns) else {
+            return out;
+        };
+        let last = (r.step.samples as usize).saturating_sub(1);
+        let i = (r.index as usize).saturating_add(ahead as usize).min(last);
+        out.body = wire::body(&step.sample(&self.patterns, i));
+        out.index = i as u64;
+        out
     }
 
     fn wait_peers(&mut self) -> bool {
@@ -532,8 +578,12 @@ impl<'r> RobotNode<'r> {
                             Timing::Lockstep => {
                                 !alive(&self.ipc, &|| self.targets.writers(), false)
                             }
+                            // Once per liveness period of missed targets, not every tick after
+                            // the first (a cleanup costs milliseconds: the ticks overran).
                             Timing::RealTime => {
-                                held_in_a_row as f64 * dt >= self.liveness.as_secs_f64()
+                                let period =
+                                    (self.liveness.as_secs_f64() / dt).round().max(1.0) as u64;
+                                held_in_a_row.is_multiple_of(period)
                                     && !alive(&self.ipc, &|| self.targets.writers(), true)
                             }
                         };
@@ -549,21 +599,28 @@ impl<'r> RobotNode<'r> {
             // The sequence manager computes tick k + 1 while this one steps.
             self.publish_tick(k, &plant, false)?;
             // The reference of tick k (bookkeeping, figures, the frame).
-            let mut r = match self.reference(k, &mut last_ref)? {
-                Some(r) => {
+            let got = self.reference(k, &mut last_ref)?;
+            let mut r = match got {
+                Reference::Got(r) => {
                     refs_missing_in_a_row = 0;
                     r
                 }
-                None if self.timing == Timing::RealTime => {
+                // Lost in shared memory (refused as corrupt): the step goes on from the last
+                // one that came, at once.
+                Reference::Lost if last_ref.is_some() => {
+                    missing += 1;
+                    self.carried_on(&last_ref.unwrap_or_default(), k)
+                }
+                Reference::Lost | Reference::Missing if self.timing == Timing::RealTime => {
                     missing += 1;
                     match last_ref {
-                        Some(r) => r,
+                        Some(r) => self.carried_on(&r, k),
                         None => return Err(NodeError::PeerLost("sequence manager")),
                     }
                 }
                 // Stopped (SIGTERM, or launch ending the run) while waiting for it: the run
                 // ends here, its report written, as on a stop between ticks.
-                None if gaitmix_ipc::signal::stop_requested() => {
+                _ if gaitmix_ipc::signal::stop_requested() => {
                     end = End::Stopped;
                     break;
                 }
@@ -571,30 +628,30 @@ impl<'r> RobotNode<'r> {
                 // the peer timeout: its message was lost (refused as corrupt in shared memory)
                 // or it hangs. Once, the tick holds the last reference and the walk goes on
                 // (its next reference comes after this tick's clock); twice in a row, it hangs.
-                None if self.refs.writers() > 0 => {
+                _ if self.refs.writers() > 0 => {
                     refs_missing_in_a_row += 1;
                     missing += 1;
                     match last_ref {
                         Some(r) if refs_missing_in_a_row == 1 => {
                             eprintln!(
-                                "[robot] tick {k}: no reference within {:.1} s ({} of its slots refused as corrupt so far): holding the last one",
+                                "[robot] tick {k}: no reference within {:.1} s ({} of its slots refused as corrupt so far): the step goes on from the last one",
                                 self.peer_timeout.as_secs_f64(),
                                 self.refs.corrupt()
                             );
-                            r
+                            self.carried_on(&r, k)
                         }
                         _ => {
-                            return Err(NodeError::Hung {
-                                peer: "sequence manager",
-                                what: "reference",
-                                tick: k,
-                                waited_s: self.peer_timeout.as_secs_f64(),
-                                corrupt: self.refs.corrupt(),
-                            });
+                            eprintln!(
+                                "[robot] tick {k}: the sequence manager is alive but sent no reference within {:.1} s, twice in a row ({} of its slots refused as corrupt): taken for hung; the run ends here",
+                                self.peer_timeout.as_secs_f64(),
+                                self.refs.corrupt()
+                            );
+                            end = End::Hung;
+                            break;
                         }
                     }
                 }
-                None => return Err(NodeError::PeerLost("sequence manager")),
+                _ => return Err(NodeError::PeerLost("sequence manager")),
             };
             // A step starts once: a reference used again (the sequence manager late, in real
             // time) does not start its step again on every tick it is held.
@@ -729,11 +786,20 @@ impl<'r> RobotNode<'r> {
                 end = End::Stopped;
                 break;
             }
+            if gaitmix_ipc::signal::memory_fault() {
+                end = End::SharedMemoryLost;
+                break;
+            }
         }
         report.wall_s = wall0.elapsed().as_secs_f64();
-        // The last message of the run: the others end with it.
-        self.publish_sensors(k, &plant, true)?;
-        self.publish_tick(k, &plant, true)?;
+        // The last message of the run: the others end with it (over lost shared memory, as far
+        // as it goes: the report comes first).
+        let last = self
+            .publish_sensors(k, &plant, true)
+            .and_then(|_| self.publish_tick(k, &plant, true));
+        if end != End::SharedMemoryLost {
+            last?;
+        }
         let frames = self.frames.count();
         let events = self.step_events.count();
         plant.finish(&mut report);
