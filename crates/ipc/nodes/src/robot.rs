@@ -87,6 +87,8 @@ pub enum End {
 }
 
 /// What the robot got for a tick's reference.
+// By value: a box would allocate on every tick of the 1 ms path.
+#[allow(clippy::large_enum_variant)]
 enum Reference {
     /// The reference.
     Got(ReferenceMsg),
