@@ -39,6 +39,10 @@ const KINDS: [&str; 7] = [
     "bell_balancer",
 ];
 
+/// A run that has not ended this long after the garbage hangs (the walk is 5 s, a peer timeout
+/// 5 s).
+const HANG: Duration = Duration::from_secs(60);
+
 /// What is written.
 #[derive(Clone, Copy, Debug)]
 enum Garbage {
@@ -94,6 +98,8 @@ fn spoil(path: &PathBuf, how: Garbage, rng: &mut SplitMix64) {
 
 /// What one run came to.
 struct Outcome {
+    /// The launch did not end within [`HANG`] of the garbage (then killed).
+    hung: bool,
     success: bool,
     stderr: String,
     report: Option<serde_json::Value>,
@@ -165,19 +171,22 @@ fn launch_with_garbage(
         spoil(f, how, &mut rng);
     }
     let spoiled_at = Instant::now();
+    let mut hung = false;
     let success = loop {
         if let Some(s) = child.try_wait().expect("wait") {
             break s.success();
         }
-        if spoiled_at.elapsed() > Duration::from_secs(120) {
+        if spoiled_at.elapsed() > HANG {
+            // Its nodes get SIGTERM from the kernel as launch dies, and end within 10 s of it.
             let _ = child.kill();
             let _ = child.wait();
-            panic!("{kind} {how:?}: launch did not end within 120 s (a hang)");
+            hung = true;
+            break false;
         }
         std::thread::sleep(Duration::from_millis(20));
     };
     let took = spoiled_at.elapsed();
-    std::thread::sleep(Duration::from_secs(1));
+    std::thread::sleep(Duration::from_secs(if hung { 11 } else { 1 }));
     let left_running: Vec<String> = std::fs::read_to_string(&pids)
         .unwrap_or_default()
         .lines()
@@ -189,6 +198,7 @@ fn launch_with_garbage(
     // Whatever the test's verdict, nothing of the run stays behind it.
     namespace.purge_files();
     let out = Outcome {
+        hung,
         success,
         stderr: std::fs::read_to_string(&err).unwrap_or_default(),
         report: std::fs::read_to_string(&report)
@@ -203,9 +213,12 @@ fn launch_with_garbage(
     out
 }
 
-/// The bounds every run keeps: it ended (no hang: `launch_with_garbage` panics after 120 s),
+/// The bounds every run keeps: it ended (no hang),
 /// nothing of it is left, an error names a module, and a robot that wrote its report stands.
 fn beyond_bounds(o: &Outcome) -> Option<String> {
+    if o.hung {
+        return Some(format!("hung: no end within {} s", HANG.as_secs()));
+    }
     if !o.left_running.is_empty() {
         return Some(format!("nodes left running: {:?}", o.left_running));
     }

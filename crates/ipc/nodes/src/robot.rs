@@ -86,6 +86,10 @@ pub enum End {
     Hung,
 }
 
+/// How long the robot waits for the sequence manager's first reference (the default of a
+/// node's `--wait-peers-s`: the sequence manager loads its library first).
+const FIRST_REFERENCE_WAIT: Duration = Duration::from_secs(60);
+
 /// What the robot got for a tick's reference.
 // By value: a box would allocate on every tick of the 1 ms path.
 #[allow(clippy::large_enum_variant)]
@@ -419,16 +423,31 @@ impl<'r> RobotNode<'r> {
         // The tick (sequence number) of the reference whose step start was last booked.
         let mut started_seq: Option<u64> = None;
         let mut status = Status::new(Some(Duration::from_secs(2)));
+        let waited = Instant::now();
         let first = loop {
+            let mut later = false;
             if let Some(r) = self.refs.next() {
                 if r.header.seq == 0 {
                     break r;
                 }
-                continue;
+                later = true;
             }
             if gaitmix_ipc::signal::stop_requested() {
                 return Err(NodeError::PeerLost(
                     "sequence manager (stopped before it came)",
+                ));
+            }
+            // The first reference comes once: lost on the way (refused as corrupt in shared
+            // memory, or a later one came first), the run cannot begin; and it does not wait
+            // beyond what a node alone waits for its peers.
+            if later || self.refs.lost() > 0 || self.refs.corrupt() > 0 {
+                return Err(NodeError::PeerLost(
+                    "sequence manager's first reference (lost in shared memory: the run cannot begin)",
+                ));
+            }
+            if waited.elapsed() > FIRST_REFERENCE_WAIT {
+                return Err(NodeError::PeerLost(
+                    "sequence manager (no first reference within 60 s)",
                 ));
             }
             if status.due() {
