@@ -75,6 +75,15 @@ fn describe(s: &ExitStatus) -> String {
     }
 }
 
+/// Ended by a memory fault (SIGBUS, SIGSEGV), an abort or a Rust panic (exit code 101).
+fn crashed(s: &ExitStatus) -> bool {
+    use std::os::unix::process::ExitStatusExt;
+    matches!(
+        s.signal(),
+        Some(libc::SIGBUS | libc::SIGSEGV | libc::SIGABRT)
+    ) || s.code() == Some(101)
+}
+
 fn sigterm(child: &Child) {
     // SAFETY: a plain kill(2) of our own child's pid.
     unsafe {
@@ -237,12 +246,21 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let mut robot_done: Option<Instant> = None;
     let mut stopping = false;
     loop {
+        // A node that crashed on a memory fault or a panic (the run's shared memory corrupted
+        // under it, as far as gaitmix knows) ends the run as a frozen one does: the other
+        // nodes' view of the run is not to be trusted either. A node killed from outside
+        // (SIGKILL) is a fault the run rides out (the stopping step, the robot's own
+        // controller).
+        let mut froze = None;
         for c in children.iter_mut().filter(|c| c.status.is_none()) {
             if let Some(s) = c.child.try_wait()? {
                 eprintln!("[launch] {} ended: {}", c.module.name(), describe(&s));
                 c.status = Some(s);
                 if c.module == Module::Robot {
                     robot_done = Some(Instant::now());
+                }
+                if crashed(&s) {
+                    froze = Some(c.module);
                 }
             }
         }
@@ -251,7 +269,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         // A node stopped for FROZEN answers nobody: killed, and the run ended as on Ctrl-C (the
         // robot first; when the robot is the frozen one, every other node at once).
-        let mut froze = None;
         for c in children
             .iter_mut()
             .filter(|c| c.status.is_none() && !c.frozen)

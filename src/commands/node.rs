@@ -280,9 +280,12 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let _ = watch.join();
     // The last node of a run started by hand removes the run's files, as `launch` does after
     // its children; while another module lives, its files are its own.
-    let last = Ipc::inspector(&opts.ns, &format!("{name}-watch"))
-        .and_then(|ipc| ipc.peers())
-        .is_ok_and(|p| p.alive.iter().all(|m| m.ends_with("-watch")));
+    // Not over an empty (truncated) file of the run: iceoryx2 0.10 would wait forever to open
+    // it for the new node (docs/processes.md); launch removes the files then.
+    let last = opts.ns.empty_file().is_none()
+        && Ipc::inspector(&opts.ns, &format!("{name}-watch"))
+            .and_then(|ipc| ipc.peers())
+            .is_ok_and(|p| p.alive.iter().all(|m| m.ends_with("-watch")));
     if last {
         opts.ns.purge_files();
     }
@@ -371,12 +374,21 @@ fn run_module(
             ro.hold_s = args.run.hold_s;
             ro.deadline = Duration::from_micros(args.run.deadline_us);
             ro.inprocess_balancer = args.run.inprocess_balancer;
-            let summary =
-                gaitmix_nodes::robot::RobotNode::new(opts, robot, lib, paces, ro)?.run()?;
-            print_summary(&summary, sc, &args.run, dt)?;
+            let mut node = gaitmix_nodes::robot::RobotNode::new(opts, robot, lib, paces, ro)?;
+            let summary = node.run()?;
+            // The report before the node's ports close: over corrupted shared memory, closing
+            // them can panic inside iceoryx2.
             if let Some(p) = &args.run.report {
                 gaitmix::output::write_file(p, report_json(&summary).to_string().as_bytes())
                     .with_context(|| format!("writing {}", p.display()))?;
+            }
+            print_summary(&summary, sc, &args.run, dt)?;
+            if summary.end == End::SharedMemoryLost {
+                // Its ports are on pages of zeros: closing them is not safe, nor needed (the
+                // process ends, and launch removes the run's files).
+                std::mem::forget(node);
+            } else {
+                drop(node);
             }
             if summary.end == End::SharedMemoryLost {
                 anyhow::bail!(

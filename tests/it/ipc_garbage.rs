@@ -118,14 +118,15 @@ fn alive(pid: i32) -> bool {
     unsafe { libc::kill(pid, 0) == 0 }
 }
 
-/// `launch` of WALK, `how` written into every file of `kind` of its namespace `at` after the
-/// walk began.
+/// `launch` of WALK, `how` written into every file of `kind` of its namespace `at` after every
+/// node started (and, when `set_up`, every topic was open).
 fn launch_with_garbage(
     kind: &str,
     how: Garbage,
     realtime: bool,
     at: Duration,
     seed: u64,
+    set_up: bool,
     tag: &str,
 ) -> Outcome {
     let (dir, ns) = scratch(&format!("g{tag}"));
@@ -156,11 +157,23 @@ fn launch_with_garbage(
         assert!(t0.elapsed() < Duration::from_secs(30), "no pid file");
         std::thread::sleep(Duration::from_millis(5));
     }
+    // The CI cases spoil a run that is set up (every topic open: 13 boards without a logger);
+    // the sweep's instants fall anywhere, the start included.
+    let namespace = gaitmix_ipc::Namespace::new(&ns).expect("ns");
+    let boards = || {
+        namespace
+            .files()
+            .iter()
+            .filter(|f| f.to_string_lossy().ends_with(".blackboard_data"))
+            .count()
+    };
+    while set_up && boards() < 13 && t0.elapsed() < Duration::from_secs(30) {
+        std::thread::sleep(Duration::from_millis(2));
+    }
     let started = Instant::now();
     while started.elapsed() < at {
         std::thread::sleep(Duration::from_millis(2));
     }
-    let namespace = gaitmix_ipc::Namespace::new(&ns).expect("ns");
     let mut rng = SplitMix64::new(seed);
     let files: Vec<PathBuf> = namespace
         .files()
@@ -275,7 +288,15 @@ fn garbage_in_the_runs_shared_memory_ends_cleanly_or_is_refused() {
     let mut bad = Vec::new();
     for (i, (kind, how, realtime)) in cases.into_iter().enumerate() {
         let at = Duration::from_millis(if realtime { 1500 } else { 300 });
-        let o = launch_with_garbage(kind, how, realtime, at, 7 + i as u64, &format!("c{i}"));
+        let o = launch_with_garbage(
+            kind,
+            how,
+            realtime,
+            at,
+            7 + i as u64,
+            true,
+            &format!("c{i}"),
+        );
         let l = line(kind, how, realtime, at, &o);
         println!("{l}");
         assert!(o.spoiled > 0, "{kind}: no such file in the run");
@@ -320,7 +341,15 @@ fn garbage_in_every_kind_of_shared_memory_file_at_random_times() {
             let realtime = (i / GARBAGE.len()).is_multiple_of(2);
             let span = if realtime { 4.0 } else { 0.8 };
             let at = Duration::from_secs_f64(0.05 + rng.unit() * span);
-            let o = launch_with_garbage(kind, how, realtime, at, rng.next_u64(), &format!("s{i}"));
+            let o = launch_with_garbage(
+                kind,
+                how,
+                realtime,
+                at,
+                rng.next_u64(),
+                false,
+                &format!("s{i}"),
+            );
             let l = line(kind, how, realtime, at, &o);
             println!("{l}");
             no_report += usize::from(o.report.is_none());

@@ -248,9 +248,11 @@ impl<'a> GeneratorNode<'a> {
     /// Waits up to `timeout` for a request and answers it. False once the run has ended or a
     /// signal arrived.
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
-        self.waiter.wait(timeout)?;
+        let woken = self.waiter.wait(timeout)?;
         self.requests.drain_events()?;
-        if let Some(r) = self.requests.take() {
+        let request = self.requests.take();
+        self.waiter.note(woken, request.is_some());
+        if let Some(r) = request {
             match wire::gen_state_of(&r.state) {
                 Ok(state) if r.t.is_finite() && r.cursor <= usize::MAX as u64 => {
                     self.answer(&r, state)?;

@@ -152,6 +152,10 @@ pub(crate) enum Wait<T> {
 /// A poller over a node's readers' wake-up fds.
 pub(crate) struct Waiter {
     poller: Poller,
+    /// A wait timed out with the awaited message already there: its wake-ups are lost (the
+    /// event service's files changed under the run), so [`wait_for`] looks every millisecond
+    /// instead of every liveness period (a lockstep tick took 20 ms that way).
+    unwoken: bool,
 }
 
 impl Waiter {
@@ -160,12 +164,27 @@ impl Waiter {
         for (i, fd) in fds.iter().enumerate() {
             poller.add(*fd, i as u64)?;
         }
-        Ok(Waiter { poller })
+        Ok(Waiter {
+            poller,
+            unwoken: false,
+        })
     }
 
-    /// Blocks until a registered fd is readable or `timeout`; true when woken.
+    /// Blocks until a registered fd is readable or `timeout` (at most a millisecond once its
+    /// wake-ups were seen lost: [`Waiter::note`]); true when woken.
     pub(crate) fn wait(&mut self, timeout: Duration) -> Result<bool, IpcError> {
+        let timeout = if self.unwoken {
+            timeout.min(Duration::from_millis(1))
+        } else {
+            timeout
+        };
         Ok(self.poller.wait(Some(timeout))? > 0)
+    }
+
+    /// After a wait: a message there although the wait was not `woken` means the wake-ups are
+    /// lost; from then on the waits look every millisecond.
+    pub(crate) fn note(&mut self, woken: bool, got: bool) {
+        self.unwoken |= got && !woken;
     }
 }
 
@@ -233,6 +252,7 @@ pub(crate) fn wait_for<P: Peer, T>(
         peer.drain();
         if !woken || start.elapsed() > give_up {
             if let Some(v) = check(peer) {
+                waiter.note(woken, true);
                 return Ok(Wait::Got(v));
             }
             // A peer that wakes us but never sends what we wait for (its messages refused,

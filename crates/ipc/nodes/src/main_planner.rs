@@ -55,9 +55,11 @@ impl<'s> MainPlannerNode<'s> {
     /// Waits up to `timeout` for a query and answers it. False once the run has ended or a
     /// signal arrived.
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
-        self.waiter.wait(timeout)?;
+        let woken = self.waiter.wait(timeout)?;
         self.queries.drain_events()?;
-        if let Some(q) = self.queries.take() {
+        let query = self.queries.take();
+        self.waiter.note(woken, query.is_some());
+        if let Some(q) = query {
             if q.t.is_finite() && q.cursor <= usize::MAX as u64 {
                 self.answer(&q.header, q.cursor as usize, q.t)?;
                 self.counters.handled += 1;

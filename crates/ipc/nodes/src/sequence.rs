@@ -147,7 +147,7 @@ impl<'a> SequenceNode<'a> {
     /// Waits up to `timeout` for the robot's sensors (and, in real time, answers) and runs the
     /// ticks they call for. False once the run has ended or a signal arrived.
     pub fn step(&mut self, timeout: Duration) -> Result<bool, NodeError> {
-        self.waiter.wait(timeout)?;
+        let woken = self.waiter.wait(timeout)?;
         self.clock.drain_events()?;
         self.answers.drain_events()?;
         if self.timing == Timing::RealTime {
@@ -166,7 +166,9 @@ impl<'a> SequenceNode<'a> {
                 }
             }
         }
-        if let Some(s) = self.clock.take() {
+        let tick = self.clock.take();
+        self.waiter.note(woken, tick.is_some());
+        if let Some(s) = tick {
             if s.end == 1 && self.watch.run == Some(s.run) {
                 return Ok(false);
             }
