@@ -90,9 +90,24 @@ fn main() -> ExitCode {
 /// An error and its causes as `fn main() -> anyhow::Result<()>` prints them, without the
 /// backtrace anyhow adds when `RUST_BACKTRACE` is set in the user's shell: a CLI error is about
 /// the input, and the stack of the program that read it says nothing to whoever gave it.
+/// An error's text with every line cut to [`MAX_ERROR_LINE`] characters: a parser quoting its
+/// input line quotes all of it (a 20 MB string in a scenario made 120 MB of error text).
+fn shorten(text: &str) -> String {
+    text.lines()
+        .map(|l| match l.char_indices().nth(MAX_ERROR_LINE) {
+            Some((cut, _)) => format!("{}… ({} more bytes)", &l[..cut], l.len() - cut),
+            None => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+/// The longest line of an error the CLI prints, in characters.
+const MAX_ERROR_LINE: usize = 300;
+
 fn error_report(e: &anyhow::Error) -> String {
-    let mut out = e.to_string();
-    let causes: Vec<String> = e.chain().skip(1).map(|c| c.to_string()).collect();
+    let mut out = shorten(&e.to_string());
+    let causes: Vec<String> = e.chain().skip(1).map(|c| shorten(&c.to_string())).collect();
     match causes.as_slice() {
         [] => {}
         [one] => out.push_str(&format!("\n\nCaused by:\n    {one}")),

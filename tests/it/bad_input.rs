@@ -71,6 +71,32 @@ fn an_error_has_its_causes_and_no_backtrace_whatever_the_shell_sets() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A 20 MB string where a number belongs: the parser quotes the line, and the error was 120 MB.
+/// Every line of an error is cut to 300 characters, the number of bytes left said.
+#[test]
+fn an_error_quoting_a_huge_input_line_stays_short() {
+    let dir = scratch("huge-line");
+    let scenario = dir.join("huge.toml");
+    let huge = "x".repeat(20_000_000);
+    std::fs::write(
+        &scenario,
+        format!("first = \"left\"\n[[step]]\nforward_mm = \"{huge}\"\n"),
+    )
+    .expect("scenario");
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitmix"))
+        .args(["run", p(&scenario)])
+        .stdin(Stdio::null())
+        .output()
+        .expect("the CLI starts");
+    assert_fails(&out, 1, &["Error: ", "line 3", "more bytes)"], "run");
+    assert!(
+        out.stderr.len() < 4_000,
+        "{} bytes of error",
+        out.stderr.len()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// `build-patterns` with `walk.sample_ms = 5000` (or 1000) panicked in the cart-table solver;
 /// `1e-6` and `normal_step_ms = 1e9` aborted out of memory.
 #[test]

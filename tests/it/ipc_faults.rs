@@ -16,7 +16,7 @@ use gaitmix::sim::log::read_messages_tolerant;
 use super::ipc_lockstep::{purge, scratch};
 
 /// A start, two turning steps, a straight one, the stop: about 5 s.
-const WALK: &str = "first = \"left\"
+pub(crate) const WALK: &str = "first = \"left\"
 [[step]]
 forward_mm = 100
 [[step]]
@@ -445,6 +445,54 @@ fn signal(pid: i32, sig: libc::c_int) {
     }
 }
 
+/// A `gaitmix launch` of [`WALK`] in a scratch folder and namespace of its own: its robot's
+/// report, its pid file and its standard error in that folder.
+pub(crate) struct WalkLaunch {
+    pub(crate) dir: PathBuf,
+    pub(crate) ns: String,
+    pub(crate) report: PathBuf,
+    pub(crate) pids: PathBuf,
+    pub(crate) err: PathBuf,
+    pub(crate) child: Child,
+}
+
+/// Starts [`WalkLaunch`] `name`, in real time or lockstep, with a log (`walk.mcap`) or none.
+pub(crate) fn launch_walk(name: &str, realtime: bool, log: bool) -> WalkLaunch {
+    let (dir, ns) = scratch(name);
+    let scenario = dir.join("walk.toml");
+    std::fs::write(&scenario, WALK).expect("scenario");
+    let (report, pids, err) = (
+        dir.join("report.json"),
+        dir.join("pids"),
+        dir.join("stderr"),
+    );
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gaitmix"));
+    cmd.arg("launch").arg(&scenario);
+    if realtime {
+        cmd.arg("--realtime");
+    }
+    if log {
+        cmd.arg("--log").arg(dir.join("walk.mcap"));
+    }
+    let child = cmd
+        .args(["--quiet", "--ns", &ns, "--report"])
+        .arg(&report)
+        .arg("--pids")
+        .arg(&pids)
+        .stdout(Stdio::null())
+        .stderr(std::fs::File::create(&err).expect("stderr file"))
+        .spawn()
+        .expect("gaitmix launch starts");
+    WalkLaunch {
+        dir,
+        ns,
+        report,
+        pids,
+        err,
+        child,
+    }
+}
+
 /// `launch` of WALK with one module stopped (SIGSTOP) 1 s into the walk, and resumed after
 /// `resume` if given: the launch's exit status, its standard error, the robot's report (when it
 /// wrote one), and how long after the stop the launch ended.
@@ -475,30 +523,18 @@ fn launch_with_a_stopped_at(
     Duration,
 ) {
     let resumed = resume.map_or(0, |d| d.as_millis());
-    let (dir, ns) = scratch(&format!("stopped-{module}-{realtime}-{resumed}{tag}"));
-    let scenario = dir.join("walk.toml");
-    std::fs::write(&scenario, WALK).expect("scenario");
-    let (report, pids, err) = (
-        dir.join("report.json"),
-        dir.join("pids"),
-        dir.join("stderr"),
+    let WalkLaunch {
+        dir,
+        ns,
+        report,
+        pids,
+        err,
+        mut child,
+    } = launch_walk(
+        &format!("stopped-{module}-{realtime}-{resumed}{tag}"),
+        realtime,
+        true,
     );
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gaitmix"));
-    cmd.arg("launch").arg(&scenario);
-    if realtime {
-        cmd.arg("--realtime");
-    }
-    let mut child = cmd
-        .args(["--quiet", "--ns", &ns, "--log"])
-        .arg(dir.join("walk.mcap"))
-        .arg("--report")
-        .arg(&report)
-        .arg("--pids")
-        .arg(&pids)
-        .stdout(Stdio::null())
-        .stderr(std::fs::File::create(&err).expect("stderr file"))
-        .spawn()
-        .expect("gaitmix launch starts");
     let run = Run {
         dir: dir.clone(),
         ns: ns.clone(),

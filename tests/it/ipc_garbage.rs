@@ -7,26 +7,11 @@
 //! sweep of every kind and every kind of garbage at seeded random instants.
 
 use std::path::PathBuf;
-use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
 use gaitmix::core::rng::SplitMix64;
 
-use super::ipc_lockstep::scratch;
-
-/// A start, two turning steps, a straight one, the stop: about 5 s.
-const WALK: &str = "first = \"left\"
-[[step]]
-forward_mm = 100
-[[step]]
-forward_mm = 120
-turn_deg = 10
-[[step]]
-forward_mm = 120
-turn_deg = 10
-[[step]]
-forward_mm = 100
-";
+use super::ipc_faults::{WalkLaunch, launch_walk};
 
 /// The kinds of file a run has in `/dev/shm`, by the end of their names.
 const KINDS: [&str; 7] = [
@@ -129,28 +114,14 @@ fn launch_with_garbage(
     set_up: bool,
     tag: &str,
 ) -> Outcome {
-    let (dir, ns) = scratch(&format!("g{tag}"));
-    let scenario = dir.join("walk.toml");
-    std::fs::write(&scenario, WALK).expect("scenario");
-    let (report, pids, err) = (
-        dir.join("report.json"),
-        dir.join("pids"),
-        dir.join("stderr"),
-    );
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_gaitmix"));
-    cmd.arg("launch").arg(&scenario);
-    if realtime {
-        cmd.arg("--realtime");
-    }
-    let mut child = cmd
-        .args(["--quiet", "--ns", &ns, "--report"])
-        .arg(&report)
-        .arg("--pids")
-        .arg(&pids)
-        .stdout(Stdio::null())
-        .stderr(std::fs::File::create(&err).expect("stderr file"))
-        .spawn()
-        .expect("gaitmix launch starts");
+    let WalkLaunch {
+        dir,
+        ns,
+        report,
+        pids,
+        err,
+        mut child,
+    } = launch_walk(&format!("g{tag}"), realtime, false);
     // Every node started (the pid file lists the robot last), then `at`.
     let t0 = Instant::now();
     while !std::fs::read_to_string(&pids).is_ok_and(|t| t.contains("robot ")) {
