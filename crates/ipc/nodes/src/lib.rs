@@ -248,7 +248,9 @@ pub(crate) fn wait_for<P: Peer, T>(
         if peer.writers() == 0 {
             return Ok(Wait::Gone);
         }
-        let woken = waiter.wait(liveness)?;
+        // Never past `give_up` by more than a tenth of a millisecond.
+        let left = give_up.saturating_sub(start.elapsed());
+        let woken = waiter.wait(liveness.min(left.max(Duration::from_micros(100))))?;
         peer.drain();
         if !woken || start.elapsed() > give_up {
             if let Some(v) = check(peer) {

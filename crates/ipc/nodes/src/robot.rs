@@ -492,6 +492,10 @@ impl<'r> RobotNode<'r> {
         let mut held_in_a_row = 0u64;
         // Lockstep ticks in a row without their reference from a live sequence manager.
         let mut refs_missing_in_a_row = 0u32;
+        // Lockstep: the balancer, alive, let a wait for its targets run out; until it answers
+        // again the robot waits a millisecond for them, not the peer timeout every tick (a
+        // balancer that lost its references to garbage made each tick a 5 s wait).
+        let mut balancer_silent = false;
         let mut end = End::Cut;
         let timer = match self.timing {
             Timing::RealTime => Some(TimerFd::new(Duration::from_nanos(self.dt_ns))?),
@@ -539,17 +543,23 @@ impl<'r> RobotNode<'r> {
                     |targets: &mut JointTargetsReader| targets.take().filter(|x| x.header.seq == k);
                 match self.timing {
                     Timing::Lockstep => {
+                        let give_up = if balancer_silent {
+                            Duration::from_millis(1)
+                        } else {
+                            self.peer_timeout
+                        };
                         match wait_for(
                             &self.ipc,
                             &mut self.targets_waiter,
                             self.liveness,
-                            self.peer_timeout,
+                            give_up,
                             &mut self.targets,
                             &mut check,
                         )? {
                             Wait::Got(x) => got = Some(x),
                             Wait::Gone | Wait::Stopped => {}
                         }
+                        balancer_silent = got.is_none();
                     }
                     // On the robot's bell, not the topic's event (the round trip's latency:
                     // module docs of `gaitmix_ipc::bell`); armed before each look at the targets.
