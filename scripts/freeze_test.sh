@@ -8,6 +8,7 @@
 #
 #   bash scripts/freeze_test.sh                       # 20 runs per case, seed 9
 #   GAITMIX_FREEZE_RUNS=2 GAITMIX_KILL_SEED=42 bash scripts/freeze_test.sh
+#   GAITMIX_FREEZE_MODULES=robot,balancer bash scripts/freeze_test.sh   # those modules, in that order
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_BUILD_JOBS="${CARGO_BUILD_JOBS:-1}"

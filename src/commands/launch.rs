@@ -60,6 +60,10 @@ fn is_stopped(pid: u32) -> bool {
 fn describe(s: &ExitStatus) -> String {
     use std::os::unix::process::ExitStatusExt;
     match (s.code(), s.signal()) {
+        (Some(gaitmix_ipc::signal::STUCK_EXIT), _) => format!(
+            "exit code {} (stuck: its loops made no progress)",
+            gaitmix_ipc::signal::STUCK_EXIT
+        ),
         (Some(c), _) => format!("exit code {c}"),
         (None, Some(sig)) => {
             let name = match sig {
@@ -75,13 +79,14 @@ fn describe(s: &ExitStatus) -> String {
     }
 }
 
-/// Ended by a memory fault (SIGBUS, SIGSEGV), an abort or a Rust panic (exit code 101).
+/// Ended by a memory fault (SIGBUS, SIGSEGV), an abort, a Rust panic (exit code 101) or its
+/// stuck-loop watchdog ([`gaitmix_ipc::signal::STUCK_EXIT`]).
 fn crashed(s: &ExitStatus) -> bool {
     use std::os::unix::process::ExitStatusExt;
     matches!(
         s.signal(),
         Some(libc::SIGBUS | libc::SIGSEGV | libc::SIGABRT)
-    ) || s.code() == Some(101)
+    ) || matches!(s.code(), Some(101 | gaitmix_ipc::signal::STUCK_EXIT))
 }
 
 fn sigterm(child: &Child) {
@@ -102,7 +107,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if !ns.in_use() {
         let stale = ns.purge_files();
         if stale > 0 {
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[launch] removed {stale} files of namespace {} that no process uses (an earlier run's)",
                 ns.as_str()
             );
@@ -119,7 +124,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             );
         }
         if !peers.dead.is_empty() {
-            eprintln!("[launch] cleaned up after a killed run: {:?}", peers.dead);
+            gaitmix_ipc::say!("[launch] cleaned up after a killed run: {:?}", peers.dead);
         }
     }
     // The run's time limit, checked here as `sim` checks it (a NaN, a zero, a timeline that
@@ -225,7 +230,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let child = cmd
             .spawn()
             .with_context(|| format!("starting {}", module.name()))?;
-        eprintln!("[launch] {} started (pid {})", module.name(), child.id());
+        gaitmix_ipc::say!("[launch] {} started (pid {})", module.name(), child.id());
         children.push(Running {
             module,
             child,
@@ -254,7 +259,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let mut froze = None;
         for c in children.iter_mut().filter(|c| c.status.is_none()) {
             if let Some(s) = c.child.try_wait()? {
-                eprintln!("[launch] {} ended: {}", c.module.name(), describe(&s));
+                gaitmix_ipc::say!("[launch] {} ended: {}", c.module.name(), describe(&s));
                 c.status = Some(s);
                 if c.module == Module::Robot {
                     robot_done = Some(Instant::now());
@@ -279,7 +284,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             let since = *c.stopped_since.get_or_insert_with(Instant::now);
             if since.elapsed() >= FROZEN {
-                eprintln!(
+                gaitmix_ipc::say!(
                     "[launch] {} has been stopped for {} s (SIGSTOP or a debugger): frozen, killing it and ending the run",
                     c.module.name(),
                     FROZEN.as_secs()
@@ -307,7 +312,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if gaitmix_ipc::signal::stop_requested() && !stopping {
             // In order: the robot (the clock) ends the run; the others end with it.
             stopping = true;
-            eprintln!("[launch] stopping");
+            gaitmix_ipc::say!("[launch] stopping");
             for c in &mut children {
                 if c.status.is_none() && c.module == Module::Robot {
                     sigterm(&c.child);
@@ -340,7 +345,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             });
             if let Some(i) = next {
                 let c = &mut children[i];
-                eprintln!("[launch] {} did not end: stopping it", c.module.name());
+                gaitmix_ipc::say!("[launch] {} did not end: stopping it", c.module.name());
                 sigterm(&c.child);
                 c.stopped = true;
             } else if t.elapsed() > Duration::from_secs(15) {
@@ -354,7 +359,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // Every process of the run has ended: its files can go.
     let purged = ns.purge_files();
     if purged > 0 && !args.run.quiet {
-        eprintln!(
+        gaitmix_ipc::say!(
             "[launch] removed {purged} shared-memory files of {}",
             ns.as_str()
         );
@@ -414,4 +419,33 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         .into());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::os::unix::process::ExitStatusExt;
+
+    /// A wait status as waitpid gives it: an exit code in the second byte, a signal in the first.
+    fn exited(code: i32) -> ExitStatus {
+        ExitStatus::from_raw(code << 8)
+    }
+
+    #[test]
+    fn a_node_ended_by_its_watchdog_ends_the_run_like_a_crash_and_is_named_stuck() {
+        let stuck = exited(gaitmix_ipc::signal::STUCK_EXIT);
+        assert!(crashed(&stuck));
+        assert_eq!(
+            describe(&stuck),
+            "exit code 4 (stuck: its loops made no progress)"
+        );
+        // A panic and the memory faults too; a clean end, an error exit and a kill from
+        // outside do not end the run.
+        assert!(crashed(&exited(101)));
+        assert!(crashed(&ExitStatus::from_raw(libc::SIGBUS)));
+        assert!(crashed(&ExitStatus::from_raw(libc::SIGSEGV)));
+        for s in [exited(0), exited(1), ExitStatus::from_raw(libc::SIGKILL)] {
+            assert!(!crashed(&s), "{s:?}");
+        }
+    }
 }

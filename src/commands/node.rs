@@ -192,6 +192,11 @@ pub(super) fn time_limit(
     )
 }
 
+/// A node whose loops make no progress this long is stuck
+/// ([`gaitmix_ipc::signal::exit_if_stuck`]): four times the default peer timeout, and well
+/// beyond the longest single call of a healthy node (loading a library, writing a report).
+const STUCK: Duration = Duration::from_secs(20);
+
 /// `gaitmix node`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
@@ -199,6 +204,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     // standing, with its report; every other node ends by the signal.
     gaitmix_ipc::signal::contain_memory_faults(args.module.name(), args.module == Module::Robot);
     gaitmix_ipc::signal::exit_if_stuck_after_stop(Duration::from_secs(10));
+    // Every wait of a node has a timeout and marks progress on each round: only a call that
+    // never returns (the transport spinning on a corrupted file of the run) stops its loops,
+    // and then the node ends and `launch` ends the run naming it.
+    gaitmix_ipc::signal::exit_if_stuck(STUCK);
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let lib = super::sim_args::library(&args.common)?;
     let sc = Scenario::read(&args.scenario)?;
@@ -264,7 +273,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let place = info
             .location()
             .map_or(String::new(), |l| format!(" at {}:{}", l.file(), l.line()));
-        eprintln!("[{name}] panicked{place}: {text}…");
+        gaitmix_ipc::say!("[{name}] panicked{place}: {text}…");
     }));
     let ran = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         run_module(args, name, &robot, &lib, &sc, &opts, cfg, &paces)
@@ -317,9 +326,10 @@ fn run_module(
     match args.module {
         Module::MainPlanner => {
             let c = gaitmix_nodes::main_planner::MainPlannerNode::new(opts, sc.script())?.run()?;
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[{name}] done: {} queries answered, {} refused",
-                c.handled, c.refused
+                c.handled,
+                c.refused
             );
         }
         Module::Generator => {
@@ -332,9 +342,10 @@ fn run_module(
                 cfg.capture,
             )?
             .run()?;
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[{name}] done: {} requests answered, {} refused",
-                c.handled, c.refused
+                c.handled,
+                c.refused
             );
         }
         Module::SequenceManager => {
@@ -347,9 +358,11 @@ fn run_module(
                 cfg.capture,
             )?;
             let c = n.run()?;
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[{name}] done: {} steps queued, {} requests unanswered, {} refused",
-                n.queued, n.unanswered, c.refused
+                n.queued,
+                n.unanswered,
+                c.refused
             );
         }
         Module::Balancer => {
@@ -359,12 +372,14 @@ fn run_module(
             match gaitmix_nodes::balancer::BalancerNode::new(opts, robot, cfg.balancer, dt)? {
                 Some(mut n) => {
                     let c = n.run()?;
-                    eprintln!(
+                    gaitmix_ipc::say!(
                         "[{name}] done: {} ticks answered, {} refused, {} IK failures",
-                        c.handled, c.refused, n.ik_failures
+                        c.handled,
+                        c.refused,
+                        n.ik_failures
                     );
                 }
-                None => eprintln!("[{name}] stopped before the run began"),
+                None => gaitmix_ipc::say!("[{name}] stopped before the run began"),
             }
         }
         Module::Robot => {
@@ -426,7 +441,7 @@ fn run_module(
                 .map_or("the live view".to_string(), |p| p.display().to_string());
             let messages = n.run()?;
             drop(server);
-            eprintln!("[{name}] done: {file} ({messages} messages)");
+            gaitmix_ipc::say!("[{name}] done: {file} ({messages} messages)");
         }
     }
     Ok(())

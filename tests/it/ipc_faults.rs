@@ -638,9 +638,25 @@ fn stopping_each_module_at_random_times_for_a_while_or_for_good() {
         .ok()
         .and_then(|v| v.parse().ok())
         .unwrap_or(20);
-    let mut rng = SplitMix64::new(seed() ^ 0x0053_4947_5354_4f50);
+    // The modules to stop, in this order (`GAITMIX_FREEZE_MODULES=robot,balancer`): all six
+    // by default. Each module's runs draw their times from a generator of their own, so a
+    // module's runs are the same whichever others run before it.
+    let only = std::env::var("GAITMIX_FREEZE_MODULES").ok();
+    let modules: Vec<&str> = match &only {
+        Some(list) => list
+            .split(',')
+            .map(|m| {
+                *MODULES
+                    .iter()
+                    .find(|k| **k == m.trim())
+                    .unwrap_or_else(|| panic!("GAITMIX_FREEZE_MODULES: no module {m:?}"))
+            })
+            .collect(),
+        None => MODULES.to_vec(),
+    };
     let (mut lines, mut bad) = (Vec::new(), Vec::new());
-    for module in MODULES {
+    for module in modules {
+        let mut rng = SplitMix64::new(seed() ^ 0x0053_4947_5354_4f50 ^ module.len() as u64);
         for (realtime, n) in [(true, runs), (false, runs.div_ceil(2))] {
             for pause in [Some(100), Some(1000), None] {
                 for i in 0..n {

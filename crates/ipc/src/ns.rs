@@ -234,7 +234,7 @@ impl Ipc {
     fn say_empty(f: &Path) {
         static SAID: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
         if !SAID.swap(true, std::sync::atomic::Ordering::Relaxed) {
-            eprintln!(
+            crate::say!(
                 "[{}] {} is empty (truncated under the run): dead-node cleanup skipped from here (iceoryx2 waits forever on an empty file it opens)",
                 crate::signal::tag(),
                 f.display()
@@ -321,6 +321,6 @@ impl iceoryx2_log::Log for ShortLog {
             Ok(t) => t,
             Err(e) => core::str::from_utf8(&line.buf[..e.valid_up_to()]).unwrap_or(""),
         };
-        eprintln!("{text}");
+        crate::say!("{text}");
     }
 }

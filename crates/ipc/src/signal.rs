@@ -1,7 +1,7 @@
 //! SIGINT and SIGTERM as a flag: a node checks [`stop_requested`] between waits (every wait has a
 //! timeout, and a signal also ends a wait early), then stops in order.
 
-use std::sync::atomic::{AtomicBool, AtomicI32, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicU64, Ordering};
 
 static STOP: AtomicBool = AtomicBool::new(false);
 /// The first signal that arrived (0: none).
@@ -79,13 +79,58 @@ pub fn exit_if_stuck_after_stop(grace: std::time::Duration) {
             std::thread::sleep(std::time::Duration::from_millis(50));
         }
         std::thread::sleep(grace);
-        eprintln!(
+        crate::say!(
             "[{}] did not end within {:.0} s of its stop signal (stuck in the transport): exiting",
             tag(),
             grace.as_secs_f64()
         );
         // SAFETY: _exit ends the process at once; nothing of it is used after.
         unsafe { libc::_exit(3) };
+    });
+}
+
+/// Counts the passes of the process's loops ([`progress`]); [`exit_if_stuck`] watches it.
+static PROGRESS: AtomicU64 = AtomicU64::new(0);
+
+/// The exit status of a process that [`exit_if_stuck`] ended.
+pub const STUCK_EXIT: i32 = 4;
+
+/// Marks a pass of one of the process's loops (a tick, a wait's round): one relaxed atomic
+/// add, no allocation, no lock.
+#[inline]
+pub fn progress() {
+    PROGRESS.fetch_add(1, Ordering::Relaxed);
+}
+
+/// Ends the process with [`STUCK_EXIT`] and a line saying so when its loops make no
+/// [`progress`] for `limit`: every wait of a node has a timeout and marks progress on each
+/// round, so only a call that never returns stops it (a transport spinning on a corrupted
+/// file of the run). `gaitmix launch` then ends the run naming the node, as for a crash. The
+/// watchdog counts its own rounds of 100 ms, not wall time, so a process stopped by SIGSTOP
+/// and resumed (its watchdog stopped with it) is not taken for stuck.
+pub fn exit_if_stuck(limit: std::time::Duration) {
+    const ROUND: std::time::Duration = std::time::Duration::from_millis(100);
+    let rounds = (limit.as_secs_f64() / ROUND.as_secs_f64()).ceil().max(1.0) as u64;
+    std::thread::spawn(move || {
+        let (mut last, mut still) = (PROGRESS.load(Ordering::Relaxed), 0u64);
+        loop {
+            std::thread::sleep(ROUND);
+            let now = PROGRESS.load(Ordering::Relaxed);
+            if now != last {
+                (last, still) = (now, 0);
+                continue;
+            }
+            still += 1;
+            if still >= rounds {
+                crate::say!(
+                    "[{}] made no progress for {:.0} s (stuck inside a call that does not return: the transport on a corrupted run file?): exiting",
+                    tag(),
+                    limit.as_secs_f64()
+                );
+                // SAFETY: _exit ends the process at once; nothing of it is used after.
+                unsafe { libc::_exit(STUCK_EXIT) };
+            }
+        }
     });
 }
 
@@ -191,16 +236,10 @@ extern "C" fn on_memory_fault(sig: libc::c_int, info: *mut libc::siginfo_t, _: *
     // SAFETY: the kernel passes a valid siginfo for SA_SIGINFO handlers of SIGBUS and SIGSEGV.
     let addr = unsafe { (*info).si_addr() } as usize;
     let mut msg = Line::<768>::new();
-    let (p, n) = (
-        TAG_PTR.load(Ordering::Relaxed),
-        TAG_LEN.load(Ordering::Relaxed),
-    );
-    if !p.is_null() {
-        msg.push(b"[");
-        // SAFETY: pointer and length of a `&'static str` stored by `contain_memory_faults`.
-        msg.push(unsafe { core::slice::from_raw_parts(p, n) });
-        msg.push(b"] ");
-    }
+    // tag() reads two atomics: async-signal-safe.
+    msg.push(b"[");
+    msg.push(tag().as_bytes());
+    msg.push(b"] ");
     msg.push(if sig == libc::SIGBUS {
         b"SIGBUS"
     } else {

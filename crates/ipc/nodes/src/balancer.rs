@@ -67,6 +67,7 @@ impl<'r> BalancerNode<'r> {
         let m = &robot.model;
         let mut status = Status::new(Some(Duration::from_secs(2)));
         let first = loop {
+            gaitmix_ipc::signal::progress();
             if let Some(r) = refs.next() {
                 if r.header.seq == 0 {
                     break r;
@@ -77,7 +78,7 @@ impl<'r> BalancerNode<'r> {
                 return Ok(None);
             }
             if status.due() {
-                eprintln!("[balancer] waiting for the sequence manager's first reference");
+                gaitmix_ipc::say!("[balancer] waiting for the sequence manager's first reference");
             }
             bell.wait(armed, Duration::from_millis(100));
             armed = bell.arm();
@@ -150,9 +151,11 @@ impl<'r> BalancerNode<'r> {
         }
         self.try_answer()?;
         if self.status.due() {
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[balancer] {} ticks answered, {} refused, {} IK failures",
-                self.counters.handled, self.counters.refused, self.ik_failures
+                self.counters.handled,
+                self.counters.refused,
+                self.ik_failures
             );
         }
         Ok(!gaitmix_ipc::signal::stop_requested())
@@ -229,7 +232,11 @@ impl<'r> BalancerNode<'r> {
 
     /// Answers until the run ends or a signal arrives.
     pub fn run(&mut self) -> Result<Counters, NodeError> {
-        while self.step(Duration::from_millis(100))? {}
+        // Each round marks progress for the stuck-loop watchdog (`gaitmix node`).
+        while {
+            gaitmix_ipc::signal::progress();
+            self.step(Duration::from_millis(100))?
+        } {}
         Ok(self.counters)
     }
 }

@@ -262,7 +262,7 @@ impl<'a> GeneratorNode<'a> {
             }
         }
         if self.status.due() {
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[generator] {} requests answered, {} refused, {} without a main planner",
                 self.counters.handled,
                 self.counters.refused + self.link.refused,
@@ -380,7 +380,11 @@ impl<'a> GeneratorNode<'a> {
 
     /// Answers requests until the run ends or a signal arrives.
     pub fn run(&mut self) -> Result<Counters, NodeError> {
-        while self.step(Duration::from_millis(100))? {}
+        // Each round marks progress for the stuck-loop watchdog (`gaitmix node`).
+        while {
+            gaitmix_ipc::signal::progress();
+            self.step(Duration::from_millis(100))?
+        } {}
         Ok(self.counters)
     }
 }

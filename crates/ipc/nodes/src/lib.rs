@@ -173,6 +173,7 @@ impl Waiter {
     /// Blocks until a registered fd is readable or `timeout` (at most a millisecond once its
     /// wake-ups were seen lost: [`Waiter::note`]); true when woken.
     pub(crate) fn wait(&mut self, timeout: Duration) -> Result<bool, IpcError> {
+        gaitmix_ipc::signal::progress();
         let timeout = if self.unwoken {
             timeout.min(Duration::from_millis(1))
         } else {
@@ -239,6 +240,7 @@ pub(crate) fn wait_for<P: Peer, T>(
 ) -> Result<Wait<T>, IpcError> {
     let start = Instant::now();
     loop {
+        gaitmix_ipc::signal::progress();
         if let Some(v) = check(peer) {
             return Ok(Wait::Got(v));
         }

@@ -255,7 +255,7 @@ impl<'r> LoggerNode<'r> {
             self.publish(false, stamp)?;
         }
         if self.status.due() {
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[logger] {}: {} messages, {} lost, {} refused",
                 self.path
                     .as_deref()
@@ -285,7 +285,11 @@ impl<'r> LoggerNode<'r> {
 
     /// Logs until the run ends or a signal arrives; returns the messages written.
     pub fn run(&mut self) -> Result<u64, NodeError> {
-        while self.step(Duration::from_millis(100))? {}
+        // Each round marks progress for the stuck-loop watchdog (`gaitmix node`).
+        while {
+            gaitmix_ipc::signal::progress();
+            self.step(Duration::from_millis(100))?
+        } {}
         Ok(self.written)
     }
 }

@@ -68,9 +68,10 @@ impl<'s> MainPlannerNode<'s> {
             }
         }
         if self.status.due() {
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[main-planner] {} queries answered, {} refused",
-                self.counters.handled, self.counters.refused
+                self.counters.handled,
+                self.counters.refused
             );
         }
         let ended = self.sensors.peek().is_some_and(|s| self.watch.ended(&s));
@@ -119,7 +120,11 @@ impl<'s> MainPlannerNode<'s> {
 
     /// Answers queries until the run ends or a signal arrives.
     pub fn run(&mut self) -> Result<Counters, NodeError> {
-        while self.step(Duration::from_millis(100))? {}
+        // Each round marks progress for the stuck-loop watchdog (`gaitmix node`).
+        while {
+            gaitmix_ipc::signal::progress();
+            self.step(Duration::from_millis(100))?
+        } {}
         let _ = &self.ipc;
         Ok(self.counters)
     }

@@ -347,6 +347,7 @@ impl<'r> RobotNode<'r> {
     fn wait_peers(&mut self) -> bool {
         let mut status = Status::new(Some(Duration::from_secs(2)));
         loop {
+            gaitmix_ipc::signal::progress();
             let balancer = self.opts.inprocess_balancer || self.targets.writers() > 0;
             let logger = !self.opts.wait_for_logger || self.logger.writers() > 0;
             if balancer && logger {
@@ -356,7 +357,7 @@ impl<'r> RobotNode<'r> {
                 return false;
             }
             if status.due() {
-                eprintln!(
+                gaitmix_ipc::say!(
                     "[robot] waiting for {}",
                     if balancer {
                         "the logger"
@@ -425,6 +426,7 @@ impl<'r> RobotNode<'r> {
         let mut status = Status::new(Some(Duration::from_secs(2)));
         let waited = Instant::now();
         let first = loop {
+            gaitmix_ipc::signal::progress();
             let mut later = false;
             if let Some(r) = self.refs.next() {
                 if r.header.seq == 0 {
@@ -451,7 +453,7 @@ impl<'r> RobotNode<'r> {
                 ));
             }
             if status.due() {
-                eprintln!("[robot] waiting for the sequence manager's first reference");
+                gaitmix_ipc::say!("[robot] waiting for the sequence manager's first reference");
             }
             self.refs_waiter.wait(Duration::from_millis(100))?;
             self.refs.drain_events()?;
@@ -508,6 +510,7 @@ impl<'r> RobotNode<'r> {
         let wall0 = Instant::now();
         let mut k = 0u64;
         while k < max_ticks {
+            gaitmix_ipc::signal::progress();
             on_tick(k);
             let t = k as f64 * dt;
             // The clock: in real time the timerfd, in lockstep at once.
@@ -593,7 +596,7 @@ impl<'r> RobotNode<'r> {
                         }
                         held_in_a_row = 0;
                         if balancer_lost_at.take().is_some() {
-                            eprintln!("[robot] t = {t:.3} s: the balancer is back");
+                            gaitmix_ipc::say!("[robot] t = {t:.3} s: the balancer is back");
                         }
                     }
                     other => {
@@ -620,7 +623,7 @@ impl<'r> RobotNode<'r> {
                         };
                         if gone && balancer_lost_at.is_none() {
                             balancer_lost_at = Some(t);
-                            eprintln!(
+                            gaitmix_ipc::say!(
                                 "[robot] t = {t:.3} s: the balancer is gone: the robot's own controller drives the legs"
                             );
                         }
@@ -664,7 +667,7 @@ impl<'r> RobotNode<'r> {
                     missing += 1;
                     match last_ref {
                         Some(r) if refs_missing_in_a_row == 1 => {
-                            eprintln!(
+                            gaitmix_ipc::say!(
                                 "[robot] tick {k}: no reference within {:.1} s ({} of its slots refused as corrupt so far): the step goes on from the last one",
                                 self.peer_timeout.as_secs_f64(),
                                 self.refs.corrupt()
@@ -672,7 +675,7 @@ impl<'r> RobotNode<'r> {
                             self.carried_on(&r, k)
                         }
                         _ => {
-                            eprintln!(
+                            gaitmix_ipc::say!(
                                 "[robot] tick {k}: the sequence manager is alive but sent no reference within {:.1} s, twice in a row ({} of its slots refused as corrupt): taken for hung; the run ends here",
                                 self.peer_timeout.as_secs_f64(),
                                 self.refs.corrupt()
@@ -786,7 +789,7 @@ impl<'r> RobotNode<'r> {
             report.sim_s = t + dt;
             k += 1;
             if self.status.due() {
-                eprintln!(
+                gaitmix_ipc::say!(
                     "[robot] t = {t:.1} s, {} steps, held {held}, late {late}, overruns {overruns}",
                     report.steps
                 );

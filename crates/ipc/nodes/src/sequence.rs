@@ -131,11 +131,12 @@ impl<'a> SequenceNode<'a> {
         if self.timing == Timing::Lockstep {
             let mut status = Status::new(Some(Duration::from_secs(2)));
             while self.answers.writers() == 0 {
+                gaitmix_ipc::signal::progress();
                 if gaitmix_ipc::signal::stop_requested() {
                     return Ok(false);
                 }
                 if status.due() {
-                    eprintln!("[sequence-manager] waiting for the generator");
+                    gaitmix_ipc::say!("[sequence-manager] waiting for the generator");
                 }
                 std::thread::sleep(Duration::from_millis(5));
             }
@@ -189,9 +190,12 @@ impl<'a> SequenceNode<'a> {
             }
         }
         if self.status.due() {
-            eprintln!(
+            gaitmix_ipc::say!(
                 "[sequence-manager] tick {}, {} steps queued, {} refused, {} requests unanswered",
-                self.next_tick, self.queued, self.counters.refused, self.unanswered
+                self.next_tick,
+                self.queued,
+                self.counters.refused,
+                self.unanswered
             );
         }
         Ok(!gaitmix_ipc::signal::stop_requested())
@@ -345,7 +349,11 @@ impl<'a> SequenceNode<'a> {
         if !self.start()? {
             return Ok(self.counters);
         }
-        while self.step(Duration::from_millis(100))? {}
+        // Each round marks progress for the stuck-loop watchdog (`gaitmix node`).
+        while {
+            gaitmix_ipc::signal::progress();
+            self.step(Duration::from_millis(100))?
+        } {}
         Ok(self.counters)
     }
 }

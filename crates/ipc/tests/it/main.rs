@@ -9,5 +9,6 @@ static ALLOC: CountingAlloc = CountingAlloc;
 
 mod bell;
 mod layout;
+mod lines;
 mod topics;
 mod wire;
