@@ -83,6 +83,7 @@
 //!
 //! Unknown keys are errors, so a typo never silently falls back to a default.
 
+use std::boxed::Box;
 use std::path::{Path, PathBuf};
 use std::string::{String, ToString};
 use std::vec::Vec;
@@ -92,6 +93,9 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde::Deserialize;
+
+mod urdf_place;
+pub use urdf_place::{UrdfOwner, UrdfPlace, UrdfProblem};
 
 use crate::model::{
     self, DEFAULT_CAPACITY, JointKind, Leg, Link, MAX_SENSORS, Model, ModelError, RobotModel,
@@ -111,8 +115,9 @@ pub enum LoadError {
     },
     /// The URDF is not well-formed or not a URDF.
     #[error(
-        "malformed URDF {path}: {}{source}",
-        if *truncated { "the text ends before </robot> (truncated?): " } else { "" }
+        "malformed URDF {path}: {}{}",
+        if *truncated { "the text ends before </robot> (truncated?): " } else { "" },
+        UrdfCause { at, source }
     )]
     Urdf {
         /// The file.
@@ -120,6 +125,10 @@ pub enum LoadError {
         /// The text does not end with `</robot>`: the XML parser's words for a text cut short
         /// ("No elements found", "Unexpected end of stream") do not say so.
         truncated: bool,
+        /// Where in the text the error is, when it could be found: urdf-rs says what is wrong
+        /// with an element but not where the element is. (Boxed: it is most of the variant's
+        /// size, and every `Result` of the loader carries the error.)
+        at: Option<Box<UrdfPlace>>,
         /// What the parser said.
         source: urdf_rs::UrdfError,
     },
@@ -757,8 +766,10 @@ pub fn load_robot_from_str_at(
     build(&cfg, &robot, urdf_path.to_path_buf(), urdf.to_string())
 }
 
-/// Parses a URDF text of at most [`MAX_URDF_BYTES`].
-fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot, LoadError> {
+/// Parses a URDF text of at most [`MAX_URDF_BYTES`], read from `path` (named in errors). An
+/// error of urdf-rs comes with its place in the text when it can be found
+/// ([`LoadError::Urdf`]'s `at`).
+pub fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot, LoadError> {
     if text.len() > MAX_URDF_BYTES {
         return Err(LoadError::UrdfTooLarge { len: text.len() });
     }
@@ -766,8 +777,31 @@ fn parse_urdf(text: &str, path: &Path) -> Result<urdf_rs::Robot, LoadError> {
         path: path.to_path_buf(),
         // A URDF that never closes its <robot> element is truncated.
         truncated: !text.trim_end().ends_with("</robot>"),
+        at: urdf_place::locate(text, &source.to_string()).map(Box::new),
         source,
     })
+}
+
+/// The end of [`LoadError::Urdf`]'s message: the place and what is wrong there, then urdf-rs's
+/// own words; or urdf-rs's words alone when the place is unknown.
+struct UrdfCause<'a> {
+    at: &'a Option<Box<UrdfPlace>>,
+    source: &'a urdf_rs::UrdfError,
+}
+
+impl core::fmt::Display for UrdfCause<'_> {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self.at {
+            Some(place) => {
+                let words = self.source.to_string();
+                // serde-xml-rs prefixes the errors of the types it reads with this; it tells a
+                // user nothing.
+                let words = words.strip_prefix("custom: ").unwrap_or(&words);
+                write!(f, "{place} (urdf-rs: {words})")
+            }
+            None => write!(f, "{}", self.source),
+        }
+    }
 }
 
 /// The link and joint names of a URDF, checked before the tree is walked: at most

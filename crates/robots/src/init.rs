@@ -712,7 +712,9 @@ pub fn propose_with(
     let text =
         gaitmix_core::load::read_text_at_most(urdf_path, gaitmix_core::load::MAX_URDF_BYTES as u64)
             .map_err(|e| InitError::Urdf(format!("{}: {e}", urdf_path.display())))?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| InitError::Urdf(e.to_string()))?;
+    // The loader's parse: its errors say where in the text urdf-rs's complaint is.
+    let robot = gaitmix_core::load::parse_urdf(&text, urdf_path)
+        .map_err(|e| InitError::Urdf(e.to_string()))?;
     let name = robot.name.clone();
     let tree = Tree::new(robot, urdf_path)?;
     let root_index = tree

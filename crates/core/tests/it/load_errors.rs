@@ -36,6 +36,225 @@ fn truncated_urdf_is_a_urdf_error() {
     }
 }
 
+/// `line L, column C` (from 1, the column in characters) of the one occurrence of `needle` in
+/// `text`.
+fn place_of(text: &str, needle: &str) -> String {
+    assert_eq!(
+        text.matches(needle).count(),
+        1,
+        "`{needle}` is not once in the text"
+    );
+    let at = text.find(needle).expect("found above");
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    format!("line {line}, column {column}")
+}
+
+/// The message of the URDF error of `urdf` (loaded with the H6 config), checked to be located.
+fn located_urdf_error(urdf: &str) -> String {
+    match load(H6_ROBOT_TOML, urdf) {
+        Err(e @ LoadError::Urdf { at: Some(_), .. }) => e.to_string(),
+        other => panic!("expected a located LoadError::Urdf, got {other:?}"),
+    }
+}
+
+/// urdf-rs says what is wrong with an element but not where; the error says where the element
+/// is (line and column of the element, or of the attribute that is not numbers), which element
+/// and in which link or joint.
+#[test]
+fn urdf_errors_say_where_the_element_is() {
+    for (from, to, at, says) in [
+        // A mesh without its file, in the torso's visual.
+        (
+            r#"<box size="0.2505 0.394 0.454"/>"#,
+            "<mesh/>",
+            "<mesh/>",
+            r#"<mesh> in link "BODY" has no `filename` attribute (urdf-rs: missing field `filename`)"#,
+        ),
+        (
+            r#"<box size="0.125 0.068 0.1115"/>"#,
+            "<box/>",
+            "<box/>",
+            r#"<box> in link "LLEG_LINK0" has no `size` attribute (urdf-rs: missing field `size`)"#,
+        ),
+        (
+            r#"<joint name="LLEG_HIP_R" type="revolute">"#,
+            r#"<joint name="LLEG_HIP_R">"#,
+            r#"<joint name="LLEG_HIP_R">"#,
+            r#"<joint> "LLEG_HIP_R" has no `type` attribute (urdf-rs: missing field `type`)"#,
+        ),
+        (
+            r#"<mass value="1.98458"/>"#,
+            "<mass/>",
+            "<mass/>",
+            r#"<mass> in link "LLEG_LINK3" has no `value` attribute (urdf-rs: missing field `value`)"#,
+        ),
+        // Not numbers: the place is the attribute's.
+        (
+            r#"<box size="0.062 0.074 0.062"/>"#,
+            r#"<box size="0.062 a 0.062"/>"#,
+            r#"size="0.062 a 0.062""#,
+            r#"<box> in link "LLEG_LINK1" has size="0.062 a 0.062", not 3 numbers (urdf-rs: Wrong vector element count, expected 3 found 2 for [0.062 a 0.062])"#,
+        ),
+        (
+            r#"<origin xyz="-0.02 0 -0.25" rpy="0 0 0"/>"#,
+            r#"<origin xyz="-0.02 0 -0.25" rpy="0 x 0"/>"#,
+            r#"rpy="0 x 0""#,
+            r#"<origin> in joint "LLEG_KNEE_P" has rpy="0 x 0", not 3 numbers"#,
+        ),
+        (
+            r#"<mass value="1.98458"/>"#,
+            r#"<mass value="1.98x"/>"#,
+            r#"value="1.98x""#,
+            r#"<mass> in link "LLEG_LINK3" has value="1.98x", not a number (urdf-rs: invalid float literal)"#,
+        ),
+        // A limit without its velocity (which urdf-rs requires before URDF 1.2).
+        (
+            r#"<limit lower="0" upper="2.61799" effort="200" velocity="10"/>"#,
+            r#"<limit lower="0" upper="2.61799" effort="200"/>"#,
+            r#"<limit lower="0" upper="2.61799" effort="200"/>"#,
+            r#"<limit> in joint "LLEG_KNEE_P" has no `velocity` attribute"#,
+        ),
+        (
+            r#"<joint name="LLEG_HIP_R" type="revolute">"#,
+            r#"<joint name="LLEG_HIP_R" type="hinge">"#,
+            r#"type="hinge""#,
+            r#"<joint> "LLEG_HIP_R" has type="hinge", not one of revolute, continuous"#,
+        ),
+        (
+            r#"<origin xyz="-0.02 0 -0.25" rpy="0 0 0"/>"#,
+            r#"<origin xyz="-0.02 0 -0.25" rpy="0 0 0"/><origin/>"#,
+            "<origin/>",
+            r#"<origin> in joint "LLEG_KNEE_P" is the second of its kind here; urdf-rs reads one (urdf-rs: duplicate field `origin`)"#,
+        ),
+        // A visual's material is in its link.
+        (
+            r#"<material name="grey">"#,
+            "<material>",
+            "<material><color",
+            r#"<material> in link "BODY" has no `name` attribute"#,
+        ),
+        (
+            r#"<geometry><box size="0.126 0.105 0.317"/></geometry>"#,
+            "<geometry></geometry>",
+            "<geometry></geometry>",
+            r#"<geometry> in link "LLEG_LINK3" holds no shape"#,
+        ),
+    ] {
+        let urdf = edit(H6_URDF, from, to);
+        let message = located_urdf_error(&urdf);
+        let place = place_of(&urdf, at);
+        assert!(
+            message.contains(&format!("{place}: {says}")),
+            "{to}: expected `{place}: {says}` in `{message}`"
+        );
+    }
+    // A valid URDF that urdf-rs 0.10 refuses: a link's visuals on both sides of its inertial.
+    let urdf = edit(
+        H6_URDF,
+        "<link name=\"LLEG_LINK0\">\n    <inertial>",
+        "<link name=\"LLEG_LINK0\">\n    <visual name=\"first\"><geometry><sphere radius=\"0.01\"/></geometry></visual>\n    <inertial>",
+    );
+    let urdf = edit(
+        &urdf,
+        "</inertial>\n    <visual>\n      <origin xyz=\"-0.0175 0 0.02475\"",
+        "</inertial>\n    <visual name=\"second\">\n      <origin xyz=\"-0.0175 0 0.02475\"",
+    );
+    let message = located_urdf_error(&urdf);
+    let says = r#"<visual> in link "LLEG_LINK0" is apart from the earlier ones of its kind, after <inertial>; urdf-rs reads them only when they are adjacent (urdf-rs: duplicate field `visual`)"#;
+    let place = place_of(&urdf, r#"<visual name="second">"#);
+    assert!(
+        message.contains(&format!("{place}: {says}")),
+        "expected `{place}: {says}` in `{message}`"
+    );
+}
+
+/// The whole message, for a URDF of a few lines (urdf-rs's words were only ``custom: missing
+/// field `filename` ``).
+#[test]
+fn urdf_error_message_in_full() {
+    let urdf = r#"<robot name="r">
+  <link name="base_link">
+    <visual><geometry><mesh/></geometry></visual>
+  </link>
+</robot>
+"#;
+    let path = std::path::Path::new("/tmp/u/bad.urdf");
+    let result = std::panic::catch_unwind(|| {
+        gaitmix_core::load::load_robot_from_str_at(H6_ROBOT_TOML, urdf, path)
+    })
+    .expect("the loader panicked");
+    match result {
+        Err(e @ LoadError::Urdf { .. }) => assert_eq!(
+            e.to_string(),
+            "malformed URDF /tmp/u/bad.urdf: line 3, column 23: <mesh> in link \"base_link\" has no `filename` attribute (urdf-rs: missing field `filename`)"
+        ),
+        other => panic!("expected LoadError::Urdf, got {other:?}"),
+    }
+    // The column counts characters, not bytes, and the place is the first break in urdf-rs's
+    // order: a link's collisions after its visuals, every link before any joint.
+    let urdf = r#"<robot name="r">
+  <joint name="j" type="fixed"><parent link="Fuß"/><child link="b"/><origin rpy="a"/></joint>
+  <link name="Fuß"><collision><geometry><box size="1"/></geometry></collision><visual><geometry><box size="ä 1 1"/></geometry></visual></link>
+  <link name="b"/>
+</robot>
+"#;
+    let message = located_urdf_error(urdf);
+    assert!(
+        message
+            .contains(r#"line 3, column 102: <box> in link "Fuß" has size="ä 1 1", not 3 numbers"#),
+        "{message}"
+    );
+}
+
+/// A text that is not well-formed XML: where urdf-rs's XML reader says no position, roxmltree's
+/// is given.
+#[test]
+fn not_well_formed_urdf_says_where() {
+    let urdf = edit(H6_URDF, "    </inertial>\n    <visual>", "    <visual>");
+    let message = located_urdf_error(&urdf);
+    assert!(
+        message.contains("the XML is not well-formed: ")
+            && message.ends_with("(urdf-rs: Elements not properly nested)"),
+        "{message}"
+    );
+}
+
+/// Errors of another kind read as before: a URDF that urdf-rs reads but the loader refuses, and
+/// one whose urdf-rs error is not one the search knows (urdf-rs's URDF 1.2 checks name the joint).
+#[test]
+fn other_urdf_errors_are_unchanged() {
+    let urdf = edit(
+        H6_URDF,
+        r#"<joint name="LARM_GRIPPER" type="revolute">"#,
+        r#"<joint name="LARM_GRIPPER" type="prismatic">"#,
+    );
+    match load(H6_ROBOT_TOML, &urdf) {
+        Err(e @ LoadError::UnsupportedJoint { .. }) => assert_eq!(
+            e.to_string(),
+            "joint `LARM_GRIPPER` is of type prismatic; gaitmix supports revolute, continuous and fixed joints"
+        ),
+        other => panic!("expected UnsupportedJoint, got {other:?}"),
+    }
+    let urdf = edit(
+        &edit(
+            H6_URDF,
+            r#"<robot name="h6">"#,
+            r#"<robot name="h6" version="1.2">"#,
+        ),
+        r#"<limit lower="0" upper="2.61799""#,
+        r#"<limit lower="zero" upper="2.61799""#,
+    );
+    match load(H6_ROBOT_TOML, &urdf) {
+        Err(e @ LoadError::Urdf { at: None, .. }) => assert_eq!(
+            e.to_string(),
+            "malformed URDF <string>: joint [LLEG_KNEE_P]: lower value (zero) is not a valid float"
+        ),
+        other => panic!("expected an unlocated LoadError::Urdf, got {other:?}"),
+    }
+}
+
 #[test]
 fn five_leg_joints_is_leg_not_six_dof() {
     let cfg = edit(H6_ROBOT_TOML, r#", "LLEG_ANKLE_R"]"#, "]");
