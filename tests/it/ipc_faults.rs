@@ -577,6 +577,34 @@ fn launch_with_a_stopped_at(
     (status, stderr, r, took)
 }
 
+/// The sequence manager stopped for 1 s across the end of the step the robot has on (real
+/// time): the robot goes on with what the sequence manager plays next (the generator's answer
+/// for the next step, or the stopping steps), so the walk goes on smoothly when its references
+/// come again. Holding the step's last sample instead tilted the torso 5.8 deg at 2.35 s.
+#[test]
+fn a_sequence_manager_stopped_across_a_steps_end_leaves_the_walk_going_on_smoothly() {
+    let mut lines = Vec::new();
+    for at in [1.2, 2.35] {
+        let (status, stderr, report, _) = launch_with_a_stopped_at(
+            "sequence-manager",
+            true,
+            Duration::from_secs_f64(at),
+            Some(Duration::from_secs(1)),
+            &format!("-x{}", (at * 100.0) as u32),
+        );
+        let r = report.expect("the robot's report");
+        let tilt = r["max_tilt_deg"].as_f64().expect("tilt");
+        lines.push(format!(
+            "stopped at {at} s: {} tilt {tilt:.2} deg",
+            r["end"]
+        ));
+        assert!(status.success(), "{stderr}");
+        assert_eq!(r["fell"], false, "{r}");
+        assert!(tilt < 2.0, "{}", lines.join("\n"));
+    }
+    println!("{}", lines.join("\n"));
+}
+
 /// A module frozen for good (SIGSTOP, never resumed: as a deadlocked or starved process, alive
 /// and silent) ends the launch within 5 s with an error naming it, the robot standing; launch
 /// waited forever before. One module in lockstep, one in real time.

@@ -16,17 +16,19 @@ use std::time::{Duration, Instant};
 
 use gaitmix_core::controller::{Controller, ControllerParams};
 use gaitmix_core::load::LoadedRobot;
+use gaitmix_core::pose::GroundPose;
 use gaitmix_ipc::msg::{
-    FrameMsg, Header, JointTargetsMsg, MAX_JOINTS, MAX_LINKS, MAX_POLYGON, ReferenceMsg,
-    SensorsMsg, StepEventMsg, TickMsg, event, ref_flags, step_kind,
+    FrameMsg, Header, JointTargetsMsg, MAX_JOINTS, MAX_LINKS, MAX_POLYGON, MixedStepMsg,
+    ReferenceMsg, SensorsMsg, StepEventMsg, TickMsg, event, outcome, ref_flags, step_kind,
 };
 use gaitmix_ipc::topic::{
-    FrameStreamWriter, JointTargetsReader, LoggerStatusReader, RING, ReferenceStreamReader,
-    SensorsWriter, StepEventStreamReader, StepEventStreamWriter, TickWriter,
+    FrameStreamWriter, JointTargetsReader, LoggerStatusReader, MixedStepReader, RING,
+    ReferenceStreamReader, SensorsWriter, StepEventStreamReader, StepEventStreamWriter, TickWriter,
 };
 use gaitmix_ipc::{Bell, Ipc, TimerFd, bells, clock, topics, wire};
 use gaitmix_mixer::footprint::Rejected;
 use gaitmix_mixer::mix::Patterns;
+use gaitmix_mixer::step::Step;
 use gaitmix_sim::book::BookEvent;
 use gaitmix_sim::closed_loop::LoopConfig;
 use gaitmix_sim::plant::{Plant, initial_posture};
@@ -181,6 +183,11 @@ pub struct RobotNode<'r> {
     planner_events: StepEventStreamReader,
     frames: FrameStreamWriter,
     logger: LoggerStatusReader,
+    /// The generator's answers to the sequence manager (read, never waited on), the newest
+    /// two: what the sequence manager plays after the step the robot has on, should its
+    /// references stop coming ([`RobotNode::carried_on`]).
+    mixed: MixedStepReader,
+    answers: [Option<MixedStepMsg>; 2],
     targets_waiter: Waiter,
     /// Its bell, rung by the balancer with the targets (real time), and the balancer's, rung
     /// with the sensors.
@@ -215,6 +222,7 @@ impl<'r> RobotNode<'r> {
         let planner_events = StepEventStreamReader::open_unwoken(&ipc, topics::PLANNER_EVENTS)?;
         let frames = FrameStreamWriter::open(&ipc, topics::FRAMES)?;
         let logger = LoggerStatusReader::open(&ipc, topics::LOGGER)?;
+        let mixed = MixedStepReader::open_unwoken(&ipc, topics::MIXED_STEP)?;
         let targets_waiter = Waiter::new(&[targets.fd()])?;
         let bell = Bell::open(&node.ns, bells::ROBOT)?;
         let balancer_bell = Bell::open(&node.ns, bells::BALANCER)?;
@@ -244,6 +252,8 @@ impl<'r> RobotNode<'r> {
             planner_events,
             frames,
             logger,
+            mixed,
+            answers: [None; 2],
             targets_waiter,
             bell,
             balancer_bell,
@@ -337,11 +347,80 @@ impl<'r> RobotNode<'r> {
         let Ok(step) = wire::step_of(&r.step, &self.patterns) else {
             return out;
         };
-        let last = (r.step.samples as usize).saturating_sub(1);
-        let i = (r.index as usize).saturating_add(ahead as usize).min(last);
-        out.body = wire::body(&step.sample(&self.patterns, i));
-        out.index = i as u64;
+        let last = step.samples.saturating_sub(1);
+        let i = (r.index as usize).saturating_add(ahead as usize);
+        out.index = i.min(last) as u64;
+        if i < last {
+            out.body = wire::body(&step.sample(&self.patterns, i));
+            return out;
+        }
+        // Past the step's end (its last sample is the next step's first): on with what the
+        // sequence manager plays next, so that when its references come again they go on
+        // from where the robot is. That is the generator's answer for the next step if it came
+        // (a step that starts where this one lands), else the stopping steps that came with
+        // this step (Section 6.3: the sequence manager plays them when no step came in time);
+        // the last sample held when neither is known.
+        let mut j = i - last;
+        let mut next = [None, None, None];
+        self.what_follows(&step, &mut next);
+        let mut body = step.sample(&self.patterns, last);
+        for s in next.iter().flatten() {
+            let end = s.samples.saturating_sub(1);
+            body = s.sample(&self.patterns, j.min(end));
+            if j < end {
+                break;
+            }
+            j -= end;
+        }
+        out.body = wire::body(&body);
         out
+    }
+
+    /// Keeps the newest two of the generator's answers (one read of the topic's head per
+    /// tick; a new answer, about one per step, is checked and copied).
+    fn note_answers(&mut self) {
+        if let Some(a) = self.mixed.take() {
+            self.answers = [Some(a), self.answers[0]];
+        }
+    }
+
+    /// The steps the sequence manager plays after `step`, into `next`: the answer that
+    /// starts where `step` lands and the stopping steps after that answer, or the stopping
+    /// steps that came with `step` itself; none when neither answer is known.
+    fn what_follows(&self, step: &Step, next: &mut [Option<Step>; 3]) {
+        let p = &self.patterns;
+        let lands = step.landing();
+        let same = |a: GroundPose, b: GroundPose| {
+            (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9 && (a.yaw - b.yaw).abs() < 1e-9
+        };
+        let made = |a: &MixedStepMsg| a.outcome == outcome::STEP;
+        for a in self.answers.iter().flatten().filter(|a| made(a)) {
+            if let Ok(s) = wire::step_of(&a.step, p)
+                && s.swing == step.swing.other()
+                && same(s.stance, lands)
+            {
+                next[0] = Some(s);
+                if let Ok(stop) = wire::stopping_of(&a.stopping, p) {
+                    next[1] = stop.steps[0];
+                    next[2] = stop.steps[1];
+                }
+                return;
+            }
+        }
+        for a in self.answers.iter().flatten().filter(|a| made(a)) {
+            if let Ok(s) = wire::step_of(&a.step, p)
+                && s.swing == step.swing
+                && same(s.stance, step.stance)
+                && same(s.end, step.end)
+                && s.samples == step.samples
+            {
+                if let Ok(stop) = wire::stopping_of(&a.stopping, p) {
+                    next[0] = stop.steps[0];
+                    next[1] = stop.steps[1];
+                }
+                return;
+            }
+        }
     }
 
     fn wait_peers(&mut self) -> bool {
@@ -632,7 +711,9 @@ impl<'r> RobotNode<'r> {
             }
             // The sequence manager computes tick k + 1 while this one steps.
             self.publish_tick(k, &plant, false)?;
-            // The reference of tick k (bookkeeping, figures, the frame).
+            // The reference of tick k (bookkeeping, figures, the frame); the generator's
+            // answers, for a gap in the references.
+            self.note_answers();
             let got = self.reference(k, &mut last_ref)?;
             let mut r = match got {
                 Reference::Got(r) => {
