@@ -221,22 +221,11 @@ fn not_well_formed_urdf_says_where() {
     );
 }
 
-/// Errors of another kind read as before: a URDF that urdf-rs reads but the loader refuses, and
-/// one whose urdf-rs error is not one the search knows (urdf-rs's URDF 1.2 checks name the joint).
+/// An urdf-rs error the search does not know reads as before (urdf-rs's URDF 1.2 checks name
+/// the joint themselves); a URDF that urdf-rs reads but the loader refuses:
+/// `prismatic_joint_is_unsupported`.
 #[test]
 fn other_urdf_errors_are_unchanged() {
-    let urdf = edit(
-        H6_URDF,
-        r#"<joint name="LARM_GRIPPER" type="revolute">"#,
-        r#"<joint name="LARM_GRIPPER" type="prismatic">"#,
-    );
-    match load(H6_ROBOT_TOML, &urdf) {
-        Err(e @ LoadError::UnsupportedJoint { .. }) => assert_eq!(
-            e.to_string(),
-            "joint `LARM_GRIPPER` is of type prismatic; gaitmix supports revolute, continuous and fixed joints"
-        ),
-        other => panic!("expected UnsupportedJoint, got {other:?}"),
-    }
     let urdf = edit(
         &edit(
             H6_URDF,
