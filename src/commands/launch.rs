@@ -101,6 +101,30 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     gaitmix_ipc::signal::install();
     let robot = gaitmix::robots::load(args.common.robot.as_deref()).context("loading the robot")?;
     let ns = namespace(args.run.ns.as_deref(), robot.model.name.as_str())?;
+    // The run's time limit, checked here as `sim` checks it (a NaN, a zero, a timeline that
+    // never stops the walk are refused before any node starts), and given to every node. The
+    // inputs are checked before the namespace is touched: a refused launch leaves no file in
+    // /dev/shm.
+    let sc = gaitmix::mixer::scenario::Scenario::read(&args.scenario)
+        .with_context(|| format!("scenario {}", args.scenario.display()))?;
+    let max_s = super::node::time_limit(&sc, &args.scenario, &robot.model.params, args.run.max_s)?;
+    // No output over an input: the log (and its picture), the report, the pid file.
+    let read = super::inputs(
+        args.common.robot.as_deref(),
+        Some(&robot),
+        args.common.library.as_deref(),
+        &[&args.scenario],
+    );
+    for out in [
+        args.common.log.as_ref(),
+        args.run.report.as_ref(),
+        args.pids.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    {
+        super::refuse_input(out, &read)?;
+    }
     // A run of this namespace must not be alive; the files of a killed one are removed here.
     // Files no process maps are left over whatever they hold (a killed run's, or garbage that
     // iceoryx2 would wait on forever): removed before iceoryx2 reads any of them.
@@ -126,28 +150,6 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         if !peers.dead.is_empty() {
             gaitmix_ipc::say!("[launch] cleaned up after a killed run: {:?}", peers.dead);
         }
-    }
-    // The run's time limit, checked here as `sim` checks it (a NaN, a zero, a timeline that
-    // never stops the walk are refused before any node starts), and given to every node.
-    let sc = gaitmix::mixer::scenario::Scenario::read(&args.scenario)
-        .with_context(|| format!("scenario {}", args.scenario.display()))?;
-    let max_s = super::node::time_limit(&sc, &args.scenario, &robot.model.params, args.run.max_s)?;
-    // No output over an input: the log (and its picture), the report, the pid file.
-    let read = super::inputs(
-        args.common.robot.as_deref(),
-        Some(&robot),
-        args.common.library.as_deref(),
-        &[&args.scenario],
-    );
-    for out in [
-        args.common.log.as_ref(),
-        args.run.report.as_ref(),
-        args.pids.as_ref(),
-    ]
-    .into_iter()
-    .flatten()
-    {
-        super::refuse_input(out, &read)?;
     }
     let exe = std::env::current_exe().context("finding the gaitmix binary")?;
     let mut base: Vec<String> = vec![

@@ -211,6 +211,36 @@ fn numbers_out_of_range_are_refused_with_their_name() {
     }
 }
 
+/// A launch refused for its inputs (a time limit out of range, a timeline that never stops)
+/// touches no shared memory: it left its namespace's `global_mgmt` file in /dev/shm.
+#[test]
+fn a_refused_launch_leaves_no_shared_memory_file() {
+    let dir = std::env::temp_dir().join(format!("gaitmix-it-{}-refused", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("scratch");
+    let endless = dir.join("endless.toml");
+    std::fs::write(
+        &endless,
+        "first = \"left\"\n[[input]]\nt_s = 0.0\nforward = 0.5\n",
+    )
+    .expect("scenario");
+    let forward = root().join("examples/forward.toml");
+    let ns = format!("it-{}-refused", std::process::id());
+    let cases: [(Vec<&str>, &str); 2] = [
+        (
+            vec!["launch", p(&forward), "--max-s", "0", "--ns", &ns],
+            "--max-s 0",
+        ),
+        (vec!["launch", p(&endless), "--ns", &ns], "never ends"),
+    ];
+    for (args, says) in cases {
+        let out = gaitmix(&args);
+        assert_fails(&out, 1, &[says], &args.join(" "));
+        let left = gaitmix_ipc::Namespace::new(&ns).expect("ns").files();
+        assert!(left.is_empty(), "{}: files left {left:?}", args.join(" "));
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A scenario longer than the limit was cut at 600 s (`run`) or 300 s (`sim`) without a word:
 /// refused before it runs, unless `--max-s` asks for the cut, which is then warned about.
 #[test]

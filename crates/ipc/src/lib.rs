@@ -13,7 +13,7 @@
 //! | [`poll`], [`timer`] | an allocation-free epoll over the readers' wake-ups, the 1 ms timerfd |
 //! | [`bell`] | a futex wake-up in shared memory for the 1 ms round trip (robot → balancer → robot) |
 //! | [`alloc_count`] | a counting allocator for the no-allocation tests |
-//! | [`say`], [`signal`] | status lines that stay whole on a shared standard error; signals, memory faults and the stuck-loop watchdog |
+//! | [`mod@say`], [`signal`] | status lines that stay whole on a shared standard error; signals, memory faults and the stuck-loop watchdog |
 //!
 //! Every iceoryx2 generic is instantiated in this crate, behind concrete types (`SensorsWriter`,
 //! `ReferenceReader`, …): a crate that uses them compiles no iceoryx2 code of its own.

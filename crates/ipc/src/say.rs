@@ -84,7 +84,7 @@ pub fn line(args: fmt::Arguments<'_>) {
     line_to(libc::STDERR_FILENO, args);
 }
 
-/// `eprintln!` that writes its line whole ([`line`]): for status lines of processes that share
+/// `eprintln!` that writes its line whole ([`fn@line`]): for status lines of processes that share
 /// a standard error.
 #[macro_export]
 macro_rules! say {
