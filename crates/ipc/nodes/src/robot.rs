@@ -393,33 +393,35 @@ impl<'r> RobotNode<'r> {
         let same = |a: GroundPose, b: GroundPose| {
             (a.x - b.x).abs() < 1e-9 && (a.y - b.y).abs() < 1e-9 && (a.yaw - b.yaw).abs() < 1e-9
         };
-        let made = |a: &MixedStepMsg| a.outcome == outcome::STEP;
-        for a in self.answers.iter().flatten().filter(|a| made(a)) {
-            if let Ok(s) = wire::step_of(&a.step, p)
-                && s.swing == step.swing.other()
-                && same(s.stance, lands)
-            {
+        // Each answer decoded once; the next step wins over this step's own stopping steps.
+        let mut own = None;
+        for a in self.answers.iter().flatten() {
+            if a.outcome != outcome::STEP {
+                continue;
+            }
+            let Ok(s) = wire::step_of(&a.step, p) else {
+                continue;
+            };
+            let stop = wire::stopping_of(&a.stopping, p).ok();
+            if s.swing == step.swing.other() && same(s.stance, lands) {
                 next[0] = Some(s);
-                if let Ok(stop) = wire::stopping_of(&a.stopping, p) {
+                if let Some(stop) = stop {
                     next[1] = stop.steps[0];
                     next[2] = stop.steps[1];
                 }
                 return;
             }
-        }
-        for a in self.answers.iter().flatten().filter(|a| made(a)) {
-            if let Ok(s) = wire::step_of(&a.step, p)
-                && s.swing == step.swing
+            let is_this = s.swing == step.swing
                 && same(s.stance, step.stance)
                 && same(s.end, step.end)
-                && s.samples == step.samples
-            {
-                if let Ok(stop) = wire::stopping_of(&a.stopping, p) {
-                    next[0] = stop.steps[0];
-                    next[1] = stop.steps[1];
-                }
-                return;
+                && s.samples == step.samples;
+            if is_this {
+                own = stop;
             }
+        }
+        if let Some(stop) = own {
+            next[0] = stop.steps[0];
+            next[1] = stop.steps[1];
         }
     }
 
