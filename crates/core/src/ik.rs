@@ -162,9 +162,7 @@ fn analytic<const N: usize>(
     let p_ankle = sole.translation.vector - r_foot * g.sole;
     let p_hip = torso.translation.vector + r_torso * g.hip;
     let r = r_foot.transpose() * (p_hip - p_ankle);
-    let (t, s) = (g.thigh, g.shank);
-    let a = libm::hypot(t[0], t[1]);
-    let b = libm::hypot(s[0], s[1]);
+    let (a, b) = (g.lengths.thigh, g.lengths.shank);
     let d = r.norm();
     let cos_knee = (d * d - a * a - b * b) / (2.0 * a * b);
     let reach = IkError::OutOfReach {
@@ -175,7 +173,7 @@ fn analytic<const N: usize>(
     if !(cos_knee.abs() <= 1.0 + 1e-12) || r.y == 0.0 && r.z == 0.0 {
         return Err(reach);
     }
-    let phi = libm::atan2(t[0] * s[1] - t[1] * s[0], t[0] * s[0] + t[1] * s[1]);
+    let phi = g.lengths.phi;
     let bend = libm::acos(cos_knee.clamp(-1.0, 1.0));
     let lim = limits(model, side);
     // Knee-forward branch first; the other branch only if the first breaks a limit.

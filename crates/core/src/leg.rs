@@ -59,6 +59,48 @@ pub struct LegAnalytic {
     pub signs: [f64; 6],
     /// Sole frame in the foot (ankle-roll) link frame, m; its rotation is the identity.
     pub sole: Vector3<f64>,
+    /// What the knee's closed form takes from the fixed geometry alone, made once with the leg
+    /// (the IK of every sample and every control cycle reads them): `|t|`, `|s|` and the knee
+    /// angle `φ` at which thigh and shank line up ([`LegAnalytic::new`]).
+    pub lengths: KneeGeometry,
+}
+
+/// The knee's fixed geometry for the closed form of [`crate::ik`]: `|t|`, `|s|` and
+/// `φ = atan2(t_x s_z − t_z s_x, t_x s_x + t_z s_z)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KneeGeometry {
+    /// Thigh length `|t|`, m.
+    pub thigh: f64,
+    /// Shank length `|s|`, m.
+    pub shank: f64,
+    /// `φ`, rad.
+    pub phi: f64,
+}
+
+impl LegAnalytic {
+    /// The leg of hip point `hip`, thigh `thigh` and shank `shank` ((x, z), m), joint signs
+    /// `signs` and sole point `sole`, with its [`KneeGeometry`].
+    pub fn new(
+        hip: Vector3<f64>,
+        thigh: [f64; 2],
+        shank: [f64; 2],
+        signs: [f64; 6],
+        sole: Vector3<f64>,
+    ) -> Self {
+        let (t, s) = (thigh, shank);
+        LegAnalytic {
+            hip,
+            thigh,
+            shank,
+            signs,
+            sole,
+            lengths: KneeGeometry {
+                thigh: libm::hypot(t[0], t[1]),
+                shank: libm::hypot(s[0], s[1]),
+                phi: libm::atan2(t[0] * s[1] - t[1] * s[0], t[0] * s[0] + t[1] * s[1]),
+            },
+        }
+    }
 }
 
 /// One leg: six joints from the torso to the foot, and the sole frames.

@@ -16,7 +16,7 @@ use core::fmt;
 use nalgebra::{Isometry3, Matrix3, Point3, Vector3};
 
 use crate::hash::{FNV_OFFSET, fnv1a64};
-pub use crate::leg::{Leg, LegAnalytic, MAX_SENSORS, Side};
+pub use crate::leg::{KneeGeometry, Leg, LegAnalytic, MAX_SENSORS, Side};
 use crate::params::{ParamError, validate_params};
 pub use crate::params::{RobotParams, SoleRect};
 
@@ -454,13 +454,13 @@ impl<const N: usize> Model<N> {
         if leg.sole.rotation.angle() > TOL {
             return None;
         }
-        Some(LegAnalytic {
-            hip: t(0),
-            thigh: [thigh.x, thigh.z],
-            shank: [shank.x, shank.z],
+        Some(LegAnalytic::new(
+            t(0),
+            [thigh.x, thigh.z],
+            [shank.x, shank.z],
             signs,
-            sole: leg.sole.translation.vector,
-        })
+            leg.sole.translation.vector,
+        ))
     }
 
     /// True once [`Model::finish`] has validated the model.

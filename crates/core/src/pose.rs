@@ -14,7 +14,7 @@
 //!
 //! Frames follow REP-103 (x forward, y left, z up); yaw is counter-clockwise about z.
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Quaternion, SimdComplexField, Translation3, UnitQuaternion};
 
 use crate::model::Side;
 
@@ -97,6 +97,21 @@ impl GroundPose {
     }
 }
 
+/// `UnitQuaternion::from_euler_angles(0.0, 0.0, yaw)` bit for bit, with one sine and cosine
+/// instead of three: nalgebra's products and sums with the roll's and pitch's `(sin 0, cos 0) =
+/// (+0, 1)` written out, the factors of one dropped (exact) and the products with `+0` kept, so
+/// every component, the signs of its zeros included, is the same number.
+pub fn yaw_rotation(yaw: f64) -> UnitQuaternion<f64> {
+    let (sy, cy) = SimdComplexField::simd_sin_cos(yaw * 0.5);
+    let (zero_cy, zero_sy) = (0.0 * cy, 0.0 * sy);
+    UnitQuaternion::new_unchecked(Quaternion::new(
+        cy + zero_sy,
+        zero_cy - zero_sy,
+        zero_cy + zero_sy,
+        sy - zero_cy,
+    ))
+}
+
 /// A level pose in space: position x, y, z (m) and yaw (rad), no roll or pitch.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct LevelPose {
@@ -120,7 +135,7 @@ impl LevelPose {
     pub fn iso(&self) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::new(self.x, self.y, self.z),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, self.yaw),
+            yaw_rotation(self.yaw),
         )
     }
 

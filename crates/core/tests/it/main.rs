@@ -7,6 +7,7 @@ mod h6_model;
 mod ik_roundtrip;
 mod load_errors;
 mod mirror;
+mod same_bits;
 mod sole;
 mod support;
 mod urdf_export;
