@@ -596,6 +596,9 @@ class WalkReport:
     velocity_ticks: dict[str, int] = field(default_factory=dict)
     sim_s: float = 0.0
     wall_s: float = 0.0
+    #: Footprints moved by push stepping (``push_stepping=True``): (tick time s, the footprint
+    #: asked, the footprint made, each (forward mm, sideward mm, turn deg)).
+    captured: list = field(default_factory=list)
 
     def worst_joints(self, n: int = 3) -> list[tuple[str, int, int]]:
         """The ``n`` joints that spent the most steps at a limit (torque and velocity steps
@@ -667,7 +670,7 @@ SUPPORT_NAMES = ("both", "left", "right")
 
 
 def _walk_in_rust(sim, walker, controller, tick, max_s, delay, threshold, fall_height, pushes,
-                  progress, log, report: WalkReport) -> WalkReport:
+                  progress, log, report: WalkReport, push_stepping: bool = False) -> WalkReport:
     """``walk``'s loop stepped from Rust (``gaitmix.MujocoLoop.run``), its figures in ``report``
     and its ticks in the CSV ``log``."""
     dt = walker.dt
@@ -676,7 +679,7 @@ def _walk_in_rust(sim, walker, controller, tick, max_s, delay, threshold, fall_h
     start = time.perf_counter()
     r = sim.rust_loop().run(
         walker, controller, tick, int(round(max_s / dt)), delay, threshold, fall_height,
-        FALL_TILT_DEG, pushes, progress=progress, log=log is not None,
+        FALL_TILT_DEG, pushes, progress=progress, log=log is not None, push_stepping=push_stepping,
     )
     report.wall_s = time.perf_counter() - start
     report.footprints = [Footprint(index=i, foot=foot, kind=kind, commanded=c, achieved=a)
@@ -687,6 +690,7 @@ def _walk_in_rust(sim, walker, controller, tick, max_s, delay, threshold, fall_h
         setattr(report, key, r[key])
     names = sim.joint_names
     report.rejected = walker.rejected
+    report.captured = list(r["captured"])
     report.torque_ticks = {n: int(c) for n, c in zip(names, r["torque_ticks"])}
     report.velocity_ticks = {n: int(c) for n, c in zip(names, r["velocity_ticks"])}
     errors = r["errors"].tolist()
@@ -714,6 +718,7 @@ def walk(
     progress=None,
     library: Path | str | None = None,
     engine: str = "rust",
+    push_stepping: bool = False,
 ) -> WalkReport:
     """Plays ``scenario`` on the robot of ``robot_toml`` in MuJoCo with the gaitmix controller
     in the loop (its balancer from robot.toml ``[balancer]``; ``balancer=False``: off) and
@@ -725,9 +730,14 @@ def walk(
     ``library``: the robot's pattern library (folder or file; None: the built-in H6 library).
     ``engine``: "rust" steps the loop from Rust (``gaitmix.MujocoLoop``, MuJoCo's own functions
     on its arrays in place: the physics' speed); "python", the same loop in Python, tick by tick
-    through ``MujocoRobot.step`` and ``foot_wrench`` (the reference the tests compare with)."""
+    through ``MujocoRobot.step`` and ``foot_wrench`` (the reference the tests compare with).
+    ``push_stepping``: step to catch a push, as ``gaitmix sim --push-stepping`` does (the step
+    planner moves the next footprints from the capture point of the torso's lean; the moves in
+    ``WalkReport.captured``); the Rust loop only."""
     if engine not in ("rust", "python"):
         raise ValueError(f"engine: \"rust\" or \"python\", not {engine!r}")
+    if push_stepping and engine != "rust":
+        raise ValueError("push_stepping runs in the loop stepped from Rust (engine=\"rust\") only")
     robot = gaitmix.Robot(robot_toml)
     walker = gaitmix.Walker(robot, library=library, scenario=scenario)
     dt = walker.dt
@@ -758,7 +768,7 @@ def walk(
     delay = int(round(settings.sensor_delay_ms * 1e-3 / dt))
     if engine == "rust":
         return _walk_in_rust(sim, walker, controller, tick, max_s, delay, threshold,
-                             FALL_HEIGHT * nominal_height, pushes, progress, log, report)
+                             FALL_HEIGHT * nominal_height, pushes, progress, log, report, push_stepping)
     readings = deque([(wrenches, sim.torso_quat(), sim.torso_rate(), sim.q())], maxlen=delay + 1)
     writer = None
     log_file = open(log, "w", newline="") if log is not None else None

@@ -86,7 +86,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--steps", action="store_true", help="also print every step's footprint")
     ap.add_argument("--engine", choices=("rust", "python"), default="rust",
                     help="step the loop from Rust (default) or in Python, the reference (the same figures, ~4x slower)")
+    ap.add_argument("--push-stepping", action="store_true",
+                    help="step to catch a push (the scenario's [[push]] entries), as `gaitmix sim --push-stepping` does")
     a = ap.parse_args(argv)
+    if a.push_stepping and a.engine != "rust":
+        ap.error("--push-stepping runs in the loop stepped from Rust (--engine rust) only")
     if not (a.friction > 0 and a.seconds > 0):
         ap.error("--friction and --seconds must be positive")
     path = mujoco_h6.ROOT / "examples" / "demo.toml" if a.demo else a.scenario
@@ -102,7 +106,7 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as e:
         ap.error(str(e))
     r = mujoco_h6.walk(scenario, a.robot, balancer=not a.no_balancer, settings=settings, max_s=a.seconds,
-                       log=a.log, library=a.library, engine=a.engine)
+                       log=a.log, library=a.library, engine=a.engine, push_stepping=a.push_stepping)
     name = f"{path.stem}{' no balancer' if a.no_balancer else ''}{f' mu {a.friction:g}' if a.friction != 1 else ''}"
     if a.mass_error or a.com_error_mm or a.sensor_delay_ms:
         name += f" err s{a.seed}"
@@ -117,6 +121,9 @@ def main(argv: list[str] | None = None) -> int:
     print_saturation([(name, r)])
     for index, fp, why in r.rejected:
         print(f"refused footprint {index} {fp}: {why}")
+    for t, asked, made in r.captured:
+        to = "kept (at the limits)" if made == asked else f"moved to ({made[0]:+.1f}, {made[1]:+.1f} mm, {made[2]:+.1f} deg)"
+        print(f"push stepping at {t:.3f} s: footprint ({asked[0]:+.1f}, {asked[1]:+.1f} mm, {asked[2]:+.1f} deg) {to}")
     if r.ik_failures:
         print(f"{r.ik_failures} controller cycles without an IK solution")
     return 1 if r.fell else 0

@@ -4,6 +4,7 @@ x modes, one Ray task per run; writes push_sweep.csv, push_sweep.md and push_swe
     python examples/push_sweep.py --out sweep                          # a local Ray, 2 workers
     python examples/push_sweep.py --out sweep --workers 1 --modes balancer
     python examples/push_sweep.py --out sweep --directions 0,90 --forces 100:400:100 --seeds 2
+    python examples/push_sweep.py --out sweep --scaling 1,2 --forces 150:400:50   # 1 vs 2 workers
     python examples/push_sweep.py --out sweep --address auto           # a cluster this machine is in
     python examples/push_sweep.py --out sweep --address ray://head:10001   # a remote cluster (Ray Client)
 
@@ -19,6 +20,12 @@ The step durations come from ``gaitmix.Walker`` (H6: Start 1.2 s, then 1.0 s ste
 starts in [3.2, 4.2) s). Fell: the simulation's own test (torso below 80 % of its height or
 tilted over 15 degrees).
 
+Engines (``--engine``): ``rapier``, ``gaitmix.simulate``'s closed loop (the default); ``mujoco``,
+the same walk and push as a scenario (``[[step]]`` and ``[[push]]`` entries) played by
+``examples/mujoco_h6.py``'s ``walk`` (MuJoCo, the loop stepped from Rust, torques clamped), which
+needs the ``mujoco`` package beside gaitmix (on a cluster: on every node, with this repository's
+``examples/`` at the same path).
+
 Modes: ``balancer``, the online balancer alone (``push_stepping`` not passed: its default,
 False); ``stepping``, ``gaitmix.simulate(..., push_stepping=True)``, where the step planner
 moves the next footprint from the capture point when pushed. A gaitmix without the keyword
@@ -33,8 +40,15 @@ push_sweep.csv one row per run. Each file is written whole or not at all (a temp
 ``--out``, then renamed).
 
 Ray: without ``--address`` the script starts a single-node Ray on this machine with
-``ray.init(num_cpus=WORKERS, include_dashboard=False)`` and stops it at the end; each task takes
-one CPU, so WORKERS runs go at once. (Ray's processes listen on ports of their choosing on every
+``ray.init(num_cpus=WORKERS, include_dashboard=False)`` and stops it at the end. The runs go to
+Ray in batches, one task per batch (``--batch`` runs each; by default enough batches for four
+per CPU, so a worker that draws short runs takes another batch instead of idling at the end),
+each task one CPU, so WORKERS batches go at once; batch k holds runs k, k + B, k + 2B, ... of
+the sweep's order, so each mixes pushes that fall at once with walks that play out. Every run's
+own wall time inside its worker is kept (the CSV's ``run_s``); the table says the per-run cost
+(median and mean wall seconds per run, simulated seconds per wall second) beside the sweep's
+wall time. ``--scaling 1,2`` runs the same sweep once per worker count, one after another, and
+reports each wall time and the speed-up over the first (the files are those of the last). (Ray's processes listen on ports of their choosing on every
 interface and address each other by the machine's own IP: Ray turns 127.0.0.1 into it.) That is what "Ray's local mode" means
 for the tests (crates/py/tests/test_push_sweep.py, one CPU): the real scheduler, worker
 processes and object store, on one machine. Ray's old serial in-process mode
@@ -43,7 +57,7 @@ processes and object store, on one machine. Ray's old serial in-process mode
 many at once as it has CPUs; every node needs the same gaitmix installed in its Python, since a
 task calls ``gaitmix.simulate``. The local Ray's usage statistics are off
 (``RAY_USAGE_STATS_ENABLED=0``, unless set otherwise in the environment). Prints a progress line
-per finished run, then the sweep's wall time and the worker count; exits with 2 on a bad
+per finished batch, then the sweep's wall time and the worker count; exits with 2 on a bad
 argument.
 """
 
@@ -65,11 +79,16 @@ from xml.sax.saxutils import escape
 import gaitmix
 
 MODES = ("balancer", "stepping")
+ENGINES = ("rapier", "mujoco")
+#: This file's folder: examples/mujoco_h6.py beside it plays the MuJoCo runs.
+EXAMPLES = str(Path(__file__).resolve().parent)
 #: Steps that let the walk settle before the pushed one (the Start and two Normal steps).
 SETTLE_STEPS = 3
 #: Longest simulated run, s (a walk of --steps ends by itself well before).
 MAX_S = 120.0
-CSV_COLUMNS = ("mode", "direction_deg", "force_n", "seed", "push_t_s", "fell", "fell_at_s", "steps", "sim_s")
+CSV_COLUMNS = ("mode", "direction_deg", "force_n", "seed", "push_t_s", "fell", "fell_at_s", "steps", "sim_s", "run_s")
+#: Batches per CPU when --batch is not given.
+BATCHES_PER_CPU = 4
 
 
 class Case(NamedTuple):
@@ -87,6 +106,8 @@ class Case(NamedTuple):
     """Of the push, s."""
     steps: int
     """Footprints (0, 0, 0)."""
+    engine: str = "rapier"
+    """The closed loop's physics: "rapier" or "mujoco"."""
 
 
 class Sweep(NamedTuple):
@@ -115,9 +136,12 @@ def has_push_stepping() -> bool:
 
 
 def run_case(case: Case) -> dict:
-    """One closed-loop run: its CSV row."""
+    """One closed-loop run: its CSV row (``run_s``: the run's wall time, s)."""
+    t0 = time.perf_counter()
     rad = math.radians(case.direction)
     fx, fy = case.force * math.cos(rad), case.force * math.sin(rad)
+    if case.engine == "mujoco":
+        return {**run_in_mujoco(case, fx, fy), "run_s": time.perf_counter() - t0}
     extra: dict[str, Any] = {"push_stepping": True} if case.mode == "stepping" else {}
     try:
         r = gaitmix.simulate(
@@ -141,7 +165,45 @@ def run_case(case: Case) -> dict:
         "fell_at_s": r.fell_at,
         "steps": r.steps,
         "sim_s": r.sim_s,
+        "run_s": time.perf_counter() - t0,
     }
+
+
+def scenario_text(case: Case, fx: float, fy: float) -> str:
+    """The run as a scenario file: the walk in place and its push (at the torso's centre of
+    mass), for the MuJoCo loop, which plays scenarios."""
+    steps = "[[step]]\n" * case.steps
+    return (f'first = "left"\n\n{steps}\n[[push]]\nt_s = {case.push_t!r}\nduration_s = {case.duration!r}\n'
+            f"force_n = [{fx!r}, {fy!r}, 0.0]\n")
+
+
+def run_in_mujoco(case: Case, fx: float, fy: float) -> dict:
+    """One run in MuJoCo (``mujoco_h6.walk``): its CSV row but the wall time."""
+    if EXAMPLES not in sys.path:
+        sys.path.insert(0, EXAMPLES)
+    import mujoco_h6
+
+    r = mujoco_h6.walk(gaitmix.Scenario.parse(scenario_text(case, fx, fy)), max_s=MAX_S,
+                       push_stepping=case.mode == "stepping")
+    return {"mode": case.mode, "direction_deg": case.direction, "force_n": case.force, "seed": case.seed,
+            "push_t_s": case.push_t, "fell": r.fell, "fell_at_s": r.fell_at, "steps": r.steps, "sim_s": r.sim_s}
+
+
+def run_batch(batch: list[Case]) -> list[dict]:
+    """One Ray task: the runs of `batch`, one after another; their rows in the same order."""
+    return [run_case(c) for c in batch]
+
+
+def batches(n: int, size: int) -> list[list[int]]:
+    """The run indices 0..n-1 in batches of at most `size`: batch k of B holds k, k + B, k + 2B, ...
+    (strided, so that a batch mixes runs of every part of the sweep's order)."""
+    count = max(1, -(-n // max(1, size)))
+    return [list(range(k, n, count)) for k in range(min(count, n))]
+
+
+def default_batch(runs: int, cpus: int) -> int:
+    """Runs per task for BATCHES_PER_CPU batches per CPU (at least one run)."""
+    return max(1, -(-runs // (max(1, cpus) * BATCHES_PER_CPU)))
 
 
 def push_window() -> tuple[float, float]:
@@ -159,11 +221,12 @@ def push_time(seed: int, window: tuple[float, float]) -> float:
 
 
 def cases(modes: list[str], directions: list[float], forces: list[float], seeds: list[int],
-          duration: float, steps: int) -> list[Case]:
+          duration: float, steps: int, engine: str = "rapier") -> list[Case]:
     """Every run, ordered by mode, direction, force, seed."""
     window = push_window()
     at = {s: push_time(s, window) for s in seeds}
-    return [Case(m, d, f, s, at[s], duration, steps) for m in modes for d in directions for f in forces for s in seeds]
+    return [Case(m, d, f, s, at[s], duration, steps, engine)
+            for m in modes for d in directions for f in forces for s in seeds]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -263,6 +326,13 @@ def parser() -> argparse.ArgumentParser:
                     help=f"footprints (0, 0, 0) of the walk in place (default 8, at least {SETTLE_STEPS + 3})")
     ap.add_argument("--duration", type=parse_number, default=0.1,
                     help="of the push, s (default 0.1)")
+    ap.add_argument("--engine", choices=ENGINES, default="rapier",
+                    help="the closed loop's physics: rapier (gaitmix.simulate, default) or mujoco (examples/mujoco_h6.py)")
+    ap.add_argument("--batch", type=lambda t: positive_int(t, least=1),
+                    help=f"runs per Ray task (default: {BATCHES_PER_CPU} batches per CPU)")
+    ap.add_argument("--scaling", type=lambda t: [positive_int(p, least=1) for p in t.split(",")],
+                    help="worker counts, e.g. 1,2: the same sweep on a local Ray of each, one after another, "
+                         "and the speed-up (not with --address or --workers)")
     return ap
 
 
@@ -284,32 +354,50 @@ def start_ray(address: Optional[str], workers: int) -> int:
     return int(ray.cluster_resources().get("CPU", 0))
 
 
-def run_on_ray(todo: list[Case], *, progress=print) -> list[dict]:
-    """Every case as one Ray task (one CPU each); a progress line as each result comes in.
-    Returns the rows in case order."""
+def run_on_ray(todo: list[Case], *, batch: int = 1, progress=print) -> list[dict]:
+    """The cases in Ray tasks of `batch` runs each (one CPU per task, [`batches`]); a progress
+    line as each batch comes in. Returns the rows in case order."""
     import ray
     from ray import cloudpickle
 
     # Tasks are shipped by value: a Ray worker cannot import this file as a module.
     if __name__ != "__main__":
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    task = ray.remote(num_cpus=1)(run_case)
+    task = ray.remote(num_cpus=1)(run_batch)
     t0 = time.monotonic()
     index = {}
-    for i, c in enumerate(todo):
-        index[task.remote(c)] = i
+    for b in batches(len(todo), batch):
+        index[task.remote([todo[i] for i in b])] = b
     rows: list[Optional[dict]] = [None] * len(todo)
     pending = list(index)
+    done = 0
     while pending:
         ready, pending = ray.wait(pending, num_returns=1)
         for ref in ready:
-            i = index[ref]
-            rows[i] = row = ray.get(ref)
-            c = todo[i]
-            outcome = f"fell at {row['fell_at_s']:.2f} s" if row["fell"] else "stood"
-            progress(f"[{len(todo) - len(pending)}/{len(todo)}] {time.monotonic() - t0:7.1f} s  {c.mode} "
-                     f"{c.direction:g} deg {c.force:g} N seed {c.seed} (push at {c.push_t:.3f} s): {outcome}")
+            b = index[ref]
+            got = ray.get(ref)
+            if len(got) != len(b):
+                raise RuntimeError(f"a Ray task returned {len(got)} rows for {len(b)} runs")
+            stood = 0
+            for i, row in zip(b, got):
+                rows[i] = row
+                stood += not row["fell"]
+            done += len(b)
+            first = todo[b[0]]
+            progress(f"[{done}/{len(todo)}] {time.monotonic() - t0:7.1f} s  a batch of {plural(len(b), 'run')} "
+                     f"(from {first.mode} {first.direction:g} deg {first.force:g} N seed {first.seed}): "
+                     f"{stood} stood, {len(b) - stood} fell, {sum(r['run_s'] for r in got):.1f} s of runs")
     return rows  # type: ignore[return-value]
+
+
+def run_cost(rows: list[dict]) -> dict:
+    """The per-run cost: median and mean wall seconds per run inside the workers, and the
+    simulated seconds per wall second over all runs."""
+    walls = sorted(r["run_s"] for r in rows)
+    n = len(walls)
+    median = walls[n // 2] if n % 2 else 0.5 * (walls[n // 2 - 1] + walls[n // 2])
+    total = sum(walls)
+    return {"median_s": median, "mean_s": total / n, "rtf": sum(r["sim_s"] for r in rows) / total if total else 0.0}
 
 
 # ---------------------------------------------------------------------------------------------
@@ -397,13 +485,25 @@ def markdown(sweep: Sweep, meta: dict) -> str:
     out = io.StringIO()
     w = meta["window"]
     out.write("# Push sweep\n\n")
-    out.write(f"H6 stepping in place ({meta['steps']} footprints (0, 0, 0), balancer on); one push of "
+    engine = {"rapier": "rapier (gaitmix.simulate)", "mujoco": "MuJoCo (examples/mujoco_h6.py)"}[meta.get("engine", "rapier")]
+    out.write(f"H6 stepping in place in {engine} ({meta['steps']} footprints (0, 0, 0), balancer on); one push of "
               f"{meta['duration']:g} s at the torso, starting within [{w[0]:g}, {w[0] + w[1]:g}) s as each seed "
               f"draws it; directions {axis_text(sweep.directions, 'deg')} (0 = towards +x, forwards; 90 = towards +y, "
               f"left); forces {axis_text(sweep.forces, 'N')}; seeds {', '.join(map(str, sweep.seeds))}. "
               f"{len(sweep.rows)} runs in {meta['wall_s']:.1f} s of wall time on "
               f"{plural(meta['workers'], 'Ray worker')} "
-              f"({meta['where']}).\n\n")
+              f"({meta['where']}), {plural(meta['batch'], 'run')} per Ray task. Per run (inside the workers): "
+              f"median {meta['cost']['median_s']:.2f} s, mean {meta['cost']['mean_s']:.2f} s of wall time, "
+              f"{meta['cost']['rtf']:.1f} simulated seconds per wall second.\n\n")
+    if len(meta.get("scaling", [])) > 1:
+        base = meta["scaling"][0]
+        out.write("The same sweep on each worker count, one after another (wall time of the runs, Ray's start "
+                  "excluded):\n\n| workers | wall s | speed-up over " + plural(base["workers"], "worker") + " | "
+                  "per-run median s |\n|---|---|---|---|\n")
+        for sc in meta["scaling"]:
+            out.write(f"| {sc['workers']} | {sc['wall_s']:.1f} | {base['wall_s'] / sc['wall_s']:.2f}x | "
+                      f"{sc['cost']['median_s']:.2f} |\n")
+        out.write("\n")
     out.write("Largest survived, N: the largest force F of the sweep such that the robot stood in every seed at "
               "F and at every smaller force of the sweep (none: it fell at the smallest; ≥: it stood at every "
               "force swept).\n\n")
@@ -473,7 +573,8 @@ def svg(sweep: Sweep, meta: dict) -> str:
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
         f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="11">',
         f'<rect width="{width}" height="{height}" fill="white"/>',
-        f'<text x="10" y="18" font-size="14">Push survival: H6 stepping in place, {meta["duration"]:g} s at the torso, '
+        f'<text x="10" y="18" font-size="14">Push survival: H6 stepping in place in '
+        f'{"MuJoCo" if meta.get("engine") == "mujoco" else "rapier"}, {meta["duration"]:g} s at the torso, '
         f'{k} seed{"s" if k > 1 else ""} per cell ({escape(meta["where"])}, {meta["wall_s"]:.0f} s)</text>',
     ]
     for p, m in enumerate(sweep.modes):
@@ -533,7 +634,7 @@ def csv_text(sweep: Sweep) -> str:
     for r in sweep.rows:
         w.writerow({**r, "fell": int(r["fell"]), "fell_at_s": "" if r["fell_at_s"] is None else f"{r['fell_at_s']:.3f}",
                     "direction_deg": f"{r['direction_deg']:g}", "force_n": f"{r['force_n']:g}",
-                    "push_t_s": f"{r['push_t_s']:.3f}", "sim_s": f"{r['sim_s']:.3f}"})
+                    "push_t_s": f"{r['push_t_s']:.3f}", "sim_s": f"{r['sim_s']:.3f}", "run_s": f"{r['run_s']:.3f}"})
     return out.getvalue()
 
 
@@ -564,36 +665,53 @@ def main(argv: Optional[list[str]] = None) -> int:
     if "stepping" in a.modes and not has_push_stepping():
         ap.error(f"--modes stepping needs gaitmix.simulate(push_stepping=...), which the installed gaitmix "
                  f"({gaitmix.__file__}) does not take: install a newer wheel, or run --modes balancer")
-    workers = a.workers or 2
+    if a.scaling is not None and (a.address is not None or a.workers is not None):
+        ap.error("--scaling starts a local Ray of each worker count; not with --address or --workers")
+    counts = a.scaling if a.scaling is not None else [a.workers or 2]
     seeds = list(range(a.seeds))
-    todo = cases(a.modes, a.directions, a.forces, seeds, a.duration, a.steps)
+    if a.engine == "mujoco":
+        try:
+            import mujoco  # noqa: F401
+        except ImportError:
+            ap.error("--engine mujoco needs the mujoco package in this Python (pip install mujoco)")
+    todo = cases(a.modes, a.directions, a.forces, seeds, a.duration, a.steps, a.engine)
     a.out.mkdir(parents=True, exist_ok=True)
     import ray
 
-    t0 = time.monotonic()
-    workers = start_ray(a.address, workers)
-    started = time.monotonic() - t0
-    where = f"a local Ray of {plural(workers, 'CPU')}" if a.address is None else f"the Ray cluster at {a.address}"
-    print(f"{len(todo)} runs ({plural(len(a.modes), 'mode')} x {plural(len(a.directions), 'direction')} x "
-          f"{plural(len(a.forces), 'force')} x {plural(len(seeds), 'seed')}) on {where}; "
-          f"Ray started in {started:.1f} s",
-          flush=True)
-    try:
-        t1 = time.monotonic()
-        rows = run_on_ray(todo, progress=lambda line: print(line, flush=True))
-        wall = time.monotonic() - t1
-    finally:
-        ray.shutdown()
+    scaling = []
+    for count in counts:
+        t0 = time.monotonic()
+        workers = start_ray(a.address, count)
+        started = time.monotonic() - t0
+        batch = a.batch or default_batch(len(todo), workers)
+        where = f"a local Ray of {plural(workers, 'CPU')}" if a.address is None else f"the Ray cluster at {a.address}"
+        print(f"{len(todo)} runs ({plural(len(a.modes), 'mode')} x {plural(len(a.directions), 'direction')} x "
+              f"{plural(len(a.forces), 'force')} x {plural(len(seeds), 'seed')}) on {where}, "
+              f"{plural(batch, 'run')} per task; Ray started in {started:.1f} s",
+              flush=True)
+        try:
+            t1 = time.monotonic()
+            rows = run_on_ray(todo, batch=batch, progress=lambda line: print(line, flush=True))
+            wall = time.monotonic() - t1
+        finally:
+            ray.shutdown()
+        scaling.append({"workers": workers, "wall_s": wall, "cost": run_cost(rows)})
     sweep = Sweep(a.modes, a.directions, a.forces, seeds, rows)
     meta = {"steps": a.steps, "duration": a.duration, "window": push_window(), "wall_s": wall, "workers": workers,
-            "where": where}
+            "engine": a.engine,
+            "where": where, "batch": batch, "cost": run_cost(rows), "scaling": scaling}
     write_whole(a.out / "push_sweep.csv", csv_text(sweep))
     table = markdown(sweep, meta)
     write_whole(a.out / "push_sweep.md", table)
     write_whole(a.out / "push_sweep.svg", svg(sweep, meta))
     print(table)
+    c = meta["cost"]
     print(f"sweep: {len(todo)} runs in {wall:.1f} s of wall time on {plural(workers, 'Ray worker')} ({where}); "
-          f"wrote {a.out / 'push_sweep.csv'}, .md, .svg")
+          f"per run: median {c['median_s']:.2f} s, mean {c['mean_s']:.2f} s; wrote {a.out / 'push_sweep.csv'}, .md, .svg")
+    for sc in scaling[1:]:
+        print(f"scaling: {plural(sc['workers'], 'worker')} {sc['wall_s']:.1f} s against "
+              f"{plural(scaling[0]['workers'], 'worker')} {scaling[0]['wall_s']:.1f} s: "
+              f"{scaling[0]['wall_s'] / sc['wall_s']:.2f}x")
     return 0
 
 

@@ -324,9 +324,11 @@ class MujocoLoop:
         pushes: list[tuple[float, float, tuple[float, float, float], Optional[tuple[float, float, float]]]],
         progress: Optional[object] = None,
         log: bool = False,
+        push_stepping: bool = False,
     ) -> dict[str, object]:
         """Plays the walk from the walker's `first` tick for at most `max_ticks` ticks; returns
-        the figures of `WalkReport` (and the per-tick `rows` with `log`)."""
+        the figures of `WalkReport` (and the per-tick `rows` with `log`); with `push_stepping`
+        the next footprints move to catch a push, each move in `captured`."""
 
 @final
 class SimReport:

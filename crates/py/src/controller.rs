@@ -188,6 +188,11 @@ impl Controller {
         )
     }
 
+    /// The robot's nominal torso height, m (the pendulum height of push stepping).
+    pub(crate) fn torso_height(&self) -> f64 {
+        self.robot.model.params.torso_height
+    }
+
     /// The joint targets and rates of the last period.
     pub(crate) fn targets_and_rates(&self) -> (&[f64], &[f64]) {
         (&self.targets, &self.rates)

@@ -25,7 +25,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::controller::Controller;
-use crate::walker::{Tick, Walker};
+use crate::walker::{Captured, Tick, Walker};
+use gaitmix_mixer::capture::{CaptureParams, PushStepping};
 
 type StepFn = unsafe extern "C" fn(*const c_void, *mut c_void);
 type GetStateFn = unsafe extern "C" fn(*const c_void, *const c_void, *mut f64, c_int);
@@ -642,7 +643,13 @@ impl MujocoLoop {
     /// `WalkReport` and the raw per-tick errors), and with `log` its `rows`, one per tick: the
     /// tick's index, the planned support (0 both feet, 1 left, 2 right), then LOG_COLUMNS from
     /// the reference ZMP on (NaN for a measured ZMP without a loaded foot).
-    #[pyo3(signature = (walker, controller, first, max_ticks, delay, threshold, fall_height, fall_tilt_deg, pushes, progress=None, log=false))]
+    /// With `push_stepping` the step planner moves the next footprints to catch a push, from
+    /// the capture point of the torso's lean as the controller read it, exactly as `gaitmix
+    /// sim --push-stepping` does (`gaitmix_mixer::capture::PushStepping`, its default
+    /// parameters at the robot's torso height); the dict's `captured` lists each move: (tick
+    /// time s, the footprint asked, the footprint made, each (forward mm, sideward mm, turn
+    /// deg)).
+    #[pyo3(signature = (walker, controller, first, max_ticks, delay, threshold, fall_height, fall_tilt_deg, pushes, progress=None, log=false, push_stepping=false))]
     #[allow(clippy::too_many_arguments)]
     fn run<'py>(
         &mut self,
@@ -658,6 +665,7 @@ impl MujocoLoop {
         pushes: Vec<PushArg>,
         progress: Option<Bound<'py, PyAny>>,
         log: bool,
+        push_stepping: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let pushes: Vec<Push> = pushes
             .into_iter()
@@ -699,9 +707,20 @@ impl MujocoLoop {
         let mut velocity_ticks = vec![0u64; n];
         let (mut fell, mut fell_at, mut cut, mut sim_s) = (false, None, true, 0.0);
         let mut tick = TickView::of(first);
+        let mut stepping = push_stepping.then(|| {
+            PushStepping::new(CaptureParams {
+                enabled: true,
+                height: controller.torso_height(),
+                ..CaptureParams::default()
+            })
+        });
+        let mut captured: Vec<Captured> = Vec::new();
+        let mut rs_tick = None;
         for k in 0..max_ticks {
             if k > 0 {
-                tick = TickView::of(&Tick::from_rs(&walker.next()));
+                let t = walker.next_stepping(stepping.as_ref(), &mut captured);
+                tick = TickView::of(&Tick::from_rs(&t));
+                rs_tick = Some(t);
             }
             // A step ended: where the swing sole landed, relative to the stance sole.
             if tick.started || (tick.at_rest && current.is_some()) {
@@ -735,6 +754,16 @@ impl MujocoLoop {
                     });
                 }
             }
+            // Push stepping within the step being played (after the bookkeeping, which has
+            // just booked a step that starts on this tick): the step moved, its landing too.
+            if let (Some(st), Some(t)) = (stepping.as_mut(), rs_tick.as_ref())
+                && let Some((asked, made)) = walker.capture_on_tick(st, t)
+            {
+                captured.push((k as f64 * dt, asked, made));
+                if let (Some(c), Some(step)) = (current.as_mut(), walker.current_step()) {
+                    c.landing = step.landing;
+                }
+            }
             let sensed = readings
                 .front()
                 .cloned()
@@ -744,17 +773,17 @@ impl MujocoLoop {
                 moment: [w[3], w[4], w[5]],
             });
             let [qw, qx, qy, qz] = sensed.quat;
-            let status = controller.step_with(
-                &tick.reference,
-                SensorReadings {
-                    feet,
-                    torso_rotation: UnitQuaternion::from_quaternion(Quaternion::new(
-                        qw, qx, qy, qz,
-                    )),
-                    torso_rate: Vector3::new(sensed.rate[0], sensed.rate[1], sensed.rate[2]),
-                    q: &sensed.q,
-                },
-            );
+            let sensors = SensorReadings {
+                feet,
+                torso_rotation: UnitQuaternion::from_quaternion(Quaternion::new(qw, qx, qy, qz)),
+                torso_rate: Vector3::new(sensed.rate[0], sensed.rate[1], sensed.rate[2]),
+                q: &sensed.q,
+            };
+            let lean = sensors.lean();
+            let status = controller.step_with(&tick.reference, sensors);
+            if let Some(st) = stepping.as_mut() {
+                st.observe(Some(lean));
+            }
             if status.legs.is_err() {
                 ik_failures += 1;
             }
@@ -856,6 +885,14 @@ impl MujocoLoop {
         out.set_item("cut", cut)?;
         out.set_item("errors", PyArray1::from_vec(py, errors))?;
         out.set_item("ik_failures", ik_failures)?;
+        let fp = |f: &gaitmix_mixer::footprint::Footprint| {
+            (f.forward * 1e3, f.sideward * 1e3, f.turn.to_degrees())
+        };
+        let moves: Vec<_> = captured
+            .iter()
+            .map(|(t, asked, made)| (*t, fp(asked), fp(made)))
+            .collect();
+        out.set_item("captured", moves)?;
         for (key, v) in [
             ("min_torso_height", min_h),
             ("max_tilt_deg", max_tilt),

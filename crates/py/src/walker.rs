@@ -4,6 +4,7 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
+use gaitmix_mixer::capture::{Capturing, PushStepping};
 use gaitmix_mixer::footprint::Footprint;
 use gaitmix_mixer::main_planner::{MainPlanner, PlannerEvent};
 use gaitmix_mixer::planner::Input;
@@ -209,31 +210,68 @@ impl Walker {
 
     /// The next output, the main planner of a scenario answering the sequence manager.
     pub(crate) fn next(&mut self) -> RsTick {
+        self.next_stepping(None, &mut Vec::new())
+    }
+
+    /// [`next`](Self::next) with push stepping ([`PushStepping`], as `gaitmix sim` runs it):
+    /// when the task asks for a moved footprint the main planner's answer goes through
+    /// [`Capturing`]; each move made, (tick time s, footprint asked, footprint made), is added
+    /// to `captured`.
+    pub(crate) fn next_stepping(
+        &mut self,
+        stepping: Option<&PushStepping>,
+        captured: &mut Vec<Captured>,
+    ) -> RsTick {
         let t = self.walker.tick();
         let k = self.ticks;
         self.ticks += 1;
         if let Some(p) = &mut self.playing {
             let script = p.scenario.script();
             let (rejected, clamped) = (&mut p.rejected, &mut p.clamped);
-            p.planner
-                .on_tick(&script, &mut self.walker, &t, k, &mut |e| match e {
-                    PlannerEvent::Rejected(r) => rejected.push((
-                        r.at,
-                        (
-                            r.footprint.forward * 1e3,
-                            r.footprint.sideward * 1e3,
-                            r.footprint.turn.to_degrees(),
-                        ),
-                        r.error.to_string(),
-                    )),
-                    PlannerEvent::Clamped { .. } => *clamped += 1,
-                    PlannerEvent::Queued(_) => {}
-                });
+            let mut on_event = |e| match e {
+                PlannerEvent::Rejected(r) => rejected.push((
+                    r.at,
+                    (
+                        r.footprint.forward * 1e3,
+                        r.footprint.sideward * 1e3,
+                        r.footprint.turn.to_degrees(),
+                    ),
+                    r.error.to_string(),
+                )),
+                PlannerEvent::Clamped { .. } => *clamped += 1,
+                PlannerEvent::Queued(_) => {}
+            };
+            let shift = stepping.and_then(|s| s.next_shift(&self.walker, &t).map(|d| (s, d)));
+            match shift {
+                Some((s, shift)) => {
+                    let mut sink = Capturing::new(&mut self.walker, &s.params, shift);
+                    p.planner.answer(&script, &mut sink, &t, k, &mut on_event);
+                    if let Some((asked, made)) = sink.moved {
+                        captured.push((k as f64 * self.dt, asked, made));
+                    }
+                }
+                None => p
+                    .planner
+                    .on_tick(&script, &mut self.walker, &t, k, &mut on_event),
+            }
             p.last = Some(t);
         }
         t
     }
+
+    /// Push stepping within the step being played, after the tick's step bookkeeping
+    /// ([`PushStepping::on_tick`]): the footprint as it was and as it now is, when it moved.
+    pub(crate) fn capture_on_tick(
+        &mut self,
+        stepping: &mut PushStepping,
+        tick: &RsTick,
+    ) -> Option<(Footprint, Footprint)> {
+        stepping.on_tick(&mut self.walker, tick)
+    }
 }
+
+/// A footprint moved by push stepping: tick time s, the footprint asked, the footprint made.
+pub(crate) type Captured = (f64, Footprint, Footprint);
 
 #[pymethods]
 impl Walker {

@@ -426,3 +426,37 @@ def test_a_loop_over_arrays_that_are_not_mujocos_is_refused():
         gaitmix.MujocoLoop(lib, sim.model, sim.data, arrays, dict(servos, kd=[1.0]), sites, True, 4, 0, 0)
     with pytest.raises(ValueError, match="engine"):
         mujoco_h6.walk(gaitmix.Scenario.read(ROOT / "examples" / "forward.toml"), engine="c")
+
+
+def test_push_stepping_in_mujoco_catches_what_the_balancer_alone_does_not():
+    """examples/push.toml in MuJoCo: 250 N forwards for 0.1 s at 3.85 s, late in the fourth step.
+    The balancer alone falls; with `push_stepping` the step planner moves the next footprints
+    forwards (the push's direction), within H6's forward limit, and the walk stands to its end.
+    Without a push, push stepping moves nothing and the walk is the same walk to the last bit of
+    its figures (push stepping only acts on a push)."""
+    text = (ROOT / "examples" / "push.toml").read_text()
+    scenario = gaitmix.Scenario.parse(text)
+    alone = mujoco_h6.walk(scenario)
+    stepping = mujoco_h6.walk(scenario, push_stepping=True)
+    assert alone.fell and alone.fell_at > 3.85
+    assert not stepping.fell and not stepping.cut
+    assert stepping.captured, "no footprint moved"
+    limit_mm = gaitmix.Robot().limits[0]  # forward, mm
+    for t, asked, made in stepping.captured:
+        assert t >= 3.85
+        assert made[0] >= asked[0], (asked, made)  # forwards, the way it was pushed (or kept)
+        assert made[0] <= limit_mm + 1e-9
+        assert abs(made[1] - asked[1]) < 5.0 and made[2] == pytest.approx(asked[2], abs=1e-9)
+    assert any(made[0] > asked[0] + 10.0 for _, asked, made in stepping.captured)
+    calm_text = text.split("[[push]]")[0]
+    calm = mujoco_h6.walk(gaitmix.Scenario.parse(calm_text))
+    calm_stepping = mujoco_h6.walk(gaitmix.Scenario.parse(calm_text), push_stepping=True)
+    assert calm_stepping.captured == []
+    for key in ("steps", "zmp_error_avg", "zmp_error_p95", "max_tilt_deg", "max_offset", "sim_s"):
+        assert getattr(calm_stepping, key) == getattr(calm, key), key
+    assert [f.achieved for f in calm_stepping.footprints] == [f.achieved for f in calm.footprints]
+
+
+def test_push_stepping_needs_the_loop_stepped_from_rust():
+    with pytest.raises(ValueError, match="push_stepping"):
+        mujoco_h6.walk(gaitmix.Scenario.parse('first = "left"\n[[step]]\n'), engine="python", push_stepping=True)

@@ -13,6 +13,7 @@ one SVG cell per (mode, direction, force) with the CSV's count.
 
 import csv
 import math
+import re
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -30,6 +31,8 @@ SEEDS = 1
 STEPS = 6
 STEPPING = push_sweep.has_push_stepping()
 MODES = ("balancer", "stepping") if STEPPING else ("balancer",)
+#: Runs per Ray task: not a divisor of the run count, so one batch is shorter.
+BATCH = 3
 
 
 @pytest.fixture(scope="module")
@@ -39,6 +42,7 @@ def sweep(tmp_path_factory):
     status = push_sweep.main([
         "--out", str(out), "--workers", "1", "--steps", str(STEPS), "--modes", ",".join(MODES), "--seeds", str(SEEDS),
         "--directions", ",".join(f"{d:g}" for d in DIRECTIONS), "--forces", ",".join(f"{f:g}" for f in FORCES),
+        "--batch", str(BATCH),
     ])
     assert status == 0
     return out
@@ -252,3 +256,48 @@ def test_largest_survived_follows_its_definition():
     assert push_sweep.largest_survived(s, "balancer", 90.0) == (300.0, True)
     assert push_sweep.survived_text(*push_sweep.largest_survived(s, "balancer", 90.0)) == "≥ 300"
     assert math.isclose(push_sweep.survived_counts(s)[("balancer", 0.0, 200.0)], 1)
+
+
+def test_batches_take_every_run_once_strided():
+    for n in range(1, 40):
+        for size in range(1, 12):
+            b = push_sweep.batches(n, size)
+            assert sorted(i for x in b for i in x) == list(range(n))
+            assert all(1 <= len(x) <= size for x in b)
+            # Strided: batch k holds k, k + B, ...
+            assert all(x == list(range(x[0], n, len(b))) for x in b)
+    assert push_sweep.default_batch(576, 2) == 72
+    assert push_sweep.default_batch(3, 8) == 1
+
+
+def test_each_run_has_its_own_wall_time_and_the_table_its_cost(sweep):
+    rows = read_rows(sweep)
+    walls = [float(r["run_s"]) for r in rows]
+    # A run simulates seconds of walking at several times real time: more than a millisecond of
+    # wall time, less than its simulated time.
+    for r, w in zip(rows, walls):
+        assert 1e-3 < w < float(r["sim_s"]), r
+    text = (sweep / "push_sweep.md").read_text()
+    assert f"{BATCH} runs per Ray task" in text
+    w = sorted(walls)
+    median = w[len(w) // 2] if len(w) % 2 else (w[len(w) // 2 - 1] + w[len(w) // 2]) / 2
+    # The table's median is of the unrounded times, the CSV's to the millisecond: 2 decimals
+    # agree within half a hundredth and a millisecond.
+    m = re.search(r"median (\d+\.\d\d) s", text)
+    assert m, text
+    assert abs(float(m.group(1)) - median) <= 0.006
+
+
+def test_a_mujoco_run_is_the_same_walk_and_push_as_a_scenario():
+    """The MuJoCo engine plays each run as a scenario file: the scenario_text of a case reads
+    back as its walk in place (steps footprints (0, 0, 0), the left foot first) and its one
+    push, exactly (the numbers written as Python's shortest round-trip text)."""
+    import gaitmix
+
+    rad = math.radians(135.0)
+    fx, fy = 321.0 * math.cos(rad), 321.0 * math.sin(rad)
+    case = push_sweep.Case("stepping", 135.0, 321.0, 3, 3.517, 0.1, 9, "mujoco")
+    sc = gaitmix.Scenario.parse(push_sweep.scenario_text(case, fx, fy))
+    assert sc.first == "left"
+    assert sc.footprints == [(0.0, 0.0, 0.0)] * 9
+    assert sc.pushes == [(3.517, 0.1, (fx, fy, 0.0), None)]
