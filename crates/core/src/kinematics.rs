@@ -53,12 +53,21 @@ impl core::fmt::Display for FkError {
 impl core::error::Error for FkError {}
 
 /// The transform of a joint at angle `q` (origin, then the joint's own motion).
+///
+/// `origin · (0, R(axis, q))` is `(t + rot · 0, rot · R)` for the origin `(t, rot)`; a rotation
+/// (a finite one: a model's origins are checked finite) turns the zero vector into exactly +0
+/// in every component, so the translation is `t + 0`, taken as that, with no rotation of a zero
+/// vector (the same numbers as the full product, bit for bit, a −0 in `t` becoming +0 as there).
+#[inline]
 pub fn joint_transform(origin: &Isometry3<f64>, joint: &JointKind, q: f64) -> Isometry3<f64> {
     match joint {
         JointKind::Fixed => *origin,
         JointKind::Revolute { axis, .. } => {
             let r = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(*axis), q);
-            origin * Isometry3::from_parts(Translation3::identity(), r)
+            Isometry3::from_parts(
+                Translation3::from(origin.translation.vector + Vector3::zeros()),
+                origin.rotation * r,
+            )
         }
     }
 }
@@ -163,11 +172,54 @@ pub fn forward_kinematics_of<const N: usize>(
     cache: &mut JointCache<N>,
     out: &mut LinkPoses<N>,
 ) -> Result<(), FkError> {
-    check_inputs(model, base, q)?;
-    for (i, l) in model.links().enumerate() {
-        if !needed[i] {
-            continue;
+    forward_kinematics_along(model, &LinkList::of(model, needed), base, q, cache, out)
+}
+
+/// The links [`forward_kinematics_of`] poses, parents first: made once from the marks of the
+/// links needed, for [`forward_kinematics_along`] at every sample of a motion.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LinkList<const N: usize> {
+    links: [usize; N],
+    len: usize,
+}
+
+impl<const N: usize> LinkList<N> {
+    /// The links of `model` that `needed` marks, in link order (parents first).
+    pub fn of(model: &Model<N>, needed: &[bool; N]) -> Self {
+        let mut list = LinkList {
+            links: [0; N],
+            len: 0,
+        };
+        for (i, _) in needed
+            .iter()
+            .enumerate()
+            .take(model.n_links())
+            .filter(|(_, n)| **n)
+        {
+            list.links[list.len] = i;
+            list.len += 1;
         }
+        list
+    }
+
+    /// The links, parents first.
+    pub fn links(&self) -> &[usize] {
+        &self.links[..self.len]
+    }
+}
+
+/// [`forward_kinematics_of`] of the links of `list`.
+pub fn forward_kinematics_along<const N: usize>(
+    model: &Model<N>,
+    list: &LinkList<N>,
+    base: &Isometry3<f64>,
+    q: &[f64],
+    cache: &mut JointCache<N>,
+    out: &mut LinkPoses<N>,
+) -> Result<(), FkError> {
+    check_inputs(model, base, q)?;
+    for &i in list.links() {
+        let l = model.link(i);
         let angle = l.q_index.map_or(0.0, |k| q[k]);
         let bits = angle.to_bits();
         let local = if cache.filled[i] && cache.angle[i] == bits {

@@ -49,9 +49,10 @@ pub fn solve_legs<const N: usize>(
 ) -> Result<[[f64; 6]; 2], LegsError> {
     let mut legs = [[0.0; 6]; 2];
     for side in Side::BOTH {
+        // The analytic solver takes no seed: the leg's angles are not read for it.
         let s = match seed {
-            Seed::KneeBent => KNEE_BENT_SEED,
-            Seed::Current => get_leg(model, side, q),
+            Seed::Current if model.leg(side).analytic.is_none() => get_leg(model, side, q),
+            _ => KNEE_BENT_SEED,
         };
         legs[side.index()] = leg_ik(model, side, torso, soles[side.index()], &s)
             .map_err(|error| LegsError { side, error })?

@@ -60,6 +60,54 @@ pub fn sole_corners(rect: &SoleRect, side: Side, sole: &Isometry3<f64>) -> [Vect
     })
 }
 
+/// The edges of a [`SupportPolygon`], counter-clockwise, each with its direction and its length:
+/// what [`SupportEdges::margin`] needs of the polygon, computed once for the margins of many
+/// points (a pattern's support polygons stay the same while its torso is corrected).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SupportEdges {
+    /// Each edge's first vertex.
+    a: [Vector2<f64>; MAX_VERTICES],
+    /// Each edge's second vertex.
+    b: [Vector2<f64>; MAX_VERTICES],
+    /// `b − a`.
+    e: [Vector2<f64>; MAX_VERTICES],
+    /// `|b − a|`.
+    len: [f64; MAX_VERTICES],
+    /// Edge count.
+    n: usize,
+}
+
+impl SupportEdges {
+    /// Signed distance from `p` to the polygon's edge, m: positive inside (distance to the nearest
+    /// edge), negative outside (minus the distance to the polygon).
+    ///
+    /// The distances to the edges' lines come first; only a point outside one of them needs its
+    /// distances to the edges themselves (the nearest point of each segment), which decide the
+    /// margin there.
+    pub fn margin(&self, p: &Vector2<f64>) -> f64 {
+        let n = self.n;
+        let mut inside = f64::INFINITY;
+        let mut is_inside = true;
+        for i in 0..n {
+            let signed = cross(&self.a[i], &self.b[i], p) / self.len[i];
+            if signed < 0.0 {
+                is_inside = false;
+            }
+            inside = inside.min(signed);
+        }
+        if is_inside {
+            return inside;
+        }
+        let mut outside = f64::INFINITY;
+        for i in 0..n {
+            let (a, e, len) = (self.a[i], self.e[i], self.len[i]);
+            let t = ((p - a).dot(&e) / (len * len)).clamp(0.0, 1.0);
+            outside = outside.min((p - (a + e * t)).norm());
+        }
+        -outside
+    }
+}
+
 fn cross(o: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>) -> f64 {
     (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
 }
@@ -141,27 +189,32 @@ impl SupportPolygon {
     }
 
     /// Signed distance from `p` to the polygon's edge, m: positive inside (distance to the nearest
-    /// edge), negative outside (minus the distance to the polygon).
+    /// edge), negative outside (minus the distance to the polygon). The same as
+    /// [`SupportEdges::margin`] of [`SupportPolygon::edges`].
     pub fn margin(&self, p: &Vector2<f64>) -> f64 {
-        let v = self.vertices();
-        let mut inside = f64::INFINITY;
-        let mut outside = f64::INFINITY;
-        let mut is_inside = true;
-        for i in 0..v.len() {
-            let (a, b) = (v[i], v[(i + 1) % v.len()]);
-            let e = b - a;
-            let len = e.norm();
-            let signed = cross(&a, &b, p) / len;
-            if signed < 0.0 {
-                is_inside = false;
-            }
-            inside = inside.min(signed);
-            let t = ((p - a).dot(&e) / (len * len)).clamp(0.0, 1.0);
-            outside = outside.min((p - (a + e * t)).norm());
-        }
-        if is_inside { inside } else { -outside }
+        self.edges().margin(p)
     }
 
+    /// The edges with their lengths, for the margins of many points to one polygon
+    /// ([`SupportEdges::margin`]).
+    pub fn edges(&self) -> SupportEdges {
+        let v = self.vertices();
+        let mut edges = SupportEdges {
+            a: [Vector2::zeros(); MAX_VERTICES],
+            b: [Vector2::zeros(); MAX_VERTICES],
+            e: [Vector2::zeros(); MAX_VERTICES],
+            len: [0.0; MAX_VERTICES],
+            n: v.len(),
+        };
+        for i in 0..v.len() {
+            let (a, b) = (v[i], v[(i + 1) % v.len()]);
+            edges.a[i] = a;
+            edges.b[i] = b;
+            edges.e[i] = b - a;
+            edges.len[i] = edges.e[i].norm();
+        }
+        edges
+    }
     /// True when `p` is inside or on the edge.
     pub fn contains(&self, p: &Vector2<f64>) -> bool {
         self.margin(p) >= 0.0
