@@ -53,12 +53,12 @@
 
 use gaitmix_core::model::RobotModel;
 
-use crate::cart::{self, Boundary};
+use crate::cart::{self, Boundary, Cart};
 pub use crate::catalogue::Grid;
 pub use crate::catalogue::{catalogue, table1, turning};
 pub use crate::constants::{Constants, boundary_state, derive_constants, posture_constants};
 use crate::design::{self, Spec};
-use crate::wholebody::{EvalError, Evaluation, Motion, evaluate_motion};
+use crate::wholebody::{EvalError, Evaluation, Evaluator, Motion};
 
 /// Build settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -192,18 +192,48 @@ pub fn build_pattern(
         model.params.torso_height,
         model.params.swing_height,
     );
-    let first = solve_design(model, k, spec, settings, &d);
-    reshape(model, k, spec, settings, d, first)
+    let Some(mut b) = Builds::of(model, k, &d) else {
+        return Err(BuildError::Singular(spec.name.clone()));
+    };
+    let first = solve_with(&mut b, k, spec, settings, &d);
+    reshape(&mut b, k, spec, settings, d, first)
+}
+
+/// What every build of one pattern shares (the paper's design and each reshaping of it): they
+/// differ in the designed ZMP only, so the soles stay where the design puts them (the
+/// evaluator keeps their poses and support polygons) and so do the bumps (one cart-table
+/// system serves every solve).
+struct Builds<'m> {
+    /// The whole-body evaluation.
+    ev: Evaluator<'m>,
+    /// The cart-table system of the design's bumps.
+    cart: Cart,
+}
+
+impl<'m> Builds<'m> {
+    /// For the designs of `d`'s soles and bumps on `model`; `None` when the bumps give no
+    /// cart-table system (too few samples).
+    fn of(model: &'m RobotModel, k: &Constants, d: &design::Design) -> Option<Self> {
+        let c = cart::cart_constant(k.z_c, d.dt);
+        Some(Builds {
+            ev: Evaluator::new(model),
+            cart: Cart::new(&d.phi, &d.psi, c)?,
+        })
+    }
 }
 
 /// The cart-table solution of the design `d` with the four boundary conditions of Eqs. (3)-(6)
 /// on each axis: the torso's x, y and the reference ZMP (the designed ZMP with its two bumps).
 // `axis` indexes several parallel per-axis arrays (torso, ZMP, boundary states) at once.
 #[allow(clippy::needless_range_loop)]
-fn cart_solution(k: &Constants, spec: &Spec, d: &design::Design) -> Result<CartDesign, BuildError> {
+fn cart_solution(
+    cart: &Cart,
+    k: &Constants,
+    spec: &Spec,
+    d: &design::Design,
+) -> Result<CartDesign, BuildError> {
     let dt = d.dt;
     let n = d.phi.len() - 1;
-    let c = cart::cart_constant(k.z_c, dt);
     let (p0, v0) = boundary_state(k, spec.start, false, spec.starts_at_rest());
     let (pn, vn) = boundary_state(k, spec.end, true, spec.ends_at_rest());
     // The cart is the torso minus its offset in the torso heading's frame: ξ = torso − R(ψ)(x_T, y_T).
@@ -241,7 +271,8 @@ fn cart_solution(k: &Constants, spec: &Spec, d: &design::Design) -> Result<CartD
             a0: 0.0,
             an: 0.0,
         };
-        let sol = cart::solve(&d.zmp[axis], &d.phi, &d.psi, bc, dt, c)
+        let sol = cart
+            .solve(&d.zmp[axis], bc, dt)
             .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
         bumps[axis] = [sol.alpha, sol.beta];
         torso_xy[axis] = (0..=n).map(|i| sol.x[i] + off(i, axis)).collect();
@@ -269,8 +300,6 @@ struct CartDesign {
 /// The cart-table solution and the whole-body correction loop of the design `d` as it is, with
 /// no reshaping: with [`design::design`], the paper's design of `spec` (what [`build_pattern`]
 /// builds where that meets the bounds).
-// `axis` indexes several parallel per-axis arrays (torso, ZMP, accelerations) at once.
-#[allow(clippy::needless_range_loop)]
 pub fn solve_design(
     model: &RobotModel,
     k: &Constants,
@@ -278,14 +307,30 @@ pub fn solve_design(
     settings: &Settings,
     d: &design::Design,
 ) -> Result<Built, BuildError> {
-    let dt = model.params.sample_period;
+    let Some(mut b) = Builds::of(model, k, d) else {
+        return Err(BuildError::Singular(spec.name.clone()));
+    };
+    solve_with(&mut b, k, spec, settings, d)
+}
+
+/// [`solve_design`] with what the builds of the pattern share (`d` one of its designs).
+// `axis` indexes several parallel per-axis arrays (torso, ZMP, accelerations) at once.
+#[allow(clippy::needless_range_loop)]
+fn solve_with(
+    b: &mut Builds,
+    k: &Constants,
+    spec: &Spec,
+    settings: &Settings,
+    d: &design::Design,
+) -> Result<Built, BuildError> {
+    let Builds { ev, cart } = b;
+    let dt = ev.model().params.sample_period;
     let n = d.phi.len() - 1;
-    let c = cart::cart_constant(k.z_c, dt);
     let CartDesign {
         torso_xy,
         zmp: zmp_ref,
         ..
-    } = cart_solution(k, spec, d)?;
+    } = cart_solution(cart, k, spec, d)?;
     let [tx, ty] = torso_xy;
     let mut motion = Motion {
         dt,
@@ -296,14 +341,19 @@ pub fn solve_design(
     let rest = [spec.starts_at_rest(), spec.ends_at_rest()];
     // Extra boundary accelerations [start, end][axis] (see the module docs).
     let mut acc = [[0.0; 2]; 2];
-    let mut eval = evaluate_motion(model, &motion, &acc, rest).map_err(|e| eval_err(spec, e))?;
-    let initial = eval.avg;
+    // Each pass tracks the whole-body ZMP only; the margins and the joint vectors are the final
+    // motion's (`figures_of` below), the figures of the passes before it are never read.
+    let mut tracked = ev
+        .track_motion(&motion, &acc, rest)
+        .map_err(|e| eval_err(spec, e))?;
+    let initial = tracked.avg;
     let mut iterations = 0;
     let g_over_z = gaitmix_core::GRAVITY / k.z_c;
-    while eval.avg > settings.target_avg_error && iterations < settings.max_iterations {
+    while tracked.avg > settings.target_avg_error && iterations < settings.max_iterations {
         for axis in 0..2 {
+            let zmp = ev.motion_zmp();
             let mut e: Vec<f64> = (0..=n)
-                .map(|i| motion.zmp[axis][i] - eval.zmp[i][axis])
+                .map(|i| motion.zmp[axis][i] - zmp[i][axis])
                 .collect();
             // At a connecting boundary the torso's acceleration is the free quantity: the
             // whole-body ZMP moves by −(z_c/g) Δa. At rest it stays zero.
@@ -324,16 +374,20 @@ pub fn solve_design(
                 a0: da[0],
                 an: da[1],
             };
-            let sol = cart::solve(&e, &d.phi, &d.psi, bc, dt, c)
+            let sol = cart
+                .solve(&e, bc, dt)
                 .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
             for i in 0..=n {
                 motion.torso[axis][i] += sol.x[i];
                 motion.zmp[axis][i] += sol.alpha * d.phi[i] + sol.beta * d.psi[i];
             }
         }
-        eval = evaluate_motion(model, &motion, &acc, rest).map_err(|e| eval_err(spec, e))?;
+        tracked = ev
+            .track_motion(&motion, &acc, rest)
+            .map_err(|e| eval_err(spec, e))?;
         iterations += 1;
     }
+    let eval = ev.figures_of(&tracked);
     Ok(Built {
         spec: spec.clone(),
         motion,
@@ -454,8 +508,52 @@ pub fn build_library(
     })
 }
 
+/// What a pattern's build depends on, bit for bit: its foot, whether it starts and ends at
+/// rest, its footprints, its timing and its yaw rates (the name only names it, the family and
+/// the corner only sort it). Two specs with the same key build the same pattern.
+fn build_key(spec: &Spec) -> (gaitmix_core::model::Side, [bool; 2], [u64; 11]) {
+    let (a, b, t) = (spec.start, spec.end, spec.timing);
+    let v = [
+        a.x,
+        a.y,
+        a.yaw,
+        b.x,
+        b.y,
+        b.yaw,
+        t.ds0,
+        t.ss,
+        t.ds1,
+        spec.yaw_rate[0],
+        spec.yaw_rate[1],
+    ];
+    (
+        spec.foot,
+        [spec.starts_at_rest(), spec.ends_at_rest()],
+        v.map(f64::to_bits),
+    )
+}
+
+/// The build of `spec` from the build `r` of a spec with the same [`build_key`]: its figures,
+/// under its own name.
+fn as_spec(r: &Result<Built, BuildError>, spec: &Spec) -> Result<Built, BuildError> {
+    match r {
+        Ok(b) => Ok(Built {
+            spec: spec.clone(),
+            ..b.clone()
+        }),
+        Err(BuildError::Singular(_)) => Err(BuildError::Singular(spec.name.clone())),
+        Err(BuildError::Eval { error, .. }) => Err(BuildError::Eval {
+            name: spec.name.clone(),
+            error: *error,
+        }),
+        Err(e) => Err(e.clone()),
+    }
+}
+
 /// Builds every pattern of `specs` (each on the model of its foot) on `threads` worker threads,
-/// each result in `specs` order.
+/// each result in `specs` order. A spec that builds the same pattern as an earlier one (the same
+/// [`build_key`]: stepping in place is in the forward and the sideward family alike) takes that
+/// one's build under its own name.
 pub fn build_specs(
     models: &Models,
     constants: &Constants,
@@ -466,6 +564,12 @@ pub fn build_specs(
 ) -> Vec<Result<Built, BuildError>> {
     use std::sync::Mutex;
     use std::sync::atomic::{AtomicUsize, Ordering};
+    // Each spec's first spec with its build key: the ones to build are their own.
+    let keys: Vec<_> = specs.iter().map(build_key).collect();
+    let same_as: Vec<usize> = (0..specs.len())
+        .map(|i| keys[..i].iter().position(|k| *k == keys[i]).unwrap_or(i))
+        .collect();
+    let own: Vec<usize> = (0..specs.len()).filter(|&i| same_as[i] == i).collect();
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
     let results: Mutex<Vec<Option<Result<Built, BuildError>>>> =
@@ -473,9 +577,8 @@ pub fn build_specs(
     std::thread::scope(|scope| {
         for _ in 0..threads.max(1) {
             scope.spawn(|| {
-                loop {
-                    let i = next.fetch_add(1, Ordering::Relaxed);
-                    let Some(spec) = specs.get(i) else { break };
+                while let Some(&i) = own.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    let spec = &specs[i];
                     let model = models.for_foot(spec.foot);
                     // The mirrored robot's lateral torso offset is the robot's, mirrored.
                     let k = match spec.foot {
@@ -495,7 +598,16 @@ pub fn build_specs(
             });
         }
     });
-    let results = results.into_inner().unwrap_or_default();
+    let mut results = results.into_inner().unwrap_or_default();
+    let mut finished = own.len();
+    for (i, &j) in same_as.iter().enumerate() {
+        if j != i {
+            let r = results[j].as_ref().map(|r| as_spec(r, &specs[i]));
+            results[i] = r;
+            finished += 1;
+            progress(finished, specs.len(), &specs[i].name);
+        }
+    }
     specs
         .iter()
         .zip(results)
@@ -506,23 +618,27 @@ pub fn build_specs(
 /// Smallest margin of the reference ZMP `zmp` to the support polygon of the design's soles over
 /// the interior samples, m: the whole-body ZMP follows the reference to a micrometre, so this is
 /// the margin the built pattern will have, up to what the correction loop moves the bumps.
-fn reference_margin(model: &RobotModel, d: &design::Design, zmp: &[Vec<f64>; 2]) -> f64 {
+fn reference_margin(ev: &mut Evaluator, d: &design::Design, zmp: &[Vec<f64>; 2]) -> f64 {
     let n = d.phi.len() - 1;
-    let motion = Motion {
-        dt: d.dt,
-        torso: [
-            vec![0.0; n + 1],
-            vec![0.0; n + 1],
-            d.torso_z.clone(),
-            d.torso_yaw.clone(),
-        ],
-        swing: d.swing.clone(),
-        zmp: zmp.clone(),
-    };
     (1..n)
         .map(|i| {
+            // Sample i of the design with the torso at the origin (only the soles count here).
+            let s = crate::wholebody::reference_of([
+                0.0,
+                0.0,
+                d.torso_z[i],
+                d.torso_yaw[i],
+                d.swing[0][i],
+                d.swing[1][i],
+                d.swing[2][i],
+                d.swing[3][i],
+                zmp[0][i],
+                zmp[1][i],
+            ]);
             let p = nalgebra::Vector2::new(zmp[0][i], zmp[1][i]);
-            crate::wholebody::support_margin(model, &motion.reference(i), p)
+            // The evaluator keeps the polygon of sample i of a motion as its sample i + 1 (after
+            // the ghost sample).
+            ev.support_margin(i + 1, &s, p)
         })
         .fold(f64::INFINITY, f64::min)
 }
@@ -537,7 +653,7 @@ const GOLDEN_STEPS: usize = 30;
 /// of it that meets them (see the module docs, *Reshaping*). `first` is the build of the
 /// paper's design `d`.
 fn reshape(
-    model: &RobotModel,
+    b: &mut Builds,
     k: &Constants,
     spec: &Spec,
     settings: &Settings,
@@ -556,11 +672,12 @@ fn reshape(
     // Every phase of a pace family's step is the nominal one's times T / T_walk: the
     // reshapings serve the families quicker and slower than the step time the boundary
     // constants were derived at; at that step time the design is always the paper's.
-    let pace = spec.timing.ss / (model.params.normal_step - model.params.double_support);
+    let params = &b.ev.model().params;
+    let pace = spec.timing.ss / (params.normal_step - params.double_support);
     if zmp_miss && pace < 1.0 - 1e-9 {
-        shift_along_sole(model, k, spec, settings, &d)
+        shift_along_sole(b, k, spec, settings, &d)
     } else if joint_miss && !zmp_miss && pace > 1.0 + 1e-9 {
-        shift_inward(model, k, spec, settings, &d).unwrap_or(first)
+        shift_inward(b, k, spec, settings, &d).unwrap_or(first)
     } else {
         first
     }
@@ -569,15 +686,14 @@ fn reshape(
 /// Short steps: part of the bumps' work moved into the single support, along the stance sole
 /// (see the module docs, *Reshaping*).
 fn shift_along_sole(
-    model: &RobotModel,
+    b: &mut Builds,
     k: &Constants,
     spec: &Spec,
     settings: &Settings,
     d: &design::Design,
 ) -> Result<Built, BuildError> {
     let g = design::support_shift(spec, d.dt);
-    let base = cart_solution(k, spec, d)?;
-    let c = cart::cart_constant(k.z_c, d.dt);
+    let base = cart_solution(&b.cart, k, spec, d)?;
     // The bumps that cancel each shape's effect on the boundary conditions: with zero boundary
     // values the solver returns exactly the bumps' response to the shape.
     let zero = Boundary {
@@ -590,7 +706,9 @@ fn shift_along_sole(
     };
     let mut response = [[0.0; 2]; 2];
     for (j, shape) in g.iter().enumerate() {
-        let sol = cart::solve(shape, &d.phi, &d.psi, zero, d.dt, c)
+        let sol = b
+            .cart
+            .solve(shape, zero, d.dt)
             .ok_or_else(|| BuildError::Singular(spec.name.clone()))?;
         response[j] = [sol.alpha, sol.beta];
     }
@@ -626,13 +744,17 @@ fn shift_along_sole(
         }
         e
     };
-    let proxy = |s: f64| -> Result<f64, BuildError> {
+    // The golden section asks again for a point it has had (in exact arithmetic every step
+    // but the first; to the bit about two in five): its margin is the one found then.
+    let mut seen: Vec<(u64, f64)> = Vec::with_capacity(2 * GOLDEN_STEPS);
+    let mut proxy = |s: f64| -> Result<f64, BuildError> {
+        if let Some(&(_, m)) = seen.iter().find(|(b, _)| *b == s.to_bits()) {
+            return Ok(m);
+        }
         let e = at(s);
-        Ok(reference_margin(
-            model,
-            &e,
-            &cart_solution(k, spec, &e)?.zmp,
-        ))
+        let m = reference_margin(&mut b.ev, &e, &cart_solution(&b.cart, k, spec, &e)?.zmp);
+        seen.push((s.to_bits(), m));
+        Ok(m)
     };
     // The reference's margin is concave in `s` (a minimum of concave functions of an affine
     // ZMP): its largest on [0, 1] by golden section.
@@ -651,7 +773,7 @@ fn shift_along_sole(
         b.as_ref()
             .is_ok_and(|b| b.eval.min_zmp_margin >= settings.zmp_margin)
     };
-    let built = solve_design(model, k, spec, settings, &at(best));
+    let built = solve_with(b, k, spec, settings, &at(best));
     if !meets(&built) {
         // Not even the best shift keeps the margin: the pattern misses it, and the grid fit
         // shrinks its corner.
@@ -661,7 +783,7 @@ fn shift_along_sole(
     least_meeting(
         best,
         built,
-        |s| solve_design(model, k, spec, settings, &at(s)),
+        |s| solve_with(b, k, spec, settings, &at(s)),
         meets,
     )
 }
@@ -672,7 +794,7 @@ fn shift_along_sole(
 fn least_meeting(
     hi: f64,
     mut built: Result<Built, BuildError>,
-    build: impl Fn(f64) -> Result<Built, BuildError>,
+    mut build: impl FnMut(f64) -> Result<Built, BuildError>,
     meets: impl Fn(&Result<Built, BuildError>) -> bool,
 ) -> Result<Built, BuildError> {
     let (mut lo, mut hi) = (0.0, hi);
@@ -693,7 +815,7 @@ fn least_meeting(
 /// back from the stance foot sooner (see the module docs, *Reshaping*). `None` when no shift
 /// inside the sole gives the joints their margin.
 fn shift_inward(
-    model: &RobotModel,
+    b: &mut Builds,
     k: &Constants,
     spec: &Spec,
     settings: &Settings,
@@ -712,15 +834,15 @@ fn shift_inward(
         b.as_ref()
             .is_ok_and(|b| b.eval.min_joint_margin >= settings.joint_margin)
     };
-    let most = model.params.sole.inner - settings.zmp_margin;
-    let built = solve_design(model, k, spec, settings, &at(most));
+    let most = b.ev.model().params.sole.inner - settings.zmp_margin;
+    let built = solve_with(b, k, spec, settings, &at(most));
     if !(most > 0.0) || !meets(&built) {
         return None;
     }
     Some(least_meeting(
         most,
         built,
-        |s| solve_design(model, k, spec, settings, &at(s)),
+        |s| solve_with(b, k, spec, settings, &at(s)),
         meets,
     ))
 }

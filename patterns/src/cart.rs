@@ -27,22 +27,47 @@
 //! `(α, β)`, so three tridiagonal solves and a 2×2 system give it exactly.
 
 /// Solves `a_i x_{i−1} + b_i x_i + a_i x_{i+1} = d_i` (constant off-diagonal `a`, diagonal `b`)
-/// for `x` in place of `d`, with `x` outside the range already folded into `d`. Thomas algorithm,
-/// `scratch` of the same length.
-fn thomas_const(a: f64, b: f64, d: &mut [f64], scratch: &mut [f64]) {
-    let n = d.len();
-    if n == 0 {
-        return;
+/// for `x` in place of `d`, with `x` outside the range already folded into `d`. Thomas algorithm
+/// ([`Sweep`]).
+fn thomas_const(a: f64, b: f64, d: &mut [f64]) {
+    Sweep::new(a, b, d.len()).solve(d);
+}
+
+/// The forward sweep of the Thomas algorithm for a system of constant off-diagonal `a` and
+/// diagonal `b`: its pivots `m_0 = b`, `m_i = b − a f_{i−1}` and factors `f_i = a / m_i` depend
+/// on the system alone, so one sweep serves every right-hand side.
+#[derive(Clone, Debug, PartialEq)]
+struct Sweep {
+    a: f64,
+    pivot: Vec<f64>,
+    factor: Vec<f64>,
+}
+
+impl Sweep {
+    /// The sweep of the system of size `n`.
+    fn new(a: f64, b: f64, n: usize) -> Self {
+        let (mut pivot, mut factor) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        for i in 0..n {
+            let m = if i == 0 { b } else { b - a * factor[i - 1] };
+            pivot.push(m);
+            factor.push(a / m);
+        }
+        Sweep { a, pivot, factor }
     }
-    scratch[0] = a / b;
-    d[0] /= b;
-    for i in 1..n {
-        let m = b - a * scratch[i - 1];
-        scratch[i] = a / m;
-        d[i] = (d[i] - a * d[i - 1]) / m;
-    }
-    for i in (0..n - 1).rev() {
-        d[i] -= scratch[i] * d[i + 1];
+
+    /// Solves for `x` in place of the right-hand side `d` (of the system's size).
+    fn solve(&self, d: &mut [f64]) {
+        let n = d.len().min(self.pivot.len());
+        if n == 0 {
+            return;
+        }
+        d[0] /= self.pivot[0];
+        for i in 1..n {
+            d[i] = (d[i] - self.a * d[i - 1]) / self.pivot[i];
+        }
+        for i in (0..n - 1).rev() {
+            d[i] -= self.factor[i] * d[i + 1];
+        }
     }
 }
 
@@ -91,49 +116,98 @@ pub fn solve(
     dt: f64,
     c: f64,
 ) -> Option<CartSolution> {
-    let n = p.len() - 1;
-    if n < 4 || phi.len() != p.len() || psi.len() != p.len() {
-        return None;
+    Cart::new(phi, psi, c)?.solve(p, bc, dt)
+}
+
+/// What [`solve`] computes of the bumps `φ`, `ψ` and the constant `c` alone: the Thomas sweep
+/// of the interior system and the bumps' responses. One for a pattern serves every solve of its
+/// correction loop and its reshaping searches (they move the torso and the designed ZMP, never
+/// the bumps), each [`Cart::solve`] to the bit the [`solve`] of the same numbers.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cart {
+    c: f64,
+    sweep: Sweep,
+    /// `φ` at samples 1 and N − 1.
+    phi: [f64; 2],
+    /// `ψ` at samples 1 and N − 1.
+    psi: [f64; 2],
+    /// The interior positions of `φ` alone (zero boundary positions).
+    with_phi: Vec<f64>,
+    /// The interior positions of `ψ` alone.
+    with_psi: Vec<f64>,
+}
+
+impl Cart {
+    /// The system of the bumps `phi`, `psi` (`N + 1` samples each, `N ≥ 4`) and the constant
+    /// `c`; `None` for fewer samples or bumps of two lengths.
+    pub fn new(phi: &[f64], psi: &[f64], c: f64) -> Option<Self> {
+        if phi.len() < 5 || psi.len() != phi.len() {
+            return None;
+        }
+        let n = phi.len() - 1;
+        let sweep = Sweep::new(-c, 1.0 + 2.0 * c, n - 3);
+        let mut cart = Cart {
+            c,
+            sweep,
+            phi: [phi[1], phi[n - 1]],
+            psi: [psi[1], psi[n - 1]],
+            with_phi: Vec::new(),
+            with_psi: Vec::new(),
+        };
+        cart.with_phi = cart.interior(phi, 0.0, 0.0);
+        cart.with_psi = cart.interior(psi, 0.0, 0.0);
+        Some(cart)
     }
-    let x1 = bc.x0 + dt * bc.v0 + (bc.x0 - p[0]) / (2.0 * c) + 0.5 * dt * dt * bc.a0;
-    let xm = bc.xn - dt * bc.vn + (bc.xn - p[n]) / (2.0 * c) + 0.5 * dt * dt * bc.an;
-    // Interior unknowns x_2 .. x_{N−2}: −c x_{i−1} + (1 + 2c) x_i − c x_{i+1} = p_i.
-    let interior = |rhs: &dyn Fn(usize) -> f64, left: f64, right: f64| -> Vec<f64> {
-        let mut d: Vec<f64> = (2..=n - 2).map(rhs).collect();
+
+    /// Interior unknowns x_2 .. x_{N−2} of the right-hand side `rhs` with `x_1 = left`,
+    /// `x_{N−1} = right`: −c x_{i−1} + (1 + 2c) x_i − c x_{i+1} = rhs_i.
+    fn interior(&self, rhs: &[f64], left: f64, right: f64) -> Vec<f64> {
+        let n = rhs.len() - 1;
+        let mut d: Vec<f64> = rhs[2..=n - 2].to_vec();
         let last = d.len() - 1;
-        d[0] += c * left;
-        d[last] += c * right;
-        let mut scratch = vec![0.0; d.len()];
-        thomas_const(-c, 1.0 + 2.0 * c, &mut d, &mut scratch);
+        d[0] += self.c * left;
+        d[last] += self.c * right;
+        self.sweep.solve(&mut d);
         d
-    };
-    let base = interior(&|i| p[i], x1, xm);
-    let with_phi = interior(&|i| phi[i], 0.0, 0.0);
-    let with_psi = interior(&|i| psi[i], 0.0, 0.0);
-    // Residual of the equation at i = 1 and i = N−1 as affine functions of (α, β):
-    // r_1 = x_1 − c (x_2 − 2 x_1 + x_0) − (p_1 + α φ_1 + β ψ_1) = 0.
-    let last = base.len() - 1;
-    let r1 = x1 - c * (base[0] - 2.0 * x1 + bc.x0) - p[1];
-    let r1a = -c * with_phi[0] - phi[1];
-    let r1b = -c * with_psi[0] - psi[1];
-    let rn = xm - c * (bc.xn - 2.0 * xm + base[last]) - p[n - 1];
-    let rna = -c * with_phi[last] - phi[n - 1];
-    let rnb = -c * with_psi[last] - psi[n - 1];
-    let det = r1a * rnb - r1b * rna;
-    if !(det.abs() > 1e-300) {
-        return None;
     }
-    let alpha = (-r1 * rnb + r1b * rn) / det;
-    let beta = (-r1a * rn + rna * r1) / det;
-    let mut x = Vec::with_capacity(n + 1);
-    x.push(bc.x0);
-    x.push(x1);
-    for k in 0..base.len() {
-        x.push(base[k] + alpha * with_phi[k] + beta * with_psi[k]);
+
+    /// [`solve`] of the designed ZMP `p` (as many samples as the bumps) with the boundary
+    /// conditions `bc` at period `dt`.
+    pub fn solve(&self, p: &[f64], bc: Boundary, dt: f64) -> Option<CartSolution> {
+        if p.len() != self.with_phi.len() + 4 {
+            return None;
+        }
+        let (n, c) = (p.len() - 1, self.c);
+        let (phi, psi) = (self.phi, self.psi);
+        let (with_phi, with_psi) = (&self.with_phi, &self.with_psi);
+        let x1 = bc.x0 + dt * bc.v0 + (bc.x0 - p[0]) / (2.0 * c) + 0.5 * dt * dt * bc.a0;
+        let xm = bc.xn - dt * bc.vn + (bc.xn - p[n]) / (2.0 * c) + 0.5 * dt * dt * bc.an;
+        let base = self.interior(p, x1, xm);
+        // Residual of the equation at i = 1 and i = N−1 as affine functions of (α, β):
+        // r_1 = x_1 − c (x_2 − 2 x_1 + x_0) − (p_1 + α φ_1 + β ψ_1) = 0.
+        let last = base.len() - 1;
+        let r1 = x1 - c * (base[0] - 2.0 * x1 + bc.x0) - p[1];
+        let r1a = -c * with_phi[0] - phi[0];
+        let r1b = -c * with_psi[0] - psi[0];
+        let rn = xm - c * (bc.xn - 2.0 * xm + base[last]) - p[n - 1];
+        let rna = -c * with_phi[last] - phi[1];
+        let rnb = -c * with_psi[last] - psi[1];
+        let det = r1a * rnb - r1b * rna;
+        if !(det.abs() > 1e-300) {
+            return None;
+        }
+        let alpha = (-r1 * rnb + r1b * rn) / det;
+        let beta = (-r1a * rn + rna * r1) / det;
+        let mut x = Vec::with_capacity(n + 1);
+        x.push(bc.x0);
+        x.push(x1);
+        for k in 0..base.len() {
+            x.push(base[k] + alpha * with_phi[k] + beta * with_psi[k]);
+        }
+        x.push(xm);
+        x.push(bc.xn);
+        Some(CartSolution { x, alpha, beta })
     }
-    x.push(xm);
-    x.push(bc.xn);
-    Some(CartSolution { x, alpha, beta })
 }
 
 /// Cart-table ZMP of a sampled trajectory at the interior samples (the ends copy `x_0`, `x_N`).
@@ -165,8 +239,7 @@ pub fn solve_positions(p: &[f64], x0: f64, xn: f64, c: f64) -> Vec<f64> {
     let last = d.len() - 1;
     d[0] += c * x0;
     d[last] += c * xn;
-    let mut scratch = vec![0.0; d.len()];
-    thomas_const(-c, 1.0 + 2.0 * c, &mut d, &mut scratch);
+    thomas_const(-c, 1.0 + 2.0 * c, &mut d);
     let mut x = Vec::with_capacity(n + 1);
     x.push(x0);
     x.extend_from_slice(&d);
