@@ -551,9 +551,9 @@ fn as_spec(r: &Result<Built, BuildError>, spec: &Spec) -> Result<Built, BuildErr
 }
 
 /// Builds every pattern of `specs` (each on the model of its foot) on `threads` worker threads,
-/// each result in `specs` order. A spec that builds the same pattern as an earlier one (the same
-/// [`build_key`]: stepping in place is in the forward and the sideward family alike) takes that
-/// one's build under its own name.
+/// each result in `specs` order. A spec that builds the same pattern as an earlier one (the
+/// same foot, rest boundaries, footprints, timing and yaw rates: stepping in place is in the
+/// forward and the sideward family alike) takes that one's build under its own name.
 pub fn build_specs(
     models: &Models,
     constants: &Constants,

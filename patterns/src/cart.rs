@@ -264,6 +264,116 @@ mod tests {
             .collect()
     }
 
+    /// [`solve`] as it was, its three Thomas sweeps run in full for every solve.
+    fn solve_in_full(
+        p: &[f64],
+        phi: &[f64],
+        psi: &[f64],
+        bc: Boundary,
+        dt: f64,
+        c: f64,
+    ) -> Option<CartSolution> {
+        fn thomas(a: f64, b: f64, d: &mut [f64]) {
+            let n = d.len();
+            let mut scratch = vec![0.0; n];
+            scratch[0] = a / b;
+            d[0] /= b;
+            for i in 1..n {
+                let m = b - a * scratch[i - 1];
+                scratch[i] = a / m;
+                d[i] = (d[i] - a * d[i - 1]) / m;
+            }
+            for i in (0..n - 1).rev() {
+                d[i] -= scratch[i] * d[i + 1];
+            }
+        }
+        let n = p.len() - 1;
+        let x1 = bc.x0 + dt * bc.v0 + (bc.x0 - p[0]) / (2.0 * c) + 0.5 * dt * dt * bc.a0;
+        let xm = bc.xn - dt * bc.vn + (bc.xn - p[n]) / (2.0 * c) + 0.5 * dt * dt * bc.an;
+        let interior = |rhs: &[f64], left: f64, right: f64| -> Vec<f64> {
+            let mut d: Vec<f64> = (2..=n - 2).map(|i| rhs[i]).collect();
+            let last = d.len() - 1;
+            d[0] += c * left;
+            d[last] += c * right;
+            thomas(-c, 1.0 + 2.0 * c, &mut d);
+            d
+        };
+        let base = interior(p, x1, xm);
+        let with_phi = interior(phi, 0.0, 0.0);
+        let with_psi = interior(psi, 0.0, 0.0);
+        let last = base.len() - 1;
+        let r1 = x1 - c * (base[0] - 2.0 * x1 + bc.x0) - p[1];
+        let r1a = -c * with_phi[0] - phi[1];
+        let r1b = -c * with_psi[0] - psi[1];
+        let rn = xm - c * (bc.xn - 2.0 * xm + base[last]) - p[n - 1];
+        let rna = -c * with_phi[last] - phi[n - 1];
+        let rnb = -c * with_psi[last] - psi[n - 1];
+        let det = r1a * rnb - r1b * rna;
+        if !(det.abs() > 1e-300) {
+            return None;
+        }
+        let alpha = (-r1 * rnb + r1b * rn) / det;
+        let beta = (-r1a * rn + rna * r1) / det;
+        let mut x = vec![bc.x0, x1];
+        for k in 0..base.len() {
+            x.push(base[k] + alpha * with_phi[k] + beta * with_psi[k]);
+        }
+        x.push(xm);
+        x.push(bc.xn);
+        Some(CartSolution { x, alpha, beta })
+    }
+
+    /// One system of the bumps solves any designed ZMP and boundary conditions to the bit as
+    /// the full solve does (its sweeps once, not once per solve).
+    #[test]
+    fn one_system_of_the_bumps_solves_as_the_full_solve() {
+        let (n, dt) = (700, 1e-3);
+        let c = cart_constant(0.63, dt);
+        let phi = bump(n, 0, 80);
+        let psi = bump(n, 620, 700);
+        let cart = Cart::new(&phi, &psi, c).expect("a system");
+        let mut rng = gaitmix_core::rng::SplitMix64::new(5);
+        for _ in 0..50 {
+            let (f, a) = (rng.range(0.001, 0.05), rng.range(-0.1, 0.1));
+            let p: Vec<f64> = (0..=n).map(|i| a * (i as f64 * f).sin()).collect();
+            let bc = Boundary {
+                x0: rng.range(-0.1, 0.1),
+                v0: rng.range(-0.3, 0.3),
+                xn: rng.range(-0.1, 0.1),
+                vn: rng.range(-0.3, 0.3),
+                a0: rng.range(-1.0, 1.0),
+                an: if rng.below(2) == 0 {
+                    0.0
+                } else {
+                    rng.range(-1.0, 1.0)
+                },
+            };
+            let want = solve_in_full(&p, &phi, &psi, bc, dt, c);
+            let got = cart.solve(&p, bc, dt);
+            assert_eq!(format!("{got:?}"), format!("{want:?}"));
+            assert_eq!(
+                format!("{:?}", solve(&p, &phi, &psi, bc, dt, c)),
+                format!("{want:?}")
+            );
+        }
+        assert!(
+            cart.solve(
+                &phi[1..],
+                Boundary {
+                    x0: 0.0,
+                    v0: 0.0,
+                    xn: 0.0,
+                    vn: 0.0,
+                    a0: 0.0,
+                    an: 0.0
+                },
+                dt
+            )
+            .is_none()
+        );
+        assert!(Cart::new(&phi[..4], &psi[..4], c).is_none());
+    }
+
     #[test]
     fn meets_all_four_boundary_conditions_and_follows_the_zmp() {
         let (n, dt) = (1000, 1e-3);

@@ -164,6 +164,8 @@ pub struct Evaluator<'m> {
     joints: JointCache<{ gaitmix_core::DEFAULT_CAPACITY }>,
     /// Link poses of the current sample.
     lp: Poses,
+    /// The ZMP's sliding window, restarted for each motion.
+    track: ZmpTrack<{ gaitmix_core::DEFAULT_CAPACITY }>,
     /// The working joint vector (the last solution).
     work: Vec<f64>,
     /// Joint vectors of the samples, `n_q` each, one after the other.
@@ -196,6 +198,7 @@ impl<'m> Evaluator<'m> {
             needed,
             joints: JointCache::default(),
             lp: Poses::default(),
+            track: ZmpTrack::default(),
             work: Vec::new(),
             q: Vec::new(),
             zmp: Vec::new(),
@@ -363,7 +366,9 @@ impl<'m> Evaluator<'m> {
     fn sole_slot(&mut self, k: usize, s: &BodyReference) -> &SoleSlot {
         let key = sole_bits(s);
         let slot = &mut self.soles[k];
-        if slot.as_ref().is_none_or(|sl| sl.key != key) {
+        // Word by word, with no early exit (comparing the arrays calls memcmp).
+        let same = |sl: &SoleSlot| sl.key.iter().zip(&key).fold(0, |d, (a, b)| d | (a ^ b)) == 0;
+        if slot.as_ref().is_none_or(|sl| !same(sl)) {
             self.support[k] = None;
             *slot = None;
         }
@@ -445,7 +450,7 @@ impl<'m> Evaluator<'m> {
         };
         // The link poses sample after sample into the ZMP's sliding window (bit for bit
         // `zmp_of_poses` of each three samples).
-        let mut track = ZmpTrack::new(dt);
+        let started = self.track.restart(dt);
         let mut fk_error: Option<EvalError> = None;
         let mut zmp_error: Option<EvalError> = None;
         for (k, s) in samples.iter().enumerate() {
@@ -473,8 +478,8 @@ impl<'m> Evaluator<'m> {
             if zmp_error.is_some() {
                 continue;
             }
-            let p = match &mut track {
-                Ok(track) => match track.push(&self.bodies, &self.lp.poses[..]) {
+            let p = match &started {
+                Ok(()) => match self.track.push(&self.bodies, &self.lp.poses[..]) {
                     None => continue,
                     Some(p) => p,
                 },

@@ -440,14 +440,12 @@ pub struct ZmpTrack<const N: usize> {
     pushed: usize,
 }
 
-impl<const N: usize> ZmpTrack<N> {
-    /// An empty track for samples `dt` seconds apart.
-    pub fn new(dt: f64) -> Result<Self, ZmpError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(ZmpError::BadPeriod);
-        }
-        Ok(ZmpTrack {
-            dt,
+impl<const N: usize> Default for ZmpTrack<N> {
+    /// An empty track for samples a second apart ([`ZmpTrack::restart`] gives it a motion's
+    /// period).
+    fn default() -> Self {
+        ZmpTrack {
+            dt: 1.0,
             bodies: 0,
             link: [0; N],
             mass: [0.0; N],
@@ -461,7 +459,28 @@ impl<const N: usize> ZmpTrack<N> {
             acc: [[0.0; N]; 3],
             ldot: [[0.0; N]; 3],
             pushed: 0,
-        })
+        }
+    }
+}
+
+impl<const N: usize> ZmpTrack<N> {
+    /// An empty track for samples `dt` seconds apart.
+    pub fn new(dt: f64) -> Result<Self, ZmpError> {
+        let mut track = Self::default();
+        track.restart(dt)?;
+        Ok(track)
+    }
+
+    /// Empties the track for a new motion sampled every `dt` seconds, as [`ZmpTrack::new`] makes
+    /// one (without making the window again: every slot is written before it is read, and the
+    /// bodies are read again at the first push). A bad period leaves the track as it was.
+    pub fn restart(&mut self, dt: f64) -> Result<(), ZmpError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ZmpError::BadPeriod);
+        }
+        self.dt = dt;
+        self.pushed = 0;
+        Ok(())
     }
 
     /// Samples pushed so far.
