@@ -96,3 +96,67 @@ fn rotated_sole_and_errors() {
         Err(SupportError::NotFinite)
     );
 }
+
+/// The margin of a point to a support polygon (`SupportPolygon::margin`, and the edges computed
+/// once, `SupportEdges::margin`) is, to the bit, the distance to its edges as it was computed
+/// edge by edge (line distances and segment distances together), for random soles in single
+/// and double support and random points inside and outside.
+#[test]
+fn the_margin_from_the_edges_is_the_edge_by_edge_margin_bit_for_bit() {
+    use nalgebra::{Translation3, UnitQuaternion};
+    fn reference(v: &[Vector2<f64>], p: &Vector2<f64>) -> f64 {
+        let cross = |o: &Vector2<f64>, a: &Vector2<f64>, b: &Vector2<f64>| {
+            (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
+        };
+        let mut inside = f64::INFINITY;
+        let mut outside = f64::INFINITY;
+        let mut is_inside = true;
+        for i in 0..v.len() {
+            let (a, b) = (v[i], v[(i + 1) % v.len()]);
+            let e = b - a;
+            let len = e.norm();
+            let signed = cross(&a, &b, p) / len;
+            if signed < 0.0 {
+                is_inside = false;
+            }
+            inside = inside.min(signed);
+            let t = ((p - a).dot(&e) / (len * len)).clamp(0.0, 1.0);
+            outside = outside.min((p - (a + e * t)).norm());
+        }
+        if is_inside { inside } else { -outside }
+    }
+    let robot = default_robot().expect("H6 loads");
+    let rect = robot.model.params.sole;
+    let mut rng = gaitmix_core::rng::SplitMix64::new(3);
+    let (mut inside, mut outside) = (0, 0);
+    for _ in 0..2000 {
+        let mut sole = |side: Side| {
+            let iso = Isometry3::from_parts(
+                Translation3::new(rng.range(-0.2, 0.2), rng.range(-0.3, 0.3), 0.0),
+                UnitQuaternion::from_euler_angles(0.0, 0.0, rng.range(-0.8, 0.8)),
+            );
+            (side, iso)
+        };
+        let soles = [sole(Side::Left), sole(Side::Right)];
+        let n = 1 + rng.below(2) as usize;
+        let Ok(poly) = SupportPolygon::from_soles(&rect, &soles[..n]) else {
+            continue;
+        };
+        let edges = poly.edges();
+        for _ in 0..20 {
+            let p = Vector2::new(rng.range(-0.4, 0.4), rng.range(-0.5, 0.5));
+            let want = reference(poly.vertices(), &p);
+            assert_eq!(poly.margin(&p).to_bits(), want.to_bits());
+            assert_eq!(edges.margin(&p).to_bits(), want.to_bits());
+            if want >= 0.0 {
+                inside += 1;
+            } else {
+                outside += 1;
+            }
+        }
+    }
+    assert!(
+        inside > 1000 && outside > 1000,
+        "{inside} inside, {outside} outside"
+    );
+}

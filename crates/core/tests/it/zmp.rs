@@ -821,3 +821,257 @@ fn the_half_step_rate_is_the_rotation_log() {
     }
     println!("half-step rate against the general log: largest relative difference {worst:.2e}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The terms of Eq. (1) on plain numbers against the nalgebra expressions they were written from.
+
+/// The expressions `zmp.rs` computed with nalgebra's types before its terms were written on
+/// plain numbers; the pattern libraries were built with these, and every term must give their
+/// bits.
+mod nalgebra_terms {
+    use gaitmix_core::GRAVITY;
+    use gaitmix_core::model::RobotModel;
+    use nalgebra::{Isometry3, Matrix3, Point3, UnitQuaternion, Vector2, Vector3};
+
+    pub fn half_step_rate(
+        r0: &UnitQuaternion<f64>,
+        r1: &UnitQuaternion<f64>,
+        dt: f64,
+    ) -> Vector3<f64> {
+        let q = r1 * r0.inverse();
+        let (w, v) = if q.w < 0.0 {
+            (-q.w, -q.imag())
+        } else {
+            (q.w, q.imag())
+        };
+        let x2 = v.norm_squared() / (w * w);
+        if x2 < 1e-4 {
+            let atan_over_x = 1.0 - x2 * (1.0 / 3.0 - x2 * (0.2 - x2 / 7.0));
+            v * (2.0 * atan_over_x / (w * dt))
+        } else {
+            q.scaled_axis() / dt
+        }
+    }
+
+    pub fn angular_momentum_rate_between(
+        w0: &Vector3<f64>,
+        w1: &Vector3<f64>,
+        rot: &UnitQuaternion<f64>,
+        inertia_local: &Matrix3<f64>,
+        dt: f64,
+    ) -> Vector3<f64> {
+        let w = 0.5 * (w0 + w1);
+        let wdot = (w1 - w0) / dt;
+        let r: Matrix3<f64> = rot.to_rotation_matrix().into_inner();
+        let (wb, ab) = (r.tr_mul(&w), r.tr_mul(&wdot));
+        r * (inertia_local * ab + wb.cross(&(inertia_local * wb)))
+    }
+
+    /// The whole-body ZMP of three samples' poses (`zmp_of_poses` as it was), `None` for no ZMP.
+    pub fn zmp(model: &RobotModel, poses: [&[Isometry3<f64>]; 3], dt: f64) -> Option<Vector2<f64>> {
+        let (mut num_x, mut num_y, mut den, mut weight) = (0.0, 0.0, 0.0, 0.0);
+        for (i, l) in model.links().enumerate() {
+            if l.mass == 0.0 {
+                continue;
+            }
+            let com = Point3::from(l.com);
+            let c = [0, 1, 2].map(|k| (poses[k][i] * com).coords);
+            let a = (c[2] - 2.0 * c[1] + c[0]) / (dt * dt);
+            let r = [0, 1, 2].map(|k| poses[k][i].rotation);
+            let w0 = half_step_rate(&r[0], &r[1], dt);
+            let w1 = half_step_rate(&r[1], &r[2], dt);
+            let ldot = angular_momentum_rate_between(&w0, &w1, &r[1], &l.inertia, dt);
+            let fz = l.mass * (a.z + GRAVITY);
+            num_x += fz * c[1].x - l.mass * c[1].z * a.x - ldot.y;
+            num_y += fz * c[1].y - l.mass * c[1].z * a.y + ldot.x;
+            den += fz;
+            weight += l.mass * GRAVITY;
+        }
+        (den > gaitmix_core::zmp::MIN_LOAD_FRACTION * weight)
+            .then(|| Vector2::new(num_x / den, num_y / den))
+    }
+}
+
+/// The bits of a vector's components.
+fn bits3(v: &Vector3<f64>) -> [u64; 3] {
+    [v.x, v.y, v.z].map(f64::to_bits)
+}
+
+/// A random unit quaternion, and one a small (or, one time in eight, a large) turn from it.
+fn turn_pair(
+    rng: &mut gaitmix_core::rng::SplitMix64,
+) -> (UnitQuaternion<f64>, UnitQuaternion<f64>) {
+    let q = Quaternion::new(
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+    );
+    let r0 = UnitQuaternion::from_quaternion(q);
+    let size = if rng.below(8) == 0 { 2.0 } else { 0.01 };
+    let turn = Vector3::new(
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+        rng.range(-1.0, 1.0),
+    );
+    (r0, UnitQuaternion::from_scaled_axis(turn * size) * r0)
+}
+
+/// `half_step_rate` and `angular_momentum_rate_between` give the bits of the nalgebra
+/// expressions they were written from, for random orientations, turns (the series and, for
+/// large turns, the general log), rates with exact zeros in them, inertias with zero products
+/// and periods.
+#[test]
+fn the_rates_are_the_nalgebra_expressions_bit_for_bit() {
+    use gaitmix_core::zmp::{angular_momentum_rate_between, half_step_rate};
+    let mut rng = gaitmix_core::rng::SplitMix64::new(7);
+    let mut general = 0;
+    for _ in 0..20_000 {
+        let dt = [1e-3, 5e-3, rng.range(1e-4, 1e-2)][rng.below(3) as usize];
+        let (r0, r1) = turn_pair(&mut rng);
+        let got = half_step_rate(&r0, &r1, dt);
+        assert_eq!(
+            bits3(&got),
+            bits3(&nalgebra_terms::half_step_rate(&r0, &r1, dt))
+        );
+        let q = r1 * r0.inverse();
+        general += usize::from(q.imag().norm_squared() / (q.w * q.w) >= 1e-4);
+        let mut v = || {
+            let mut v = Vector3::new(
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+                rng.range(-3.0, 3.0),
+            );
+            if rng.below(4) == 0 {
+                v[rng.below(3) as usize] = if rng.below(2) == 0 { 0.0 } else { -0.0 };
+            }
+            v
+        };
+        let (w0, w1) = (v(), v());
+        let d = Vector3::new(
+            rng.range(0.01, 1.0),
+            rng.range(0.01, 1.0),
+            rng.range(0.01, 1.0),
+        );
+        let mut inertia = Matrix3::from_diagonal(&d);
+        if rng.below(2) == 0 {
+            let (a, b, c) = (
+                rng.range(-1e-3, 1e-3),
+                rng.range(-1e-3, 1e-3),
+                rng.range(-1e-3, 1e-3),
+            );
+            inertia[(0, 1)] = a;
+            inertia[(1, 0)] = a;
+            inertia[(0, 2)] = b;
+            inertia[(2, 0)] = b;
+            inertia[(1, 2)] = c;
+            inertia[(2, 1)] = c;
+        }
+        let got = angular_momentum_rate_between(&w0, &w1, &r1, &inertia, dt);
+        let want = nalgebra_terms::angular_momentum_rate_between(&w0, &w1, &r1, &inertia, dt);
+        assert_eq!(bits3(&got), bits3(&want));
+    }
+    // Both branches of the half-step rate were taken.
+    assert!(general > 1000, "{general} general logs");
+}
+
+/// The whole-body ZMP (`whole_body_zmp`, and the window `ZmpTrack` sample after sample) gives
+/// the bits of the nalgebra expressions of Eq. (1), on H6 walking with its torso turning and
+/// swaying, one joint after another turning fast enough for the general log of the half-step
+/// rate.
+#[test]
+fn the_whole_body_zmp_is_the_nalgebra_expressions_bit_for_bit() {
+    use gaitmix_core::zmp::ZmpTrack;
+    let robot = default_robot().expect("H6 loads");
+    let m = &robot.model;
+    let q0 = nominal_q(m).expect("nominal posture");
+    let dt = m.params.sample_period;
+    let poses: Vec<Poses> = (0..400)
+        .map(|k| {
+            let t = k as f64 * dt;
+            let q: Vec<f64> = q0
+                .iter()
+                .enumerate()
+                .map(|(j, v)| {
+                    // Joint j spins at 40 rad/s for a tenth of the motion, so that its link
+                    // turns by 0.04 rad a sample (the series holds below 0.02).
+                    let fast = if k / 40 == j % 10 { 40.0 * t } else { 0.0 };
+                    v + 0.2 * (t * (1.0 + 0.37 * j as f64)).sin() + fast
+                })
+                .collect();
+            let torso = Isometry3::from_parts(
+                Translation3::new(0.1 * t, 0.02 * (3.0 * t).sin(), 0.01 * (5.0 * t).sin()),
+                UnitQuaternion::from_euler_angles(0.1 * (2.0 * t).sin(), 0.05 * t, 0.3 * t),
+            ) * nominal_torso(m);
+            fk(m, &torso, &q)
+        })
+        .collect();
+    let mut track = ZmpTrack::new(dt).expect("a period");
+    let (mut compared, mut general) = (0, 0);
+    for k in 0..poses.len() {
+        let got = track.push(m, &poses[k].poses[..]);
+        if k < 2 {
+            continue;
+        }
+        let three = [&poses[k - 2], &poses[k - 1], &poses[k]].map(|p| &p.poses[..]);
+        let want = nalgebra_terms::zmp(m, three, dt).map(|p| [p.x, p.y].map(f64::to_bits));
+        let of = |p: Result<Vector2<f64>, ZmpError>| p.ok().map(|p| [p.x, p.y].map(f64::to_bits));
+        let whole = whole_body_zmp(m, &poses[k - 2], &poses[k - 1], &poses[k], dt);
+        assert_eq!(of(whole), want, "sample {}", k - 1);
+        assert_eq!(got.map(of), Some(want), "sample {}", k - 1);
+        compared += usize::from(want.is_some());
+        // Links turning too fast for the series of the half-step rate (the general log).
+        general += m
+            .links()
+            .enumerate()
+            .filter(|(i, l)| {
+                let q = poses[k].poses[*i].rotation * poses[k - 1].poses[*i].rotation.inverse();
+                l.mass > 0.0 && q.imag().norm_squared() / (q.w * q.w) >= 1e-4
+            })
+            .count();
+    }
+    // A spinning joint lifts the robot off the ground at times (no ZMP there, in both).
+    assert!(
+        compared > 200 && general > 100,
+        "{compared} ZMPs, {general} fast turns"
+    );
+}
+
+/// A revolute joint's transform is, to the bit, its origin times the joint's rotation as an
+/// isometry (`origin * (0, R(axis, q))`), for H6's and random origins (a −0 in a translation
+/// too) and angles.
+#[test]
+fn a_joint_transform_is_the_product_of_isometries_bit_for_bit() {
+    use gaitmix_core::kinematics::joint_transform;
+    let robot = default_robot().expect("H6 loads");
+    let mut rng = gaitmix_core::rng::SplitMix64::new(11);
+    let iso_bits = |i: &Isometry3<f64>| {
+        let (t, r) = (i.translation.vector, i.rotation.coords);
+        [t.x, t.y, t.z, r.x, r.y, r.z, r.w].map(f64::to_bits)
+    };
+    let mut checked = 0;
+    for l in robot.model.links() {
+        let JointKind::Revolute { axis, .. } = l.joint else {
+            continue;
+        };
+        for _ in 0..200 {
+            let mut origin = l.origin;
+            if rng.below(2) == 0 {
+                let (r0, _) = turn_pair(&mut rng);
+                origin = Isometry3::from_parts(
+                    Translation3::new(rng.range(-0.3, 0.3), -0.0, rng.range(-0.3, 0.3)),
+                    r0,
+                );
+            }
+            let q = rng.range(-3.0, 3.0);
+            let r = UnitQuaternion::from_axis_angle(&Unit::new_unchecked(axis), q);
+            let want = origin * Isometry3::from_parts(Translation3::identity(), r);
+            assert_eq!(
+                iso_bits(&joint_transform(&origin, &l.joint, q)),
+                iso_bits(&want)
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 32 * 200, "{checked}");
+}
