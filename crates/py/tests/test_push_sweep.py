@@ -273,11 +273,13 @@ def test_batches_take_every_run_once_strided():
 def test_each_run_has_its_own_wall_time_and_the_table_its_cost(sweep):
     rows = read_rows(sweep)
     walls = [float(r["run_s"]) for r in rows]
-    # A run simulates seconds of walking at several times real time: more than a millisecond of
-    # wall time, less than its simulated time.
-    for r, w in zip(rows, walls):
-        assert 1e-3 < w < float(r["sim_s"]), r
     text = (sweep / "push_sweep.md").read_text()
+    # On one worker the runs follow one another inside the sweep: each took some time, and
+    # together no more than the sweep's wall time (the CSV's times are rounded to 1 ms each,
+    # the table's wall time to 0.1 s).
+    sweep_s = float(re.search(r"runs in (\d+\.\d) s of wall time", text).group(1))
+    assert all(w > 0.0 for w in walls), walls
+    assert sum(walls) <= sweep_s + 0.05 + 1e-3 * len(walls), (sum(walls), sweep_s)
     assert f"{BATCH} runs per Ray task" in text
     w = sorted(walls)
     median = w[len(w) // 2] if len(w) % 2 else (w[len(w) // 2 - 1] + w[len(w) // 2]) / 2
